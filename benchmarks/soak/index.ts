@@ -14,8 +14,23 @@ import * as fs from 'fs';
 import * as os from 'os';
 import * as path from 'path';
 import {
-    ModelBuilder, GraphBuilder, CallbackSourceNode, SinkNode, DataFrame, DataObject, Absolute2DPosition, LinearVelocity, Orientation,
-    VelocityProcessingNode, VirtualTimeService, TimeUnit, DataObjectService, MemoryDataService, Model, EventEmitter, LengthUnit,
+    ModelBuilder,
+    GraphBuilder,
+    CallbackSourceNode,
+    SinkNode,
+    DataFrame,
+    DataObject,
+    Absolute2DPosition,
+    LinearVelocity,
+    Orientation,
+    VelocityProcessingNode,
+    VirtualTimeService,
+    TimeUnit,
+    DataObjectService,
+    MemoryDataService,
+    Model,
+    EventEmitter,
+    LengthUnit,
 } from '@openhps/core';
 import { SQLiteDataServiceDriver } from '@openhps/storage';
 import { gc, machine, table, writeResult } from '../lib/report';
@@ -47,7 +62,9 @@ async function main(): Promise<void> {
     let dbFile: string | undefined;
     const driver =
         STORE === 'sqlite'
-            ? new SQLiteDataServiceDriver(DataObject, { file: (dbFile = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-soak-')), 'objects.db')) })
+            ? new SQLiteDataServiceDriver(DataObject, {
+                  file: (dbFile = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-soak-')), 'objects.db')),
+              })
             : new MemoryDataService(DataObject);
     const objects = new DataObjectService(driver);
     let fused = 0;
@@ -62,7 +79,12 @@ async function main(): Promise<void> {
     const model = await ModelBuilder.create()
         .addService(time, objects)
         .addShape(GraphBuilder.create().from(camera).to('absolute'))
-        .addShape(GraphBuilder.create().from(imu).via(new VelocityProcessingNode({ name: 'dead-reckoning' })).to('relative'))
+        .addShape(
+            GraphBuilder.create()
+                .from(imu)
+                .via(new VelocityProcessingNode({ name: 'dead-reckoning' }))
+                .to('relative'),
+        )
         .addShape(
             GraphBuilder.create()
                 .from('merged')
@@ -89,7 +111,11 @@ async function main(): Promise<void> {
 
     const cameraFrame = (i: number, t: number): DataFrame => {
         const ball = new DataObject('ball', 'ball');
-        const p = new Absolute2DPosition(100 + 50 * Math.cos(t / 2000) + ((i * 7919) % 13) / 10, 100 + 50 * Math.sin(t / 2000), LengthUnit.CENTIMETER);
+        const p = new Absolute2DPosition(
+            100 + 50 * Math.cos(t / 2000) + ((i * 7919) % 13) / 10,
+            100 + 50 * Math.sin(t / 2000),
+            LengthUnit.CENTIMETER,
+        );
         p.accuracy.value = 2;
         p.timestamp = t;
         ball.setPosition(p);
@@ -130,7 +156,9 @@ async function main(): Promise<void> {
                 baselineHeap = heap;
                 baselineListeners = listenerCounts(model);
             }
-            console.log(`  ${String(pushed).padStart(8)} frames  heap ${(heap / 2 ** 20).toFixed(2)} MiB  ${fps.toFixed(0)} frames/s  fused ${fused}`);
+            console.log(
+                `  ${String(pushed).padStart(8)} frames  heap ${(heap / 2 ** 20).toFixed(2)} MiB  ${fps.toFixed(0)} frames/s  fused ${fused}`,
+            );
         }
     }
     await time.advance(100);
@@ -148,15 +176,54 @@ async function main(): Promise<void> {
     console.log('');
     console.log(
         table([
-            ['frames pushed', 'fused frames', 'errors', 'frames/s', `heap @${BASELINE_AT} (MiB)`, 'heap at end (MiB)', 'growth', 'listeners grown'],
-            [pushed, fused, errors, pushed / seconds, baselineHeap / 2 ** 20, finalHeap / 2 ** 20, `${(growth * 100).toFixed(1)}%`, grown.length],
+            [
+                'frames pushed',
+                'fused frames',
+                'errors',
+                'frames/s',
+                `heap @${BASELINE_AT} (MiB)`,
+                'heap at end (MiB)',
+                'growth',
+                'listeners grown',
+            ],
+            [
+                pushed,
+                fused,
+                errors,
+                pushed / seconds,
+                baselineHeap / 2 ** 20,
+                finalHeap / 2 ** 20,
+                `${(growth * 100).toFixed(1)}%`,
+                grown.length,
+            ],
         ]),
     );
-    console.log(`stored objects: ${stored}; the ball was last stored at (${ball?.position?.toVector3().toArray().map((v) => v.toFixed(1)).join(', ')})`);
+    console.log(
+        `stored objects: ${stored}; the ball was last stored at (${ball?.position
+            ?.toVector3()
+            .toArray()
+            .map((v) => v.toFixed(1))
+            .join(', ')})`,
+    );
     const pass = growth <= 0.1 && grown.length === 0 && errors === 0 && fused > 0;
-    if (grown.length) console.log(`listener counts that grew: ${grown.map(([k, n]) => `${k} ${baselineListeners.get(k) ?? 0} -> ${n}`).join(', ')}`);
-    const file = writeResult('soak', { frames: pushed, store: STORE, fused, errors, seconds, baselineHeap, finalHeap, growth, listenersGrown: grown, samples, pass });
-    console.log(`${pass ? 'PASS' : 'FAIL'}: heap growth ${(growth * 100).toFixed(1)}% (limit 10%), ${grown.length} listener counts grew; ${file}`);
+    if (grown.length)
+        console.log(`listener counts that grew: ${grown.map(([k, n]) => `${k} ${baselineListeners.get(k) ?? 0} -> ${n}`).join(', ')}`);
+    const file = writeResult('soak', {
+        frames: pushed,
+        store: STORE,
+        fused,
+        errors,
+        seconds,
+        baselineHeap,
+        finalHeap,
+        growth,
+        listenersGrown: grown,
+        samples,
+        pass,
+    });
+    console.log(
+        `${pass ? 'PASS' : 'FAIL'}: heap growth ${(growth * 100).toFixed(1)}% (limit 10%), ${grown.length} listener counts grew; ${file}`,
+    );
     if (!pass) process.exitCode = 1;
 }
 

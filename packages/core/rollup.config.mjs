@@ -3,16 +3,21 @@
 //   npm run build:web -w @openhps/core     (tsc -b first: the ESM wrapper reads dist/cjs)
 //
 // Outputs
-//   dist/web/openhps-core.js        UMD, global `OpenHPS`, with source map
+//   dist/web/openhps-core.js        UMD, global `OpenHPS`, with source map (entry src/web/core.ts:
+//                                   the package index without the RF positioning algorithms)
 //   dist/web/openhps-core.min.js    UMD, minified (the size budget of test/packaging applies)
 //   dist/web/openhps-core.esm.js    ES module for browsers (`<script type="module">`), minified
+//   dist/web/openhps-core-rf.js     the add-on with the RF positioning algorithms and their linear
+//   dist/web/openhps-core-rf.min.js algebra (entry src/web/rf.ts): UMD that adds its classes to the
+//   dist/web/openhps-core-rf.esm.js `OpenHPS` global and takes everything else from the core bundle
+//                                   (ESM: imports ./openhps-core.esm.js)
 //   dist/esm/index.mjs              Node ESM: a thin wrapper over dist/cjs, so the CJS and ESM
 //                                   entry points share one registry, unit table and clock
-//   dist/web/stats.json             the bytes each module contributes to the minified bundle
+//   dist/web/stats.json, stats-rf.json  the bytes each module contributes to the minified bundles
 //
 // The sources are compiled by TypeScript itself (@rollup/plugin-typescript), so decorator
-// metadata (emitDecoratorMetadata) is emitted as in the CJS build. Dependencies (three, typedjson,
-// uuid, reflect-metadata) are bundled. Node-only parts are kept out: `WorkerNode` is replaced by a
+// metadata (emitDecoratorMetadata) is emitted as in the CJS build. Dependencies (three, uuid,
+// reflect-metadata) are bundled. Node-only parts are kept out: `WorkerNode` is replaced by a
 // stub whose constructor throws WorkerNotSupportedError, and the build fails if anything else
 // imports a Node built-in (worker_threads, fs, path, ...) or microtime.
 import { createRequire, builtinModules } from 'node:module';
@@ -29,6 +34,7 @@ const here = dirname(fileURLToPath(import.meta.url));
 const require = createRequire(import.meta.url);
 const pkg = require('./package.json');
 const banner = `/*! @openhps/core ${pkg.version} | ${pkg.license} | https://openhps.org */`;
+const rfBanner = `/*! @openhps/core ${pkg.version} RF positioning add-on (load after openhps-core) | ${pkg.license} | https://openhps.org */`;
 
 /** The browser replacement of src/worker/WorkerNode.ts. */
 const WORKER_NODE_STUB = `
@@ -111,8 +117,8 @@ function browserOnly() {
     };
 }
 
-/** Write dist/web/stats.json: minified and gzip bytes per package / core folder. */
-function sizeReport() {
+/** Write dist/web/<name>: minified and gzip bytes per package / core folder. */
+function sizeReport(name = 'stats.json') {
     return {
         name: 'openhps-size-report',
         generateBundle(_options, bundle) {
@@ -132,7 +138,7 @@ function sizeReport() {
                     groups: Object.fromEntries(Object.entries(groups).sort((a, b) => b[1] - a[1])),
                 };
                 mkdirSync(join(here, 'dist', 'web'), { recursive: true });
-                writeFileSync(join(here, 'dist', 'web', 'stats.json'), JSON.stringify(stats, null, 2) + '\n');
+                writeFileSync(join(here, 'dist', 'web', name), JSON.stringify(stats, null, 2) + '\n');
             }
         },
     };
@@ -151,7 +157,40 @@ function groupOf(id) {
     return `core/${parts.length > 1 ? parts[0] : rel}`;
 }
 
-const plugins = () => [
+/** Folders of src/ that make up the RF add-on bundle (src/web/rf.ts exports them). */
+const RF_DIRS = [join(here, 'src', 'nodes', 'processing', 'rf'), join(here, 'src', 'math', 'linalg'), join(here, 'src', 'web')];
+const CORE_ID = '@openhps/core';
+
+/**
+ * The RF add-on: its own modules are bundled, every other module of core is taken from the core
+ * bundle (the external `@openhps/core`, the `OpenHPS` global in UMD), so classes, the serialiser's
+ * registry and the unit table are the core bundle's. The build fails if the add-on imports a name
+ * that the core bundle does not export, or any package but tslib.
+ */
+function rfAddOn() {
+    const coreNames = new Set(Object.keys(require('./dist/cjs/web/core.js')));
+    const inAddOn = (file) => RF_DIRS.some((d) => file === d || file.startsWith(d + sep));
+    return {
+        name: 'openhps-rf-add-on',
+        resolveId(source, importer) {
+            if (!importer || importer.startsWith('\0')) return null;
+            if (source === 'tslib') return null;
+            if (!source.startsWith('.')) this.error(`the RF add-on must not bundle "${source}" (imported by ${relative(here, importer)})`);
+            const file = join(dirname(importer), source);
+            return inAddOn(file) ? null : { id: CORE_ID, external: true };
+        },
+        generateBundle(_options, bundle) {
+            for (const chunk of Object.values(bundle)) {
+                if (chunk.type !== 'chunk') continue;
+                const missing = (chunk.importedBindings[CORE_ID] ?? []).filter((n) => !coreNames.has(n));
+                if (missing.length) this.error(`the RF add-on imports ${missing.join(', ')}, which the core bundle does not export`);
+            }
+        },
+    };
+}
+
+const plugins = (extra = []) => [
+    ...extra,
     browserOnly(),
     resolve({ browser: true, preferBuiltins: false, extensions: ['.ts', '.mjs', '.js', '.json'] }),
     commonjs(),
@@ -193,7 +232,7 @@ const minify = () =>
     });
 
 const onwarn = (warning, warn) => {
-    // typedjson and reflect-metadata use `this` at module level (UMD wrappers).
+    // Dependencies' UMD wrappers use `this` at module level.
     if (warning.code === 'THIS_IS_UNDEFINED') return;
     if (warning.code === 'CIRCULAR_DEPENDENCY') return;
     warn(warning);
@@ -215,9 +254,10 @@ function esmWrapper() {
 
 export default () => {
     esmWrapper();
+    const rfUmd = { format: 'umd', name: 'OpenHPS', extend: true, globals: { [CORE_ID]: 'OpenHPS' }, exports: 'named', sourcemap: true };
     return [
         {
-            input: join(here, 'src', 'index.ts'),
+            input: join(here, 'src', 'web', 'core.ts'),
             onwarn,
             treeshake: { moduleSideEffects: (id) => !/node_modules[\\/]three[\\/]/.test(id) },
             plugins: plugins(),
@@ -233,6 +273,29 @@ export default () => {
                     plugins: [minify(), sizeReport()],
                 },
                 { file: join(here, 'dist/web/openhps-core.esm.js'), format: 'es', banner, sourcemap: true, plugins: [minify()] },
+            ],
+        },
+        {
+            input: join(here, 'src', 'web', 'rf.ts'),
+            onwarn,
+            external: [CORE_ID],
+            plugins: plugins([rfAddOn()]),
+            output: [
+                { ...rfUmd, file: join(here, 'dist/web/openhps-core-rf.js'), banner: rfBanner },
+                {
+                    ...rfUmd,
+                    file: join(here, 'dist/web/openhps-core-rf.min.js'),
+                    banner: rfBanner,
+                    plugins: [minify(), sizeReport('stats-rf.json')],
+                },
+                {
+                    file: join(here, 'dist/web/openhps-core-rf.esm.js'),
+                    format: 'es',
+                    banner: rfBanner,
+                    sourcemap: true,
+                    paths: { [CORE_ID]: './openhps-core.esm.js' },
+                    plugins: [minify()],
+                },
             ],
         },
     ];

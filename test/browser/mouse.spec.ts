@@ -159,4 +159,53 @@ describe('examples/browser in headless Chromium', function () {
         expect(fs.statSync(shot).size).to.be.greaterThan(1000);
         console.log(`      screenshot: ${shot}`);
     });
+
+    it('loads the RF add-on after the core bundle and trilaterates with both (UMD and ESM)', async function () {
+        await page.addScriptTag({ url: '/openhps-core-rf.min.js' });
+        const umd = await page.evaluate(async () => {
+            const O = (window as any).OpenHPS;
+            const beacons = [
+                ['a', 0, 0],
+                ['b', 10, 0],
+                ['c', 3, 8],
+            ].map(([uid, x, y]) => new O.DataObject(uid).setPosition(new O.Absolute2DPosition(x, y)));
+            const out: any[] = [];
+            const model = await O.ModelBuilder.create()
+                .from()
+                .via(new O.TrilaterationNode())
+                .to(new O.CallbackSinkNode((f: any) => out.push(f)))
+                .build();
+            const phone = new O.DataObject('phone');
+            for (const b of beacons) {
+                const p = b.getPosition();
+                phone.addRelativePosition(new O.RelativeDistance(b.uid, Math.hypot(p.x - 4.2, p.y - 3.1), O.LengthUnit.METER));
+            }
+            const frame = new O.DataFrame(phone);
+            beacons.forEach((b) => frame.addObject(b));
+            await model.push(frame);
+            await model.destroy();
+            const p = out[0].source.getPosition();
+            return { x: p.x, y: p.y, extendsCore: O.MultilaterationNode.prototype instanceof O.ObjectProcessingNode };
+        });
+        expect(umd.extendsCore).to.equal(true);
+        expect(umd.x).to.be.closeTo(4.2, 1e-6);
+        expect(umd.y).to.be.closeTo(3.1, 1e-6);
+        // The ES modules, in a page of their own (one copy of core per page: the registry is global):
+        // the add-on imports ./openhps-core.esm.js and uses its classes.
+        const esmPage = await page.context().newPage();
+        const esmErrors: string[] = [];
+        esmPage.on('pageerror', (e) => esmErrors.push(String(e)));
+        await esmPage.goto(`${url}openhps-core.esm.js`);
+        const esm = await esmPage.evaluate(async () => {
+            const load = (u: string) => new Function('u', 'return import(u)')(u) as Promise<any>;
+            const core = await load('/openhps-core.esm.js');
+            const rf = await load('/openhps-core-rf.esm.js');
+            const node = new rf.MultilaterationNode();
+            return { extendsCore: node instanceof core.ObjectProcessingNode, model: typeof core.ModelBuilder };
+        });
+        await esmPage.close();
+        expect(esm).to.deep.equal({ extendsCore: true, model: 'function' });
+        expect(esmErrors).to.deep.equal([]);
+        expect(pageErrors).to.deep.equal([]);
+    });
 });

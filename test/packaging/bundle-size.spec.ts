@@ -1,39 +1,49 @@
 import { expect } from 'chai';
-import { ensureWebBundle } from './bundle';
+import { ensureWebBundle, RF_MIN_BUNDLE } from './bundle';
 import { formatReport, sizeReport } from './sizeReport';
 
 /**
- * The size budget of the minified browser bundle of @openhps/core. The target of issue 12 is
- * 150 KB minified and 45 KB gzipped; the bundle is not there yet (177 KB / 49.9 KB: the
- * positioning algorithms and their linear algebra are in it), so this guards against growth
- * while the split of those algorithms into their own bundle is open.
+ * The size budget of the minified browser bundle of @openhps/core (issue 12): 150 KB minified and
+ * 45 KB gzipped. The RF positioning algorithms and their linear algebra are the add-on bundle
+ * `openhps-core-rf.min.js` (src/web/rf.ts), which has a budget of its own.
  */
-export const TARGET = { minified: 150 * 1024, gzip: 45 * 1024 };
-export const BUDGET = { minified: 180 * 1024, gzip: 51 * 1024 };
+export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
+export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);
     let report: ReturnType<typeof sizeReport>;
+    let rf: ReturnType<typeof sizeReport>;
 
     before(function () {
         report = sizeReport(ensureWebBundle());
-        // The tree map as a table, in the test output.
+        rf = sizeReport(RF_MIN_BUNDLE);
+        // The tree maps as tables, in the test output.
         console.log(formatReport(report).replace(/^/gm, '      '));
+        console.log(formatReport(rf).replace(/^/gm, '      '));
     });
 
     it('attributes every byte to a source', function () {
-        const sum = report.groups.reduce((a, g) => a + g.bytes, 0);
-        expect(sum).to.equal(report.bytes);
-        expect(report.groups.find((g) => g.name === '(unmapped)')!.bytes).to.be.below(0.02 * report.bytes);
+        for (const r of [report, rf]) {
+            const sum = r.groups.reduce((a, g) => a + g.bytes, 0);
+            expect(sum).to.equal(r.bytes);
+            expect(r.groups.find((g) => g.name === '(unmapped)')!.bytes).to.be.below(0.02 * r.bytes);
+        }
     });
 
     it('keeps Node-only modules out', function () {
-        const sources = report.sources.join('\n');
+        const sources = report.sources.concat(rf.sources).join('\n');
         expect(sources).to.not.match(
             /microtime|worker_threads|WorkerPool|WorkerHandle|WorkerRunner|worker\/environment|worker\/bootstrap|worker\/WorkerNode\.ts/,
         );
         // WorkerNode is the browser stub (rollup.config.mjs), which throws WorkerNotSupportedError.
         expect(require('fs').readFileSync(report.file, 'utf8')).to.include('not supported by the browser bundle');
+    });
+
+    it('splits the RF positioning algorithms into the add-on, which takes everything else from the core bundle', function () {
+        expect(report.sources.filter((s) => /processing\/rf\/|math\/linalg\//.test(s))).to.deep.equal([]);
+        expect(rf.sources.filter((s) => /^src\//.test(s) && !/processing\/rf\/|math\/linalg\/|web\/rf\.ts/.test(s))).to.deep.equal([]);
+        expect(rf.sources.filter((s) => /node_modules/.test(s) && !/tslib/.test(s))).to.deep.equal([]);
     });
 
     it(`is at most ${BUDGET.minified / 1024} KB minified`, function () {
@@ -42,5 +52,10 @@ describe('@openhps/core browser bundle size', function () {
 
     it(`is at most ${BUDGET.gzip / 1024} KB gzipped`, function () {
         expect(report.gzip, `${(report.gzip / 1024).toFixed(1)} KB`).to.be.at.most(BUDGET.gzip);
+    });
+
+    it(`the RF add-on is at most ${RF_BUDGET.minified / 1024} KB minified and ${RF_BUDGET.gzip / 1024} KB gzipped`, function () {
+        expect(rf.bytes, `${(rf.bytes / 1024).toFixed(1)} KB`).to.be.at.most(RF_BUDGET.minified);
+        expect(rf.gzip, `${(rf.gzip / 1024).toFixed(1)} KB`).to.be.at.most(RF_BUDGET.gzip);
     });
 });

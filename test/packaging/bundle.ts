@@ -1,5 +1,5 @@
 /**
- * The core's browser bundle for tests: built on demand (`npm run build:web`, about a minute) when
+ * The core's browser bundles (the core and the RF add-on) for tests: built on demand (`npm run build:web`, about a minute) when
  * it is missing or older than core's sources or rollup config, so `npm test` does not build it
  * unless a test needs it.
  */
@@ -13,6 +13,8 @@ export const ROOT = path.resolve(__dirname, '..', '..');
 export const CORE = path.join(ROOT, 'packages', 'core');
 /** The minified UMD bundle. */
 export const MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core.min.js');
+/** The minified UMD add-on with the RF positioning algorithms. */
+export const RF_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-rf.min.js');
 
 function newest(dir: string): number {
     let t = 0;
@@ -25,13 +27,13 @@ function newest(dir: string): number {
 
 /** Whether the bundle is missing or older than its inputs. */
 export function bundleIsStale(): boolean {
-    if (!fs.existsSync(MIN_BUNDLE) || !fs.existsSync(`${MIN_BUNDLE}.map`)) return true;
+    for (const file of [MIN_BUNDLE, RF_MIN_BUNDLE]) if (!fs.existsSync(file) || !fs.existsSync(`${file}.map`)) return true;
     const inputs = Math.max(
         newest(path.join(CORE, 'src')),
         fs.statSync(path.join(CORE, 'rollup.config.mjs')).mtimeMs,
         fs.statSync(path.join(CORE, 'package.json')).mtimeMs,
     );
-    return fs.statSync(MIN_BUNDLE).mtimeMs < inputs;
+    return Math.min(fs.statSync(MIN_BUNDLE).mtimeMs, fs.statSync(RF_MIN_BUNDLE).mtimeMs) < inputs;
 }
 
 /** Build the bundle if needed; returns the path of the minified bundle. */

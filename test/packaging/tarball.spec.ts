@@ -39,6 +39,8 @@ describe('@openhps/core packed tarball in a scratch project', function () {
             'dist/types/index.d.ts',
             'dist/web/openhps-core.min.js',
             'dist/web/openhps-core.esm.js',
+            'dist/web/openhps-core-rf.min.js',
+            'dist/web/openhps-core-rf.esm.js',
             'package.json',
         ]) {
             expect(files, f).to.include(f);
@@ -84,8 +86,10 @@ await model.destroy();`,
         expect(out.roundTrip).to.equal(true);
     });
 
-    it('exposes the browser bundle as @openhps/core/web', function () {
+    it('exposes the browser bundles as @openhps/core/web and @openhps/core/web/rf', function () {
         const resolved = run('node', ['-p', "require.resolve('@openhps/core/web')"], dir).trim();
         expect(resolved).to.match(/dist[\\/]web[\\/]openhps-core\.min\.js$/);
+        const rf = run('node', ['-p', "require.resolve('@openhps/core/web/rf')"], dir).trim();
+        expect(rf).to.match(/dist[\\/]web[\\/]openhps-core-rf\.min\.js$/);
     });
 });

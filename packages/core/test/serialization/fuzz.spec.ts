@@ -1,7 +1,20 @@
 import { expect } from 'chai';
 import {
-    DataSerializer, DataObject, DataFrame, Absolute3DPosition, Absolute2DPosition, LengthUnit, LinearVelocity, AngularVelocity,
-    Orientation, Accuracy2D, SensorObject, RelativeDistance, ReferenceSpace, GeographicalPosition, DeserializationError,
+    DataSerializer,
+    DataObject,
+    DataFrame,
+    Absolute3DPosition,
+    Absolute2DPosition,
+    LengthUnit,
+    LinearVelocity,
+    AngularVelocity,
+    Orientation,
+    Accuracy2D,
+    SensorObject,
+    RelativeDistance,
+    ReferenceSpace,
+    GeographicalPosition,
+    DeserializationError,
 } from '../../src';
 import { Random } from '../rf/helpers';
 
@@ -23,27 +36,62 @@ function seeds(): any[] {
     phone.addRelativePosition(new RelativeDistance('beacon', 2.5));
     const beacon = new DataObject('beacon', 'beacon');
     beacon.setPosition(new GeographicalPosition(50.8, 4.3, 12));
-    const frame = new DataFrame(phone).addObject(beacon).addObject(new ReferenceSpace(undefined, 'room').translation(1, 2, 3).scale(2, 2, 2));
+    const frame = new DataFrame(phone)
+        .addObject(beacon)
+        .addObject(new ReferenceSpace(undefined, 'room').translation(1, 2, 3).scale(2, 2, 2));
     const simple = new DataFrame(new DataObject('ball'));
     simple.source!.setPosition(new Absolute2DPosition(4, 5));
     return [frame, simple, [frame, simple], phone, p3].map((v) => DataSerializer.serialize(v));
 }
 
-const KEYS = ['__type', '__proto__', 'constructor', 'prototype', 'uid', 'x', 'position', 'unit', 'name', 'objects', 'velocity', 'polluted', 'toString'];
-const TYPES = () => [...DataSerializer.knownTypes, 'Function', 'Object', 'Array', 'Evil', 'WorkerNode', 'Model', 'toString', '__proto__', ''];
+const KEYS = [
+    '__type',
+    '__proto__',
+    'constructor',
+    'prototype',
+    'uid',
+    'x',
+    'position',
+    'unit',
+    'name',
+    'objects',
+    'velocity',
+    'polluted',
+    'toString',
+];
+const TYPES = () => [
+    ...DataSerializer.knownTypes,
+    'Function',
+    'Object',
+    'Array',
+    'Evil',
+    'WorkerNode',
+    'Model',
+    'toString',
+    '__proto__',
+    '',
+];
 
 /** A random JSON value, sometimes deep. */
 function randomValue(r: Random, depth = 0): unknown {
     const k = Math.floor(r.next() * (depth > 3 ? 7 : 9));
     switch (k) {
-        case 0: return null;
-        case 1: return r.next() < 0.5;
-        case 2: return [0, -1, 1e308, -1e-308, 2 ** 53, 0.5, NaN][Math.floor(r.next() * 7)];
-        case 3: return ['', 'x', 'meter', 'centimeter', '1e3', 'NaN', '__proto__', 'a'.repeat(1000)][Math.floor(r.next() * 8)];
-        case 4: return TYPES()[Math.floor(r.next() * TYPES().length)];
-        case 5: return {};
-        case 6: return [];
-        case 7: return Array.from({ length: 1 + Math.floor(r.next() * 3) }, () => randomValue(r, depth + 1));
+        case 0:
+            return null;
+        case 1:
+            return r.next() < 0.5;
+        case 2:
+            return [0, -1, 1e308, -1e-308, 2 ** 53, 0.5, NaN][Math.floor(r.next() * 7)];
+        case 3:
+            return ['', 'x', 'meter', 'centimeter', '1e3', 'NaN', '__proto__', 'a'.repeat(1000)][Math.floor(r.next() * 8)];
+        case 4:
+            return TYPES()[Math.floor(r.next() * TYPES().length)];
+        case 5:
+            return {};
+        case 6:
+            return [];
+        case 7:
+            return Array.from({ length: 1 + Math.floor(r.next() * 3) }, () => randomValue(r, depth + 1));
         default: {
             const o: Record<string, unknown> = {};
             for (let i = 0; i < 1 + r.next() * 3; i++) o[KEYS[Math.floor(r.next() * KEYS.length)]] = randomValue(r, depth + 1);
@@ -79,17 +127,22 @@ function mutate(r: Random, doc: any, others: any[]): any {
                 obj[key] = randomValue(r);
                 break;
             case 2: // change a type name
-                if (obj[key] && typeof obj[key] === 'object' && !Array.isArray(obj[key])) obj[key].__type = TYPES()[Math.floor(r.next() * TYPES().length)];
+                if (obj[key] && typeof obj[key] === 'object' && !Array.isArray(obj[key]))
+                    obj[key].__type = TYPES()[Math.floor(r.next() * TYPES().length)];
                 else obj[key] = TYPES()[Math.floor(r.next() * TYPES().length)];
                 break;
             case 3: // add a key, forbidden ones included, as an own property
                 if (obj[key] && typeof obj[key] === 'object') {
                     Object.defineProperty(obj[key], KEYS[Math.floor(r.next() * KEYS.length)], {
-                        value: { polluted: true, __type: 'DataObject' }, enumerable: true, configurable: true, writable: true,
+                        value: { polluted: true, __type: 'DataObject' },
+                        enumerable: true,
+                        configurable: true,
+                        writable: true,
                     });
                 }
                 break;
-            case 4: { // graft a subtree of another document
+            case 4: {
+                // graft a subtree of another document
                 const other = slots({ d: others[Math.floor(r.next() * others.length)] });
                 const [o2, k2] = other[Math.floor(r.next() * other.length)];
                 obj[key] = JSON.parse(JSON.stringify(o2[k2] ?? null));
@@ -108,8 +161,23 @@ function mutate(r: Random, doc: any, others: any[]): any {
     return root.doc;
 }
 
-const PLAIN = new Set<Function>([Object, Array, Map, Set, Date, Uint8Array, Uint8ClampedArray, Int8Array, Uint16Array, Int16Array,
-    Uint32Array, Int32Array, Float32Array, Float64Array, ArrayBuffer]);
+const PLAIN = new Set<Function>([
+    Object,
+    Array,
+    Map,
+    Set,
+    Date,
+    Uint8Array,
+    Uint8ClampedArray,
+    Int8Array,
+    Uint16Array,
+    Int16Array,
+    Uint32Array,
+    Int32Array,
+    Float32Array,
+    Float64Array,
+    ArrayBuffer,
+]);
 
 /** Every object in the result is a plain container or an instance of a registered class. */
 function assertOnlyRegistered(value: unknown, seen = new Set<unknown>(), path = '$'): void {
@@ -128,7 +196,11 @@ function assertOnlyRegistered(value: unknown, seen = new Set<unknown>(), path = 
 /** Objects that registered classes create themselves (units, three.js vectors inside positions). */
 function isLibraryInternal(ctor: Function): boolean {
     for (let c: any = ctor; c && c !== Object; c = Object.getPrototypeOf(c)) {
-        if (['Unit', 'UnitPrefix', 'Vector3', 'Quaternion', 'Matrix4', 'Euler', 'Vector4', 'Vector2'].includes(c.name) || /Unit$/.test(c.name)) return true;
+        if (
+            ['Unit', 'UnitPrefix', 'Vector3', 'Quaternion', 'Matrix4', 'Euler', 'Vector4', 'Vector2'].includes(c.name) ||
+            /Unit$/.test(c.name)
+        )
+            return true;
     }
     return false;
 }
@@ -144,8 +216,14 @@ describe('DataSerializer fuzzing (seeded)', function () {
         const realEval = g.eval;
         const RealFunction = g.Function;
         let evaluated = 0;
-        g.eval = (...a: unknown[]) => { evaluated++; return realEval(...a); };
-        g.Function = function (...a: unknown[]) { evaluated++; return RealFunction(...a); };
+        g.eval = (...a: unknown[]) => {
+            evaluated++;
+            return realEval(...a);
+        };
+        g.Function = function (...a: unknown[]) {
+            evaluated++;
+            return RealFunction(...a);
+        };
         let ok = 0;
         let failed = 0;
         const errorKinds = new Map<string, number>();
@@ -189,9 +267,8 @@ describe('DataSerializer fuzzing (seeded)', function () {
             const text = texts[i % texts.length];
             const at = Math.floor(r.next() * text.length);
             const chars = '{}[]",:0e-\\u"_';
-            const corrupted = r.next() < 0.5
-                ? text.slice(0, at) + chars[Math.floor(r.next() * chars.length)] + text.slice(at + 1)
-                : text.slice(0, at);
+            const corrupted =
+                r.next() < 0.5 ? text.slice(0, at) + chars[Math.floor(r.next() * chars.length)] + text.slice(at + 1) : text.slice(0, at);
             try {
                 const v = DataSerializer.parse(corrupted);
                 if (v && typeof v === 'object') assertOnlyRegistered(v);
