@@ -12,7 +12,7 @@ import * as os from 'os';
 import * as path from 'path';
 import type { Server } from 'http';
 import { chromium, Browser, Page } from 'playwright-core';
-import { ensureWebBundle } from '../packaging/bundle';
+import { ensureWebBundle, TRILATERATION_SCRIPT } from '../packaging/bundle';
 
 const { serve } = require('../../examples/browser/serve.js') as { serve(port?: number): Promise<{ server: Server; url: string }> };
 
@@ -162,31 +162,7 @@ describe('examples/browser in headless Chromium', function () {
 
     it('loads the RF add-on after the core bundle and trilaterates with both (UMD and ESM)', async function () {
         await page.addScriptTag({ url: '/openhps-core-rf.min.js' });
-        const umd = await page.evaluate(async () => {
-            const O = (window as any).OpenHPS;
-            const beacons = [
-                ['a', 0, 0],
-                ['b', 10, 0],
-                ['c', 3, 8],
-            ].map(([uid, x, y]) => new O.DataObject(uid).setPosition(new O.Absolute2DPosition(x, y)));
-            const out: any[] = [];
-            const model = await O.ModelBuilder.create()
-                .from()
-                .via(new O.TrilaterationNode())
-                .to(new O.CallbackSinkNode((f: any) => out.push(f)))
-                .build();
-            const phone = new O.DataObject('phone');
-            for (const b of beacons) {
-                const p = b.getPosition();
-                phone.addRelativePosition(new O.RelativeDistance(b.uid, Math.hypot(p.x - 4.2, p.y - 3.1), O.LengthUnit.METER));
-            }
-            const frame = new O.DataFrame(phone);
-            beacons.forEach((b) => frame.addObject(b));
-            await model.push(frame);
-            await model.destroy();
-            const p = out[0].source.getPosition();
-            return { x: p.x, y: p.y, extendsCore: O.MultilaterationNode.prototype instanceof O.ObjectProcessingNode };
-        });
+        const umd = await page.evaluate(TRILATERATION_SCRIPT);
         expect(umd.extendsCore).to.equal(true);
         expect(umd.x).to.be.closeTo(4.2, 1e-6);
         expect(umd.y).to.be.closeTo(3.1, 1e-6);

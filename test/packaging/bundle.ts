@@ -47,3 +47,30 @@ export function ensureWebBundle(): string {
     }
     return MIN_BUNDLE;
 }
+
+/**
+ * A script for a global scope that has loaded both bundles (a page, a vm context): trilaterates a
+ * phone at (4.2, 3.1) from exact ranges to three beacons in a model, with `TrilaterationNode` from
+ * the add-on and everything else from the core bundle. Evaluates to a promise of the position.
+ */
+export const TRILATERATION_SCRIPT = `(async () => {
+    const O = OpenHPS;
+    const beacons = [['a', 0, 0], ['b', 10, 0], ['c', 3, 8]].map(([uid, x, y]) => new O.DataObject(uid).setPosition(new O.Absolute2DPosition(x, y)));
+    const out = [];
+    const model = await O.ModelBuilder.create()
+        .from()
+        .via(new O.TrilaterationNode())
+        .to(new O.CallbackSinkNode((frame) => out.push(frame)))
+        .build();
+    const phone = new O.DataObject('phone');
+    for (const b of beacons) {
+        const p = b.getPosition();
+        phone.addRelativePosition(new O.RelativeDistance(b.uid, Math.hypot(p.x - 4.2, p.y - 3.1), O.LengthUnit.METER));
+    }
+    const frame = new O.DataFrame(phone);
+    beacons.forEach((b) => frame.addObject(b));
+    await model.push(frame);
+    await model.destroy();
+    const p = out[0].source.getPosition();
+    return { x: p.x, y: p.y, kind: p.constructor.name, extendsCore: O.MultilaterationNode.prototype instanceof O.ObjectProcessingNode };
+})()`;

@@ -8,7 +8,7 @@ import { expect } from 'chai';
 import * as fs from 'fs';
 import * as vm from 'vm';
 import { webcrypto } from 'crypto';
-import { ensureWebBundle, RF_MIN_BUNDLE } from './bundle';
+import { ensureWebBundle, RF_MIN_BUNDLE, TRILATERATION_SCRIPT } from './bundle';
 
 describe('@openhps/core browser bundles (core + RF add-on)', function () {
     this.timeout(300_000);
@@ -44,31 +44,9 @@ describe('@openhps/core browser bundles (core + RF add-on)', function () {
     });
 
     it('trilaterates in a model built from both bundles', async function () {
-        const result = await vm.runInContext(
-            `(async () => {
-                const O = OpenHPS;
-                const beacons = [['a', 0, 0], ['b', 10, 0], ['c', 3, 8]].map(([uid, x, y]) => new O.DataObject(uid).setPosition(new O.Absolute2DPosition(x, y)));
-                const out = [];
-                const model = await O.ModelBuilder.create()
-                    .from()
-                    .via(new O.TrilaterationNode())
-                    .to(new O.CallbackSinkNode((frame) => out.push(frame)))
-                    .build();
-                const phone = new O.DataObject('phone');
-                for (const b of beacons) {
-                    const p = b.getPosition();
-                    phone.addRelativePosition(new O.RelativeDistance(b.uid, Math.hypot(p.x - 4.2, p.y - 3.1), O.LengthUnit.METER));
-                }
-                const frame = new O.DataFrame(phone);
-                beacons.forEach((b) => frame.addObject(b));
-                await model.push(frame);
-                await model.destroy();
-                const p = out[0].source.getPosition();
-                return { x: p.x, y: p.y, kind: p.constructor.name };
-            })()`,
-            context,
-        );
+        const result = await vm.runInContext(TRILATERATION_SCRIPT, context);
         expect(result.kind).to.equal('Absolute2DPosition');
+        expect(result.extendsCore).to.equal(true);
         expect(result.x).to.be.closeTo(4.2, 1e-6);
         expect(result.y).to.be.closeTo(3.1, 1e-6);
     });
