@@ -39,7 +39,7 @@ export interface TrajectoryQueryOptions {
 }
 
 /**
- * A {@link TrajectoryService} driver on PostgreSQL: one row per object and time, with the
+ * A `TrajectoryService` driver on PostgreSQL: one row per object and time, with the
  * object uid and timestamp in their own columns (indexed together), the position in metres in
  * the global space as x/y/z columns (ECEF for geographical positions) and, when PostGIS is
  * available, a `geometry(PointZ)` generated from them with a GiST index. Besides the generic
