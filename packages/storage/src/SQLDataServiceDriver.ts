@@ -178,19 +178,45 @@ export abstract class SQLDataServiceDriver<I = string, T = any> extends DataServ
     /**
      * Store many values in one transaction: either all of them are stored, or (on any error)
      * none. A uid given twice keeps its first place and its last value, as sequential inserts would.
+     * Every value is serialised before the database is touched (a bad value aborts the batch).
      * @param entries uid and value pairs
      * @returns the values, in the order given
+     * @throws SerializationError (before anything is written), StorageError (the transaction is rolled back)
      */
-    public abstract insertMany(entries: Iterable<[I, T]>): Promise<T[]>;
-
-    /** Serialise a batch before touching the database (a bad value aborts the whole batch). */
-    protected encodeMany(entries: Iterable<[I, T]>): { rows: Map<string, { json: string; value: T }>; values: T[] } {
+    public async insertMany(entries: Iterable<[I, T]>): Promise<T[]> {
         const rows = new Map<string, { json: string; value: T }>();
         const values: T[] = [];
         for (const [uid, value] of entries) {
             rows.set(this.key(uid), { json: this.encode(value), value });
             values.push(value);
         }
-        return { rows, values };
+        await this.ready();
+        try {
+            await this._insertRows(rows);
+        } catch (e) {
+            this.fail(e);
+        }
+        return values;
     }
+
+    /** Upsert serialised rows (key -> JSON document and value) in one transaction. */
+    protected abstract _insertRows(rows: Map<string, { json: string; value: T }>): Promise<void> | void;
+
+    /**
+     * Delete the value stored under a uid (an unknown uid is not an error).
+     * @param uid the uid it was inserted with
+     * @throws StorageError when the database cannot delete it
+     */
+    public async delete(uid: I): Promise<void> {
+        const key = this.key(uid);
+        await this.ready();
+        try {
+            await this._deleteKey(key);
+        } catch (e) {
+            this.fail(e, key);
+        }
+    }
+
+    /** Delete the row of a key. */
+    protected abstract _deleteKey(key: string): Promise<void> | void;
 }

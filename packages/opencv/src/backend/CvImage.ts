@@ -53,3 +53,30 @@ export abstract class CvImage {
     /** Frees the pixels now. Using the image afterwards throws an `ImageTypeError`. */
     abstract release(): void;
 }
+
+/**
+ * A {@link CvImage} over a `cv.Mat` of either binding: the size and `released` state come from
+ * the matrix it holds (`undefined` once released).
+ * @internal
+ */
+export abstract class MatImage<M extends { rows: number; cols: number }> extends CvImage {
+    protected _mat: M | undefined;
+
+    /** The underlying matrix; throws an `ImageTypeError` once released. */
+    abstract get mat(): M;
+
+    /** Width in pixels. */
+    get width(): number {
+        return this.mat.cols;
+    }
+
+    /** Height in pixels. */
+    get height(): number {
+        return this.mat.rows;
+    }
+
+    /** `true` once released. */
+    get released(): boolean {
+        return this._mat === undefined;
+    }
+}

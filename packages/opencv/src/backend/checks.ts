@@ -1,6 +1,7 @@
 import { ImageTypeError } from '../errors/ImageTypeError';
 import { DegenerateWarpError } from '../errors/DegenerateWarpError';
-import type { CvImage } from './CvImage';
+import { CvImage, MatImage } from './CvImage';
+import type { OpenCVBackend } from './OpenCVBackend';
 import type { Channels, Color } from './RawImage';
 
 /**
@@ -50,4 +51,22 @@ export function requireKernel(k: number, op: string): void {
 export function describeCvError(e: unknown): string {
     if (e instanceof Error) return e.message;
     return String(e);
+}
+
+/**
+ * The matrix of `image` when it is a live image of `backend` (an instance of `Image`), else an
+ * `ImageTypeError` that says why not: released, of the other backend, or not an image at all.
+ */
+export function liveMat<M extends { rows: number; cols: number }>(
+    backend: OpenCVBackend,
+    Image: abstract new (...args: never[]) => MatImage<M>,
+    image: CvImage,
+    input: string,
+): M {
+    if (image instanceof Image && image.backend === backend && !image.released) return image.mat;
+    if (image instanceof Image) throw new ImageTypeError(`${input} has been released`, input);
+    if (image && typeof image === 'object' && 'backend' in image) {
+        throw new ImageTypeError(`${input} belongs to the ${(image as CvImage).backend.name} backend, not the ${backend.name} one`, input);
+    }
+    throw new ImageTypeError(`${input} is not an image of the ${backend.name} backend`, input);
 }

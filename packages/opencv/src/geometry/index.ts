@@ -1,3 +1,4 @@
+export * from './XY';
 export * from './Point2';
 export * from './Vec2';
 export * from './Homography';

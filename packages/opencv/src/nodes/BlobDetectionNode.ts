@@ -1,6 +1,4 @@
-import {
-    ProcessingNode, NodeOptions, DataObject, DataFrame, Absolute2DPosition, LengthUnit, Accuracy1D,
-} from '@openhps/core';
+import { ProcessingNode, NodeOptions, DataObject, DataFrame, Absolute2DPosition, LengthUnit, Accuracy1D } from '@openhps/core';
 import { findBlobs } from '../pipeline/findBlobs';
 import { ImageTypeError } from '../errors/ImageTypeError';
 import { ImageFrame } from './ImageFrame';
@@ -50,8 +48,13 @@ export class BlobDetectionNode<In extends ImageFrame = ImageFrame> extends Proce
     }
 
     public process(frame: In): In | undefined {
-        if (!(frame instanceof ImageFrame) || !frame.hasImage) throw new ImageTypeError('BlobDetectionNode needs a frame with a mask image', this.name);
-        const blobs = findBlobs(frame.image, { minArea: this.options.minArea, maxArea: this.options.maxArea, maxCount: this.options.maxCount ?? 1 });
+        if (!(frame instanceof ImageFrame) || !frame.hasImage)
+            throw new ImageTypeError('BlobDetectionNode needs a frame with a mask image', this.name);
+        const blobs = findBlobs(frame.image, {
+            minArea: this.options.minArea,
+            maxArea: this.options.maxArea,
+            maxCount: this.options.maxCount ?? 1,
+        });
         if (blobs.length === 0) {
             this.misses++;
             return this.options.dropEmpty === false ? frame : undefined;

@@ -4,7 +4,10 @@ import { ImageProcessingNode } from './ImageProcessingNode';
 
 /** Box-blurs the image. */
 export class BlurNode extends ImageProcessingNode {
-    constructor(protected kernelSize = 5, options: NodeOptions = {}) {
+    constructor(
+        protected kernelSize = 5,
+        options: NodeOptions = {},
+    ) {
         super(options);
     }
 

@@ -4,7 +4,11 @@ import { ImageProcessingNode } from './ImageProcessingNode';
 
 /** Dilates the image (fills holes of a mask). */
 export class DilateNode extends ImageProcessingNode {
-    constructor(protected kernelSize = 3, protected iterations = 1, options: NodeOptions = {}) {
+    constructor(
+        protected kernelSize = 3,
+        protected iterations = 1,
+        options: NodeOptions = {},
+    ) {
         super(options);
     }
 

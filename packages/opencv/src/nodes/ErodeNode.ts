@@ -4,7 +4,11 @@ import { ImageProcessingNode } from './ImageProcessingNode';
 
 /** Erodes the image (removes speckles of a mask). */
 export class ErodeNode extends ImageProcessingNode {
-    constructor(protected kernelSize = 3, protected iterations = 1, options: NodeOptions = {}) {
+    constructor(
+        protected kernelSize = 3,
+        protected iterations = 1,
+        options: NodeOptions = {},
+    ) {
         super(options);
     }
 

@@ -83,7 +83,13 @@ export class ImageFrame extends DataFrame {
         if (!this.hasImage) return undefined;
         const format = ImageFrame.serialization;
         if (format === 'png' && this._image) {
-            return { format, width: this.width, height: this.height, channels: this._image.channels, data: this._image.backend.encodePng(this._image) };
+            return {
+                format,
+                width: this.width,
+                height: this.height,
+                channels: this._image.channels,
+                data: this._image.backend.encodePng(this._image),
+            };
         }
         if (this._png && !this._image) return { format: 'png', width: this.width, height: this.height, channels: 3, data: this._png };
         const raw = this._raw ?? this._image!.toRaw();
@@ -99,7 +105,10 @@ export class ImageFrame extends DataFrame {
             return;
         }
         if (data.length !== s.width * s.height * s.channels) {
-            throw new ImageTypeError(`serialised image has ${data.length} bytes, ${s.width}x${s.height}x${s.channels} needs ${s.width * s.height * s.channels}`, 'image');
+            throw new ImageTypeError(
+                `serialised image has ${data.length} bytes, ${s.width}x${s.height}x${s.channels} needs ${s.width * s.height * s.channels}`,
+                'image',
+            );
         }
         this._raw = { width: s.width, height: s.height, channels: s.channels as Channels, data };
     }
@@ -131,6 +140,7 @@ export class ImageFrame extends DataFrame {
 
 function decodeBytes(v: unknown): Uint8Array {
     if (typeof v === 'string') return new Uint8Array(Buffer.from(v, 'base64'));
-    if (v && typeof v === 'object' && typeof (v as any).__bytes === 'string') return new Uint8Array(Buffer.from((v as any).__bytes, 'base64'));
+    if (v && typeof v === 'object' && typeof (v as any).__bytes === 'string')
+        return new Uint8Array(Buffer.from((v as any).__bytes, 'base64'));
     throw new ImageTypeError('serialised image data is not base64 bytes', 'image');
 }

@@ -16,10 +16,15 @@ export class ImageSink<In extends ImageFrame = ImageFrame> extends SinkNode<In> 
     /** Images written. */
     public written = 0;
 
-    constructor(protected folder: string, protected prefix = 'frame-', options: SinkNodeOptions = {}) {
+    constructor(
+        protected folder: string,
+        protected prefix = 'frame-',
+        options: SinkNodeOptions = {},
+    ) {
         super(options);
         this.on('build', () => {
-            if (!fs.existsSync(folder) || !fs.statSync(folder).isDirectory()) throw new Error(`ImageSink: folder "${folder}" does not exist`);
+            if (!fs.existsSync(folder) || !fs.statSync(folder).isDirectory())
+                throw new Error(`ImageSink: folder "${folder}" does not exist`);
         });
     }
 

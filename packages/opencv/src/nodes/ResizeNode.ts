@@ -4,7 +4,11 @@ import { ImageProcessingNode } from './ImageProcessingNode';
 
 /** Resizes the image. */
 export class ResizeNode extends ImageProcessingNode {
-    constructor(protected width: number, protected height: number, options: NodeOptions = {}) {
+    constructor(
+        protected width: number,
+        protected height: number,
+        options: NodeOptions = {},
+    ) {
         super(options);
     }
 

@@ -5,7 +5,10 @@ import { ImageProcessingNode } from './ImageProcessingNode';
 
 /** Rotates the image by 90, 180 or 270 degrees. */
 export class RotateNode extends ImageProcessingNode {
-    constructor(protected degrees: Rotation, options: NodeOptions = {}) {
+    constructor(
+        protected degrees: Rotation,
+        options: NodeOptions = {},
+    ) {
         super(options);
     }
 

@@ -25,7 +25,10 @@ export class VideoSink<In extends ImageFrame = ImageFrame> extends SinkNode<In> 
     declare public options: VideoSinkOptions;
     protected writer?: Promise<VideoWriter>;
 
-    constructor(protected file: string, options: VideoSinkOptions = {}) {
+    constructor(
+        protected file: string,
+        options: VideoSinkOptions = {},
+    ) {
         super(options);
         this.on('destroy', async () => {
             if (this.writer) await (await this.writer).close();
@@ -36,7 +39,12 @@ export class VideoSink<In extends ImageFrame = ImageFrame> extends SinkNode<In> 
         for (const f of Array.isArray(frame) ? frame : [frame]) {
             if (!this.writer) {
                 const backend = await OpenCV.load();
-                const opts = { width: f.width, height: f.height, fps: this.options.fps ?? 30, codec: this.options.codec ?? ('ffv1' as const) };
+                const opts = {
+                    width: f.width,
+                    height: f.height,
+                    fps: this.options.fps ?? 30,
+                    codec: this.options.codec ?? ('ffv1' as const),
+                };
                 this.writer = Promise.resolve(createVideoWriter(f.image.backend ?? backend, this.file, opts));
             }
             await (await this.writer).write(f.image);

@@ -100,10 +100,14 @@ export class VideoSource extends SourceNode<VideoFrame> {
 
     protected async open(): Promise<void> {
         const input = this.input;
-        if (input === undefined) throw new VideoSourceError('NOT_FOUND', 'VideoSource has nothing to read: call load(path | device | frames)', 'VideoSource');
+        if (input === undefined)
+            throw new VideoSourceError('NOT_FOUND', 'VideoSource has nothing to read: call load(path | device | frames)', 'VideoSource');
         if (typeof input === 'string' || typeof input === 'number') {
             const backend = this.backend!;
-            this.reader = typeof input === 'number' && backend.openVideoCapture ? backend.openVideoCapture(input) : await openVideo(backend, String(input));
+            this.reader =
+                typeof input === 'number' && backend.openVideoCapture
+                    ? backend.openVideoCapture(input)
+                    : await openVideo(backend, String(input));
             if (this.options.fps === undefined && this.reader.fps > 0) this.options.fps = this.reader.fps;
         }
     }
@@ -183,7 +187,9 @@ export class VideoSource extends SourceNode<VideoFrame> {
         const frame = new VideoFrame(this.source, image, this.index, fps);
         const time = this.model!.timeService;
         frame.createdTimestamp =
-            this.options.timestamps === 'clock' ? time.now() : this.start + Math.round(time.toUnit((this.index * 1000) / fps, TimeUnit.MILLISECOND));
+            this.options.timestamps === 'clock'
+                ? time.now()
+                : this.start + Math.round(time.toUnit((this.index * 1000) / fps, TimeUnit.MILLISECOND));
         this.index++;
         this.framesRead++;
         return frame;

@@ -327,44 +327,19 @@ export class PostgresDataServiceDriver<I = string, T = any> extends SQLDataServi
         return value;
     }
 
-    /**
-     * Store many values in one transaction: either all of them are stored, or (on any error)
-     * none. A uid given twice keeps its first place and its last value, as sequential inserts would.
-     * @param entries uid and value pairs
-     * @returns the values, in the order given
-     * @throws SerializationError (before anything is written), StorageError (the transaction is rolled back)
-     */
-    public async insertMany(entries: Iterable<[I, T]>): Promise<T[]> {
-        const { rows, values } = this.encodeMany(entries);
-        await this.ready();
+    protected async _insertRows(rows: Map<string, { json: string; value: T }>): Promise<void> {
         const all = Array.from(rows, ([uid, r]) => this._rowParams(uid, r.json, r.value));
         const size = Math.max(1, Math.floor(this.options.batchSize ?? 500));
-        try {
-            await this.transaction(async (client) => {
-                for (let i = 0; i < all.length; i += size) {
-                    const chunk = all.slice(i, i + size);
-                    await client.query(this._insertSQL(chunk.length), chunk.flat() as any[]);
-                }
-            });
-        } catch (e) {
-            this.fail(e);
-        }
-        return values;
+        await this.transaction(async (client) => {
+            for (let i = 0; i < all.length; i += size) {
+                const chunk = all.slice(i, i + size);
+                await client.query(this._insertSQL(chunk.length), chunk.flat() as any[]);
+            }
+        });
     }
 
-    /**
-     * Delete the value stored under a uid (an unknown uid is not an error).
-     * @param uid the uid it was inserted with
-     * @throws StorageError when the database cannot delete it
-     */
-    public async delete(uid: I): Promise<void> {
-        const key = this.key(uid);
-        await this.ready();
-        try {
-            await this.query(`DELETE FROM ${this.q} WHERE uid = $1`, [key]);
-        } catch (e) {
-            this.fail(e, key);
-        }
+    protected async _deleteKey(key: string): Promise<void> {
+        await this.query(`DELETE FROM ${this.q} WHERE uid = $1`, [key]);
     }
 
     /**

@@ -241,40 +241,15 @@ export class SQLiteDataServiceDriver<I = string, T = any> extends SQLDataService
         return `INSERT INTO ${this._q} (uid, doc) VALUES (@p1, @p2) ON CONFLICT(uid) DO UPDATE SET doc = excluded.doc`;
     }
 
-    /**
-     * Store many values in one transaction: either all of them are stored, or (on any error)
-     * none. A uid given twice keeps its first place and its last value, as sequential inserts would.
-     * @param entries uid and value pairs
-     * @returns the values, in the order given
-     * @throws SerializationError (before anything is written), StorageError (the transaction is rolled back)
-     */
-    public async insertMany(entries: Iterable<[I, T]>): Promise<T[]> {
-        const { rows, values } = this.encodeMany(entries);
-        await this.ready();
-        try {
-            const stmt = this._stmt(this._upsertSQL());
-            this._db!.transaction(() => {
-                for (const [uid, { json }] of rows) stmt.run({ p1: uid, p2: json });
-            }).immediate();
-        } catch (e) {
-            this.fail(e);
-        }
-        return values;
+    protected _insertRows(rows: Map<string, { json: string; value: T }>): void {
+        const stmt = this._stmt(this._upsertSQL());
+        this._db!.transaction(() => {
+            for (const [uid, { json }] of rows) stmt.run({ p1: uid, p2: json });
+        }).immediate();
     }
 
-    /**
-     * Delete the value stored under a uid (an unknown uid is not an error).
-     * @param uid the uid it was inserted with
-     * @throws StorageError when the database cannot delete it
-     */
-    public async delete(uid: I): Promise<void> {
-        const key = this.key(uid);
-        await this.ready();
-        try {
-            this._stmt(`DELETE FROM ${this._q} WHERE uid = @p1`).run({ p1: key });
-        } catch (e) {
-            this.fail(e, key);
-        }
+    protected _deleteKey(key: string): void {
+        this._stmt(`DELETE FROM ${this._q} WHERE uid = @p1`).run({ p1: key });
     }
 
     /**

@@ -8,7 +8,7 @@ import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
 import type { VideoReader } from '../../video/VideoReader';
 import type { VideoWriter, VideoWriterOptions } from '../../video/VideoWriter';
-import { describeCvError, requireChannels, requireColor, requireKernel, requireSize } from '../checks';
+import { describeCvError, liveMat, requireChannels, requireColor, requireKernel, requireSize } from '../checks';
 import type { Contour } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -65,12 +65,7 @@ export class NativeBackend implements OpenCVBackend {
 
     /** The `cv.Mat` of `image`, after checking that it is a live image of this backend. */
     matOf(image: CvImage, input = 'image'): Mat {
-        if (this.isImage(image)) return image.mat;
-        if (image instanceof NativeImage) throw new ImageTypeError(`${input} has been released`, input);
-        if (image && typeof image === 'object' && 'backend' in image) {
-            throw new ImageTypeError(`${input} belongs to the ${(image as CvImage).backend.name} backend, not the native one`, input);
-        }
-        throw new ImageTypeError(`${input} is not an image of the native backend`, input);
+        return liveMat(this, NativeImage, image, input);
     }
 
     /** Wraps a `cv.Mat` (8-bit, 1, 3 or 4 channels) as an image of this backend. */

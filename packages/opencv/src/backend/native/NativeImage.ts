@@ -1,5 +1,5 @@
 import type { Mat } from '@u4/opencv4nodejs';
-import { CvImage } from '../CvImage';
+import { MatImage } from '../CvImage';
 import type { Channels } from '../RawImage';
 import { ImageTypeError } from '../../errors/ImageTypeError';
 import type { NativeBackend } from './NativeBackend';
@@ -8,9 +8,8 @@ import type { NativeBackend } from './NativeBackend';
  * An image of the native backend: a wrapper around OpenCV's own `cv.Mat`, available as
  * {@link mat} for anything this package does not wrap.
  */
-export class NativeImage extends CvImage {
+export class NativeImage extends MatImage<Mat> {
     readonly backend: NativeBackend;
-    private _mat: Mat | undefined;
     // Pixels the Mat points into without a copy (see NativeBackend.fromRaw): kept alive with it.
     private _keepAlive: Uint8Array | undefined;
 
@@ -36,24 +35,9 @@ export class NativeImage extends CvImage {
         return this._mat;
     }
 
-    /** Width in pixels. */
-    get width(): number {
-        return this.mat.cols;
-    }
-
-    /** Height in pixels. */
-    get height(): number {
-        return this.mat.rows;
-    }
-
     /** Interleaved channels per pixel. */
     get channels(): Channels {
         return this.mat.channels as Channels;
-    }
-
-    /** `true` once released. */
-    get released(): boolean {
-        return this._mat === undefined;
     }
 
     /** A deep copy (same backend). */

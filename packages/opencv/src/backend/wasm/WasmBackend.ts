@@ -7,7 +7,7 @@ import { OpenCVError } from '../../errors/OpenCVError';
 import { assertQuadrilateral } from '../../geometry/assertQuadrilateral';
 import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
-import { requireChannels, requireColor, requireKernel, requireSize } from '../checks';
+import { liveMat, requireChannels, requireColor, requireKernel, requireSize } from '../checks';
 import type { Contour, Moments } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -59,12 +59,7 @@ export class WasmBackend implements OpenCVBackend {
 
     /** The `cv.Mat` of `image`, after checking that it is a live image of this backend. */
     matOf(image: CvImage, input = 'image'): Mat {
-        if (this.isImage(image)) return image.mat;
-        if (image instanceof WasmImage) throw new ImageTypeError(`${input} has been released`, input);
-        if (image && typeof image === 'object' && 'backend' in image) {
-            throw new ImageTypeError(`${input} belongs to the ${(image as CvImage).backend.name} backend, not the wasm one`, input);
-        }
-        throw new ImageTypeError(`${input} is not an image of the wasm backend`, input);
+        return liveMat(this, WasmImage, image, input);
     }
 
     /** Copies raw pixels onto the WASM heap. */

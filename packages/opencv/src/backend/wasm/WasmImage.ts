@@ -1,5 +1,5 @@
 import type { Mat } from '@techstark/opencv-js';
-import { CvImage } from '../CvImage';
+import { MatImage } from '../CvImage';
 import type { Channels } from '../RawImage';
 import { ImageTypeError } from '../../errors/ImageTypeError';
 import type { WasmBackend } from './WasmBackend';
@@ -27,9 +27,8 @@ const finalizer =
  * methods of the native binding (`findContours`, ...), so the paper's listing runs unchanged.
  * Call {@link release} when done: the pixels live on the WASM heap.
  */
-export class WasmImage extends CvImage {
+export class WasmImage extends MatImage<Mat> {
     readonly backend: WasmBackend;
-    private _mat: Mat | undefined;
 
     /**
      * @param backend the owning backend
@@ -48,24 +47,9 @@ export class WasmImage extends CvImage {
         return this._mat;
     }
 
-    /** Width in pixels. */
-    get width(): number {
-        return this.mat.cols;
-    }
-
-    /** Height in pixels. */
-    get height(): number {
-        return this.mat.rows;
-    }
-
     /** Interleaved channels per pixel. */
     get channels(): Channels {
         return this.mat.channels() as Channels;
-    }
-
-    /** `true` once released. */
-    get released(): boolean {
-        return this._mat === undefined;
     }
 
     /** A deep copy (same backend). */
