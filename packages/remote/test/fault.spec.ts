@@ -72,7 +72,11 @@ async function pair(url: string): Promise<Pair> {
     const seen = new Map<string, number>();
     const consumer = await ModelBuilder.create()
         .from(new RemoteSourceNode({ uid: 'stream', transport: b, persistence: false }))
-        .to(new CallbackSinkNode((f) => void seen.set((f as DataFrame).uid, (seen.get((f as DataFrame).uid) ?? 0) + 1), { persistence: false }))
+        .to(
+            new CallbackSinkNode((f) => void seen.set((f as DataFrame).uid, (seen.get((f as DataFrame).uid) ?? 0) + 1), {
+                persistence: false,
+            }),
+        )
         .build();
     const producer = await ModelBuilder.create()
         .from()
@@ -112,39 +116,44 @@ function check(p: Pair, uids: string[]): void {
     expect(p.a.stats.reconnects).to.be.greaterThan(0);
 }
 
+/** Stream through a broker at `url`, restarting it mid-stream; check that every frame came once. */
+async function throughRestart(url: string, restart: () => Promise<void>, shutdown: () => Promise<unknown>): Promise<void> {
+    const p = await pair(url);
+    try {
+        const uids = await stream(p, restart);
+        check(p, uids);
+        console.log(`      retries ${p.a.stats.retries}, duplicates answered by the receiver ${p.b.stats.duplicates}`);
+    } finally {
+        await close(p);
+        await shutdown();
+    }
+}
+
 describe('a broker restart in the middle of 10 000 frames (QoS 1)', function () {
     this.timeout(120000);
 
     it('private Mosquitto: every frame arrives once, counted by uid', async () => {
         const mosquitto = new PrivateMosquitto(await freePort());
         await mosquitto.start();
-        const p = await pair(`mqtt://127.0.0.1:${mosquitto.port}`);
-        try {
-            const uids = await stream(p, async () => {
+        await throughRestart(
+            `mqtt://127.0.0.1:${mosquitto.port}`,
+            async () => {
                 await mosquitto.stop();
                 await mosquitto.start();
-            });
-            check(p, uids);
-            console.log(`      retries ${p.a.stats.retries}, duplicates answered by the receiver ${p.b.stats.duplicates}`);
-        } finally {
-            await close(p);
-            await mosquitto.stop();
-        }
+            },
+            () => mosquitto.stop(),
+        );
     });
 
     it('embedded broker (aedes): every frame arrives once, counted by uid', async () => {
         const broker = await EmbeddedBroker.start({ port: 0 });
-        const p = await pair(broker.url);
-        try {
-            const uids = await stream(p, async () => {
+        await throughRestart(
+            broker.url,
+            async () => {
                 await broker.close();
                 await broker.listen();
-            });
-            check(p, uids);
-            console.log(`      retries ${p.a.stats.retries}, duplicates answered by the receiver ${p.b.stats.duplicates}`);
-        } finally {
-            await close(p);
-            await broker.close();
-        }
+            },
+            () => broker.close(),
+        );
     });
 });
