@@ -162,7 +162,7 @@ describe('examples/browser in headless Chromium', function () {
 
     it('loads the RF add-on after the core bundle and trilaterates with both (UMD and ESM)', async function () {
         await page.addScriptTag({ url: '/openhps-core-rf.min.js' });
-        const umd = await page.evaluate(TRILATERATION_SCRIPT);
+        const umd = (await page.evaluate(TRILATERATION_SCRIPT)) as { x: number; y: number; extendsCore: boolean };
         expect(umd.extendsCore).to.equal(true);
         expect(umd.x).to.be.closeTo(4.2, 1e-6);
         expect(umd.y).to.be.closeTo(3.1, 1e-6);

@@ -107,8 +107,8 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         return this._nodes.find((n) => n.name === name) as N | undefined;
     }
 
-    /** Every node of a class. */
-    public findAllNodes<N extends Node<any, any>>(type: new (...args: any[]) => N): N[] {
+    /** Every node of a class (abstract classes too: `findAllNodes(SinkNode)`). */
+    public findAllNodes<N extends Node<any, any>>(type: abstract new (...args: any[]) => N): N[] {
         return this._nodes.filter((n) => n instanceof type) as N[];
     }
 

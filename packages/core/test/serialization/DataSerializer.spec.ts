@@ -47,7 +47,7 @@ const PAPER_JSON = `{
 @SerializableObject({ name: 'TestBeacon' })
 class TestBeacon extends DataObject {
     @SerializableMember()
-    public txPower: number;
+    public txPower!: number;
     @SerializableArrayMember(Number)
     public history: number[] = [];
     @SerializableMapMember(String, Absolute3DPosition)
@@ -55,7 +55,7 @@ class TestBeacon extends DataObject {
     @SerializableSetMember(String)
     public tags: Set<string> = new Set();
     @SerializableMember()
-    public calibrated: boolean;
+    public calibrated!: boolean;
 }
 
 describe('DataSerializer', () => {
@@ -135,7 +135,7 @@ describe('DataSerializer', () => {
         @SerializableObject({ name: 'TestImageFrame' })
         class TestImageFrame extends DataFrame {
             @SerializableMember({ type: Uint8Array })
-            public image: Uint8Array;
+            public image!: Uint8Array;
         }
         const f = new TestImageFrame(new DataObject('cam'));
         f.image = new Uint8Array(256).map((_, i) => i);

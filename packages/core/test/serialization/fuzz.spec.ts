@@ -14,7 +14,6 @@ import {
     RelativeDistance,
     ReferenceSpace,
     GeographicalPosition,
-    DeserializationError,
 } from '../../src';
 import { Random } from '../rf/helpers';
 
@@ -255,7 +254,7 @@ describe('DataSerializer fuzzing (seeded)', function () {
         expect(ok).to.be.greaterThan(100);
         expect(failed).to.be.greaterThan(100);
         // rejections are the serialiser's typed errors, not crashes deep inside a constructor
-        const typed = errorKinds.get(new DeserializationError('x').name) ?? 0;
+        const typed = errorKinds.get('DeserializationError') ?? 0;
         expect(typed / failed, JSON.stringify([...errorKinds])).to.be.greaterThan(0.95);
     });
 
