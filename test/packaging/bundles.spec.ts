@@ -66,4 +66,29 @@ describe('@openhps/core browser bundles (core + RF add-on)', function () {
         expect(JSON.parse(out.json).__type).to.equal('Fingerprint');
         expect(out).to.deep.include({ same: true, position: true, x: 1, feature: -61, samples: 2 });
     });
+
+    it('waits for idle and runs virtual time without setImmediate (which browsers do not have)', async function () {
+        expect(vm.runInContext('typeof setImmediate', context)).to.equal('undefined');
+        const out = await vm.runInContext(
+            `(async () => {
+                const O = OpenHPS;
+                const time = new O.VirtualTimeService();
+                const seen = [];
+                const model = await O.ModelBuilder.create()
+                    .addService(time)
+                    .from()
+                    .delay(50)
+                    .to(new O.CallbackSinkNode((frame) => seen.push(time.now())))
+                    .build();
+                model.push(new O.DataFrame(new O.DataObject('a')));
+                await model.whenIdle();
+                const before = seen.length;
+                await time.advance(100);
+                await model.destroy();
+                return { before, seen };
+            })()`,
+            context,
+        );
+        expect(out).to.deep.equal({ before: 0, seen: [50] });
+    });
 });

@@ -9,6 +9,7 @@ import { TimeService } from '../services/TimeService';
 import { DataSerializer } from '../serialization/DataSerializer';
 import { SourceNode } from '../nodes/SourceNode';
 import { InvalidFrameError } from '../utils/errors';
+import { nextMacrotask } from '../utils/macrotask';
 
 /** Log levels of a model's logger. */
 export type LogLevel = 'debug' | 'info' | 'warn' | 'error';
@@ -93,7 +94,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     /** Resolve when no push or pull is in progress (after chained promises settled). */
     public async whenIdle(): Promise<void> {
         do {
-            await new Promise<void>((r) => setImmediate(r));
+            await nextMacrotask();
         } while (this._pending > 0);
     }
 

@@ -1,6 +1,7 @@
 import { TimeService } from './TimeService';
 import { TimeUnit } from '../units';
 import { InvalidValueError } from '../utils/errors';
+import { nextMacrotask } from '../utils/macrotask';
 
 interface Timer {
     id: number;
@@ -96,7 +97,7 @@ export class VirtualTimeService extends TimeService {
     public async whenIdle(): Promise<void> {
         // a macrotask turn lets every chained promise settle; repeat while work is pending
         do {
-            await new Promise<void>((resolve) => setImmediate(resolve));
+            await nextMacrotask();
         } while (this._busy());
     }
 
@@ -120,7 +121,7 @@ export class VirtualTimeService extends TimeService {
 
     /** Run timers until the virtual time reaches `time` (absolute, in this service's unit). */
     public async runUntil(time: number, options: { idle?: boolean } = {}): Promise<void> {
-        const settle = () => (options.idle === false ? new Promise<void>((r) => setImmediate(r)) : this.whenIdle());
+        const settle = () => (options.idle === false ? nextMacrotask() : this.whenIdle());
         await settle();
         while (this._timers.length > 0 && this._timers[0].at <= time) {
             const timer = this._timers.shift()!;

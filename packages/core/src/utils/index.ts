@@ -3,3 +3,4 @@ export * from './errors';
 export * from './EventEmitter';
 export * from './uuid';
 export * from './deepClone';
+export * from './macrotask';
