@@ -23,7 +23,7 @@
 import { createRequire, builtinModules } from 'node:module';
 import { fileURLToPath } from 'node:url';
 import { dirname, join, relative, sep } from 'node:path';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import typescript from '@rollup/plugin-typescript';
 import resolve from '@rollup/plugin-node-resolve';
@@ -157,33 +157,41 @@ function groupOf(id) {
     return `core/${parts.length > 1 ? parts[0] : rel}`;
 }
 
-/** Folders of src/ that make up the RF add-on bundle (src/web/rf.ts exports them). */
-const RF_DIRS = [join(here, 'src', 'nodes', 'processing', 'rf'), join(here, 'src', 'math', 'linalg'), join(here, 'src', 'web')];
 const CORE_ID = '@openhps/core';
 
 /**
- * The RF add-on: its own modules are bundled, every other module of core is taken from the core
- * bundle (the external `@openhps/core`, the `OpenHPS` global in UMD), so classes, the serialiser's
- * registry and the unit table are the core bundle's. The build fails if the add-on imports a name
- * that the core bundle does not export, or any package but tslib.
+ * An add-on bundle (the RF algorithms, the Web Worker support): a module that the core bundle
+ * has (per its source map) is taken from the core bundle — the external `@openhps/core`, the
+ * `OpenHPS` global in UMD — so classes, the serialiser's registry and the unit table are the core
+ * bundle's; every other module is bundled. The build fails if the add-on imports a name that the
+ * core bundle does not export, or any package but tslib.
  */
-function rfAddOn() {
-    const coreNames = new Set(Object.keys(require('./dist/cjs/web/core.js')));
-    const inAddOn = (file) => RF_DIRS.some((d) => file === d || file.startsWith(d + sep));
+function addOn(label) {
+    let inCore;
+    let coreNames;
+    const srcKey = (file) => file.replace(/\\/g, '/').replace(/^.*?\bsrc\//, 'src/');
+    const candidates = (file) => [file, `${file}.ts`, join(file, 'index.ts')].map(srcKey);
     return {
-        name: 'openhps-rf-add-on',
+        name: `openhps-add-on-${label}`,
+        buildStart() {
+            const map = JSON.parse(readFileSync(join(here, 'dist', 'web', 'openhps-core.js.map'), 'utf8'));
+            // source paths are relative to where TypeScript's output was (not dist/web): key them by their path in src/
+            inCore = new Set(map.sources.filter((s) => !s.includes('node_modules')).map(srcKey));
+            coreNames = new Set(Object.keys(require('./dist/cjs/web/core.js')));
+        },
         resolveId(source, importer) {
             if (!importer || importer.startsWith('\0')) return null;
             if (source === 'tslib') return null;
-            if (!source.startsWith('.')) this.error(`the RF add-on must not bundle "${source}" (imported by ${relative(here, importer)})`);
+            if (!source.startsWith('.'))
+                this.error(`the ${label} add-on must not bundle "${source}" (imported by ${relative(here, importer)})`);
             const file = join(dirname(importer), source);
-            return inAddOn(file) ? null : { id: CORE_ID, external: true };
+            return candidates(file).some((f) => inCore.has(f)) ? { id: CORE_ID, external: true } : null;
         },
         generateBundle(_options, bundle) {
             for (const chunk of Object.values(bundle)) {
                 if (chunk.type !== 'chunk') continue;
                 const missing = (chunk.importedBindings[CORE_ID] ?? []).filter((n) => !coreNames.has(n));
-                if (missing.length) this.error(`the RF add-on imports ${missing.join(', ')}, which the core bundle does not export`);
+                if (missing.length) this.error(`the ${label} add-on imports ${missing.join(', ')}, which the core bundle does not export`);
             }
         },
     };
@@ -266,7 +274,7 @@ export default () => {
             input: join(here, 'src', 'web', 'rf.ts'),
             onwarn,
             external: [CORE_ID],
-            plugins: plugins([rfAddOn()]),
+            plugins: plugins([addOn('RF')]),
             output: [
                 { ...rfUmd, file: join(here, 'dist/web/openhps-core-rf.js'), banner: rfBanner },
                 {
