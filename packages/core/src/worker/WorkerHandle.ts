@@ -171,13 +171,21 @@ export class WorkerHandle {
         return this.ready !== undefined;
     }
 
-    /** Queue a message for the worker (sent with the others of this microtask). */
+    /**
+     * Queue a message for the worker (sent with the others of this microtask). A message to an
+     * idle worker goes at once: it waits for nothing, and a burst of pushes (each finishing on a
+     * microtask of its own) would otherwise keep it idle until the whole burst has run.
+     */
     public post(message: ToWorker): void {
         if (!this.thread) return;
         this.outbox.push(message);
         if (!this.busy) {
             this.busy = true;
             this.host.onBusy(this, true);
+            if (!this.flushScheduled) {
+                this.flush();
+                return;
+            }
         }
         if (!this.flushScheduled) {
             this.flushScheduled = true;
