@@ -26,7 +26,7 @@ import { gc, machine, table, writeResult } from '../lib/report';
 const upstream = require('openhps-upstream');
 const { primes } = require('./primes.js');
 
-const FRAMES = Number(process.argv[2] ?? 1000);
+const FRAMES = Number(process.argv[2] ?? 3000);
 const RUNS = Number(process.argv[3] ?? 5);
 const PRIMES = 5000;
 const TRIVIAL_FRAMES = 20000;
