@@ -34,14 +34,13 @@ const here = dirname(fileURLToPath(import.meta.url));
 const require = createRequire(import.meta.url);
 const pkg = require('./package.json');
 const banner = `/*! @openhps/core ${pkg.version} | ${pkg.license} | https://openhps.org */`;
-const rfBanner = `/*! @openhps/core ${pkg.version} RF positioning add-on (load after openhps-core) | ${pkg.license} | https://openhps.org */`;
 
 /** The browser replacement of src/worker/WorkerNode.ts. */
 const WORKER_NODE_STUB = `
 import { Node } from '../graph/Node';
 import { WorkerNotSupportedError } from './WorkerNotSupportedError';
-export const WORKER_NOT_SUPPORTED = 'WorkerNode is not supported in this environment: it needs Node.js worker_threads (Web Workers are not supported by the browser bundle yet)';
-/** Browser build: worker threads are not available, the constructor throws. */
+export const WORKER_NOT_SUPPORTED = 'WorkerNode is not supported in this environment: in browsers it runs on Web Workers with the worker add-on (load openhps-core-worker.min.js after openhps-core.min.js)';
+/** Browser build without the worker add-on: the constructor throws. */
 export class WorkerNode extends Node {
     constructor() {
         super({});
@@ -172,7 +171,7 @@ function addOn(label) {
     const srcKey = (file) => file.replace(/\\/g, '/').replace(/^.*?\bsrc\//, 'src/');
     const candidates = (file) => [file, `${file}.ts`, join(file, 'index.ts')].map(srcKey);
     return {
-        name: `openhps-add-on-${label}`,
+        name: `openhps-add-on`,
         buildStart() {
             const map = JSON.parse(readFileSync(join(here, 'dist', 'web', 'openhps-core.js.map'), 'utf8'));
             // source paths are relative to where TypeScript's output was (not dist/web): key them by their path in src/
@@ -182,8 +181,7 @@ function addOn(label) {
         resolveId(source, importer) {
             if (!importer || importer.startsWith('\0')) return null;
             if (source === 'tslib') return null;
-            if (!source.startsWith('.'))
-                this.error(`the ${label} add-on must not bundle "${source}" (imported by ${relative(here, importer)})`);
+            if (!source.startsWith('.')) this.error(`the ${label} must not bundle "${source}" (imported by ${relative(here, importer)})`);
             const file = join(dirname(importer), source);
             return candidates(file).some((f) => inCore.has(f)) ? { id: CORE_ID, external: true } : null;
         },
@@ -191,7 +189,7 @@ function addOn(label) {
             for (const chunk of Object.values(bundle)) {
                 if (chunk.type !== 'chunk') continue;
                 const missing = (chunk.importedBindings[CORE_ID] ?? []).filter((n) => !coreNames.has(n));
-                if (missing.length) this.error(`the ${label} add-on imports ${missing.join(', ')}, which the core bundle does not export`);
+                if (missing.length) this.error(`the ${label} imports ${missing.join(', ')}, which the core bundle does not export`);
             }
         },
     };
@@ -246,10 +244,58 @@ const onwarn = (warning, warn) => {
     warn(warning);
 };
 
+/**
+ * Runs first in every UMD bundle: records the bundle's URL (`document.currentScript.src`), so
+ * that a WorkerNode in the page can load the same bundles into its Web Workers.
+ */
+const RECORD_SCRIPT = `(function () {
+    try {
+        var d = typeof document !== 'undefined' ? document : undefined;
+        var src = d && d.currentScript && d.currentScript.src;
+        if (!src) return;
+        var g = typeof globalThis !== 'undefined' ? globalThis : self;
+        var key = Symbol.for('@openhps/core/bundles');
+        var list = g[key] || (g[key] = []);
+        if (list.indexOf(src) < 0) list.push(src);
+    } catch (e) {
+        /* not loaded by a <script> tag */
+    }
+})();`;
+
+/** An add-on bundle `openhps-core-<name>` (entry src/web/<name>.ts): UMD, minified UMD and ESM. */
+function addOnBuild(name, title) {
+    const addOnBanner = `/*! @openhps/core ${pkg.version} ${title} (load after openhps-core) | ${pkg.license} | https://openhps.org */`;
+    const umd = { format: 'umd', name: 'OpenHPS', extend: true, globals: { [CORE_ID]: 'OpenHPS' }, exports: 'named', sourcemap: true };
+    const file = (suffix) => join(here, `dist/web/openhps-core-${name}${suffix}`);
+    return {
+        input: join(here, 'src', 'web', `${name}.ts`),
+        onwarn,
+        external: [CORE_ID],
+        plugins: plugins([addOn(title)]),
+        output: [
+            { ...umd, file: file('.js'), banner: addOnBanner, intro: RECORD_SCRIPT },
+            {
+                ...umd,
+                file: file('.min.js'),
+                banner: addOnBanner,
+                intro: RECORD_SCRIPT,
+                plugins: [minify(), sizeReport(`stats-${name}.json`)],
+            },
+            {
+                file: file('.esm.js'),
+                format: 'es',
+                banner: addOnBanner,
+                sourcemap: true,
+                paths: { [CORE_ID]: './openhps-core.esm.js' },
+                plugins: [minify()],
+            },
+        ],
+    };
+}
+
 export default () => {
     // dist/esm/index.mjs: the Node ESM entry, a thin wrapper over dist/cjs (shared with the other packages).
     require('../../scripts/esm-wrappers.js').writeEsmWrappers([here]);
-    const rfUmd = { format: 'umd', name: 'OpenHPS', extend: true, globals: { [CORE_ID]: 'OpenHPS' }, exports: 'named', sourcemap: true };
     return [
         {
             input: join(here, 'src', 'web', 'core.ts'),
@@ -257,12 +303,21 @@ export default () => {
             treeshake: { moduleSideEffects: (id) => !/node_modules[\\/]three[\\/]/.test(id) },
             plugins: plugins(),
             output: [
-                { file: join(here, 'dist/web/openhps-core.js'), format: 'umd', name: 'OpenHPS', banner, sourcemap: true, exports: 'named' },
+                {
+                    file: join(here, 'dist/web/openhps-core.js'),
+                    format: 'umd',
+                    name: 'OpenHPS',
+                    banner,
+                    intro: RECORD_SCRIPT,
+                    sourcemap: true,
+                    exports: 'named',
+                },
                 {
                     file: join(here, 'dist/web/openhps-core.min.js'),
                     format: 'umd',
                     name: 'OpenHPS',
                     banner,
+                    intro: RECORD_SCRIPT,
                     sourcemap: true,
                     exports: 'named',
                     plugins: [minify(), sizeReport()],
@@ -270,28 +325,7 @@ export default () => {
                 { file: join(here, 'dist/web/openhps-core.esm.js'), format: 'es', banner, sourcemap: true, plugins: [minify()] },
             ],
         },
-        {
-            input: join(here, 'src', 'web', 'rf.ts'),
-            onwarn,
-            external: [CORE_ID],
-            plugins: plugins([addOn('RF')]),
-            output: [
-                { ...rfUmd, file: join(here, 'dist/web/openhps-core-rf.js'), banner: rfBanner },
-                {
-                    ...rfUmd,
-                    file: join(here, 'dist/web/openhps-core-rf.min.js'),
-                    banner: rfBanner,
-                    plugins: [minify(), sizeReport('stats-rf.json')],
-                },
-                {
-                    file: join(here, 'dist/web/openhps-core-rf.esm.js'),
-                    format: 'es',
-                    banner: rfBanner,
-                    sourcemap: true,
-                    paths: { [CORE_ID]: './openhps-core.esm.js' },
-                    plugins: [minify()],
-                },
-            ],
-        },
+        addOnBuild('rf', 'RF positioning add-on'),
+        addOnBuild('worker', 'Web Worker add-on'),
     ];
 };

@@ -10,24 +10,11 @@ import { expect } from 'chai';
 import * as fs from 'fs';
 import * as os from 'os';
 import * as path from 'path';
-import type { Server } from 'http';
-import { chromium, Browser, Page } from 'playwright-core';
-import { ensureWebBundle, TRILATERATION_SCRIPT } from '../packaging/bundle';
+import type { Page } from 'playwright-core';
+import { TRILATERATION_SCRIPT } from '../packaging/bundle';
+import { ExamplePage, openExample } from './chromium';
 
-const { serve } = require('../../examples/browser/serve.js') as { serve(port?: number): Promise<{ server: Server; url: string }> };
-
-const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 const SCREENSHOT_DIR = process.env.OPENHPS_SCREENSHOT_DIR ?? path.join(os.tmpdir(), 'openhps-browser');
-const FLAGS = [
-    '--headless',
-    '--no-sandbox',
-    '--disable-gpu',
-    '--disable-background-networking',
-    '--disable-component-update',
-    '--disable-sync',
-    '--no-first-run',
-    '--disable-quic',
-];
 
 interface Point {
     x: number;
@@ -36,42 +23,18 @@ interface Point {
 
 describe('examples/browser in headless Chromium', function () {
     this.timeout(300_000);
-    let server: Server;
-    let url: string;
-    let browser: Browser;
+    let example: ExamplePage;
     let page: Page;
-    let userDataDir: string;
-    const pageErrors: string[] = [];
+    let url: string;
+    let pageErrors: string[];
 
     before(async function () {
-        if (!fs.existsSync(CHROMIUM))
-            throw new Error(`Chromium not found at ${CHROMIUM}: apt-get install -y chromium (or set CHROMIUM_PATH)`);
-        ensureWebBundle();
-        ({ server, url } = await serve(0));
-        userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-chromium-'));
-        // launchPersistentContext is how playwright takes a user data dir; `--user-data-dir` in args is refused.
-        const context = await chromium.launchPersistentContext(userDataDir, {
-            executablePath: CHROMIUM,
-            headless: true,
-            args: FLAGS,
-            viewport: { width: 800, height: 600 },
-        });
-        browser = context.browser()!;
-        page = context.pages()[0] ?? (await context.newPage());
-        page.on('pageerror', (e) => pageErrors.push(String(e)));
-        page.on('console', (m) => {
-            if (m.type() === 'error') pageErrors.push(m.text());
-        });
-        (this as any).context = context;
-        await page.goto(url);
-        await page.waitForFunction(() => (window as any).demo?.model !== undefined, undefined, { timeout: 20_000 });
+        example = await openExample();
+        ({ page, url, errors: pageErrors } = example);
     });
 
     after(async function () {
-        await (this as any).context?.close();
-        await browser?.close().catch(() => undefined);
-        await new Promise((r) => (server ? server.close(r) : r(undefined)));
-        if (userDataDir) fs.rmSync(userDataDir, { recursive: true, force: true });
+        await example?.close();
     });
 
     it('loads the UMD bundle as the global OpenHPS', async function () {

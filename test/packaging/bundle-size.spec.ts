@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { ensureWebBundle, RF_MIN_BUNDLE } from './bundle';
+import { ensureWebBundle, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE } from './bundle';
 import { formatReport, sizeReport } from './sizeReport';
 
 /**
@@ -9,25 +9,30 @@ import { formatReport, sizeReport } from './sizeReport';
  */
 export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
 export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
+export const WORKER_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);
     let report: ReturnType<typeof sizeReport>;
     let rf: ReturnType<typeof sizeReport>;
+    let worker: ReturnType<typeof sizeReport>;
 
     before(function () {
         report = sizeReport(ensureWebBundle());
         rf = sizeReport(RF_MIN_BUNDLE);
+        worker = sizeReport(WORKER_MIN_BUNDLE);
         // The tree maps as tables, in the test output.
         console.log(formatReport(report).replace(/^/gm, '      '));
         console.log(formatReport(rf).replace(/^/gm, '      '));
+        console.log(formatReport(worker).replace(/^/gm, '      '));
     });
 
     it('attributes every byte to a source', function () {
-        for (const r of [report, rf]) {
+        for (const r of [report, rf, worker]) {
             const sum = r.groups.reduce((a, g) => a + g.bytes, 0);
             expect(sum).to.equal(r.bytes);
-            expect(r.groups.find((g) => g.name === '(unmapped)')!.bytes).to.be.below(0.02 * r.bytes);
+            // the UMD wrapper and the bundle-URL recorder: a small share of the core, at most 1.5 KB of an add-on
+            expect(r.groups.find((g) => g.name === '(unmapped)')!.bytes).to.be.below(Math.max(0.02 * r.bytes, 1536));
         }
     });
 
@@ -36,8 +41,13 @@ describe('@openhps/core browser bundle size', function () {
         expect(sources).to.not.match(
             /microtime|worker_threads|WorkerPool|WorkerHandle|WorkerRunner|worker\/environment|worker\/bootstrap|worker\/WorkerNode\.ts/,
         );
+        // the worker add-on has the pool and the environment-neutral runner, not the Node.js parts
+        expect(worker.sources.join('\n')).to.not.match(
+            /microtime|worker_threads|WorkerRunner\.ts|worker\/environment|worker\/bootstrap|worker\/WorkerNode\.ts/,
+        );
+        expect(worker.sources.join('\n')).to.match(/WorkerPool\.ts/);
         // WorkerNode is the browser stub (rollup.config.mjs), which throws WorkerNotSupportedError.
-        expect(require('fs').readFileSync(report.file, 'utf8')).to.include('not supported by the browser bundle');
+        expect(require('fs').readFileSync(report.file, 'utf8')).to.include('runs on Web Workers with the worker add-on');
     });
 
     it('splits the RF positioning algorithms into the add-on, which takes everything else from the core bundle', function () {
@@ -52,6 +62,11 @@ describe('@openhps/core browser bundle size', function () {
 
     it(`is at most ${BUDGET.gzip / 1024} KB gzipped`, function () {
         expect(report.gzip, `${(report.gzip / 1024).toFixed(1)} KB`).to.be.at.most(BUDGET.gzip);
+    });
+
+    it(`the worker add-on is at most ${WORKER_BUDGET.minified / 1024} KB minified and ${WORKER_BUDGET.gzip / 1024} KB gzipped`, function () {
+        expect(worker.bytes, `${(worker.bytes / 1024).toFixed(1)} KB`).to.be.at.most(WORKER_BUDGET.minified);
+        expect(worker.gzip, `${(worker.gzip / 1024).toFixed(1)} KB`).to.be.at.most(WORKER_BUDGET.gzip);
     });
 
     it(`the RF add-on is at most ${RF_BUDGET.minified / 1024} KB minified and ${RF_BUDGET.gzip / 1024} KB gzipped`, function () {

@@ -15,6 +15,8 @@ export const CORE = path.join(ROOT, 'packages', 'core');
 export const MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core.min.js');
 /** The minified UMD add-on with the RF positioning algorithms. */
 export const RF_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-rf.min.js');
+/** The minified UMD add-on with WorkerNode on Web Workers. */
+export const WORKER_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-worker.min.js');
 
 function newest(dir: string): number {
     let t = 0;
@@ -27,13 +29,14 @@ function newest(dir: string): number {
 
 /** Whether the bundle is missing or older than its inputs. */
 export function bundleIsStale(): boolean {
-    for (const file of [MIN_BUNDLE, RF_MIN_BUNDLE]) if (!fs.existsSync(file) || !fs.existsSync(`${file}.map`)) return true;
+    const bundles = [MIN_BUNDLE, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE];
+    for (const file of bundles) if (!fs.existsSync(file) || !fs.existsSync(`${file}.map`)) return true;
     const inputs = Math.max(
         newest(path.join(CORE, 'src')),
         fs.statSync(path.join(CORE, 'rollup.config.mjs')).mtimeMs,
         fs.statSync(path.join(CORE, 'package.json')).mtimeMs,
     );
-    return Math.min(fs.statSync(MIN_BUNDLE).mtimeMs, fs.statSync(RF_MIN_BUNDLE).mtimeMs) < inputs;
+    return Math.min(...bundles.map((f) => fs.statSync(f).mtimeMs)) < inputs;
 }
 
 /** Build the bundle if needed; returns the path of the minified bundle. */

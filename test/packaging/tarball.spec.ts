@@ -41,6 +41,7 @@ describe('@openhps/core packed tarball in a scratch project', function () {
             'dist/web/openhps-core.esm.js',
             'dist/web/openhps-core-rf.min.js',
             'dist/web/openhps-core-rf.esm.js',
+            'dist/web/openhps-core-worker.min.js',
             'package.json',
         ]) {
             expect(files, f).to.include(f);

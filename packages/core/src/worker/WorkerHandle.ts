@@ -1,8 +1,8 @@
-import type * as WorkerThreads from 'worker_threads';
 import type { DataFrame } from '../data/DataFrame';
 import type { Serialized } from '../serialization/DataSerializer';
 import { JobQueue } from './JobQueue';
-import type { FromWorker, ToWorker, ToWorkerBatch, WireOptions, WorkerGraphInfo, WorkerInit } from './protocol';
+import type { FromWorker, ToWorker, ToWorkerBatch, WireOptions, WorkerGraphInfo, WorkerInit, ThreadLike } from './protocol';
+import type { WorkerState } from './WorkerNodeOptions';
 
 /** A push or pull handed to a worker pool. @internal */
 export interface WorkerJob {
@@ -17,9 +17,6 @@ export interface WorkerJob {
     resolve: () => void;
     reject: (error: unknown) => void;
 }
-
-/** The state of one worker thread of a pool. @internal */
-export type WorkerState = 'starting' | 'ready' | 'restarting' | 'dead' | 'stopped';
 
 /** What a handle needs from its pool. @internal */
 export interface WorkerHandleHost {
@@ -43,7 +40,7 @@ export class WorkerHandle {
     /** What the slot is doing. */
     public state: WorkerState = 'starting';
     /** The thread, while there is one. */
-    public thread?: WorkerThreads.Worker;
+    public thread?: ThreadLike;
     /** The thread's id (-1 before the first start). */
     public threadId = -1;
     /** Incremented for every new thread in this slot, so late answers to a dead thread are dropped. */
@@ -96,7 +93,7 @@ export class WorkerHandle {
      * Start a thread in this slot; resolves when its graph is built and ready.
      * @param create creates the Worker (the pool knows the script and options)
      */
-    public start(create: (init: WorkerInit) => WorkerThreads.Worker, init: WorkerInit, timeout: number): Promise<void> {
+    public start(create: (init: WorkerInit) => ThreadLike, init: WorkerInit, timeout: number): Promise<void> {
         this.generation++;
         this.lastError = undefined;
         this.sent = 0;
@@ -128,7 +125,7 @@ export class WorkerHandle {
                 },
                 reject: fail,
             };
-            let thread: WorkerThreads.Worker;
+            let thread: ThreadLike;
             try {
                 thread = create(init);
             } catch (e) {

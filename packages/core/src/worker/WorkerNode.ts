@@ -1,12 +1,11 @@
-import { Node } from '../graph/Node';
-import { PullOptions, PushOptions } from '../graph/options';
+import type * as WorkerThreads from 'worker_threads';
 import { DataFrame } from '../data/DataFrame';
-import { BackpressureError, InvalidValueError, NodeError } from '../utils/errors';
+import { InvalidValueError } from '../utils/errors';
 import { WorkerNotSupportedError } from './WorkerNotSupportedError';
 import { WorkerBuilderFunction, WorkerNodeOptions } from './WorkerNodeOptions';
-import { WorkerPool } from './WorkerPool';
-import { WorkerState } from './WorkerHandle';
-import { wireOptions, WorkerInit, TsSetup } from './protocol';
+import { WorkerNodeBase } from './WorkerNodeBase';
+import { WorkerInit, TsSetup, ThreadLike } from './protocol';
+import { BOOTSTRAP_SOURCE } from './bootstrap';
 import {
     builtin,
     callerFile,
@@ -14,26 +13,13 @@ import {
     defaultTsCacheDir,
     loadWorkerThreads,
     prewarmTsCache,
+    rememberInvalidExecArgv,
     resolveWorkerFile,
     runnerPath,
     runsFromSources,
     tsSetup,
     workerExecArgv,
 } from './environment';
-
-/** What a worker of a {@link WorkerNode} is doing, for monitoring. */
-export interface WorkerInfo {
-    /** Index in the pool. */
-    index: number;
-    /** Node.js thread id (changes when the worker is replaced). */
-    threadId: number;
-    /** `starting`, `ready`, `restarting` (after a crash), `dead` (gave up) or `stopped`. */
-    state: WorkerState;
-    /** Frames and pulls the worker holds (sent, not yet accepted by its graph). */
-    held: number;
-    /** Frames and pulls waiting on the main thread for this worker. */
-    queued: number;
-}
 
 /**
  * A node that runs part of the graph on a pool of worker threads, for real parallelism: each
@@ -75,8 +61,10 @@ export interface WorkerInfo {
  * - `build` waits until every worker is ready; `destroy` destroys the workers' models and
  *   terminates the threads.
  *
- * Not available in browsers yet: the constructor throws a {@link WorkerNotSupportedError} where
- * `worker_threads` is missing.
+ * In browsers the same node runs on Web Workers: load the worker add-on bundle
+ * (`openhps-core-worker.min.js`) after the core bundle (docs/browser.md). Without it, and where
+ * there are neither worker threads nor Web Workers, the constructor throws a
+ * {@link WorkerNotSupportedError}.
  *
  * @example
  * ```ts
@@ -98,10 +86,7 @@ export interface WorkerInfo {
  *   .build();
  * ```
  */
-export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends Node<In, Out> {
-    declare public options: WorkerNodeOptions;
-    /** The worker threads (created when the model is built). */
-    protected pool?: WorkerPool;
+export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends WorkerNodeBase<In, Out> {
     /** The builder function's source, or the resolved graph file. */
     public readonly worker: string;
     /** Whether the graph comes from a builder function or a file. */
@@ -140,11 +125,8 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         } else {
             throw new InvalidValueError('WorkerNode needs a builder function or the path of a graph file');
         }
-        const poolSize = options.poolSize ?? Math.max(1, cpuCount() - 1);
-        if (!(Number.isInteger(poolSize) && poolSize >= 1))
-            throw new InvalidValueError(`WorkerNode poolSize must be an integer >= 1 (got ${options.poolSize})`);
-        this.on('build', () => this.startPool(poolSize));
-        this.on('destroy', () => this.pool?.stop());
+        const poolSize = this.checkedPoolSize();
+        this.on('build', () => this.startThreads(poolSize));
     }
 
     /** Whether worker threads are available here (Node.js with `worker_threads`). */
@@ -152,28 +134,11 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         return loadWorkerThreads() !== undefined;
     }
 
-    /** Number of workers in the pool. */
-    public get poolSize(): number {
-        return this.pool?.handles.length ?? this.options.poolSize ?? Math.max(1, cpuCount() - 1);
+    protected defaultPoolSize(): number {
+        return Math.max(1, cpuCount() - 1);
     }
 
-    /** How many workers were started again after a crash. */
-    public get restarts(): number {
-        return this.pool?.restarts ?? 0;
-    }
-
-    /** The state of every worker. */
-    public get workers(): WorkerInfo[] {
-        return (this.pool?.handles ?? []).map((h) => ({
-            index: h.index,
-            threadId: h.threadId,
-            state: h.state,
-            held: h.inFlight.size,
-            queued: h.queue.length,
-        }));
-    }
-
-    private async startPool(poolSize: number): Promise<void> {
+    private async startThreads(poolSize: number): Promise<void> {
         const threads = loadWorkerThreads()!;
         const o = this.options;
         const fromSources = runsFromSources();
@@ -191,71 +156,27 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
                 );
             prewarmTsCache(ts);
         }
-        const batchTime = o.workerBatchTime ?? 5;
-        if (!(batchTime >= 0)) throw new InvalidValueError(`WorkerNode workerBatchTime must be >= 0 (got ${o.workerBatchTime})`);
-        const init: Pick<WorkerInit, 'runner' | 'ts' | 'kind' | 'source' | 'filename' | 'args' | 'batchTime'> = {
+        const options = (): WorkerThreads.WorkerOptions => ({
+            execArgv: workerExecArgv(fromSources, o.execArgv),
+            resourceLimits: o.resourceLimits,
+        });
+        const createThread = (init: WorkerInit): ThreadLike => {
+            for (;;) {
+                try {
+                    return new threads.Worker(BOOTSTRAP_SOURCE, { ...options(), eval: true, workerData: init }) as unknown as ThreadLike;
+                } catch (e) {
+                    // an option of the main thread that workers refuse: leave it out and try again
+                    if (!rememberInvalidExecArgv(e)) throw e;
+                }
+            }
+        };
+        return this.startPool(poolSize, {
             runner: runnerPath(),
             ts,
             kind: this.kind,
             source: this.worker,
             filename: this._caller,
-            args: o.args,
-            batchTime,
-        };
-        this.pool = new WorkerPool(this, {
-            poolSize,
-            concurrency: positive(o.workerConcurrency, 8, 'workerConcurrency', 1),
-            queueSize: positive(o.workerQueueSize, 100, 'workerQueueSize', 0),
-            overflow: o.workerOverflow ?? 'block',
-            maxRetries: positive(o.maxRetries, 1, 'maxRetries', 0),
-            maxRestarts: positive(o.maxRestarts, 3, 'maxRestarts', 0),
-            proxyServices: o.proxyServices !== false,
-            startupTimeout: o.startupTimeout ?? 60000,
-            init,
-            workerOptions: () => ({ execArgv: workerExecArgv(fromSources, o.execArgv), resourceLimits: o.resourceLimits }),
-            threads,
+            createThread,
         });
-        await this.pool.start();
     }
-
-    /** Hand the frame to the least busy worker; resolves when that worker's graph has accepted it. */
-    protected handlePush(frame: In | In[], options: PushOptions): Promise<void> {
-        return this.pool!.push(frame, wireOptions(options));
-    }
-
-    /** Pull the nodes before this one and, when the workers' graphs have sources, the least busy worker. */
-    protected handlePull(options: PullOptions): Promise<void> {
-        const tasks: Promise<void>[] = [];
-        if (this.inlets.length > 0) tasks.push(super.handlePull(options));
-        if (this.pool?.hasSources) tasks.push(this.pool.pull(wireOptions(options)));
-        return Promise.all(tasks).then(() => undefined);
-    }
-
-    /** A full pool rejects with a BackpressureError, as a full node queue does (not wrapped in a NodeError). */
-    protected wrapError(e: unknown, frame?: DataFrame | DataFrame[]): NodeError {
-        if (e instanceof BackpressureError) return e as unknown as NodeError;
-        return super.wrapError(e, frame);
-    }
-
-    /** @internal frames that came out of a worker */
-    public _output(frames: DataFrame | DataFrame[]): void {
-        this.forward(frames as Out | Out[]);
-    }
-
-    /** @internal a pull reached a worker's inlet */
-    public _pullInlets(): void {
-        if (this.inlets.length === 0) return;
-        super.handlePull({}).catch((e) => this.emitUpstream('error', this.wrapError(e)));
-    }
-
-    /** @internal */
-    public get _hasOutlets(): boolean {
-        return this.outlets.length > 0;
-    }
-}
-
-function positive(value: number | undefined, fallback: number, name: string, min: number): number {
-    const v = value ?? fallback;
-    if (!(Number.isInteger(v) && v >= min)) throw new InvalidValueError(`WorkerNode ${name} must be an integer >= ${min} (got ${value})`);
-    return v;
 }

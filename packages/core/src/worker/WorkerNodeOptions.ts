@@ -106,4 +106,27 @@ export interface WorkerNodeOptions extends NodeOptions {
         codeRangeSizeMb?: number;
         stackSizeMb?: number;
     };
+    /**
+     * Browsers (Web Workers) only: the URLs of the scripts every worker loads with
+     * `importScripts`, in order — the OpenHPS UMD bundles and any script of yours that the
+     * builder function uses. Default: the OpenHPS bundles loaded in the page, in load order.
+     */
+    scripts?: string[];
+}
+
+/** The state of one worker of a pool: `starting`, `ready`, `restarting` (after a crash), `dead` (gave up) or `stopped`. */
+export type WorkerState = 'starting' | 'ready' | 'restarting' | 'dead' | 'stopped';
+
+/** What a worker of a {@link WorkerNode} is doing, for monitoring. */
+export interface WorkerInfo {
+    /** Index in the pool. */
+    index: number;
+    /** Node.js thread id (changes when the worker is replaced). */
+    threadId: number;
+    /** `starting`, `ready`, `restarting` (after a crash), `dead` (gave up) or `stopped`. */
+    state: WorkerState;
+    /** Frames and pulls the worker holds (sent, not yet accepted by its graph). */
+    held: number;
+    /** Frames and pulls waiting on the main thread for this worker. */
+    queued: number;
 }

@@ -1,4 +1,3 @@
-import type * as WorkerThreads from 'worker_threads';
 import type { Model } from '../model/Model';
 import { DataFrame } from '../data/DataFrame';
 import { DataSerializer } from '../serialization/DataSerializer';
@@ -17,12 +16,11 @@ import { WorkerError } from './WorkerError';
 import { JobQueue } from './JobQueue';
 import { WorkerHandle, WorkerHandleHost, WorkerJob } from './WorkerHandle';
 import type { WorkerOverflowPolicy } from './WorkerNodeOptions';
-import { BOOTSTRAP_SOURCE } from './bootstrap';
-import { rememberInvalidExecArgv } from './environment';
 import {
     DATA_SERVICE_METHODS,
     FromWorker,
     SerializedError,
+    ThreadLike,
     ServiceDescriptor,
     WireOptions,
     WorkerInit,
@@ -58,9 +56,8 @@ export interface WorkerPoolSettings {
     startupTimeout: number;
     /** Everything of the workers' init data that does not depend on the model. */
     init: Pick<WorkerInit, 'runner' | 'ts' | 'kind' | 'source' | 'filename' | 'args' | 'batchTime'>;
-    /** Options of `new Worker(...)` (without workerData). */
-    workerOptions: () => WorkerThreads.WorkerOptions;
-    threads: typeof WorkerThreads;
+    /** Start a worker with its init data: a Node.js worker thread, or a Web Worker in browsers. */
+    createThread: (init: WorkerInit) => ThreadLike;
 }
 
 const CORE_DATA_SERVICES: Array<[string, Function]> = [
@@ -123,21 +120,7 @@ export class WorkerPool implements WorkerHandleHost {
     }
 
     private spawn(h: WorkerHandle): Promise<void> {
-        const create = (init: WorkerInit) => {
-            for (;;) {
-                try {
-                    return new this.settings.threads.Worker(BOOTSTRAP_SOURCE, {
-                        ...this.settings.workerOptions(),
-                        eval: true,
-                        workerData: init,
-                    });
-                } catch (e) {
-                    // an option of the main thread that workers refuse: leave it out and try again
-                    if (!rememberInvalidExecArgv(e)) throw e;
-                }
-            }
-        };
-        return h.start(create, this.initData(h.index), this.settings.startupTimeout).catch((e) => {
+        return h.start(this.settings.createThread, this.initData(h.index), this.settings.startupTimeout).catch((e) => {
             throw this.startError(h, e);
         });
     }

@@ -44,6 +44,21 @@ export interface ToWorkerBatch {
     m: ToWorker[];
 }
 
+/**
+ * A worker as the pool sees it: the part of Node's `worker_threads.Worker` it uses. Web Workers
+ * are wrapped to look the same (`WebWorkerThread`), so one pool drives both. @internal
+ */
+export interface ThreadLike {
+    /** An id, unique in the process or page. */
+    readonly threadId: number;
+    /** `message` (a batch from the worker), `error` (uncaught in the worker), `messageerror`, `exit` (with the code). */
+    on(event: 'message' | 'error' | 'messageerror' | 'exit', listener: (...args: any[]) => void): unknown;
+    /** Post a batch to the worker. */
+    postMessage(message: unknown): void;
+    /** Stop the worker; resolves with its exit code. */
+    terminate(): Promise<number>;
+}
+
 /** What a worker's graph looks like, reported when it is ready. @internal */
 export interface WorkerGraphInfo {
     hasInlet: boolean;

@@ -197,7 +197,7 @@ export class ReferenceSpace extends DataObject {
         const rot = new Quaternion();
         const scale = { x: 1, y: 1, z: 1 };
         for (const space of spaces) {
-            space.localMatrix; // ensure cached
+            void space.localMatrix; // the getter computes and caches the matrices used below
             const q = space._rotation;
             const s = space._scale;
             if (options.inverse) {

@@ -1,0 +1,69 @@
+/**
+ * Debian's Chromium (`/usr/bin/chromium`, or CHROMIUM_PATH) driven headless by playwright-core,
+ * with the launch flags of DESIGN.md, on the browser example served from 127.0.0.1 (the example
+ * page, the core's bundles and its add-ons). Needs `apt-get install -y chromium`.
+ */
+import * as fs from 'fs';
+import * as os from 'os';
+import * as path from 'path';
+import type { Server } from 'http';
+import { chromium, BrowserContext, Page } from 'playwright-core';
+import { ensureWebBundle } from '../packaging/bundle';
+
+const { serve } = require('../../examples/browser/serve.js') as { serve(port?: number): Promise<{ server: Server; url: string }> };
+
+const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+const FLAGS = [
+    '--headless',
+    '--no-sandbox',
+    '--disable-gpu',
+    '--disable-background-networking',
+    '--disable-component-update',
+    '--disable-sync',
+    '--no-first-run',
+    '--disable-quic',
+];
+
+/** A running browser on the example server, with the page's errors collected. */
+export interface ExamplePage {
+    url: string;
+    context: BrowserContext;
+    page: Page;
+    /** Uncaught page errors and console errors of `page`. */
+    errors: string[];
+    close(): Promise<void>;
+}
+
+/** Build the bundles if needed, serve the example, start Chromium and open the example page. */
+export async function openExample(): Promise<ExamplePage> {
+    if (!fs.existsSync(CHROMIUM)) throw new Error(`Chromium not found at ${CHROMIUM}: apt-get install -y chromium (or set CHROMIUM_PATH)`);
+    ensureWebBundle();
+    const { server, url } = await serve(0);
+    const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-chromium-'));
+    // launchPersistentContext is how playwright takes a user data dir; `--user-data-dir` in args is refused.
+    const context = await chromium.launchPersistentContext(userDataDir, {
+        executablePath: CHROMIUM,
+        headless: true,
+        args: FLAGS,
+        viewport: { width: 800, height: 600 },
+    });
+    const page = context.pages()[0] ?? (await context.newPage());
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    page.on('console', (m) => {
+        if (m.type() === 'error') errors.push(m.text());
+    });
+    await page.goto(url);
+    await page.waitForFunction(() => (window as any).demo?.model !== undefined, undefined, { timeout: 20_000 });
+    return {
+        url,
+        context,
+        page,
+        errors,
+        async close() {
+            await context.close().catch(() => undefined);
+            await new Promise((r) => server.close(r));
+            fs.rmSync(userDataDir, { recursive: true, force: true });
+        },
+    };
+}
