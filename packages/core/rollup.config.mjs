@@ -296,6 +296,7 @@ function addOnBuild(name, title) {
 export default () => {
     // dist/esm/index.mjs: the Node ESM entry, a thin wrapper over dist/cjs (shared with the other packages).
     require('../../scripts/esm-wrappers.js').writeEsmWrappers([here]);
+    const coreUmd = { format: 'umd', name: 'OpenHPS', banner, intro: RECORD_SCRIPT, sourcemap: true, exports: 'named' };
     return [
         {
             input: join(here, 'src', 'web', 'core.ts'),
@@ -303,25 +304,8 @@ export default () => {
             treeshake: { moduleSideEffects: (id) => !/node_modules[\\/]three[\\/]/.test(id) },
             plugins: plugins(),
             output: [
-                {
-                    file: join(here, 'dist/web/openhps-core.js'),
-                    format: 'umd',
-                    name: 'OpenHPS',
-                    banner,
-                    intro: RECORD_SCRIPT,
-                    sourcemap: true,
-                    exports: 'named',
-                },
-                {
-                    file: join(here, 'dist/web/openhps-core.min.js'),
-                    format: 'umd',
-                    name: 'OpenHPS',
-                    banner,
-                    intro: RECORD_SCRIPT,
-                    sourcemap: true,
-                    exports: 'named',
-                    plugins: [minify(), sizeReport()],
-                },
+                { ...coreUmd, file: join(here, 'dist/web/openhps-core.js') },
+                { ...coreUmd, file: join(here, 'dist/web/openhps-core.min.js'), plugins: [minify(), sizeReport()] },
                 { file: join(here, 'dist/web/openhps-core.esm.js'), format: 'es', banner, sourcemap: true, plugins: [minify()] },
             ],
         },
