@@ -15,4 +15,10 @@ export default tseslint.config(
             'prefer-const': ['error', { destructuring: 'all' }],
         },
     },
+    {
+        // plain CommonJS scripts (run.js, serve.js, build scripts)
+        files: ['**/*.js', '**/*.cjs'],
+        languageOptions: { sourceType: 'commonjs' },
+        rules: { '@typescript-eslint/no-require-imports': 'off' },
+    },
 );

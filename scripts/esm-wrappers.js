@@ -10,7 +10,6 @@
 // the TypeScript compiler: every export that has a value (classes, functions, constants, enums),
 // not interfaces or type aliases. No package is loaded to find them.
 'use strict';
-/* eslint-disable @typescript-eslint/no-require-imports -- a plain CommonJS build script */
 const fs = require('fs');
 const path = require('path');
 const ts = require('typescript');

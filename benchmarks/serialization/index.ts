@@ -7,7 +7,7 @@
  */
 import * as ours from '@openhps/core';
 import { machine, table, writeResult } from '../lib/report';
-// eslint-disable-next-line @typescript-eslint/no-require-imports
+
 const upstream = require('openhps-upstream');
 
 const SECONDS = Number(process.argv[2] ?? 1);

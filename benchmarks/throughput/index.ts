@@ -7,7 +7,7 @@
  */
 import * as ours from '@openhps/core';
 import { gc, machine, table, writeResult } from '../lib/report';
-// eslint-disable-next-line @typescript-eslint/no-require-imports
+
 const upstream = require('openhps-upstream');
 
 const N = Number(process.argv[2] ?? 100000);

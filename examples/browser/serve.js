@@ -4,7 +4,6 @@
 //
 //   npm run build:web && node examples/browser/serve.js [port]     then open http://127.0.0.1:8080/
 'use strict';
-/* eslint-disable @typescript-eslint/no-require-imports */
 const http = require('http');
 const fs = require('fs');
 const path = require('path');

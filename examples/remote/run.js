@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-/* eslint-disable @typescript-eslint/no-require-imports */
+
 // Starts the computing model, then the producer, in two processes over Mosquitto (127.0.0.1:1883
 // unless MQTT_URL is set). Exit code 0 when the producer got every frame acknowledged.
 const path = require('path');

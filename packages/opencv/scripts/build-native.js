@@ -26,7 +26,7 @@
  * headers next to the running node), and auto build of OpenCV is disabled.
  */
 'use strict';
-/* eslint-disable @typescript-eslint/no-require-imports -- a plain CommonJS install script */
+
 const fs = require('fs');
 const path = require('path');
 const { spawnSync } = require('child_process');

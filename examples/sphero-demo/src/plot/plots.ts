@@ -1,5 +1,5 @@
 import type { Track, BlindSpot } from '../evaluation';
-// eslint-disable-next-line @typescript-eslint/no-require-imports
+
 const esmImport: (specifier: string) => Promise<any> = require('./esmImport.js');
 
 /** One series of a plot. */
@@ -54,8 +54,16 @@ export async function renderPlot(spec: PlotSpec): Promise<{ svg: string; png: Bu
         y: { field: 'y', type: 'quantitative', title: title ? 'y (cm)' : null, scale: scale.y },
         color: { field: 'series', type: 'nominal', title: null, legend: { orient: 'bottom', columns: 3 } },
     });
-    layers.push({ transform: [{ filter: "datum.mark === 'line'" }], mark: { type: 'line', strokeWidth: 1, clip: true }, encoding: { ...enc(true), order: { field: 't' } } });
-    layers.push({ transform: [{ filter: "datum.mark === 'point'" }], mark: { type: 'circle', size: 6, opacity: 0.7, clip: true }, encoding: enc(true) });
+    layers.push({
+        transform: [{ filter: "datum.mark === 'line'" }],
+        mark: { type: 'line', strokeWidth: 1, clip: true },
+        encoding: { ...enc(true), order: { field: 't' } },
+    });
+    layers.push({
+        transform: [{ filter: "datum.mark === 'point'" }],
+        mark: { type: 'circle', size: 6, opacity: 0.7, clip: true },
+        encoding: enc(true),
+    });
     const lite = {
         $schema: 'https://vega.github.io/schema/vega-lite/v5.json',
         title: spec.title,

@@ -16,7 +16,12 @@ DataSerializer.registerType(Vector4, { name: 'Vector4', members: { x: Number, y:
 DataSerializer.registerType(AxisAngle, { name: 'AxisAngle', members: { angle: Number } });
 DataSerializer.registerType(Quaternion, {
     name: 'Quaternion',
-    members: { _x: { key: 'x', type: Number }, _y: { key: 'y', type: Number }, _z: { key: 'z', type: Number }, _w: { key: 'w', type: Number } },
+    members: {
+        _x: { key: 'x', type: Number },
+        _y: { key: 'y', type: Number },
+        _z: { key: 'z', type: Number },
+        _w: { key: 'w', type: Number },
+    },
 });
 DataSerializer.registerType(Euler, {
     name: 'Euler',

@@ -54,17 +54,20 @@ export function jacobiEigen(input: number[][]): { values: number[]; vectors: num
                 const c = 1 / Math.sqrt(t * t + 1);
                 const s = t * c;
                 for (let k = 0; k < n; k++) {
-                    const akp = a[k][p], akq = a[k][q];
+                    const akp = a[k][p],
+                        akq = a[k][q];
                     a[k][p] = c * akp - s * akq;
                     a[k][q] = s * akp + c * akq;
                 }
                 for (let k = 0; k < n; k++) {
-                    const apk = a[p][k], aqk = a[q][k];
+                    const apk = a[p][k],
+                        aqk = a[q][k];
                     a[p][k] = c * apk - s * aqk;
                     a[q][k] = s * apk + c * aqk;
                 }
                 for (let k = 0; k < n; k++) {
-                    const vkp = v[k][p], vkq = v[k][q];
+                    const vkp = v[k][p],
+                        vkq = v[k][q];
                     v[k][p] = c * vkp - s * vkq;
                     v[k][q] = s * vkp + c * vkq;
                 }

@@ -22,15 +22,28 @@ export interface Similarity2D {
 export function fitSimilarity2D(source: { x: number; y: number }[], target: { x: number; y: number }[]): Similarity2D {
     const n = Math.min(source.length, target.length);
     if (n < 2) throw new RangeError(`fitSimilarity2D needs at least 2 point pairs (got ${n})`);
-    let sx = 0, sy = 0, tx = 0, ty = 0;
+    let sx = 0,
+        sy = 0,
+        tx = 0,
+        ty = 0;
     for (let i = 0; i < n; i++) {
-        sx += source[i].x; sy += source[i].y; tx += target[i].x; ty += target[i].y;
+        sx += source[i].x;
+        sy += source[i].y;
+        tx += target[i].x;
+        ty += target[i].y;
     }
-    sx /= n; sy /= n; tx /= n; ty /= n;
-    let a = 0, b = 0, ss = 0;
+    sx /= n;
+    sy /= n;
+    tx /= n;
+    ty /= n;
+    let a = 0,
+        b = 0,
+        ss = 0;
     for (let i = 0; i < n; i++) {
-        const x = source[i].x - sx, y = source[i].y - sy;
-        const u = target[i].x - tx, v = target[i].y - ty;
+        const x = source[i].x - sx,
+            y = source[i].y - sy;
+        const u = target[i].x - tx,
+            v = target[i].y - ty;
         a += x * u + y * v;
         b += x * v - y * u;
         ss += x * x + y * y;
@@ -38,7 +51,8 @@ export function fitSimilarity2D(source: { x: number; y: number }[], target: { x:
     if (ss === 0) throw new RangeError('fitSimilarity2D needs at least 2 distinct source points');
     const rotation = Math.atan2(b, a);
     const scale = Math.hypot(a, b) / ss;
-    const c = Math.cos(rotation) * scale, s = Math.sin(rotation) * scale;
+    const c = Math.cos(rotation) * scale,
+        s = Math.sin(rotation) * scale;
     const ox = tx - (c * sx - s * sy);
     const oy = ty - (s * sx + c * sy);
     let err = 0;

@@ -18,6 +18,7 @@ import { INLET, OUTLET, NodeRef } from './refs';
  *   .to();
  * ```
  */
+// eslint-disable-next-line @typescript-eslint/no-unused-vars -- Out types the shape for users (ModelBuilder<In, Out>)
 export class GraphBuilder<In extends DataFrame = DataFrame, Out extends DataFrame = In> {
     /** @internal node instances of this shape */
     public _nodes: Node<any, any>[] = [];
@@ -65,7 +66,10 @@ export class GraphBuilder<In extends DataFrame = DataFrame, Out extends DataFram
     }
 
     /** @internal every node and edge of this shape and the shapes added to it */
-    public _collect(nodes: Set<Node<any, any>> = new Set(), edges: [NodeRef, NodeRef][] = []): { nodes: Set<Node<any, any>>; edges: [NodeRef, NodeRef][] } {
+    public _collect(
+        nodes: Set<Node<any, any>> = new Set(),
+        edges: [NodeRef, NodeRef][] = [],
+    ): { nodes: Set<Node<any, any>>; edges: [NodeRef, NodeRef][] } {
         for (const n of this._nodes) nodes.add(n);
         edges.push(...this._edges);
         for (const s of this._shapes) s._collect(nodes, edges);

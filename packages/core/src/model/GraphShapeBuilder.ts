@@ -7,9 +7,30 @@ import { ReferenceSpace } from '../data/space/ReferenceSpace';
 import { PushOptions } from '../graph/options';
 import { TimeUnit, LengthUnit } from '../units';
 import {
-    FrameFilterNode, ObjectFilterNode, CloneNode, CloneOptions, FrameChunkNode, FrameFlattenNode, MemoryBufferNode, MemoryBufferOptions,
-    DebounceNode, DebounceOptions, ThrottleNode, ThrottleOptions, DelayNode, SampleNode, TimedPullNode, TimedPullOptions, BalanceNode,
-    BroadcastNode, TimeSyncNode, TimeSyncOptions, ReferenceSpaceConversionNode, UnitConversionNode, MergeNode, MergeOptions,
+    FrameFilterNode,
+    ObjectFilterNode,
+    CloneNode,
+    CloneOptions,
+    FrameChunkNode,
+    FrameFlattenNode,
+    MemoryBufferNode,
+    MemoryBufferOptions,
+    DebounceNode,
+    DebounceOptions,
+    ThrottleNode,
+    ThrottleOptions,
+    DelayNode,
+    SampleNode,
+    TimedPullNode,
+    TimedPullOptions,
+    BalanceNode,
+    BroadcastNode,
+    TimeSyncNode,
+    TimeSyncOptions,
+    ReferenceSpaceConversionNode,
+    UnitConversionNode,
+    MergeNode,
+    MergeOptions,
 } from '../nodes/shapes';
 
 /**

@@ -139,7 +139,9 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     public findDataService<S extends DataService<any, any> = DataService<any, any>>(type: Function | object | string): S | undefined {
         let ctor: Function | undefined;
         if (typeof type === 'string') {
-            const direct = this._services.find((s) => s instanceof DataService && (DataSerializer.typeName(s.dataType) === type || s.dataType.name === type));
+            const direct = this._services.find(
+                (s) => s instanceof DataService && (DataSerializer.typeName(s.dataType) === type || s.dataType.name === type),
+            );
             if (direct) return direct as S;
             ctor = DataSerializer.findTypeByName(type);
             if (!ctor) return undefined;

@@ -176,7 +176,9 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
     protected validate(all: Set<Node<any, any>>, placeholders: Map<string, PlaceholderNode>): void {
         for (const [name, p] of placeholders) {
             if (p.outlets.length === 0) {
-                const known = Array.from(all).filter((n) => n.hasName && !(n instanceof PlaceholderNode)).map((n) => `"${n.name}"`);
+                const known = Array.from(all)
+                    .filter((n) => n.hasName && !(n instanceof PlaceholderNode))
+                    .map((n) => `"${n.name}"`);
                 throw new GraphValidationError(
                     `"${name}" is used as a node name but nothing follows it and no node has that name` +
                         (known.length ? ` (named nodes: ${known.join(', ')})` : ''),

@@ -1,4 +1,14 @@
-import { allMembers, ClassMetadata, Constructor, MemberMetadata, metadataOf, registry, TypeReference, addClass, addMember } from './metadata';
+import {
+    allMembers,
+    ClassMetadata,
+    Constructor,
+    MemberMetadata,
+    metadataOf,
+    registry,
+    TypeReference,
+    addClass,
+    addMember,
+} from './metadata';
 import { DeserializationError } from './DeserializationError';
 import { SerializationError } from './SerializationError';
 import { Unit } from '../units';
@@ -16,7 +26,15 @@ function resolve(type: TypeReference | undefined): Function | undefined {
 }
 
 const TYPED_ARRAYS: Record<string, any> = {
-    Uint8Array, Int8Array, Uint16Array, Int16Array, Uint32Array, Int32Array, Float32Array, Float64Array, Uint8ClampedArray,
+    Uint8Array,
+    Int8Array,
+    Uint16Array,
+    Int16Array,
+    Uint32Array,
+    Int32Array,
+    Float32Array,
+    Float64Array,
+    Uint8ClampedArray,
 };
 
 function toBase64(bytes: Uint8Array): string {
@@ -68,7 +86,13 @@ export class DataSerializer {
     public static registerType<T>(ctor: Constructor<T>, registration: TypeRegistration): void {
         for (const [prop, spec] of Object.entries(registration.members ?? {})) {
             const partial: Partial<MemberMetadata> = typeof spec === 'function' ? { type: spec as TypeReference } : spec;
-            addMember(ctor, { prop, key: partial.key ?? prop, kind: partial.kind ?? 'value', type: partial.type, keyType: partial.keyType });
+            addMember(ctor, {
+                prop,
+                key: partial.key ?? prop,
+                kind: partial.kind ?? 'value',
+                type: partial.type,
+                keyType: partial.keyType,
+            });
         }
         addClass(ctor as Constructor, registration.name, registration.initializer);
     }

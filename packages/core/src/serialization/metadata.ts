@@ -59,7 +59,7 @@ export function registry(): TypeRegistry {
 export function addMember(ctor: Function, member: MemberMetadata): void {
     const reg = registry();
     const meta = reg.byCtor.get(ctor);
-    const list = meta ? meta.own : reg.pending.get(ctor) ?? [];
+    const list = meta ? meta.own : (reg.pending.get(ctor) ?? []);
     const existing = list.findIndex((m) => m.prop === member.prop);
     if (existing >= 0) list[existing] = member;
     else list.push(member);

@@ -73,7 +73,8 @@ export class LocationBasedService extends Service {
         const time = this.model!.timeService;
         const stored = await service.findByUID(uid);
         const maxAge = time.toUnit(options.maximumAge ?? 0, TimeUnit.MILLISECOND);
-        if (stored?.position && maxAge > 0 && time.now() - stored.position.timestamp <= maxAge) return this.inSpace(stored.position, options.referenceSpace);
+        if (stored?.position && maxAge > 0 && time.now() - stored.position.timestamp <= maxAge)
+            return this.inSpace(stored.position, options.referenceSpace);
         return new Promise<AbsolutePosition>((resolve, reject) => {
             let timer: unknown;
             const onInsert = (insertedUID: string, value: DataObject) => {
@@ -87,10 +88,14 @@ export class LocationBasedService extends Service {
             };
             service.on('insert', onInsert);
             if (options.timeout !== undefined && Number.isFinite(options.timeout)) {
-                timer = time.setTimeout(() => {
-                    finish();
-                    reject(new PositionUnavailableError(`No position of "${uid}" within ${options.timeout} ms`));
-                }, options.timeout, TimeUnit.MILLISECOND);
+                timer = time.setTimeout(
+                    () => {
+                        finish();
+                        reject(new PositionUnavailableError(`No position of "${uid}" within ${options.timeout} ms`));
+                    },
+                    options.timeout,
+                    TimeUnit.MILLISECOND,
+                );
             }
             this.model!.pull().catch((e) => {
                 finish();

@@ -38,7 +38,8 @@ export class MemoryDataService<I = string, T = any> extends DataServiceDriver<I,
             const sort = options.sort;
             out = out.slice().sort((a, b) => {
                 for (const [path, dir] of sort) {
-                    const x = getPath(a, path) as any, y = getPath(b, path) as any;
+                    const x = getPath(a, path) as any,
+                        y = getPath(b, path) as any;
                     if (x < y) return -dir;
                     if (x > y) return dir;
                 }

@@ -91,16 +91,35 @@ export function matchesQuery(obj: unknown, query: FilterQuery): boolean {
             for (const op in cond) {
                 const arg = (cond as any)[op];
                 switch (op) {
-                    case '$eq': if (!equal(value, arg)) return false; break;
-                    case '$ne': if (equal(value, arg)) return false; break;
-                    case '$lt': if (!(comparable(value, arg) && (value as any) < arg)) return false; break;
-                    case '$lte': if (!(comparable(value, arg) && (value as any) <= arg)) return false; break;
-                    case '$gt': if (!(comparable(value, arg) && (value as any) > arg)) return false; break;
-                    case '$gte': if (!(comparable(value, arg) && (value as any) >= arg)) return false; break;
-                    case '$in': if (!(arg as unknown[]).some((a) => equal(value, a))) return false; break;
-                    case '$nin': if ((arg as unknown[]).some((a) => equal(value, a))) return false; break;
-                    case '$exists': if ((value !== undefined) !== Boolean(arg)) return false; break;
-                    default: throw new QueryError(`Unknown query operator "${op}" on "${key}"`);
+                    case '$eq':
+                        if (!equal(value, arg)) return false;
+                        break;
+                    case '$ne':
+                        if (equal(value, arg)) return false;
+                        break;
+                    case '$lt':
+                        if (!(comparable(value, arg) && (value as any) < arg)) return false;
+                        break;
+                    case '$lte':
+                        if (!(comparable(value, arg) && (value as any) <= arg)) return false;
+                        break;
+                    case '$gt':
+                        if (!(comparable(value, arg) && (value as any) > arg)) return false;
+                        break;
+                    case '$gte':
+                        if (!(comparable(value, arg) && (value as any) >= arg)) return false;
+                        break;
+                    case '$in':
+                        if (!(arg as unknown[]).some((a) => equal(value, a))) return false;
+                        break;
+                    case '$nin':
+                        if ((arg as unknown[]).some((a) => equal(value, a))) return false;
+                        break;
+                    case '$exists':
+                        if ((value !== undefined) !== Boolean(arg)) return false;
+                        break;
+                    default:
+                        throw new QueryError(`Unknown query operator "${op}" on "${key}"`);
                 }
             }
         } else if (!equal(value, cond)) {

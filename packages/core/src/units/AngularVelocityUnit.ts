@@ -20,23 +20,17 @@ export class AngularVelocityUnit extends DerivedUnit {
         .addUnit(AngleUnit.RADIAN, 1)
         .addUnit(TimeUnit.SECOND, -1);
     /** degree per second ('degree per second', 'deg/s') */
-    static readonly DEGREE_PER_SECOND: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND.swap(
-        [AngleUnit.DEGREE],
-        {
-            baseName: 'angularvelocity',
-            name: 'degree per second',
-            aliases: ['deg/s', 'degrees per second'],
-        },
-    );
+    static readonly DEGREE_PER_SECOND: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND.swap([AngleUnit.DEGREE], {
+        baseName: 'angularvelocity',
+        name: 'degree per second',
+        aliases: ['deg/s', 'degrees per second'],
+    });
     /** radian per minute ('radian per minute', 'rad/min') */
-    static readonly RADIAN_PER_MINUTE: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND.swap(
-        [TimeUnit.MINUTE],
-        {
-            baseName: 'angularvelocity',
-            name: 'radian per minute',
-            aliases: ['rad/min', 'radians per minute'],
-        },
-    );
+    static readonly RADIAN_PER_MINUTE: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND.swap([TimeUnit.MINUTE], {
+        baseName: 'angularvelocity',
+        name: 'radian per minute',
+        aliases: ['rad/min', 'radians per minute'],
+    });
     /** degree per minute ('degree per minute', 'deg/min') */
     static readonly DEGREE_PER_MINUTE: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND.swap(
         [AngleUnit.DEGREE, TimeUnit.MINUTE],

@@ -100,9 +100,7 @@ export class DerivedUnit extends Unit {
             );
         }
         if (existing !== undefined) {
-            throw new UnitError(
-                `Unit '${this._name}' already has a component of base name '${unit.baseName}' ('${existing.unit.name}')`,
-            );
+            throw new UnitError(`Unit '${this._name}' already has a component of base name '${unit.baseName}' ('${existing.unit.name}')`);
         }
         components.push(Object.freeze({ unit, power }));
         return this;
@@ -136,9 +134,7 @@ export class DerivedUnit extends Unit {
         for (const unit of units) {
             const index = components.findIndex((c) => c.unit.baseName === unit.baseName);
             if (index < 0) {
-                throw new UnitError(
-                    `Cannot swap '${unit.name}' into '${this._name}': it has no component of base name '${unit.baseName}'`,
-                );
+                throw new UnitError(`Cannot swap '${unit.name}' into '${this._name}': it has no component of base name '${unit.baseName}'`);
             }
             components[index] = { unit, power: components[index].power };
         }

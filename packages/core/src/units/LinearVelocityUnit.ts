@@ -19,21 +19,15 @@ export class LinearVelocityUnit extends DerivedUnit {
         .addUnit(LengthUnit.METER, 1)
         .addUnit(TimeUnit.SECOND, -1);
     /** centimetre per second ('centimeter per second', 'cm/s') */
-    static readonly CENTIMETER_PER_SECOND: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap(
-        [LengthUnit.CENTIMETER],
-        {
-            name: 'centimeter per second',
-            aliases: ['cm/s', 'centimeters per second', 'centimetres per second'],
-        },
-    );
+    static readonly CENTIMETER_PER_SECOND: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap([LengthUnit.CENTIMETER], {
+        name: 'centimeter per second',
+        aliases: ['cm/s', 'centimeters per second', 'centimetres per second'],
+    });
     /** millimetre per second ('millimeter per second', 'mm/s') */
-    static readonly MILLIMETER_PER_SECOND: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap(
-        [LengthUnit.MILLIMETER],
-        {
-            name: 'millimeter per second',
-            aliases: ['mm/s', 'millimeters per second', 'millimetres per second'],
-        },
-    );
+    static readonly MILLIMETER_PER_SECOND: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap([LengthUnit.MILLIMETER], {
+        name: 'millimeter per second',
+        aliases: ['mm/s', 'millimeters per second', 'millimetres per second'],
+    });
     /** kilometre per hour ('kilometer per hour', 'km/h') */
     static readonly KILOMETER_PER_HOUR: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap(
         [LengthUnit.KILOMETER, TimeUnit.HOUR],
@@ -43,13 +37,10 @@ export class LinearVelocityUnit extends DerivedUnit {
         },
     );
     /** mile per hour ('mile per hour', 'mph') */
-    static readonly MILE_PER_HOUR: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap(
-        [LengthUnit.MILE, TimeUnit.HOUR],
-        {
-            name: 'mile per hour',
-            aliases: ['mph', 'mi/h', 'miles per hour'],
-        },
-    );
+    static readonly MILE_PER_HOUR: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap([LengthUnit.MILE, TimeUnit.HOUR], {
+        name: 'mile per hour',
+        aliases: ['mph', 'mi/h', 'miles per hour'],
+    });
     /** foot per second ('foot per second', 'ft/s') */
     static readonly FOOT_PER_SECOND: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND.swap([LengthUnit.FOOT], {
         name: 'foot per second',

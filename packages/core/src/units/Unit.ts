@@ -258,9 +258,7 @@ export class Unit {
      */
     specifier(prefix: UnitPrefix): this {
         if (!this._allowsPrefix(prefix)) {
-            throw new UnitError(
-                `Unit '${this._name}' does not accept the prefix '${prefix.name}' (its prefixes: '${this._prefixType}')`,
-            );
+            throw new UnitError(`Unit '${this._name}' does not accept the prefix '${prefix.name}' (its prefixes: '${this._prefixType}')`);
         }
         const name = `${prefix.name}${this._name}`;
         const existing = registry().units.get(name);
@@ -307,9 +305,7 @@ export class Unit {
      */
     equals(other: Unit | undefined): boolean {
         if (other === this) return true;
-        return (
-            other !== undefined && this._name !== '' && other.name === this._name && other.baseName === this._baseName
-        );
+        return other !== undefined && this._name !== '' && other.name === this._name && other.baseName === this._baseName;
     }
 
     /** @returns The unit name (`'centimeter'`) */
@@ -388,15 +384,12 @@ export class Unit {
                     `'${existing._baseName}', not '${unit._baseName}'`,
             );
         }
-        const buildsLater =
-            unit._components !== undefined && unit._components.length === 0 && unit._definitions.length === 0;
+        const buildsLater = unit._components !== undefined && unit._components.length === 0 && unit._definitions.length === 0;
         if (buildsLater) {
             // A derived unit created again: its components arrive with addUnit, which compares
             // them with the registered unit's. Seal the registered unit so that it cannot change.
             if (existing._components === undefined) {
-                throw new UnitError(
-                    `Conflicting definition of unit '${unit._name}': it is registered as a unit that is not derived`,
-                );
+                throw new UnitError(`Conflicting definition of unit '${unit._name}': it is registered as a unit that is not derived`);
             }
             existing._resolve();
         } else {
@@ -444,8 +437,7 @@ export class Unit {
                 for (let i = 1; i < candidates.length; i++) {
                     if (!sameConversion(conversion, candidates[i][0])) {
                         throw new UnitError(
-                            `Inconsistent definitions of unit '${this._name}': ${candidates[0][1]} and ` +
-                                `${candidates[i][1]} disagree`,
+                            `Inconsistent definitions of unit '${this._name}': ${candidates[0][1]} and ` + `${candidates[i][1]} disagree`,
                         );
                     }
                 }
@@ -521,9 +513,7 @@ export class Unit {
         const magnitude = definition.magnitude ?? 1;
         const offset = definition.offset ?? 0;
         if (!Number.isFinite(magnitude) || magnitude === 0 || !Number.isFinite(offset)) {
-            throw new UnitError(
-                `Unit '${this._name}' has an invalid definition (magnitude ${magnitude}, offset ${offset})`,
-            );
+            throw new UnitError(`Unit '${this._name}' has an invalid definition (magnitude ${magnitude}, offset ${offset})`);
         }
         const unit =
             typeof definition.unit === 'string'
@@ -534,8 +524,7 @@ export class Unit {
         }
         let prefix: UnitPrefix | undefined;
         if (definition.prefix !== undefined) {
-            prefix =
-                typeof definition.prefix === 'string' ? UnitPrefix.findByName(definition.prefix) : definition.prefix;
+            prefix = typeof definition.prefix === 'string' ? UnitPrefix.findByName(definition.prefix) : definition.prefix;
             if (prefix === undefined) {
                 throw new UnitError(`Unknown prefix '${definition.prefix}' in the definition of unit '${this._name}'`);
             }
@@ -552,8 +541,7 @@ export class Unit {
     private _incompatible(to: Unit): UnitError {
         if (this._baseName !== to._baseName) {
             return new UnitError(
-                `Cannot convert '${this._name}' (${this._baseName}) to '${to._name}' (${to._baseName}): ` +
-                    `different base names`,
+                `Cannot convert '${this._name}' (${this._baseName}) to '${to._name}' (${to._baseName}): ` + `different base names`,
             );
         }
         return new UnitError(

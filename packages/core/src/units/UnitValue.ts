@@ -47,8 +47,7 @@ export class UnitValue<U extends Unit = Unit> {
      * @throws {UnitError} When the unit is unknown or has another base name
      */
     to(unit: U | string): UnitValue<U> {
-        const target =
-            typeof unit === 'string' ? (Unit.findByName(unit, this.unit.baseName) ?? Unit.findByName(unit)) : unit;
+        const target = typeof unit === 'string' ? (Unit.findByName(unit, this.unit.baseName) ?? Unit.findByName(unit)) : unit;
         if (target === undefined) throw new UnitError(`Cannot convert '${this.unit.name}' to unknown unit '${unit}'`);
         const ValueClass = this.constructor as new (value: number, unit: U) => UnitValue<U>;
         return new ValueClass(this.unit.convert(this.value, target), target as U);

@@ -1,7 +1,20 @@
 import { expect } from 'chai';
 import {
-    DataFrame, DataObject, TimeUnit, ModelBuilder, GraphBuilder, CallbackSinkNode, VirtualTimeService, Absolute2DPosition, LengthUnit,
-    Orientation, AngleUnit, NodeError, Model, LinearVelocity, averageQuaternions, Quaternion,
+    DataFrame,
+    DataObject,
+    ModelBuilder,
+    GraphBuilder,
+    CallbackSinkNode,
+    VirtualTimeService,
+    Absolute2DPosition,
+    LengthUnit,
+    Orientation,
+    AngleUnit,
+    NodeError,
+    Model,
+    LinearVelocity,
+    averageQuaternions,
+    Quaternion,
 } from '../../src';
 import { positioned } from './helpers';
 
@@ -10,10 +23,20 @@ async function mergeModel(options: any = {}, key?: any): Promise<{ model: Model;
     const out: DataFrame[] = [];
     const model = await ModelBuilder.create()
         .addService(time)
-        .addShape(GraphBuilder.create()
-            .from('a', 'b', 'c')
-            .merge(key ?? ((_f: DataFrame, o: any) => o.sourceNode), { objectFilter: (o: DataObject) => o.uid === 'obj', timeout: 20, ...options })
-            .to(new CallbackSinkNode((f) => { out.push(f as DataFrame); })))
+        .addShape(
+            GraphBuilder.create()
+                .from('a', 'b', 'c')
+                .merge(key ?? ((_f: DataFrame, o: any) => o.sourceNode), {
+                    objectFilter: (o: DataObject) => o.uid === 'obj',
+                    timeout: 20,
+                    ...options,
+                })
+                .to(
+                    new CallbackSinkNode((f) => {
+                        out.push(f as DataFrame);
+                    }),
+                ),
+        )
         .build();
     return { model, time, out };
 }
@@ -115,9 +138,14 @@ describe('merge', () => {
     });
 
     it('frames without a matching object pass unchanged; a throwing key function rejects with a NodeError', async () => {
-        const { model, out } = await mergeModel({}, () => { throw new Error('no key'); });
+        const { model, out } = await mergeModel({}, () => {
+            throw new Error('no key');
+        });
         // the inlet placeholder is transparent: the push into it rejects with the merge's error
-        await expect(push(model, 'a', new DataFrame(new DataObject('other')))).to.be.rejectedWith(NodeError, /merge key function threw: no key/);
+        await expect(push(model, 'a', new DataFrame(new DataObject('other')))).to.be.rejectedWith(
+            NodeError,
+            /merge key function threw: no key/,
+        );
         await model.whenIdle();
         expect(out).to.have.length(0);
         await model.destroy();

@@ -7,7 +7,7 @@ import { AngleUnit, AngularVelocityUnit, DerivedUnit, TimeUnit, Unit, UnitPrefix
 // Both listings create units the library already defines ('second', 'minute', 'radian per
 // second', ...): that is harmless and gives the registered units back.
 
-/* eslint-disable */
+
 function listingBaseUnit() {
     // Time unit called 'second'
     const second = new TimeUnit('second', {
@@ -56,7 +56,7 @@ function listingDerivedUnit() {
     	});
     return { radSecond, degreeSecond, degreeMinute };
 }
-/* eslint-enable */
+
 
 describe('units: the paper listings', () => {
     describe('Listing "Unit creation"', () => {

@@ -14,7 +14,6 @@ describe('units: one table per process', () => {
             }
         }
         try {
-            // eslint-disable-next-line @typescript-eslint/no-require-imports
             const copy = require('../../src/units') as typeof units;
             expect(copy.Unit).to.not.equal(Unit); // a real second copy of the classes
             expect(copy.LengthUnit.METER).to.equal(LengthUnit.METER);

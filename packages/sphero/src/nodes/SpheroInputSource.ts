@@ -1,6 +1,17 @@
 import {
-    SourceNode, SourceNodeOptions, DataFrame, DataObject, Absolute2DPosition, LengthUnit, Orientation, LinearVelocity, AngularVelocity,
-    ReferenceSpace, Accuracy1D, AbsolutePosition, TimeUnit,
+    SourceNode,
+    SourceNodeOptions,
+    DataFrame,
+    DataObject,
+    Absolute2DPosition,
+    LengthUnit,
+    Orientation,
+    LinearVelocity,
+    AngularVelocity,
+    ReferenceSpace,
+    Accuracy1D,
+    AbsolutePosition,
+    TimeUnit,
 } from '@openhps/core';
 import type { SpheroDriver } from '../driver/SpheroDriver';
 import { SpheroHeading } from '../driver/SpheroHeading';

@@ -1,6 +1,19 @@
 import {
-    SourceNode, SourceNodeOptions, DataFrame, Absolute2DPosition, LengthUnit, Orientation, LinearVelocity, AngularVelocity, Accelerometer,
-    Gyroscope, Acceleration, AccelerationUnit, ReferenceSpace, Accuracy1D, Vector3,
+    SourceNode,
+    SourceNodeOptions,
+    DataFrame,
+    Absolute2DPosition,
+    LengthUnit,
+    Orientation,
+    LinearVelocity,
+    AngularVelocity,
+    Accelerometer,
+    Gyroscope,
+    Acceleration,
+    AccelerationUnit,
+    ReferenceSpace,
+    Accuracy1D,
+    Vector3,
 } from '@openhps/core';
 import type { SpheroDriver, SpheroSensorEvent } from '../driver/SpheroDriver';
 import type { SpheroSensorGroup } from '../protocol/SpheroSensorSample';
@@ -56,7 +69,10 @@ export class SpheroSensorSource extends SourceNode<DataFrame> {
             if (this.options.autoStart !== false) {
                 try {
                     await this.options.driver.wake();
-                    await this.options.driver.startSensorStreaming({ intervalMs: this.options.intervalMs ?? 100, sensors: this.options.sensors });
+                    await this.options.driver.startSensorStreaming({
+                        intervalMs: this.options.intervalMs ?? 100,
+                        sensors: this.options.sensors,
+                    });
                 } catch (e) {
                     this.emitUpstream('error', this.wrapError(e));
                 }
@@ -64,7 +80,8 @@ export class SpheroSensorSource extends SourceNode<DataFrame> {
         });
         this.on('destroy', async () => {
             this.options.driver.off('sensor', this.listener);
-            if (this.options.autoStart !== false && !this.options.driver.closed) await this.options.driver.stopSensorStreaming().catch(() => undefined);
+            if (this.options.autoStart !== false && !this.options.driver.closed)
+                await this.options.driver.stopSensorStreaming().catch(() => undefined);
         });
     }
 
@@ -106,20 +123,28 @@ export class SpheroSensorSource extends SourceNode<DataFrame> {
                 p.velocity.linear = new LinearVelocity().copy(world.applyAxisAngle(new Vector3(0, 0, 1), -(yaw ?? Math.PI / 2)));
             }
             if (s.gyroscope && Number.isFinite(s.gyroscope.z)) {
-                p.velocity.angular = AngularVelocity.fromArray([s.gyroscope.y, -s.gyroscope.x, s.gyroscope.z].map((d) => (d * Math.PI) / 180));
+                p.velocity.angular = AngularVelocity.fromArray(
+                    [s.gyroscope.y, -s.gyroscope.x, s.gyroscope.z].map((d) => (d * Math.PI) / 180),
+                );
             }
             if (this.options.referenceSpace) object.setPosition(p, this.options.referenceSpace);
             else object.setPosition(p);
         }
         if (s.accelerometer) {
             const a = s.accelerometer;
-            const acc = new Accelerometer(`${object.uid}_accelerometer`, Acceleration.fromArray([a.y, -a.x, a.z], AccelerationUnit.GRAVITATIONAL_FORCE));
+            const acc = new Accelerometer(
+                `${object.uid}_accelerometer`,
+                Acceleration.fromArray([a.y, -a.x, a.z], AccelerationUnit.GRAVITATIONAL_FORCE),
+            );
             acc.parentUID = object.uid;
             frame.addObject(acc);
         }
         if (s.gyroscope) {
             const g = s.gyroscope;
-            const gyro = new Gyroscope(`${object.uid}_gyroscope`, AngularVelocity.fromArray([g.y, -g.x, g.z].map((d) => (d * Math.PI) / 180)));
+            const gyro = new Gyroscope(
+                `${object.uid}_gyroscope`,
+                AngularVelocity.fromArray([g.y, -g.x, g.z].map((d) => (d * Math.PI) / 180)),
+            );
             gyro.parentUID = object.uid;
             frame.addObject(gyro);
         }

@@ -83,9 +83,11 @@ export class DataObject {
 
     /** The relative positions, all or those to one reference object. */
     public getRelativePositions<R extends RelativePosition = RelativePosition>(referenceObjectUID?: string): R[] {
-        return (referenceObjectUID === undefined
-            ? this._relativePositions.slice()
-            : this._relativePositions.filter((r) => r.referenceObjectUID === referenceObjectUID)) as R[];
+        return (
+            referenceObjectUID === undefined
+                ? this._relativePositions.slice()
+                : this._relativePositions.filter((r) => r.referenceObjectUID === referenceObjectUID)
+        ) as R[];
     }
 
     /** The relative position of one kind to one object, if any. */

@@ -56,7 +56,9 @@ export class GeographicalPosition extends AbsolutePosition {
 
     public validate(): this {
         if (!Number.isFinite(this.latitude) || !Number.isFinite(this.longitude) || !Number.isFinite(this.altitude)) {
-            throw new InvalidValueError(`GeographicalPosition has a non-finite coordinate (${this.latitude}, ${this.longitude}, ${this.altitude})`);
+            throw new InvalidValueError(
+                `GeographicalPosition has a non-finite coordinate (${this.latitude}, ${this.longitude}, ${this.altitude})`,
+            );
         }
         if (Math.abs(this.latitude) > 90) throw new InvalidValueError(`Latitude ${this.latitude} is outside [-90, 90]`);
         return this;
@@ -130,10 +132,14 @@ export class GeographicalPosition extends AbsolutePosition {
         const L = (other.longitude - this.longitude) * RAD;
         const U1 = Math.atan((1 - WGS84_F) * Math.tan(this.latitude * RAD));
         const U2 = Math.atan((1 - WGS84_F) * Math.tan(other.latitude * RAD));
-        const sinU1 = Math.sin(U1), cosU1 = Math.cos(U1), sinU2 = Math.sin(U2), cosU2 = Math.cos(U2);
+        const sinU1 = Math.sin(U1),
+            cosU1 = Math.cos(U1),
+            sinU2 = Math.sin(U2),
+            cosU2 = Math.cos(U2);
         let lambda = L;
         for (let iter = 0; iter < 200; iter++) {
-            const sinL = Math.sin(lambda), cosL = Math.cos(lambda);
+            const sinL = Math.sin(lambda),
+                cosL = Math.cos(lambda);
             const sinSigma = Math.sqrt((cosU2 * sinL) ** 2 + (cosU1 * sinU2 - sinU1 * cosU2 * cosL) ** 2);
             if (sinSigma === 0) return 0;
             const cosSigma = sinU1 * sinU2 + cosU1 * cosU2 * cosL;
@@ -149,7 +155,12 @@ export class GeographicalPosition extends AbsolutePosition {
                 const A = 1 + (u2 / 16384) * (4096 + u2 * (-768 + u2 * (320 - 175 * u2)));
                 const B = (u2 / 1024) * (256 + u2 * (-128 + u2 * (74 - 47 * u2)));
                 const dSigma =
-                    B * sinSigma * (cos2SigmaM + (B / 4) * (cosSigma * (-1 + 2 * cos2SigmaM ** 2) - (B / 6) * cos2SigmaM * (-3 + 4 * sinSigma ** 2) * (-3 + 4 * cos2SigmaM ** 2)));
+                    B *
+                    sinSigma *
+                    (cos2SigmaM +
+                        (B / 4) *
+                            (cosSigma * (-1 + 2 * cos2SigmaM ** 2) -
+                                (B / 6) * cos2SigmaM * (-3 + 4 * sinSigma ** 2) * (-3 + 4 * cos2SigmaM ** 2)));
                 return WGS84_B * A * (sigma - dSigma);
             }
         }
@@ -158,11 +169,12 @@ export class GeographicalPosition extends AbsolutePosition {
 
     /** Initial bearing to `other`, in `unit` (default degrees) clockwise from true north, in [0, 360). */
     public bearing(other: GeographicalPosition, unit: AngleUnit = AngleUnit.DEGREE): number {
-        const lat1 = this.latitude * RAD, lat2 = other.latitude * RAD;
+        const lat1 = this.latitude * RAD,
+            lat2 = other.latitude * RAD;
         const dLng = (other.longitude - this.longitude) * RAD;
         const y = Math.sin(dLng) * Math.cos(lat2);
         const x = Math.cos(lat1) * Math.sin(lat2) - Math.sin(lat1) * Math.cos(lat2) * Math.cos(dLng);
-        const deg = ((Math.atan2(y, x) / RAD) % 360 + 360) % 360;
+        const deg = (((Math.atan2(y, x) / RAD) % 360) + 360) % 360;
         return AngleUnit.DEGREE.convert(deg, unit);
     }
 
@@ -171,23 +183,33 @@ export class GeographicalPosition extends AbsolutePosition {
      * @param bearing clockwise from north, in `angleUnit` (default degrees)
      * @param distance in `lengthUnit` (default metres)
      */
-    public destination(bearing: number, distance: number, angleUnit: AngleUnit = AngleUnit.DEGREE, lengthUnit: LengthUnit = LengthUnit.METER): GeographicalPosition {
+    public destination(
+        bearing: number,
+        distance: number,
+        angleUnit: AngleUnit = AngleUnit.DEGREE,
+        lengthUnit: LengthUnit = LengthUnit.METER,
+    ): GeographicalPosition {
         const brng = angleUnit.convert(bearing, AngleUnit.RADIAN);
         const d = lengthUnit.convert(distance, LengthUnit.METER) / EARTH_MEAN_RADIUS;
-        const lat1 = this.latitude * RAD, lng1 = this.longitude * RAD;
+        const lat1 = this.latitude * RAD,
+            lng1 = this.longitude * RAD;
         const lat2 = Math.asin(Math.sin(lat1) * Math.cos(d) + Math.cos(lat1) * Math.sin(d) * Math.cos(brng));
         const lng2 = lng1 + Math.atan2(Math.sin(brng) * Math.sin(d) * Math.cos(lat1), Math.cos(d) - Math.sin(lat1) * Math.sin(lat2));
         const out = this.clone();
         out.latitude = lat2 / RAD;
-        out.longitude = ((((lng2 / RAD) + 540) % 360) - 180);
+        out.longitude = ((lng2 / RAD + 540) % 360) - 180;
         return out;
     }
 
     /** East-north-up coordinates (metres) of this position in the local tangent frame at `origin`. */
     public toENU(origin: GeographicalPosition): Vector3 {
         const d = this.toECEF().sub(origin.toECEF());
-        const lat = origin.latitude * RAD, lng = origin.longitude * RAD;
-        const sLat = Math.sin(lat), cLat = Math.cos(lat), sLng = Math.sin(lng), cLng = Math.cos(lng);
+        const lat = origin.latitude * RAD,
+            lng = origin.longitude * RAD;
+        const sLat = Math.sin(lat),
+            cLat = Math.cos(lat),
+            sLng = Math.sin(lng),
+            cLng = Math.cos(lng);
         return new Vector3(
             -sLng * d.x + cLng * d.y,
             -sLat * cLng * d.x - sLat * sLng * d.y + cLat * d.z,
@@ -197,8 +219,12 @@ export class GeographicalPosition extends AbsolutePosition {
 
     /** The geographical position of an east-north-up offset (metres) from `origin`. */
     public static fromENU(origin: GeographicalPosition, enu: { x: number; y: number; z: number }): GeographicalPosition {
-        const lat = origin.latitude * RAD, lng = origin.longitude * RAD;
-        const sLat = Math.sin(lat), cLat = Math.cos(lat), sLng = Math.sin(lng), cLng = Math.cos(lng);
+        const lat = origin.latitude * RAD,
+            lng = origin.longitude * RAD;
+        const sLat = Math.sin(lat),
+            cLat = Math.cos(lat),
+            sLng = Math.sin(lng),
+            cLng = Math.cos(lng);
         const o = origin.toECEF();
         const x = o.x - sLng * enu.x - sLat * cLng * enu.y + cLat * cLng * enu.z;
         const y = o.y + cLng * enu.x - sLat * sLng * enu.y + cLat * sLng * enu.z;

@@ -203,11 +203,15 @@ export class ReferenceSpace extends DataObject {
             if (options.inverse) {
                 v.applyMatrix4(space._inverse!);
                 rot.premultiply(q.clone().invert());
-                scale.x /= s.x || 1; scale.y /= s.y || 1; scale.z /= s.z || 1;
+                scale.x /= s.x || 1;
+                scale.y /= s.y || 1;
+                scale.z /= s.z || 1;
             } else {
                 v.applyMatrix4(space._matrix!);
                 rot.premultiply(q);
-                scale.x *= s.x || 1; scale.y *= s.y || 1; scale.z *= s.z || 1;
+                scale.x *= s.x || 1;
+                scale.y *= s.y || 1;
+                scale.z *= s.z || 1;
             }
         }
         out.fromVector(v);

@@ -15,7 +15,9 @@ export class Acceleration extends Vector3 {
     /** An acceleration from components in `unit` (default m/s^2). */
     public static fromArray(array: ArrayLike<number>, unit: AccelerationUnit = AccelerationUnit.METER_PER_SECOND_SQUARE): Acceleration {
         const a = new Acceleration(array[0] ?? 0, array[1] ?? 0, array[2] ?? 0);
-        return unit === AccelerationUnit.METER_PER_SECOND_SQUARE ? a : a.multiplyScalar(unit.convert(1, AccelerationUnit.METER_PER_SECOND_SQUARE));
+        return unit === AccelerationUnit.METER_PER_SECOND_SQUARE
+            ? a
+            : a.multiplyScalar(unit.convert(1, AccelerationUnit.METER_PER_SECOND_SQUARE));
     }
 }
 

@@ -14,7 +14,9 @@ export class AngularVelocity extends Vector3 {
     /** An angular velocity from components in `unit` (default rad/s). */
     public static fromArray(array: ArrayLike<number>, unit: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND): AngularVelocity {
         const v = new AngularVelocity(array[0] ?? 0, array[1] ?? 0, array[2] ?? 0);
-        return unit === AngularVelocityUnit.RADIAN_PER_SECOND ? v : v.multiplyScalar(unit.convert(1, AngularVelocityUnit.RADIAN_PER_SECOND));
+        return unit === AngularVelocityUnit.RADIAN_PER_SECOND
+            ? v
+            : v.multiplyScalar(unit.convert(1, AngularVelocityUnit.RADIAN_PER_SECOND));
     }
 
     /** The components in `unit`. */

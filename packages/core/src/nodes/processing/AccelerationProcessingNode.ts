@@ -39,7 +39,10 @@ export class AccelerationProcessingNode<In extends DataFrame = DataFrame> extend
         if (!position) return object;
         const a = this.options.accelerationOf ? this.options.accelerationOf(object, frame) : defaultAcceleration(object, frame);
         if (!a) return object;
-        const dt = Math.min(this.model!.timeService.unit.convert(frame.createdTimestamp - position.timestamp, TimeUnit.SECOND), this.options.maxTimeStep ?? 1);
+        const dt = Math.min(
+            this.model!.timeService.unit.convert(frame.createdTimestamp - position.timestamp, TimeUnit.SECOND),
+            this.options.maxTimeStep ?? 1,
+        );
         if (!(dt > 0)) return object;
         position.velocity.linear.addScaledVector(a, dt);
         return object;

@@ -48,7 +48,10 @@ export class CalibrationNode<S = any, C = any, In extends DataFrame = DataFrame>
         super(options);
         this.on('build', async () => {
             const service = this.model!.findService(CalibrationService);
-            if (!service) throw new ServiceNotFoundError('CalibrationNode needs a CalibrationService (ModelBuilder.addService(new CalibrationService()))');
+            if (!service)
+                throw new ServiceNotFoundError(
+                    'CalibrationNode needs a CalibrationService (ModelBuilder.addService(new CalibrationService()))',
+                );
             if ((options.mode ?? 'online') === 'online') {
                 this.calibration = await service.load<C>(options.key);
                 service.on('insert', (uid: string, data: any) => {

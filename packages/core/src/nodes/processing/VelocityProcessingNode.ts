@@ -46,7 +46,11 @@ export class VelocityProcessingNode<In extends DataFrame = DataFrame> extends Ob
         const time = this.model!.timeService;
         const dt = time.unit.convert(frame.createdTimestamp - position.timestamp, TimeUnit.SECOND);
         if (!(dt > 0)) return object;
-        const p = VelocityProcessingNode.extrapolate(position, Math.min(dt, this.options.maxTimeStep ?? Infinity), this.options.accuracyGrowth ?? 0.1);
+        const p = VelocityProcessingNode.extrapolate(
+            position,
+            Math.min(dt, this.options.maxTimeStep ?? Infinity),
+            this.options.accuracyGrowth ?? 0.1,
+        );
         p.timestamp = frame.createdTimestamp;
         object.position = p;
         return object;
@@ -75,7 +79,10 @@ export class VelocityProcessingNode<In extends DataFrame = DataFrame> extends Ob
         }
         if (accuracyGrowth > 0 && distance > 0) {
             const acc = p.accuracy;
-            p.accuracy = new Accuracy1D(acc.valueOf() + accuracyGrowth * LengthUnit.METER.convert(distance, acc.unit as LengthUnit), acc.unit);
+            p.accuracy = new Accuracy1D(
+                acc.valueOf() + accuracyGrowth * LengthUnit.METER.convert(distance, acc.unit as LengthUnit),
+                acc.unit,
+            );
         }
         return p;
     }

@@ -34,7 +34,11 @@ export class DebounceNode<In extends DataFrame = DataFrame> extends Node<In, In>
      * @param interval the interval (default 100)
      * @param unit its unit (default milliseconds)
      */
-    constructor(interval = 100, protected unit: TimeUnit = TimeUnit.MILLISECOND, options: DebounceOptions = {}) {
+    constructor(
+        interval = 100,
+        protected unit: TimeUnit = TimeUnit.MILLISECOND,
+        options: DebounceOptions = {},
+    ) {
         super({ breaksCycles: true, ...options });
         if (!(interval >= 0)) throw new RangeError(`Debounce interval must be >= 0 (got ${interval})`);
         this.interval = interval;

@@ -14,7 +14,11 @@ import { TimeUnit } from '../../units';
 export class DelayNode<In extends DataFrame = DataFrame> extends Node<In, In> {
     protected timers = new Set<unknown>();
 
-    constructor(protected duration: number, protected unit: TimeUnit = TimeUnit.MILLISECOND, options: NodeOptions = {}) {
+    constructor(
+        protected duration: number,
+        protected unit: TimeUnit = TimeUnit.MILLISECOND,
+        options: NodeOptions = {},
+    ) {
         super({ breaksCycles: true, ...options });
         if (!(duration >= 0)) throw new RangeError(`Delay must be >= 0 (got ${duration})`);
         this.on('destroy', () => {
@@ -24,10 +28,14 @@ export class DelayNode<In extends DataFrame = DataFrame> extends Node<In, In> {
     }
 
     protected handlePush(frame: In | In[], options: PushOptions): void {
-        const handle = this.model!.timeService.setTimeout(() => {
-            this.timers.delete(handle);
-            this.forward(frame, options);
-        }, this.duration, this.unit);
+        const handle = this.model!.timeService.setTimeout(
+            () => {
+                this.timers.delete(handle);
+                this.forward(frame, options);
+            },
+            this.duration,
+            this.unit,
+        );
         this.timers.add(handle);
     }
 }

@@ -33,10 +33,14 @@ export class FrameChunkNode<In extends DataFrame = DataFrame> extends Node<In, I
             if (this.buffer.length >= this.size) this.flush(options);
         }
         if (this.buffer.length > 0 && this.timeout !== undefined && this.timer === undefined && this.model) {
-            this.timer = this.model.timeService.setTimeout(() => {
-                this.timer = undefined;
-                this.flush(options);
-            }, this.timeout, this.timeoutUnit);
+            this.timer = this.model.timeService.setTimeout(
+                () => {
+                    this.timer = undefined;
+                    this.flush(options);
+                },
+                this.timeout,
+                this.timeoutUnit,
+            );
         }
     }
 

@@ -129,7 +129,12 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
             throw new InvalidValueError(`The merge key function threw: ${(e as Error).message}`, e);
         }
         const filter = this.options.objectFilter;
-        const keys = filter ? frame.getObjects().filter((o) => filter(o, frame)).map((o) => `o:${o.uid}`) : [`f:${frame.uid}`];
+        const keys = filter
+            ? frame
+                  .getObjects()
+                  .filter((o) => filter(o, frame))
+                  .map((o) => `o:${o.uid}`)
+            : [`f:${frame.uid}`];
         if (keys.length === 0) {
             this.forward(frame, options);
             return;
@@ -146,7 +151,11 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
                 this.flush(key);
             } else if (group.timer === undefined && this.model) {
                 const time = this.model.timeService;
-                group.timer = time.setTimeout(() => this.onTimeout(key), this.options.timeout ?? 100, this.options.timeoutUnit ?? TimeUnit.MILLISECOND);
+                group.timer = time.setTimeout(
+                    () => this.onTimeout(key),
+                    this.options.timeout ?? 100,
+                    this.options.timeoutUnit ?? TimeUnit.MILLISECOND,
+                );
             }
         }
     }

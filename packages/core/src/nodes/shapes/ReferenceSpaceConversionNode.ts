@@ -33,7 +33,8 @@ export class ReferenceSpaceConversionNode<In extends DataFrame = DataFrame> exte
         if (typeof space === 'string') {
             this.on('build', async () => {
                 const found = await this.model!.findDataService(ReferenceSpace)?.findByUID(space);
-                if (!(found instanceof ReferenceSpace)) throw new ServiceNotFoundError(`Reference space "${space}" is not stored in the model`);
+                if (!(found instanceof ReferenceSpace))
+                    throw new ServiceNotFoundError(`Reference space "${space}" is not stored in the model`);
                 this.space = found;
             });
         } else {

@@ -16,7 +16,11 @@ export class SampleNode<In extends DataFrame = DataFrame> extends Node<In, In> {
     protected latest?: { frame: In | In[]; options: PushOptions };
     protected stop?: () => void;
 
-    constructor(protected interval: number, protected unit: TimeUnit = TimeUnit.MILLISECOND, options: NodeOptions = {}) {
+    constructor(
+        protected interval: number,
+        protected unit: TimeUnit = TimeUnit.MILLISECOND,
+        options: NodeOptions = {},
+    ) {
         super({ breaksCycles: true, ...options });
         if (!(interval > 0)) throw new RangeError(`Sample interval must be > 0 (got ${interval})`);
         this.on('ready', () => {

@@ -25,7 +25,11 @@ export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In>
     protected next = -Infinity;
     protected timer?: unknown;
 
-    constructor(protected interval: number, protected unit: TimeUnit = TimeUnit.MILLISECOND, options: ThrottleOptions = {}) {
+    constructor(
+        protected interval: number,
+        protected unit: TimeUnit = TimeUnit.MILLISECOND,
+        options: ThrottleOptions = {},
+    ) {
         super({ breaksCycles: true, ...options });
         if (!(interval > 0)) throw new RangeError(`Throttle interval must be > 0 (got ${interval})`);
         this.on('destroy', () => this.timer !== undefined && this.model?.timeService.clearTimeout(this.timer));

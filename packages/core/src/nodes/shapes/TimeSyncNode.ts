@@ -59,10 +59,13 @@ export class TimeSyncNode<In extends DataFrame = DataFrame> extends Node<In, In>
         if (this.timer !== undefined) time.clearTimeout(this.timer);
         this.timer = undefined;
         if (this.held.length > 0) {
-            this.timer = time.setTimeout(() => {
-                this.timer = undefined;
-                this.release();
-            }, this.held[0].frame.createdTimestamp + window - now);
+            this.timer = time.setTimeout(
+                () => {
+                    this.timer = undefined;
+                    this.release();
+                },
+                this.held[0].frame.createdTimestamp + window - now,
+            );
         }
     }
 }

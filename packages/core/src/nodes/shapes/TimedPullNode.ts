@@ -27,7 +27,11 @@ export class TimedPullNode<In extends DataFrame = DataFrame> extends Node<In, In
     protected stop?: () => void;
     protected busy = false;
 
-    constructor(protected interval: number, protected unit: TimeUnit = TimeUnit.MILLISECOND, options: TimedPullOptions = {}) {
+    constructor(
+        protected interval: number,
+        protected unit: TimeUnit = TimeUnit.MILLISECOND,
+        options: TimedPullOptions = {},
+    ) {
         super(options);
         if (!(interval > 0)) throw new RangeError(`Pull interval must be > 0 (got ${interval})`);
         this.on('ready', () => {

@@ -12,7 +12,10 @@ import { LengthUnit } from '../../units';
  * ```
  */
 export class UnitConversionNode<In extends DataFrame = DataFrame> extends ObjectProcessingNode<In> {
-    constructor(protected unit: LengthUnit, options: ObjectProcessingNodeOptions = {}) {
+    constructor(
+        protected unit: LengthUnit,
+        options: ObjectProcessingNodeOptions = {},
+    ) {
         super(options);
     }
 

@@ -90,7 +90,8 @@ export class PositionKalmanFilterNode<In extends DataFrame = DataFrame> extends 
     public async process(frame: In, options?: PushOptions): Promise<In> {
         const out = await super.process(frame, options);
         if (this.options.predictionInterval !== undefined) {
-            for (const o of frame.getObjects()) if (o.position) this.lastFrames.set(o.uid, { frame, options, t: this.model!.timeService.now() });
+            for (const o of frame.getObjects())
+                if (o.position) this.lastFrames.set(o.uid, { frame, options, t: this.model!.timeService.now() });
         }
         return out;
     }
@@ -120,7 +121,8 @@ export class PositionKalmanFilterNode<In extends DataFrame = DataFrame> extends 
             if (d2 > (this.options.mahalanobisThreshold ?? 16.27)) {
                 this.rejected++;
                 s.rejections++;
-                if (s.rejections >= (this.options.maxRejections ?? 5)) s = init(n, z, sigma, this.options.initialVelocitySigma ?? 1, p.timestamp);
+                if (s.rejections >= (this.options.maxRejections ?? 5))
+                    s = init(n, z, sigma, this.options.initialVelocitySigma ?? 1, p.timestamp);
             } else {
                 s.rejections = 0;
                 update(s, y, Si);
@@ -191,7 +193,9 @@ function predict(s: KFState, dt: number, q: number): void {
     for (let i = 0; i < m; i++) for (let j = 0; j < m; j++) FP[i][j] = P[i][j] + (i < n ? dt * P[i + n][j] : 0);
     const out = zeros(m);
     for (let i = 0; i < m; i++) for (let j = 0; j < m; j++) out[i][j] = FP[i][j] + (j < n ? dt * FP[i][j + n] : 0);
-    const q11 = (q * dt ** 3) / 3, q12 = (q * dt ** 2) / 2, q22 = q * dt;
+    const q11 = (q * dt ** 3) / 3,
+        q12 = (q * dt ** 2) / 2,
+        q22 = q * dt;
     for (let i = 0; i < n; i++) {
         out[i][i] += q11;
         out[i][n + i] += q12;
@@ -211,11 +215,12 @@ function update(s: KFState, y: number[], Si: number[][]): void {
     // P = (I - K H) P
     const P = s.P;
     const out = zeros(m);
-    for (let i = 0; i < m; i++) for (let j = 0; j < m; j++) {
-        let kh = 0;
-        for (let k = 0; k < n; k++) kh += K[i][k] * P[k][j];
-        out[i][j] = P[i][j] - kh;
-    }
+    for (let i = 0; i < m; i++)
+        for (let j = 0; j < m; j++) {
+            let kh = 0;
+            for (let k = 0; k < n; k++) kh += K[i][k] * P[k][j];
+            out[i][j] = P[i][j] - kh;
+        }
     // keep it symmetric
     for (let i = 0; i < m; i++) for (let j = i + 1; j < m; j++) out[i][j] = out[j][i] = (out[i][j] + out[j][i]) / 2;
     s.P = out;

@@ -26,7 +26,8 @@ export class SMAFilterNode<In extends DataFrame = DataFrame> extends PropertyFil
     constructor(selector: PropertySelector, modifier: PropertyModifier, options: SMAFilterOptions = {}) {
         super(selector, modifier, options);
         this.taps = options.taps ?? 10;
-        if (!(Number.isInteger(this.taps) && this.taps >= 1)) throw new InvalidValueError(`SMA taps must be a positive integer (got ${options.taps})`);
+        if (!(Number.isInteger(this.taps) && this.taps >= 1))
+            throw new InvalidValueError(`SMA taps must be a positive integer (got ${options.taps})`);
     }
 
     protected initState(value: number): { state: number[]; value: number } {
