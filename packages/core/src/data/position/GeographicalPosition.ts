@@ -204,12 +204,7 @@ export class GeographicalPosition extends AbsolutePosition {
     /** East-north-up coordinates (metres) of this position in the local tangent frame at `origin`. */
     public toENU(origin: GeographicalPosition): Vector3 {
         const d = this.toECEF().sub(origin.toECEF());
-        const lat = origin.latitude * RAD,
-            lng = origin.longitude * RAD;
-        const sLat = Math.sin(lat),
-            cLat = Math.cos(lat),
-            sLng = Math.sin(lng),
-            cLng = Math.cos(lng);
+        const { sLat, cLat, sLng, cLng } = enuBasis(origin);
         return new Vector3(
             -sLng * d.x + cLng * d.y,
             -sLat * cLng * d.x - sLat * sLng * d.y + cLat * d.z,
@@ -219,12 +214,7 @@ export class GeographicalPosition extends AbsolutePosition {
 
     /** The geographical position of an east-north-up offset (metres) from `origin`. */
     public static fromENU(origin: GeographicalPosition, enu: { x: number; y: number; z: number }): GeographicalPosition {
-        const lat = origin.latitude * RAD,
-            lng = origin.longitude * RAD;
-        const sLat = Math.sin(lat),
-            cLat = Math.cos(lat),
-            sLng = Math.sin(lng),
-            cLng = Math.cos(lng);
+        const { sLat, cLat, sLng, cLng } = enuBasis(origin);
         const o = origin.toECEF();
         const x = o.x - sLng * enu.x - sLat * cLng * enu.y + cLat * cLng * enu.z;
         const y = o.y + cLng * enu.x - sLat * sLng * enu.y + cLat * sLng * enu.z;
@@ -244,4 +234,11 @@ export class GeographicalPosition extends AbsolutePosition {
 function toGeo(p: AbsolutePosition): GeographicalPosition {
     if (p instanceof GeographicalPosition) return p;
     return new GeographicalPosition().fromECEF(p.toVector3(LengthUnit.METER));
+}
+
+/** Sines and cosines of the origin's latitude and longitude: the axes of its east-north-up frame. */
+function enuBasis(origin: GeographicalPosition): { sLat: number; cLat: number; sLng: number; cLng: number } {
+    const lat = origin.latitude * RAD;
+    const lng = origin.longitude * RAD;
+    return { sLat: Math.sin(lat), cLat: Math.cos(lat), sLng: Math.sin(lng), cLng: Math.cos(lng) };
 }
