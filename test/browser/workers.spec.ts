@@ -105,6 +105,44 @@ describe('WorkerNode on Web Workers in headless Chromium', function () {
         console.log(`      pool of 2 Web Workers ready in ${out.startupMs.toFixed(0)} ms`);
     });
 
+    it("the workers use the page's data services through proxies: an object stored in a Web Worker is found in the page", async function () {
+        const out = await page.evaluate(async () => {
+            const O = (window as any).OpenHPS;
+            const model = await O.ModelBuilder.create()
+                .from()
+                .via(
+                    new O.WorkerNode(
+                        (builder: any) => {
+                            const { CallbackNode, DataObject } = require('@openhps/core');
+                            builder.via(
+                                new CallbackNode(async function (this: any, frame: any) {
+                                    const service = this.model.findDataService(DataObject);
+                                    const seen = await service.findByUID('seen-by-page');
+                                    const made = new DataObject(
+                                        `made-in-${(self as any).name.replace(/^.*#/, 'worker-')}`,
+                                        `saw ${seen?.displayName}`,
+                                    );
+                                    await service.insert(made.uid, made);
+                                    return frame;
+                                }),
+                            );
+                        },
+                        { poolSize: 1 },
+                    ),
+                )
+                .to()
+                .build();
+            const service = model.findDataService(O.DataObject);
+            await service.insert('seen-by-page', new O.DataObject('seen-by-page', 'stored by the page'));
+            await model.push(new O.DataFrame(new O.DataObject('phone')));
+            await model.whenIdle();
+            const made = await service.findByUID('made-in-worker-0');
+            await model.destroy();
+            return { made: made && { uid: made.uid, name: made.displayName, isDataObject: made instanceof O.DataObject } };
+        });
+        expect(out.made).to.deep.equal({ uid: 'made-in-worker-0', name: 'saw stored by the page', isDataObject: true });
+    });
+
     it('a worker that dies of an uncaught error is reported and replaced; the pool keeps going', async function () {
         const out = await page.evaluate(async () => {
             const O = (window as any).OpenHPS;
