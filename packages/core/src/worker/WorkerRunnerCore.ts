@@ -23,7 +23,7 @@ import { TrajectoryService } from '../services/TrajectoryService';
 import { TimeService } from '../services/TimeService';
 import { Unit, TimeUnit } from '../units';
 import { EventEmitter } from '../utils/EventEmitter';
-import { nextMacrotask } from '../utils/macrotask';
+import { onNextMacrotask } from '../utils/macrotask';
 import { InvalidFrameError, InvalidValueError } from '../utils/errors';
 import { WorkerInletNode } from './WorkerInletNode';
 import { WorkerOutletNode } from './WorkerOutletNode';
@@ -53,10 +53,6 @@ export interface RunnerEnvironment {
     /** Load a graph file (Node.js only). */
     loadFile?: (file: string) => unknown;
 }
-
-/** The next turn of the event loop: `setImmediate` where there is one, else the next macrotask. */
-const immediate: (fn: () => void) => void =
-    typeof setImmediate === 'function' ? (fn) => setImmediate(fn) : (fn) => void nextMacrotask().then(fn);
 
 /** Start the runner on a port (a worker thread's parentPort, a Web Worker's scope). @internal */
 export function runWorkerWith(port: MessagePort, init: WorkerInit, env: RunnerEnvironment): void {
@@ -230,7 +226,7 @@ class WorkerRunner {
                 performance.now() - start >= this.init.batchTime
             ) {
                 this.pumpScheduled = true;
-                immediate(this.pump);
+                onNextMacrotask(this.pump);
                 return;
             }
         }
@@ -338,7 +334,7 @@ class WorkerRunner {
     private scheduleTurn(): void {
         if (this.turnScheduled) return;
         this.turnScheduled = true;
-        immediate(this.turn);
+        onNextMacrotask(this.turn);
     }
 
     private turn = (): void => {
