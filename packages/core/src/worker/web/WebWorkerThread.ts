@@ -30,6 +30,8 @@ export class WebWorkerThread extends EventEmitter implements ThreadLike {
     public readonly threadId = nextThreadId++;
     private worker: Worker;
     private exited = false;
+    /** The Blob URL of the worker's script, until the worker has loaded it. */
+    private url?: string;
 
     /**
      * @param init the worker's init data
@@ -41,14 +43,15 @@ export class WebWorkerThread extends EventEmitter implements ThreadLike {
             `'use strict';\n` +
             `importScripts(${scripts.map((s) => JSON.stringify(s)).join(', ')});\n` +
             `self.OpenHPS.__runWebWorker(self);\n`;
-        const url = URL.createObjectURL(new Blob([source], { type: 'text/javascript' }));
+        this.url = URL.createObjectURL(new Blob([source], { type: 'text/javascript' }));
         try {
-            this.worker = new Worker(url, { name: `${init.name}#${init.index}` });
-        } finally {
-            // the worker has fetched its script once it runs; the URL can go at once
-            setTimeout(() => URL.revokeObjectURL(url), 60_000);
+            this.worker = new Worker(this.url, { name: `${init.name}#${init.index}` });
+        } catch (e) {
+            this.revoke();
+            throw e;
         }
         this.worker.onmessage = (e: MessageEvent) => {
+            this.revoke(); // the worker runs: its script was fetched
             const data = e.data as WebWorkerFatal | unknown;
             if (data && typeof data === 'object' && (data as WebWorkerFatal).__openhps === 'fatal') {
                 const f = (data as WebWorkerFatal).error;
@@ -87,9 +90,15 @@ export class WebWorkerThread extends EventEmitter implements ThreadLike {
         this.exit(1);
     }
 
+    private revoke(): void {
+        if (this.url) URL.revokeObjectURL(this.url);
+        this.url = undefined;
+    }
+
     private exit(code: number): void {
         if (this.exited) return;
         this.exited = true;
+        this.revoke();
         this.worker.terminate();
         // after the current task, as Node emits 'exit' asynchronously
         setTimeout(() => this.emit('exit', code), 0);
