@@ -11,7 +11,7 @@ if (!fs.existsSync(demo)) {
 }
 const child = spawn(
     process.execPath,
-    ['--conditions=openhps-src', '-r', 'ts-node/register/transpile-only', demo, ...process.argv.slice(2)],
+    ['--conditions=openhps-src', '-r', path.join(__dirname, 'ts-node-swc.js'), demo, ...process.argv.slice(2)],
     { stdio: 'inherit', cwd: process.cwd() },
 );
 // Ctrl-C and kill reach the demo (a terminal signals both processes; the demo takes the first one)

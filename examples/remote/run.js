@@ -5,7 +5,7 @@
 const path = require('path');
 const { spawn } = require('child_process');
 const root = path.resolve(__dirname, '../..');
-const args = (f) => ['--conditions=openhps-src', '-r', 'ts-node/register/transpile-only', path.join(__dirname, 'src', f)];
+const args = (f) => ['--conditions=openhps-src', '-r', path.join(__dirname, '..', 'ts-node-swc.js'), path.join(__dirname, 'src', f)];
 const env = { ...process.env, TS_NODE_PROJECT: path.join(root, 'tsconfig.json') };
 const computing = spawn(process.execPath, args('computing.ts'), { cwd: root, env, stdio: ['ignore', 'pipe', 'inherit'] });
 computing.stdout.setEncoding('utf8');
