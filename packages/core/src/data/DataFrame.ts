@@ -37,9 +37,21 @@ export class DataFrame {
         if (source) this.source = source;
     }
 
-    /** The object that obtained the data (one of {@link getObjects}). */
-    public get source(): DataObject | undefined {
-        return this._sourceUID === undefined ? undefined : this._objects.get(this._sourceUID);
+    /**
+     * The object that obtained the data (one of {@link getObjects}).
+     *
+     * Typed as always present, since a frame is almost always made from its source
+     * (`new DataFrame(phone)`) and upstream OpenHPS 1.x types it the same way; it is `undefined`
+     * for a frame made without one (`new DataFrame()`) or after `removeObject(source)`. Code that
+     * handles such frames checks `hasSource()` (or `frame.source?.`).
+     */
+    public get source(): DataObject {
+        return (this._sourceUID === undefined ? undefined : this._objects.get(this._sourceUID)) as DataObject;
+    }
+
+    /** Whether the frame has a source object (see {@link source}). */
+    public hasSource(): boolean {
+        return this._sourceUID !== undefined && this._objects.has(this._sourceUID);
     }
 
     public set source(object: DataObject | undefined) {

@@ -8,7 +8,7 @@ import { DataService } from '../services/DataService';
 import { TimeService } from '../services/TimeService';
 import { DataSerializer } from '../serialization/DataSerializer';
 import { SourceNode } from '../nodes/SourceNode';
-import { InvalidFrameError } from '../utils/errors';
+import { InvalidFrameError, ServiceNotFoundError } from '../utils/errors';
 import { nextMacrotask } from '../utils/macrotask';
 
 /** Log levels of a model's logger. */
@@ -161,6 +161,25 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         }
         this._serviceCache.set(ctor, found ?? null);
         return found as S | undefined;
+    }
+
+    /**
+     * The data service that stores a kind of object, as {@link findDataService}, for code that
+     * needs it: it throws instead of returning undefined.
+     * @throws ServiceNotFoundError naming the type when no data service stores it
+     *
+     * @example
+     * ```ts
+     * const phone = await model.getDataService(DataObject).findByUID('phone');
+     * ```
+     */
+    public getDataService<T extends object>(type: abstract new (...args: any[]) => T): DataService<string, T>;
+    public getDataService<S extends DataService<any, any> = DataService<any, any>>(type: Function | object | string): S;
+    public getDataService<S extends DataService<any, any> = DataService<any, any>>(type: Function | object | string): S {
+        const service = this.findDataService<S>(type);
+        if (service) return service;
+        const name = typeof type === 'string' ? type : typeof type === 'function' ? type.name : (type as object).constructor?.name;
+        throw new ServiceNotFoundError(`No data service stores ${name} (add one with ModelBuilder.addService)`);
     }
 
     /**
