@@ -69,7 +69,7 @@ class RemoteBinding {
  * uid (or `remoteUID`) on a shared transport:
  * - a push to it is sent over the link and resolves only when the remote end acknowledges that
  *   its node handled the frame (the nodes after it there accepted it); an error there rejects
- *   the local push with a {@link RemoteError};
+ *   the local push with a `NodeError` (of this node) whose `cause` is a {@link RemoteError};
  * - a pull is forwarded to the remote end (and to this node's own inlets);
  * - frames pushed by the remote end come out of this node's outlets (the acknowledgement waits
  *   for them);
