@@ -168,14 +168,19 @@ const CORE_ID = '@openhps/core';
 function addOn(label) {
     let inCore;
     let coreNames;
-    const srcKey = (file) => file.replace(/\\/g, '/').replace(/^.*?\bsrc\//, 'src/');
+    // a module's key is its path relative to this package (`src/graph/Node.ts`), whatever the
+    // checkout's path is (it may contain a `src/` of its own, as in ~/src/openhps)
+    const srcKey = (file) => relative(here, file).split(sep).join('/');
     const candidates = (file) => [file, `${file}.ts`, join(file, 'index.ts')].map(srcKey);
     return {
         name: `openhps-add-on`,
         buildStart() {
             const map = JSON.parse(readFileSync(join(here, 'dist', 'web', 'openhps-core.js.map'), 'utf8'));
-            // source paths are relative to where TypeScript's output was (not dist/web): key them by their path in src/
-            inCore = new Set(map.sources.filter((s) => !s.includes('node_modules')).map(srcKey));
+            // source paths are relative to where TypeScript's output was (`../../../src/graph/Node.ts`,
+            // not relative to dist/web): their path in the package is what follows the leading `../`s
+            inCore = new Set(
+                map.sources.filter((s) => !s.includes('node_modules')).map((s) => s.replace(/\\/g, '/').replace(/^(\.\.\/)+/, '')),
+            );
             coreNames = new Set(Object.keys(require('./dist/cjs/web/core.js')));
         },
         resolveId(source, importer) {

@@ -99,6 +99,13 @@ describe('docs: every example in README.md and docs/*.md is a complete program, 
     it('compiles every example with tsc under docs/examples/tsconfig.json (strict, the recommended settings)', () => {
         const config = JSON.parse(fs.readFileSync(path.join(EXAMPLES, 'tsconfig.json'), 'utf8'));
         expect(config.compilerOptions).to.include({ strict: true, experimentalDecorators: true, emitDecoratorMetadata: true });
+        // the project template's tsconfig (docs/getting-started.md) with only what points at this checkout added
+        const template = JSON.parse(fs.readFileSync(path.join(EXAMPLES, 'project', 'tsconfig.json'), 'utf8')).compilerOptions;
+        const omit = (o: Record<string, unknown>, keys: string[]) =>
+            Object.fromEntries(Object.entries(o).filter(([k]) => !keys.includes(k)));
+        const examplesOptions = omit(config.compilerOptions, ['noEmit', 'baseUrl', 'paths']);
+        const templateOptions = omit(template, ['rootDir', 'outDir']);
+        expect(examplesOptions).to.deep.equal(templateOptions);
         let output = '';
         try {
             execFileSync(
