@@ -2,45 +2,10 @@ import { expect } from 'chai';
 import { execFile, execFileSync } from 'child_process';
 import * as fs from 'fs';
 import * as path from 'path';
+import { guides, includedExamples, looseTypeScriptBlocks } from './markdown';
 
 const ROOT = path.resolve(__dirname, '..', '..');
 const EXAMPLES = path.join(ROOT, 'docs', 'examples');
-/** docs/fusion.md is written elsewhere and not (yet) held to this rule. */
-const SKIPPED = new Set(['fusion.md']);
-
-/** An example included in a guide: `<!-- example: FILE -->`, a fenced block, optionally `<!-- output -->` and a `text` block. */
-interface Included {
-    doc: string;
-    file: string;
-    code: string;
-    output?: string;
-}
-
-/** The guides that must follow the rule: README.md and docs/*.md. */
-export function guides(): string[] {
-    const docs = fs
-        .readdirSync(path.join(ROOT, 'docs'))
-        .filter((f) => f.endsWith('.md') && !SKIPPED.has(f))
-        .map((f) => path.join('docs', f));
-    return ['README.md', ...docs];
-}
-
-/** Every included example of a markdown text. */
-export function includedExamples(doc: string, text: string): Included[] {
-    const out: Included[] = [];
-    const re = /<!-- example: (\S+) -->\n```\w*\n([\s\S]*?)```\n(?:<!-- output -->\n```text\n([\s\S]*?)```\n)?/g;
-    for (const m of text.matchAll(re)) out.push({ doc, file: m[1], code: m[2], output: m[3] });
-    return out;
-}
-
-/** The TypeScript blocks of a markdown text that are not included from a file. */
-export function looseTypeScriptBlocks(text: string): string[] {
-    const loose: string[] = [];
-    const re = /(<!-- example: \S+ -->\n)?```(ts|typescript)\n([\s\S]*?)```/g;
-    for (const m of text.matchAll(re)) if (!m[1]) loose.push(m[3].split('\n')[0]);
-    return loose;
-}
-
 function run(file: string): Promise<{ code: number | null; stdout: string; stderr: string; timedOut: boolean }> {
     return new Promise((resolve) => {
         const child = execFile(
