@@ -9,6 +9,9 @@ import type { Model } from '../model/Model';
 
 const noop = () => undefined;
 
+/** Errors already emitted upstream, so an error that rejects several nested pushes is reported once. */
+const reported = new WeakSet<object>();
+
 interface Queued {
     frame: DataFrame | DataFrame[];
     options: PushOptions;
@@ -111,8 +114,23 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      */
     public push(frame: In | In[], options: PushOptions = {}): Promise<void> {
         const p = this._push(frame, options);
-        p.catch(noop); // a push that nobody awaits must not become an unhandled rejection
+        // the failure is reported as an `error` event (once, however many pushes it rejects), so a
+        // push that nobody awaits neither loses it nor becomes an unhandled rejection
+        p.catch((e) => this.reportFailure(e, options.lastNode));
         return p;
+    }
+
+    /**
+     * Report an error that rejected a push or pull of this node: the node that pushed the frame
+     * (when it is one of this node's inputs) hears of it through `onDownstreamError`, otherwise
+     * the error is emitted upstream from this node. An error already reported is not reported again.
+     */
+    private reportFailure(error: unknown, pushedBy: string | undefined): void {
+        if (isReported(error)) return;
+        if (this.model?.isDestroyed) return; // a model that is gone has nobody to tell
+        const pusher = pushedBy === undefined ? undefined : this.inlets.find((e) => e.inputNode.uid === pushedBy)?.inputNode;
+        if (pusher) pusher.onDownstreamError(error);
+        else this.emitUpstream('error', error);
     }
 
     private _push(frame: In | In[], options: PushOptions): Promise<void> {
@@ -198,15 +216,14 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
 
     /**
      * Pass a frame on to every outlet, without waiting for them. A rejected outlet push is
-     * reported as an `error` event upstream.
+     * reported as an `error` event upstream (the failing node calls this node's
+     * {@link onDownstreamError}).
      */
     protected forward(frame: Out | Out[], options: PushOptions = {}): void {
         const outlets = this.outlets;
         if (outlets.length === 0) return;
         const opts: PushOptions = { ...options, sourceNode: this.uid, lastNode: this.uid };
-        for (let i = 0; i < outlets.length; i++) {
-            outlets[i].push(frame, opts).catch((e) => this.onDownstreamError(e));
-        }
+        for (let i = 0; i < outlets.length; i++) outlets[i].push(frame, opts);
     }
 
     /**
@@ -218,7 +235,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         return Promise.all(this.outlets.map((o) => o.push(frame, opts))).then(noop);
     }
 
-    /** Called when a push into one of this node's outlets failed. Default: emit it upstream. */
+    /**
+     * Called (once per error) when a push from this node into one of its outlets failed, awaited
+     * or not. Default: emit it upstream from this node, so it reaches the model's `error` event.
+     */
     protected onDownstreamError(error: unknown): void {
         this.emitUpstream('error', error);
     }
@@ -230,6 +250,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      * event, or its logger when nobody listens.
      */
     public emitUpstream(event: 'error' | 'completed' | string, payload: unknown): void {
+        if (event === 'error') {
+            if (isReported(payload)) return; // an error is reported once, whichever pushes it rejected
+            markReported(payload);
+        }
         const seen = new Set<Node<any, any>>();
         const stack: Node<any, any>[] = [this];
         while (stack.length > 0) {
@@ -258,7 +282,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      */
     public pull(options: PullOptions = {}): Promise<void> {
         const p = this._pull(options);
-        p.catch(noop);
+        p.catch((e) => this.reportFailure(e, undefined)); // reported once, also when nobody awaits the pull
         return p;
     }
 
@@ -270,9 +294,28 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (model) model._pending++;
         try {
             await this.handlePull({ ...options, _visited: visited });
+        } catch (e) {
+            throw this.wrapPullError(e);
         } finally {
             if (model) model._pending--;
         }
+    }
+
+    /** Wrap an error thrown while answering a pull into a NodeError naming this node. */
+    private wrapPullError(e: unknown): unknown {
+        if (e instanceof NodeError || e instanceof OpenHPSError) return e;
+        const message = e instanceof Error ? e.message : String(e);
+        const err = new NodeError(`Node "${this.name}" failed to answer a pull: ${message}`, this.uid, undefined, e);
+        if (e instanceof Error) err.stack = `${err.stack}\nCaused by: ${e.stack}`;
+        return err;
+    }
+
+    /**
+     * Whether a model pull should reach this node directly: true for nodes that answer a pull
+     * with data of their own (sources, buffers, WorkerNodes whose graphs have sources).
+     */
+    public get answersPull(): boolean {
+        return false;
     }
 
     /** Handle a pull. The default forwards it to every inlet. */
@@ -293,6 +336,23 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         for (const q of this._queue.splice(0)) q.resolve();
         await this.emitAsync('destroy');
     }
+}
+
+/** Whether an error, or an error it wraps (its `cause` chain), was already emitted upstream. */
+function isReported(error: unknown): boolean {
+    for (let e = error, depth = 0; isObject(e) && depth < 16; e = (e as { cause?: unknown }).cause, depth++) {
+        if (reported.has(e)) return true;
+    }
+    return false;
+}
+
+/** Remember an error and the errors it wraps as emitted, so a wrapper of it is not reported again. */
+function markReported(error: unknown): void {
+    for (let e = error, depth = 0; isObject(e) && depth < 16; e = (e as { cause?: unknown }).cause, depth++) reported.add(e);
+}
+
+function isObject(v: unknown): v is object {
+    return v !== null && (typeof v === 'object' || typeof v === 'function');
 }
 
 function describe(v: unknown): string {

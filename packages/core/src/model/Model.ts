@@ -7,7 +7,7 @@ import { Service } from '../services/Service';
 import { DataService } from '../services/DataService';
 import { TimeService } from '../services/TimeService';
 import { DataSerializer } from '../serialization/DataSerializer';
-import { SourceNode } from '../nodes/SourceNode';
+import { MemoryBufferNode } from '../nodes/shapes/MemoryBufferNode';
 import { InvalidFrameError } from '../utils/errors';
 import { nextMacrotask } from '../utils/macrotask';
 
@@ -181,10 +181,19 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         await this._inlet.push(frame, options);
     }
 
-    /** Pull every source of the model. */
+    /**
+     * Pull every node that can answer a pull ({@link Node.answersPull}): sources, WorkerNodes
+     * whose graphs have sources, then buffers (so a frame a source just pushed into a buffer can
+     * be handed out by the same pull). Each node is pulled at most once per model pull, also when
+     * a pull forwarded upstream reaches it again.
+     */
     protected async handlePull(options: PullOptions): Promise<void> {
-        const sources = this._nodes.filter((n) => n instanceof SourceNode);
-        await Promise.all(sources.map((s) => s.pull({ ...options, _visited: undefined })));
+        const visited = new Set<string>();
+        const answering = this._nodes.filter((n) => n.answersPull);
+        const first = answering.filter((n) => !(n instanceof MemoryBufferNode));
+        const buffers = answering.filter((n) => n instanceof MemoryBufferNode);
+        await Promise.all(first.map((n) => n.pull({ ...options, _visited: visited })));
+        await Promise.all(buffers.map((n) => n.pull({ ...options, _visited: visited })));
     }
 
     /** @internal a frame that left through the outlet goes on to the nodes after the model */

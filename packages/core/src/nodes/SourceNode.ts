@@ -47,6 +47,11 @@ export abstract class SourceNode<Out extends DataFrame = DataFrame> extends Node
         this._source = object;
     }
 
+    /** A source answers pulls: `model.pull()` reaches it. */
+    public get answersPull(): boolean {
+        return true;
+    }
+
     /**
      * Produce a frame for a pull; resolve `undefined` when there is no data (nothing is pushed).
      */

@@ -86,6 +86,11 @@ export abstract class WorkerNodeBase<In extends DataFrame = DataFrame, Out exten
         return this.pool!.push(frame, wireOptions(options));
     }
 
+    /** A WorkerNode whose workers' graphs have sources answers pulls: `model.pull()` reaches it. */
+    public get answersPull(): boolean {
+        return this.pool?.hasSources ?? false;
+    }
+
     /** Pull the nodes before this one and, when the workers' graphs have sources, the least busy worker. */
     protected handlePull(options: PullOptions): Promise<void> {
         const tasks: Promise<void>[] = [];

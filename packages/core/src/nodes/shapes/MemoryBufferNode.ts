@@ -30,6 +30,11 @@ export class MemoryBufferNode<In extends DataFrame = DataFrame> extends Node<In,
         return this.frames.length;
     }
 
+    /** A buffer answers pulls with its oldest frame: `model.pull()` reaches it. */
+    public get answersPull(): boolean {
+        return true;
+    }
+
     protected handlePush(frame: In | In[]): void {
         for (const f of Array.isArray(frame) ? frame : [frame]) {
             this.frames.push(f);
