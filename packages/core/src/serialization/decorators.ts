@@ -44,9 +44,27 @@ function design(target: any, prop: string | symbol): any {
 
 /**
  * Mark a property (or accessor) as serialisable. Its type comes from the decorator metadata
- * TypeScript emits; pass `{ type }` where that is not available (tsx/esbuild, thunks for later classes).
+ * TypeScript emits; give it where that is not available (tsx/esbuild, thunks for later classes),
+ * either as the first argument, as upstream's API has it, or as `{ type }`.
+ * Two members of a class (inherited ones included) with the same JSON key are an error when
+ * the second is decorated.
+ *
+ * @example
+ * ```ts
+ * class Reading {
+ *   @SerializableMember(String) first: string;                 // a type
+ *   @SerializableMember({ name: 'b' }) second: string;         // options: JSON key "b"
+ *   @SerializableMember(Number, { name: 'v' }) value: number;  // a type and options
+ * }
+ * ```
+ * @throws SerializationError when the member's JSON key is already used by another member
  */
-export function SerializableMember(options: SerializableMemberOptions = {}): PropertyDecorator {
+export function SerializableMember(
+    typeOrOptions: TypeReference | SerializableMemberOptions = {},
+    moreOptions: Omit<SerializableMemberOptions, 'type'> = {},
+): PropertyDecorator {
+    const options: SerializableMemberOptions =
+        typeof typeOrOptions === 'function' ? { ...moreOptions, type: typeOrOptions } : { ...moreOptions, ...(typeOrOptions ?? {}) };
     return (target: any, prop: string | symbol) => {
         const name = String(prop);
         const type = options.type ?? design(target, prop);

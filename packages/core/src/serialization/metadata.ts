@@ -1,3 +1,5 @@
+import { SerializationError } from './SerializationError';
+
 /** A class constructor. */
 export type Constructor<T = any> = new (...args: any[]) => T;
 
@@ -60,6 +62,16 @@ export function addMember(ctor: Function, member: MemberMetadata): void {
     const reg = registry();
     const meta = reg.byCtor.get(ctor);
     const list = meta ? meta.own : (reg.pending.get(ctor) ?? []);
+    for (let proto = ctor; proto && proto !== Object && proto !== Function.prototype; proto = Object.getPrototypeOf(proto)) {
+        const own = reg.byCtor.get(proto)?.own ?? reg.pending.get(proto) ?? [];
+        const clash = own.find((m) => m.key === member.key && m.prop !== member.prop);
+        if (clash) {
+            throw new SerializationError(
+                `${ctor.name}.${member.prop} and ${proto.name}.${clash.prop} are both serialised under the JSON key "${member.key}": ` +
+                    'give one of them another name ({ name: "..." })',
+            );
+        }
+    }
     const existing = list.findIndex((m) => m.prop === member.prop);
     if (existing >= 0) list[existing] = member;
     else list.push(member);
