@@ -233,13 +233,15 @@ function typeLabel(v: any): string {
 }
 
 function deserializeValue(json: any, declared: Function | undefined, path: string, top = false): any {
-    if (json === null) return null;
     if (json === undefined) return undefined;
-    const t = typeof json;
     if (declared === Number) {
-        if (t !== 'number') throw new DeserializationError(`Expected a number, got ${typeLabel(json)}`, path);
+        // null and non-finite numbers (1e400 parses to Infinity) would bypass the setters' own validation
+        if (typeof json !== 'number') throw new DeserializationError(`Expected a number, got ${typeLabel(json)}`, path);
+        if (!Number.isFinite(json)) throw new DeserializationError(`Expected a finite number, got ${json}`, path);
         return json;
     }
+    if (json === null) return null;
+    const t = typeof json;
     if (declared === String) {
         if (t !== 'string') throw new DeserializationError(`Expected a string, got ${typeLabel(json)}`, path);
         return json;
@@ -315,7 +317,10 @@ function bytesTo(ctor: any, bytes: Uint8Array, path: string): any {
 }
 
 function deserializeMember(v: any, m: MemberMetadata, path: string): any {
-    if (v === null) return null;
+    if (v === null) {
+        if (m.kind === 'value' && resolve(m.type) === Number) throw new DeserializationError('Expected a number, got null', path);
+        return null;
+    }
     switch (m.kind) {
         case 'array': {
             if (!Array.isArray(v)) throw new DeserializationError(`Expected an array, got ${typeLabel(v)}`, path);

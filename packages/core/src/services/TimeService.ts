@@ -46,8 +46,27 @@ export class TimeService extends Service {
     /** The unit of every timestamp this service returns. */
     public readonly unit: TimeUnit;
 
-    constructor(options: TimeServiceOptions = {}) {
+    /**
+     * @param optionsOrClock the options, or a clock function as upstream's `new TimeService(fn, unit)` takes it
+     * @param unit the clock's unit when a clock function is given (default milliseconds)
+     * @throws InvalidValueError for a clock, unit or scheduler of the wrong kind
+     *
+     * @example
+     * ```ts
+     * new TimeService(() => performance.now() * 1000, TimeUnit.MICROSECOND);
+     * new TimeService({ clock: () => Date.now() });
+     * ```
+     */
+    constructor(optionsOrClock: TimeServiceOptions | Clock = {}, unit?: TimeUnit) {
         super();
+        const options: TimeServiceOptions =
+            typeof optionsOrClock === 'function'
+                ? { clock: optionsOrClock, unit }
+                : { ...(optionsOrClock ?? {}), ...(unit ? { unit } : {}) };
+        if (options.clock !== undefined && typeof options.clock !== 'function')
+            throw new InvalidValueError(`TimeService: the clock must be a function returning a number (got ${typeof options.clock})`);
+        if (options.unit !== undefined && !(options.unit instanceof TimeUnit))
+            throw new InvalidValueError('TimeService: the unit must be a TimeUnit');
         this.unit = options.unit ?? TimeUnit.MILLISECOND;
         this.clock = options.clock ?? (() => Date.now());
         if (options.scheduler) {

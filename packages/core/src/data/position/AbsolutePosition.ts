@@ -4,6 +4,8 @@ import { SerializableMember, SerializableObject } from '../../serialization/deco
 import { TimeService } from '../../services/TimeService';
 import { Orientation } from '../values/Orientation';
 import { Velocity } from '../values/Velocity';
+import { LinearVelocity } from '../values/LinearVelocity';
+import { AngularVelocity } from '../values/AngularVelocity';
 import { Accuracy } from '../values/Accuracy';
 import { Accuracy1D } from '../values/Accuracy1D';
 import { InvalidValueError } from '../../utils/errors';
@@ -31,6 +33,37 @@ export abstract class AbsolutePosition {
     /** Linear and angular velocity at this position. */
     @SerializableMember({ type: Velocity })
     public velocity: Velocity = new Velocity();
+
+    /**
+     * The linear velocity (`velocity.linear`), as upstream OpenHPS 1.x spells it. Setting it
+     * replaces `velocity.linear`, so it is serialised and transformed with the position.
+     *
+     * @example
+     * ```ts
+     * position.linearVelocity = new LinearVelocity(0.5, 0, 0); // same as position.velocity.linear = ...
+     * ```
+     * @throws InvalidValueError when set to anything but a LinearVelocity
+     */
+    public get linearVelocity(): LinearVelocity {
+        return this.velocity.linear;
+    }
+
+    public set linearVelocity(value: LinearVelocity) {
+        if (!(value instanceof LinearVelocity))
+            throw new InvalidValueError(`linearVelocity must be a LinearVelocity (got ${describeValue(value)})`);
+        this.velocity.linear = value;
+    }
+
+    /** The angular velocity (`velocity.angular`), as upstream OpenHPS 1.x spells it. @throws InvalidValueError for anything but an AngularVelocity */
+    public get angularVelocity(): AngularVelocity {
+        return this.velocity.angular;
+    }
+
+    public set angularVelocity(value: AngularVelocity) {
+        if (!(value instanceof AngularVelocity))
+            throw new InvalidValueError(`angularVelocity must be an AngularVelocity (got ${describeValue(value)})`);
+        this.velocity.angular = value;
+    }
 
     /** Orientation at this position, relative to the space's X axis. */
     @SerializableMember({ type: Orientation })
@@ -125,4 +158,9 @@ export abstract class AbsolutePosition {
         copy.fromVector(this.toVector3());
         return copy;
     }
+}
+
+function describeValue(v: unknown): string {
+    if (v === null || v === undefined) return String(v);
+    return typeof v === 'object' ? `a ${(v as object).constructor?.name ?? 'object'}` : `${typeof v} ${String(v)}`;
 }

@@ -1,7 +1,7 @@
 import { LengthUnit } from '../../units';
 import { Vector3 } from '../../math/Vector3';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
-import { RelativePosition } from './RelativePosition';
+import { ReferenceObject, RelativePosition } from './RelativePosition';
 
 /** An (x, y, z) offset from a reference object, in the reference object's frame. */
 @SerializableObject({ name: 'Relative3DPosition' })
@@ -9,7 +9,7 @@ export class Relative3DPosition extends RelativePosition<Vector3, LengthUnit> {
     @SerializableMember({ type: Vector3 })
     public referenceValue: Vector3;
 
-    constructor(referenceObjectUID = '', x = 0, y = 0, z = 0, unit: LengthUnit = LengthUnit.METER) {
+    constructor(referenceObjectUID: string | ReferenceObject = '', x = 0, y = 0, z = 0, unit: LengthUnit = LengthUnit.METER) {
         super(referenceObjectUID, unit);
         this.referenceValue = new Vector3(x, y, z);
     }

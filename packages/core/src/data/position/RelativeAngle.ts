@@ -1,6 +1,6 @@
 import { AngleUnit } from '../../units';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
-import { RelativePosition } from './RelativePosition';
+import { ReferenceObject, RelativePosition } from './RelativePosition';
 
 /**
  * The angle of arrival of a reference object, measured from the object's own heading
@@ -11,7 +11,7 @@ export class RelativeAngle extends RelativePosition<number, AngleUnit> {
     @SerializableMember({ type: Number })
     public referenceValue: number;
 
-    constructor(referenceObjectUID = '', angle = 0, unit: AngleUnit = AngleUnit.RADIAN) {
+    constructor(referenceObjectUID: string | ReferenceObject = '', angle = 0, unit: AngleUnit = AngleUnit.RADIAN) {
         super(referenceObjectUID, unit);
         this.referenceValue = angle;
     }

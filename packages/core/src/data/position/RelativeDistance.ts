@@ -1,6 +1,6 @@
 import { LengthUnit } from '../../units';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
-import { RelativePosition } from './RelativePosition';
+import { ReferenceObject, RelativePosition } from './RelativePosition';
 
 /**
  * A distance to a reference object (a landmark, a beacon, an access point).
@@ -15,7 +15,7 @@ export class RelativeDistance extends RelativePosition<number, LengthUnit> {
     @SerializableMember({ type: Number })
     public referenceValue: number;
 
-    constructor(referenceObjectUID = '', distance = 0, unit: LengthUnit = LengthUnit.METER) {
+    constructor(referenceObjectUID: string | ReferenceObject = '', distance = 0, unit: LengthUnit = LengthUnit.METER) {
         super(referenceObjectUID, unit);
         this.referenceValue = distance;
     }

@@ -1,5 +1,5 @@
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
-import { RelativePosition } from './RelativePosition';
+import { ReferenceObject, RelativePosition } from './RelativePosition';
 import { Orientation } from '../values/Orientation';
 
 /** The orientation of an object relative to a reference object. */
@@ -8,7 +8,7 @@ export class RelativeOrientation extends RelativePosition<Orientation> {
     @SerializableMember({ type: Orientation })
     public referenceValue: Orientation;
 
-    constructor(referenceObjectUID = '', orientation: Orientation = new Orientation()) {
+    constructor(referenceObjectUID: string | ReferenceObject = '', orientation: Orientation = new Orientation()) {
         super(referenceObjectUID);
         this.referenceValue = orientation;
     }

@@ -3,6 +3,12 @@ import { SerializableMember, SerializableObject } from '../../serialization/deco
 import { TimeService } from '../../services/TimeService';
 import { Accuracy } from '../values/Accuracy';
 import { Accuracy1D } from '../values/Accuracy1D';
+import { InvalidValueError } from '../../utils/errors';
+
+/** Anything with a uid that a relative position can refer to (a DataObject). */
+export interface ReferenceObject {
+    uid: string;
+}
 
 /**
  * A position relative to another object (the reference object): a distance, an angle, a
@@ -25,10 +31,26 @@ export abstract class RelativePosition<V = any, U extends Unit = Unit> {
     @SerializableMember({ type: Accuracy, name: 'accuracy' })
     protected _accuracy?: Accuracy;
 
-    constructor(referenceObjectUID = '', unit?: U) {
-        this.referenceObjectUID = referenceObjectUID;
+    /**
+     * @param referenceObject the uid of the reference object, or the object itself (its `uid` is taken)
+     * @param unit unit of the reference value
+     * @throws InvalidValueError for a reference that is neither a string nor an object with a string `uid`
+     */
+    constructor(referenceObject: string | ReferenceObject = '', unit?: U) {
+        this.referenceObjectUID = RelativePosition.referenceUID(referenceObject);
         this.unit = unit;
         this.timestamp = TimeService.now();
+    }
+
+    /** The uid of a reference given as a uid or as the object itself. */
+    protected static referenceUID(reference: string | ReferenceObject): string {
+        if (typeof reference === 'string') return reference;
+        if (reference !== null && typeof reference === 'object' && typeof (reference as ReferenceObject).uid === 'string') {
+            return (reference as ReferenceObject).uid;
+        }
+        throw new InvalidValueError(
+            `A relative position needs the reference object or its uid (a string), not ${reference === null ? 'null' : typeof reference}`,
+        );
     }
 
     /** The accuracy of the value (default 1 in its unit); a number becomes a 1D accuracy in its unit. */

@@ -1,5 +1,5 @@
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
-import { RelativePosition } from './RelativePosition';
+import { ReferenceObject, RelativePosition } from './RelativePosition';
 
 /**
  * The received signal strength (RSSI) of a reference object (a BLE beacon, a Wi-Fi access point),
@@ -22,7 +22,7 @@ export class RelativeRSSI extends RelativePosition<number> {
     @SerializableMember({ type: Number })
     public referenceValue: number;
 
-    constructor(referenceObjectUID = '', rssi = 0) {
+    constructor(referenceObjectUID: string | ReferenceObject = '', rssi = 0) {
         super(referenceObjectUID);
         this.referenceValue = rssi;
     }

@@ -1,5 +1,5 @@
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
-import { RelativePosition } from './RelativePosition';
+import { ReferenceObject, RelativePosition } from './RelativePosition';
 import { Velocity } from '../values/Velocity';
 
 /** The velocity of an object relative to a reference object. */
@@ -8,7 +8,7 @@ export class RelativeVelocity extends RelativePosition<Velocity> {
     @SerializableMember({ type: Velocity })
     public referenceValue: Velocity;
 
-    constructor(referenceObjectUID = '', velocity: Velocity = new Velocity()) {
+    constructor(referenceObjectUID: string | ReferenceObject = '', velocity: Velocity = new Velocity()) {
         super(referenceObjectUID);
         this.referenceValue = velocity;
     }

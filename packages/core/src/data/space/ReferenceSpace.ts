@@ -8,7 +8,7 @@ import { SerializableMember, SerializableObject } from '../../serialization/deco
 import { DataObject } from '../object/DataObject';
 import { AbsolutePosition } from '../position/AbsolutePosition';
 import { GeographicalPosition } from '../position/GeographicalPosition';
-import { Orientation } from '../values/Orientation';
+import { Orientation, YawPitchRoll } from '../values/Orientation';
 import { meanScale } from '../values/Accuracy1D';
 import { InvalidValueError } from '../../utils/errors';
 
@@ -95,14 +95,44 @@ export class ReferenceSpace extends DataObject {
     }
 
     /**
-     * Set the rotation: a quaternion, Euler angles, or angles about x, y and z (order XYZ) with a unit.
+     * Set the rotation: a quaternion, Euler angles, yaw/pitch/roll (as `Orientation.fromEuler`
+     * takes them), or angles about x, y and z (order XYZ) with a unit.
+     *
+     * @example
+     * ```ts
+     * space.rotation({ yaw: 90, unit: AngleUnit.DEGREE }); // a quarter turn about +Z
+     * space.rotation(0, 0, Math.PI / 2);                   // the same
+     * ```
+     * @throws InvalidValueError for anything else, or angles that are not finite numbers
      */
-    public rotation(rotation: THREE.Quaternion | THREE.Euler): this;
+    public rotation(rotation: THREE.Quaternion | THREE.Euler | YawPitchRoll): this;
     public rotation(x: number, y: number, z: number, unit?: AngleUnit): this;
-    public rotation(a: number | THREE.Quaternion | THREE.Euler, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
+    public rotation(a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
         if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
         else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
-        else this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        else if (typeof a === 'number') {
+            if (![a, y, z].every(Number.isFinite)) throw new InvalidValueError(`Invalid rotation angles (${a}, ${y}, ${z})`);
+            this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        } else if (a !== null && typeof a === 'object') {
+            const ypr = a as YawPitchRoll;
+            const known = ['yaw', 'pitch', 'roll', 'unit'];
+            const unknown = Object.keys(ypr).filter((k) => !known.includes(k));
+            if (unknown.length > 0)
+                throw new InvalidValueError(
+                    `ReferenceSpace.rotation: unknown key(s) ${unknown.map((k) => `"${k}"`).join(', ')} (use yaw, pitch, roll, unit)`,
+                );
+            for (const k of ['yaw', 'pitch', 'roll'] as const) {
+                if (ypr[k] !== undefined && !Number.isFinite(ypr[k]))
+                    throw new InvalidValueError(`ReferenceSpace.rotation: ${k} ${ypr[k]} is not a finite number`);
+            }
+            if (ypr.unit !== undefined && !(ypr.unit instanceof AngleUnit))
+                throw new InvalidValueError('ReferenceSpace.rotation: unit must be an AngleUnit');
+            this._rotation.copy(Orientation.fromEuler(ypr));
+        } else {
+            throw new InvalidValueError(
+                `ReferenceSpace.rotation needs a quaternion, Euler angles, { yaw, pitch, roll, unit } or three angles (got ${a})`,
+            );
+        }
         return this.changed();
     }
 

@@ -3,6 +3,10 @@ import { DataFrame } from '../../data/DataFrame';
 import { DataObject } from '../../data/object/DataObject';
 import { Accuracy1D } from '../../data/values/Accuracy1D';
 import { Unit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
+
+const NODE_OPTIONS = ['uid', 'name', 'concurrency', 'queueSize', 'overflow', 'breaksCycles', 'objectFilter'];
+const KNOWN_OPTIONS = ['value', 'factor', 'offset', 'min', 'max', 'unit', ...NODE_OPTIONS];
 
 /** Options of an {@link AccuracyModifierNode}: new = clamp((value ?? old) * factor + offset, min, max). */
 export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
@@ -31,8 +35,28 @@ export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
 export class AccuracyModifierNode<In extends DataFrame = DataFrame> extends ObjectProcessingNode<In> {
     declare public options: AccuracyModifierOptions;
 
+    /**
+     * @throws InvalidValueError for an option name the node does not know (a typo would otherwise
+     *   leave the accuracy unchanged) or a value that is not a finite number / a unit
+     */
     constructor(options: AccuracyModifierOptions = {}) {
         super(options);
+        const unknown = Object.keys(options).filter((k) => !KNOWN_OPTIONS.includes(k));
+        if (unknown.length > 0) {
+            throw new InvalidValueError(
+                `AccuracyModifierNode: unknown option(s) ${unknown.map((k) => `"${k}"`).join(', ')} ` +
+                    `(known: value, factor, offset, min, max, unit, and the node options ${NODE_OPTIONS.join(', ')})`,
+            );
+        }
+        for (const k of ['value', 'factor', 'offset', 'min', 'max'] as const) {
+            const v = options[k];
+            if (v !== undefined && !(typeof v === 'number' && Number.isFinite(v)))
+                throw new InvalidValueError(`AccuracyModifierNode: ${k} must be a finite number (got ${String(v)})`);
+        }
+        if (options.unit !== undefined && !(options.unit instanceof Unit))
+            throw new InvalidValueError('AccuracyModifierNode: unit must be a Unit (e.g. LengthUnit.CENTIMETER)');
+        if (options.min !== undefined && options.max !== undefined && options.min > options.max)
+            throw new InvalidValueError(`AccuracyModifierNode: min ${options.min} is larger than max ${options.max}`);
     }
 
     public processObject(object: DataObject): DataObject {
