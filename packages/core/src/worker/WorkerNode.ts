@@ -12,6 +12,7 @@ import {
     cpuCount,
     defaultTsCacheDir,
     loadWorkerThreads,
+    mainRunsTsNode,
     prewarmTsCache,
     rememberInvalidExecArgv,
     resolveWorkerFile,
@@ -144,6 +145,12 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         const fromSources = runsFromSources();
         const needsTs = fromSources || (this.kind === 'file' && /\.(c?ts|tsx)$/.test(this.worker));
         let ts: TsSetup | undefined;
+        if (!needsTs && mainRunsTsNode()) {
+            // a ts-node application on the built core: its builder may require .ts modules, so the
+            // workers compile TypeScript as the main thread does (or keep its preload, below)
+            const path = builtin<typeof import('path')>('path');
+            ts = tsSetup(path.dirname(this._caller), o.tsCache === undefined ? defaultTsCacheDir() : o.tsCache);
+        }
         if (needsTs) {
             const path = builtin<typeof import('path')>('path');
             ts = tsSetup(
@@ -157,7 +164,7 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
             prewarmTsCache(ts);
         }
         const options = (): WorkerThreads.WorkerOptions => ({
-            execArgv: workerExecArgv(fromSources, o.execArgv),
+            execArgv: workerExecArgv(fromSources, o.execArgv, ts !== undefined),
             resourceLimits: o.resourceLimits,
         });
         const createThread = (init: WorkerInit): ThreadLike => {

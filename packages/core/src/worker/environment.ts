@@ -42,23 +42,77 @@ export function runnerPath(): string {
 /**
  * The file that called `new WorkerNode(...)`: the first stack frame outside this folder.
  * Used to resolve a relative graph file and as the base of `require` in a builder function.
+ *
+ * The frames are read as V8 call sites, whose file names are the files Node actually loaded
+ * (what `require` resolves against), not the text of `error.stack`: with source-mapped stack
+ * traces (`node --enable-source-maps`, ts-node's source-map-support) that text names the
+ * original `.ts` sources, so the core's own frames in `dist` would read as `src/...` files
+ * outside this folder and be taken for the caller.
  * @internal
  */
 export function callerFile(): string | undefined {
     const path = builtin<typeof import('path')>('path');
-    const limit = Error.stackTraceLimit;
-    Error.stackTraceLimit = 30;
-    const stack = new Error().stack ?? '';
-    Error.stackTraceLimit = limit;
     const here = __dirname + path.sep;
-    for (const line of stack.split('\n').slice(1)) {
-        const m = /\(?((?:file:\/\/)?(?:\/|[A-Za-z]:[\\/])[^():]*?):\d+:\d+\)?\s*$/.exec(line);
-        if (!m) continue;
-        const file = m[1].replace(/^file:\/\//, '');
+    for (const file of stackFiles()) {
         if (file.startsWith(here)) continue;
         return file;
     }
     return undefined;
+}
+
+/** The absolute file names of the current stack's frames, innermost first. */
+function stackFiles(): string[] {
+    const original = Error.prepareStackTrace;
+    const limit = Error.stackTraceLimit;
+    let sites: unknown;
+    try {
+        Error.stackTraceLimit = 30;
+        Error.prepareStackTrace = (_error, callSites) => callSites;
+        const holder: { stack?: unknown } = {};
+        Error.captureStackTrace(holder, stackFiles);
+        sites = holder.stack;
+    } finally {
+        Error.prepareStackTrace = original;
+        Error.stackTraceLimit = limit;
+    }
+    const files: string[] = [];
+    if (Array.isArray(sites)) {
+        for (const site of sites as NodeJS.CallSite[]) {
+            const name = typeof site?.getFileName === 'function' ? site.getFileName() : undefined;
+            const file = name ? absoluteFile(name) : undefined;
+            if (file) files.push(file);
+        }
+        return files;
+    }
+    // no call sites (an engine without the V8 stack API): parse the text
+    const limit2 = Error.stackTraceLimit;
+    Error.stackTraceLimit = 30;
+    const stack = new Error().stack ?? '';
+    Error.stackTraceLimit = limit2;
+    for (const line of stack.split('\n').slice(1)) {
+        const m = /\(?((?:file:\/\/)?(?:\/|[A-Za-z]:[\\/])[^():]*?):\d+:\d+\)?\s*$/.exec(line);
+        const file = m ? absoluteFile(m[1]) : undefined;
+        if (file) files.push(file);
+    }
+    return files;
+}
+
+/** An absolute path for a stack frame's file name (a `file://` URL too), or undefined for `node:` and eval frames. */
+function absoluteFile(name: string): string | undefined {
+    let file = name;
+    if (file.startsWith('file://')) {
+        try {
+            file = builtin<typeof import('url')>('url').fileURLToPath(file);
+        } catch {
+            return undefined;
+        }
+    }
+    return /^(?:\/|[A-Za-z]:[\\/])/.test(file) ? file : undefined;
+}
+
+/** Whether the main thread runs ts-node (`-r ts-node/register`, the `ts-node` command). @internal */
+export function mainRunsTsNode(): boolean {
+    return typeof process !== 'undefined' && (process as any)[TS_NODE_INSTANCE] !== undefined;
 }
 
 /**
@@ -255,23 +309,26 @@ function sha1Raw(key: string, filename: string, code: string): string {
 let invalidFlags: Set<string> | undefined;
 
 /**
- * The command-line options of a worker: the main thread's, without preloaded TypeScript hooks
- * (the bootstrap compiles TypeScript itself) and without options worker threads refuse, plus the
- * `openhps-src` export condition when running from sources, plus `extra`.
+ * The command-line options of a worker: the main thread's, without options worker threads
+ * refuse, plus the `openhps-src` export condition when running from sources, plus `extra`.
+ * Preloaded TypeScript hooks (ts-node, tsx, ...) are left out only when the bootstrap compiles
+ * TypeScript itself (`bootstrapCompilesTs`); otherwise the user's preload is kept, so a worker
+ * can load the same `.ts` modules as the main thread.
  * @internal
  */
-export function workerExecArgv(fromSources: boolean, extra: string[] = []): string[] {
+export function workerExecArgv(fromSources: boolean, extra: string[] = [], bootstrapCompilesTs = true): string[] {
     const out: string[] = [];
     const argv = process.execArgv;
     const preload = /^(-r|--require|--loader|--experimental-loader|--import)$/;
+    const tsHook = /ts-node|tsx|esbuild-register|@swc\/register/;
     for (let i = 0; i < argv.length; i++) {
         const a = argv[i];
         if (preload.test(a)) {
             const value = argv[++i] ?? '';
-            if (!/ts-node|tsx|esbuild-register|@swc\/register/.test(value)) out.push(a, value);
+            if (!bootstrapCompilesTs || !tsHook.test(value)) out.push(a, value);
             continue;
         }
-        if (/^(--require|--loader|--experimental-loader|--import)=/.test(a) && /ts-node|tsx/.test(a)) continue;
+        if (bootstrapCompilesTs && /^(--require|--loader|--experimental-loader|--import)=/.test(a) && tsHook.test(a)) continue;
         if (invalidFlags?.has(a)) continue;
         out.push(a);
     }
