@@ -181,6 +181,11 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         await this._inlet.push(frame, options);
     }
 
+    /** A model answers pulls when one of its nodes does (a nested model with sources). */
+    public get answersPull(): boolean {
+        return this._nodes.some((n) => n.answersPull);
+    }
+
     /**
      * Pull every node that can answer a pull ({@link Node.answersPull}): sources, WorkerNodes
      * whose graphs have sources, then buffers (so a frame a source just pushed into a buffer can

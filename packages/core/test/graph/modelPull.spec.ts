@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { ModelBuilder, DataFrame, DataObject, CallbackSinkNode, ListSourceNode, WorkerNode } from '../../src';
+import { ModelBuilder, DataFrame, DataObject, CallbackSinkNode, ListSourceNode, WorkerNode, Model } from '../../src';
 
 function recorder(): { sink: CallbackSinkNode; uids: string[] } {
     const uids: string[] = [];
@@ -57,5 +57,23 @@ describe('model.pull() reaches every node that can answer a pull', () => {
         expect(uids).to.have.length(3);
         expect(uids.every((uid) => /^camera-\d+$/.test(uid))).to.equal(true);
         await model.destroy();
+    });
+
+    it('a nested model whose graph has a source: the outer model pull reaches it', async () => {
+        const inner = await ModelBuilder.create()
+            .from(new ListSourceNode([new DataFrame(new DataObject('inner-1'))]))
+            .to()
+            .build();
+        const { sink, uids } = recorder();
+        const outer = await ModelBuilder.create()
+            .from(inner as Model)
+            .to(sink)
+            .build();
+        await outer.pull();
+        await outer.whenIdle();
+        await inner.whenIdle();
+        expect(uids).to.deep.equal(['inner-1']);
+        await outer.destroy();
+        await inner.destroy();
     });
 });

@@ -30,7 +30,8 @@ export class BalanceNode<In extends DataFrame = DataFrame> extends Node<In, In> 
             }
         }
         this.index = best + 1;
-        outlets[best].push(frame, { ...options, sourceNode: this.uid, lastNode: this.uid }).catch((e) => this.onDownstreamError(e));
+        // not awaited: a failure is reported by the node that failed (through this node's onDownstreamError)
+        void outlets[best].push(frame, { ...options, sourceNode: this.uid, lastNode: this.uid });
         return Promise.resolve();
     }
 }

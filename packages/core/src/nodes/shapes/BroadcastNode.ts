@@ -16,6 +16,7 @@ export class BroadcastNode<In extends DataFrame = DataFrame> extends Node<In, In
         const opts = { ...options, sourceNode: this.uid, lastNode: this.uid };
         // copy before the first push: a branch may change the frame synchronously
         const copies = this.outlets.map((_, i) => (i === 0 ? frame : Array.isArray(frame) ? frame.map((f) => f.clone()) : frame.clone()));
-        this.outlets.forEach((outlet, i) => outlet.push(copies[i], opts).catch((e) => this.onDownstreamError(e)));
+        // not awaited: a failure is reported by the node that failed (through this node's onDownstreamError)
+        this.outlets.forEach((outlet, i) => void outlet.push(copies[i], opts));
     }
 }
