@@ -138,3 +138,22 @@ describe('WorkerNode in a real process on the built core', function () {
         expect(d.status).to.equal(0);
     });
 });
+
+describe("WorkerNode: the workers' command-line options", () => {
+    const { workerExecArgv } = require('../../src/worker/environment') as typeof import('../../src/worker/environment');
+    let saved: string[];
+    beforeEach(() => (saved = process.execArgv));
+    afterEach(() => (process.execArgv = saved));
+
+    it("keeps the user's TypeScript preload when the bootstrap does not compile TypeScript, drops it when it does", () => {
+        process.execArgv = ['-r', 'tsx/cjs', '--require=ts-node/register', '--max-old-space-size=256', '-r', './env.js'];
+        expect(workerExecArgv(false, [], false)).to.deep.equal(process.execArgv);
+        expect(workerExecArgv(false, ['--trace-warnings'], true)).to.deep.equal([
+            '--max-old-space-size=256',
+            '-r',
+            './env.js',
+            '--trace-warnings',
+        ]);
+        expect(workerExecArgv(true, [], true)).to.deep.equal(['--max-old-space-size=256', '-r', './env.js', '--conditions=openhps-src']);
+    });
+});
