@@ -25,8 +25,11 @@ interface Queued {
  * cannot choose which edge it pushes into.
  *
  * - `push(frame)` resolves when *this* node has handled the frame, not when the whole graph
- *   has. An error thrown while handling rejects the push; the node that pushed emits it
- *   upstream as an `error` event, which reaches the model.
+ *   has. An error thrown while handling rejects the push (whether or not anyone awaits it) and
+ *   is reported once: the node that pushed the frame gets it in `onDownstreamError`, which
+ *   emits it upstream as an `error` event that reaches the model (a push from outside the
+ *   graph is emitted upstream from the failing node itself). Pushes that the error rejects on
+ *   the way back (a placeholder, the model's inlet) do not report it again.
  * - `pull()` is forwarded upstream until a node can answer; the answer arrives as a push.
  * - Events: `build`, `ready`, `destroy`, `push`, `completed` and `error` (upstream, once per
  *   node), `drop` (a frame dropped by the overflow policy).
@@ -247,7 +250,8 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      * Emit an event on this node and on every node upstream of it (each once, also in cycles),
      * then on the model. Use `emitUpstream('error', error)` to report an error that is not tied
      * to a push (a device that failed, a file that went away): it reaches the model's `error`
-     * event, or its logger when nobody listens.
+     * event, or its logger when nobody listens. An error is emitted once: emitting the same error
+     * object again, or an error whose `cause` chain holds one already emitted, does nothing.
      */
     public emitUpstream(event: 'error' | 'completed' | string, payload: unknown): void {
         if (event === 'error') {
