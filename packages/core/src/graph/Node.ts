@@ -129,8 +129,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      * the error is emitted upstream from this node. An error already reported is not reported again.
      */
     private reportFailure(error: unknown, pushedBy: string | undefined): void {
-        if (isReported(error)) return;
-        if (this.model?.isDestroyed) return; // a model that is gone has nobody to tell
+        if (reported.has(error as object) || this.model?.isDestroyed) return; // reported already, or nobody left to tell
         const pusher = pushedBy === undefined ? undefined : this.inlets.find((e) => e.inputNode.uid === pushedBy)?.inputNode;
         if (pusher) pusher.onDownstreamError(error);
         else this.emitUpstream('error', error);
@@ -204,7 +203,8 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (e instanceof NodeError) return e;
         const frameUID = frame && !Array.isArray(frame) ? frame.uid : undefined;
         const message = e instanceof Error ? e.message : String(e);
-        const err = new NodeError(`Node "${this.name}" failed on frame ${frameUID ?? '(array)'}: ${message}`, this.uid, frameUID, e);
+        const on = frame === undefined ? '' : ` on frame ${frameUID ?? '(array)'}`;
+        const err = new NodeError(`Node "${this.name}" failed${on}: ${message}`, this.uid, frameUID, e);
         if (e instanceof OpenHPSError || e instanceof Error) err.stack = `${err.stack}\nCaused by: ${e.stack}`;
         return err;
     }
@@ -254,10 +254,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      * object again, or an error whose `cause` chain holds one already emitted, does nothing.
      */
     public emitUpstream(event: 'error' | 'completed' | string, payload: unknown): void {
-        if (event === 'error') {
-            if (isReported(payload)) return; // an error is reported once, whichever pushes it rejected
-            markReported(payload);
-        }
+        if (event === 'error' && !firstReport(payload)) return; // an error is reported once, whichever pushes it rejected
         const seen = new Set<Node<any, any>>();
         const stack: Node<any, any>[] = [this];
         while (stack.length > 0) {
@@ -299,19 +296,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         try {
             await this.handlePull({ ...options, _visited: visited });
         } catch (e) {
-            throw this.wrapPullError(e);
+            throw e instanceof OpenHPSError ? e : this.wrapError(e);
         } finally {
             if (model) model._pending--;
         }
-    }
-
-    /** Wrap an error thrown while answering a pull into a NodeError naming this node. */
-    private wrapPullError(e: unknown): unknown {
-        if (e instanceof NodeError || e instanceof OpenHPSError) return e;
-        const message = e instanceof Error ? e.message : String(e);
-        const err = new NodeError(`Node "${this.name}" failed to answer a pull: ${message}`, this.uid, undefined, e);
-        if (e instanceof Error) err.stack = `${err.stack}\nCaused by: ${e.stack}`;
-        return err;
     }
 
     /**
@@ -342,21 +330,18 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     }
 }
 
-/** Whether an error, or an error it wraps (its `cause` chain), was already emitted upstream. */
-function isReported(error: unknown): boolean {
-    for (let e = error, depth = 0; isObject(e) && depth < 16; e = (e as { cause?: unknown }).cause, depth++) {
-        if (reported.has(e)) return true;
+/**
+ * Whether an error is reported for the first time (neither it nor an error in its `cause` chain
+ * was emitted upstream before); it and its causes are remembered as reported.
+ */
+function firstReport(error: unknown): boolean {
+    const chain: object[] = [];
+    for (let e = error; e !== null && (typeof e === 'object' || typeof e === 'function') && chain.length < 16; e = (e as any).cause) {
+        if (reported.has(e as object)) return false;
+        chain.push(e as object);
     }
-    return false;
-}
-
-/** Remember an error and the errors it wraps as emitted, so a wrapper of it is not reported again. */
-function markReported(error: unknown): void {
-    for (let e = error, depth = 0; isObject(e) && depth < 16; e = (e as { cause?: unknown }).cause, depth++) reported.add(e);
-}
-
-function isObject(v: unknown): v is object {
-    return v !== null && (typeof v === 'object' || typeof v === 'function');
+    for (const e of chain) reported.add(e);
+    return true;
 }
 
 function describe(v: unknown): string {

@@ -66,10 +66,7 @@ export function addMember(ctor: Function, member: MemberMetadata): void {
         const own = reg.byCtor.get(proto)?.own ?? reg.pending.get(proto) ?? [];
         const clash = own.find((m) => m.key === member.key && m.prop !== member.prop);
         if (clash) {
-            throw new SerializationError(
-                `${ctor.name}.${member.prop} and ${proto.name}.${clash.prop} are both serialised under the JSON key "${member.key}": ` +
-                    'give one of them another name ({ name: "..." })',
-            );
+            throw new SerializationError(`${ctor.name}.${member.prop} and ${proto.name}.${clash.prop} have one JSON key "${member.key}"`);
         }
     }
     const existing = list.findIndex((m) => m.prop === member.prop);

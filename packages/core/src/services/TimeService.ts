@@ -49,7 +49,7 @@ export class TimeService extends Service {
     /**
      * @param optionsOrClock the options, or a clock function as upstream's `new TimeService(fn, unit)` takes it
      * @param unit the clock's unit when a clock function is given (default milliseconds)
-     * @throws InvalidValueError for a clock, unit or scheduler of the wrong kind
+     * @throws InvalidValueError for a clock that is not a function
      *
      * @example
      * ```ts
@@ -59,14 +59,8 @@ export class TimeService extends Service {
      */
     constructor(optionsOrClock: TimeServiceOptions | Clock = {}, unit?: TimeUnit) {
         super();
-        const options: TimeServiceOptions =
-            typeof optionsOrClock === 'function'
-                ? { clock: optionsOrClock, unit }
-                : { ...(optionsOrClock ?? {}), ...(unit ? { unit } : {}) };
-        if (options.clock !== undefined && typeof options.clock !== 'function')
-            throw new InvalidValueError(`TimeService: the clock must be a function returning a number (got ${typeof options.clock})`);
-        if (options.unit !== undefined && !(options.unit instanceof TimeUnit))
-            throw new InvalidValueError('TimeService: the unit must be a TimeUnit');
+        const options: TimeServiceOptions = typeof optionsOrClock === 'function' ? { clock: optionsOrClock, unit } : optionsOrClock;
+        if (typeof (options.clock ?? Date.now) !== 'function') throw new InvalidValueError('TimeService: the clock must be a function');
         this.unit = options.unit ?? TimeUnit.MILLISECOND;
         this.clock = options.clock ?? (() => Date.now());
         if (options.scheduler) {

@@ -27,7 +27,7 @@ describe('inputs that used to be ignored silently are supported or a typed error
         expect(new RelativeAngle(beacon, 1).referenceObjectUID).to.equal('beacon-a');
         const json = DataSerializer.serialize(rel) as Record<string, unknown>;
         expect(json.referenceObjectUID).to.equal('beacon-a');
-        expect(() => new RelativeDistance(42 as any, 1)).to.throw(InvalidValueError, /reference object or its uid/);
+        expect(() => new RelativeDistance(42 as any, 1)).to.throw(InvalidValueError, /Not a reference object or uid/);
     });
 
     it('position.linearVelocity and angularVelocity are accessors of velocity.linear/angular, serialised with it', () => {
@@ -72,9 +72,9 @@ describe('inputs that used to be ignored silently are supported or a typed error
     });
 
     it('AccuracyModifierNode rejects option names it does not know and values that are not numbers', () => {
-        expect(() => new AccuracyModifierNode({ valeu: 5 } as any)).to.throw(InvalidValueError, /unknown option\(s\) "valeu"/);
-        expect(() => new AccuracyModifierNode({ factor: '2' as any })).to.throw(InvalidValueError, /factor/);
-        expect(() => new AccuracyModifierNode({ min: 3, max: 1 })).to.throw(InvalidValueError, /min 3/);
+        expect(() => new AccuracyModifierNode({ valeu: 5 } as any)).to.throw(InvalidValueError, /unknown option "valeu"/);
+        expect(() => new AccuracyModifierNode({ factor: '2' as any })).to.throw(InvalidValueError, /invalid factor 2/);
+        expect(() => new AccuracyModifierNode({ min: 3, max: 1 })).to.throw(InvalidValueError, /min > max/);
         const node = new AccuracyModifierNode({ value: 5, unit: LengthUnit.CENTIMETER, name: 'acc' });
         const object = new DataObject('a');
         object.setPosition(new Absolute2DPosition(1, 1));

@@ -34,7 +34,7 @@ describe('@SerializableMember decorator arguments', () => {
             }
             return Clash;
         };
-        expect(declare).to.throw(SerializationError, /Clash\.b and Clash\.a are both serialised under the JSON key "k"/);
+        expect(declare).to.throw(SerializationError, /Clash\.b and Clash\.a have one JSON key "k"/);
         expect(declare).to.throw(OpenHPSError);
     });
 

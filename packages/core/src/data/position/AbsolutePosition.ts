@@ -49,8 +49,7 @@ export abstract class AbsolutePosition {
     }
 
     public set linearVelocity(value: LinearVelocity) {
-        if (!(value instanceof LinearVelocity))
-            throw new InvalidValueError(`linearVelocity must be a LinearVelocity (got ${describeValue(value)})`);
+        if (!(value instanceof LinearVelocity)) throw new InvalidValueError('Not a LinearVelocity');
         this.velocity.linear = value;
     }
 
@@ -60,8 +59,7 @@ export abstract class AbsolutePosition {
     }
 
     public set angularVelocity(value: AngularVelocity) {
-        if (!(value instanceof AngularVelocity))
-            throw new InvalidValueError(`angularVelocity must be an AngularVelocity (got ${describeValue(value)})`);
+        if (!(value instanceof AngularVelocity)) throw new InvalidValueError('Not an AngularVelocity');
         this.velocity.angular = value;
     }
 
@@ -158,9 +156,4 @@ export abstract class AbsolutePosition {
         copy.fromVector(this.toVector3());
         return copy;
     }
-}
-
-function describeValue(v: unknown): string {
-    if (v === null || v === undefined) return String(v);
-    return typeof v === 'object' ? `a ${(v as object).constructor?.name ?? 'object'}` : `${typeof v} ${String(v)}`;
 }

@@ -44,13 +44,9 @@ export abstract class RelativePosition<V = any, U extends Unit = Unit> {
 
     /** The uid of a reference given as a uid or as the object itself. */
     protected static referenceUID(reference: string | ReferenceObject): string {
-        if (typeof reference === 'string') return reference;
-        if (reference !== null && typeof reference === 'object' && typeof (reference as ReferenceObject).uid === 'string') {
-            return (reference as ReferenceObject).uid;
-        }
-        throw new InvalidValueError(
-            `A relative position needs the reference object or its uid (a string), not ${reference === null ? 'null' : typeof reference}`,
-        );
+        const uid = typeof reference === 'string' ? reference : reference?.uid;
+        if (typeof uid !== 'string') throw new InvalidValueError(`Not a reference object or uid: ${String(reference)}`);
+        return uid;
     }
 
     /** The accuracy of the value (default 1 in its unit); a number becomes a 1D accuracy in its unit. */

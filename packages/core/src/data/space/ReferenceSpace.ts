@@ -110,29 +110,9 @@ export class ReferenceSpace extends DataObject {
     public rotation(a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
         if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
         else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
-        else if (typeof a === 'number') {
-            if (![a, y, z].every(Number.isFinite)) throw new InvalidValueError(`Invalid rotation angles (${a}, ${y}, ${z})`);
-            this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
-        } else if (a !== null && typeof a === 'object') {
-            const ypr = a as YawPitchRoll;
-            const known = ['yaw', 'pitch', 'roll', 'unit'];
-            const unknown = Object.keys(ypr).filter((k) => !known.includes(k));
-            if (unknown.length > 0)
-                throw new InvalidValueError(
-                    `ReferenceSpace.rotation: unknown key(s) ${unknown.map((k) => `"${k}"`).join(', ')} (use yaw, pitch, roll, unit)`,
-                );
-            for (const k of ['yaw', 'pitch', 'roll'] as const) {
-                if (ypr[k] !== undefined && !Number.isFinite(ypr[k]))
-                    throw new InvalidValueError(`ReferenceSpace.rotation: ${k} ${ypr[k]} is not a finite number`);
-            }
-            if (ypr.unit !== undefined && !(ypr.unit instanceof AngleUnit))
-                throw new InvalidValueError('ReferenceSpace.rotation: unit must be an AngleUnit');
-            this._rotation.copy(Orientation.fromEuler(ypr));
-        } else {
-            throw new InvalidValueError(
-                `ReferenceSpace.rotation needs a quaternion, Euler angles, { yaw, pitch, roll, unit } or three angles (got ${a})`,
-            );
-        }
+        else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        else if (isYawPitchRoll(a)) this._rotation.copy(Orientation.fromEuler(a));
+        else throw new InvalidValueError(`Invalid rotation ${typeof a === 'object' ? JSON.stringify(a) : [a, y, z]}`);
         return this.changed();
     }
 
@@ -267,3 +247,15 @@ function convertUnit(p: AbsolutePosition, unit: LengthUnit): void {
     p.fromVector(v);
     if (acc && acc.unit instanceof LengthUnit) p.accuracy = acc.to(unit);
 }
+
+/** Whether a value is a `{ yaw, pitch, roll, unit }` with finite angles, an AngleUnit and no other keys. */
+function isYawPitchRoll(v: any): v is YawPitchRoll {
+    if (v === null || typeof v !== 'object') return false;
+    return Object.keys(v).every((k) =>
+        k === 'unit'
+            ? v.unit === undefined || v.unit instanceof AngleUnit
+            : YPR.includes(k) && (v[k] === undefined || Number.isFinite(v[k])),
+    );
+}
+
+const YPR = ['yaw', 'pitch', 'roll'];

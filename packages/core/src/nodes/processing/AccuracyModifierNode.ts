@@ -5,8 +5,8 @@ import { Accuracy1D } from '../../data/values/Accuracy1D';
 import { Unit } from '../../units';
 import { InvalidValueError } from '../../utils/errors';
 
-const NODE_OPTIONS = ['uid', 'name', 'concurrency', 'queueSize', 'overflow', 'breaksCycles', 'objectFilter'];
-const KNOWN_OPTIONS = ['value', 'factor', 'offset', 'min', 'max', 'unit', ...NODE_OPTIONS];
+const NUMERIC: string[] = ['value', 'factor', 'offset', 'min', 'max'];
+const OTHER: string[] = ['unit', 'uid', 'name', 'concurrency', 'queueSize', 'overflow', 'breaksCycles', 'objectFilter'];
 
 /** Options of an {@link AccuracyModifierNode}: new = clamp((value ?? old) * factor + offset, min, max). */
 export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
@@ -41,22 +41,14 @@ export class AccuracyModifierNode<In extends DataFrame = DataFrame> extends Obje
      */
     constructor(options: AccuracyModifierOptions = {}) {
         super(options);
-        const unknown = Object.keys(options).filter((k) => !KNOWN_OPTIONS.includes(k));
-        if (unknown.length > 0) {
-            throw new InvalidValueError(
-                `AccuracyModifierNode: unknown option(s) ${unknown.map((k) => `"${k}"`).join(', ')} ` +
-                    `(known: value, factor, offset, min, max, unit, and the node options ${NODE_OPTIONS.join(', ')})`,
-            );
-        }
-        for (const k of ['value', 'factor', 'offset', 'min', 'max'] as const) {
+        for (const k of Object.keys(options) as (keyof AccuracyModifierOptions)[]) {
             const v = options[k];
-            if (v !== undefined && !(typeof v === 'number' && Number.isFinite(v)))
-                throw new InvalidValueError(`AccuracyModifierNode: ${k} must be a finite number (got ${String(v)})`);
+            const numeric = NUMERIC.includes(k);
+            if (!numeric && !OTHER.includes(k)) throw new InvalidValueError(`AccuracyModifierNode: unknown option "${k}"`);
+            if (v !== undefined && (numeric ? !Number.isFinite(v) : k === 'unit' && !(v instanceof Unit)))
+                throw new InvalidValueError(`AccuracyModifierNode: invalid ${k} ${String(v)}`);
         }
-        if (options.unit !== undefined && !(options.unit instanceof Unit))
-            throw new InvalidValueError('AccuracyModifierNode: unit must be a Unit (e.g. LengthUnit.CENTIMETER)');
-        if (options.min !== undefined && options.max !== undefined && options.min > options.max)
-            throw new InvalidValueError(`AccuracyModifierNode: min ${options.min} is larger than max ${options.max}`);
+        if (options.min! > options.max!) throw new InvalidValueError('AccuracyModifierNode: min > max');
     }
 
     public processObject(object: DataObject): DataObject {
