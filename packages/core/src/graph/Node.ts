@@ -9,6 +9,9 @@ import type { Model } from '../model/Model';
 
 const noop = () => undefined;
 
+/** Errors already emitted upstream, so an error that rejects several nested pushes is reported once. */
+const reported = new WeakSet<object>();
+
 interface Queued {
     frame: DataFrame | DataFrame[];
     options: PushOptions;
@@ -22,8 +25,11 @@ interface Queued {
  * cannot choose which edge it pushes into.
  *
  * - `push(frame)` resolves when *this* node has handled the frame, not when the whole graph
- *   has. An error thrown while handling rejects the push; the node that pushed emits it
- *   upstream as an `error` event, which reaches the model.
+ *   has. An error thrown while handling rejects the push (whether or not anyone awaits it) and
+ *   is reported once: the node that pushed the frame gets it in `onDownstreamError`, which
+ *   emits it upstream as an `error` event that reaches the model (a push from outside the
+ *   graph is emitted upstream from the failing node itself). Pushes that the error rejects on
+ *   the way back (a placeholder, the model's inlet) do not report it again.
  * - `pull()` is forwarded upstream until a node can answer; the answer arrives as a push.
  * - Events: `build`, `ready`, `destroy`, `push`, `completed` and `error` (upstream, once per
  *   node), `drop` (a frame dropped by the overflow policy).
@@ -111,8 +117,22 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      */
     public push(frame: In | In[], options: PushOptions = {}): Promise<void> {
         const p = this._push(frame, options);
-        p.catch(noop); // a push that nobody awaits must not become an unhandled rejection
+        // the failure is reported as an `error` event (once, however many pushes it rejects), so a
+        // push that nobody awaits neither loses it nor becomes an unhandled rejection
+        p.catch((e) => this.reportFailure(e, options.lastNode));
         return p;
+    }
+
+    /**
+     * Report an error that rejected a push or pull of this node: the node that pushed the frame
+     * (when it is one of this node's inputs) hears of it through `onDownstreamError`, otherwise
+     * the error is emitted upstream from this node. An error already reported is not reported again.
+     */
+    private reportFailure(error: unknown, pushedBy: string | undefined): void {
+        if (reported.has(error as object) || this.model?.isDestroyed) return; // reported already, or nobody left to tell
+        const pusher = pushedBy === undefined ? undefined : this.inlets.find((e) => e.inputNode.uid === pushedBy)?.inputNode;
+        if (pusher) pusher.onDownstreamError(error);
+        else this.emitUpstream('error', error);
     }
 
     private _push(frame: In | In[], options: PushOptions): Promise<void> {
@@ -183,7 +203,8 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (e instanceof NodeError) return e;
         const frameUID = frame && !Array.isArray(frame) ? frame.uid : undefined;
         const message = e instanceof Error ? e.message : String(e);
-        const err = new NodeError(`Node "${this.name}" failed on frame ${frameUID ?? '(array)'}: ${message}`, this.uid, frameUID, e);
+        const on = frame === undefined ? '' : ` on frame ${frameUID ?? '(array)'}`;
+        const err = new NodeError(`Node "${this.name}" failed${on}: ${message}`, this.uid, frameUID, e);
         if (e instanceof OpenHPSError || e instanceof Error) err.stack = `${err.stack}\nCaused by: ${e.stack}`;
         return err;
     }
@@ -198,15 +219,14 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
 
     /**
      * Pass a frame on to every outlet, without waiting for them. A rejected outlet push is
-     * reported as an `error` event upstream.
+     * reported as an `error` event upstream (the failing node calls this node's
+     * {@link onDownstreamError}).
      */
     protected forward(frame: Out | Out[], options: PushOptions = {}): void {
         const outlets = this.outlets;
         if (outlets.length === 0) return;
         const opts: PushOptions = { ...options, sourceNode: this.uid, lastNode: this.uid };
-        for (let i = 0; i < outlets.length; i++) {
-            outlets[i].push(frame, opts).catch((e) => this.onDownstreamError(e));
-        }
+        for (let i = 0; i < outlets.length; i++) outlets[i].push(frame, opts);
     }
 
     /**
@@ -218,7 +238,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         return Promise.all(this.outlets.map((o) => o.push(frame, opts))).then(noop);
     }
 
-    /** Called when a push into one of this node's outlets failed. Default: emit it upstream. */
+    /**
+     * Called (once per error) when a push from this node into one of its outlets failed, awaited
+     * or not. Default: emit it upstream from this node, so it reaches the model's `error` event.
+     */
     protected onDownstreamError(error: unknown): void {
         this.emitUpstream('error', error);
     }
@@ -227,9 +250,11 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      * Emit an event on this node and on every node upstream of it (each once, also in cycles),
      * then on the model. Use `emitUpstream('error', error)` to report an error that is not tied
      * to a push (a device that failed, a file that went away): it reaches the model's `error`
-     * event, or its logger when nobody listens.
+     * event, or its logger when nobody listens. An error is emitted once: emitting the same error
+     * object again, or an error whose `cause` chain holds one already emitted, does nothing.
      */
     public emitUpstream(event: 'error' | 'completed' | string, payload: unknown): void {
+        if (event === 'error' && !firstReport(payload)) return; // an error is reported once, whichever pushes it rejected
         const seen = new Set<Node<any, any>>();
         const stack: Node<any, any>[] = [this];
         while (stack.length > 0) {
@@ -258,7 +283,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      */
     public pull(options: PullOptions = {}): Promise<void> {
         const p = this._pull(options);
-        p.catch(noop);
+        p.catch((e) => this.reportFailure(e, undefined)); // reported once, also when nobody awaits the pull
         return p;
     }
 
@@ -270,9 +295,19 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (model) model._pending++;
         try {
             await this.handlePull({ ...options, _visited: visited });
+        } catch (e) {
+            throw e instanceof OpenHPSError ? e : this.wrapError(e);
         } finally {
             if (model) model._pending--;
         }
+    }
+
+    /**
+     * Whether a model pull should reach this node directly: true for nodes that answer a pull
+     * with data of their own (sources, buffers, WorkerNodes whose graphs have sources).
+     */
+    public get answersPull(): boolean {
+        return false;
     }
 
     /** Handle a pull. The default forwards it to every inlet. */
@@ -293,6 +328,20 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         for (const q of this._queue.splice(0)) q.resolve();
         await this.emitAsync('destroy');
     }
+}
+
+/**
+ * Whether an error is reported for the first time (neither it nor an error in its `cause` chain
+ * was emitted upstream before); it and its causes are remembered as reported.
+ */
+function firstReport(error: unknown): boolean {
+    const chain: object[] = [];
+    for (let e = error; e !== null && (typeof e === 'object' || typeof e === 'function') && chain.length < 16; e = (e as any).cause) {
+        if (reported.has(e as object)) return false;
+        chain.push(e as object);
+    }
+    for (const e of chain) reported.add(e);
+    return true;
 }
 
 function describe(v: unknown): string {

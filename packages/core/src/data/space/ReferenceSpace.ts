@@ -8,7 +8,7 @@ import { SerializableMember, SerializableObject } from '../../serialization/deco
 import { DataObject } from '../object/DataObject';
 import { AbsolutePosition } from '../position/AbsolutePosition';
 import { GeographicalPosition } from '../position/GeographicalPosition';
-import { Orientation } from '../values/Orientation';
+import { Orientation, YawPitchRoll } from '../values/Orientation';
 import { meanScale } from '../values/Accuracy1D';
 import { InvalidValueError } from '../../utils/errors';
 
@@ -95,14 +95,24 @@ export class ReferenceSpace extends DataObject {
     }
 
     /**
-     * Set the rotation: a quaternion, Euler angles, or angles about x, y and z (order XYZ) with a unit.
+     * Set the rotation: a quaternion, Euler angles, yaw/pitch/roll (as `Orientation.fromEuler`
+     * takes them), or angles about x, y and z (order XYZ) with a unit.
+     *
+     * @example
+     * ```ts
+     * space.rotation({ yaw: 90, unit: AngleUnit.DEGREE }); // a quarter turn about +Z
+     * space.rotation(0, 0, Math.PI / 2);                   // the same
+     * ```
+     * @throws InvalidValueError for anything else, or angles that are not finite numbers
      */
-    public rotation(rotation: THREE.Quaternion | THREE.Euler): this;
+    public rotation(rotation: THREE.Quaternion | THREE.Euler | YawPitchRoll): this;
     public rotation(x: number, y: number, z: number, unit?: AngleUnit): this;
-    public rotation(a: number | THREE.Quaternion | THREE.Euler, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
+    public rotation(a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
         if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
         else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
-        else this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        else if (isYawPitchRoll(a)) this._rotation.copy(Orientation.fromEuler(a));
+        else throw new InvalidValueError(`Invalid rotation ${typeof a === 'object' ? JSON.stringify(a) : [a, y, z]}`);
         return this.changed();
     }
 
@@ -237,3 +247,15 @@ function convertUnit(p: AbsolutePosition, unit: LengthUnit): void {
     p.fromVector(v);
     if (acc && acc.unit instanceof LengthUnit) p.accuracy = acc.to(unit);
 }
+
+/** Whether a value is a `{ yaw, pitch, roll, unit }` with finite angles, an AngleUnit and no other keys. */
+function isYawPitchRoll(v: any): v is YawPitchRoll {
+    if (v === null || typeof v !== 'object') return false;
+    return Object.keys(v).every((k) =>
+        k === 'unit'
+            ? v.unit === undefined || v.unit instanceof AngleUnit
+            : YPR.includes(k) && (v[k] === undefined || Number.isFinite(v[k])),
+    );
+}
+
+const YPR = ['yaw', 'pitch', 'roll'];

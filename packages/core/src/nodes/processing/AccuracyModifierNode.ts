@@ -3,6 +3,10 @@ import { DataFrame } from '../../data/DataFrame';
 import { DataObject } from '../../data/object/DataObject';
 import { Accuracy1D } from '../../data/values/Accuracy1D';
 import { Unit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
+
+const NUMERIC: string[] = ['value', 'factor', 'offset', 'min', 'max'];
+const OTHER: string[] = ['unit', 'uid', 'name', 'concurrency', 'queueSize', 'overflow', 'breaksCycles', 'objectFilter'];
 
 /** Options of an {@link AccuracyModifierNode}: new = clamp((value ?? old) * factor + offset, min, max). */
 export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
@@ -31,8 +35,20 @@ export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
 export class AccuracyModifierNode<In extends DataFrame = DataFrame> extends ObjectProcessingNode<In> {
     declare public options: AccuracyModifierOptions;
 
+    /**
+     * @throws InvalidValueError for an option name the node does not know (a typo would otherwise
+     *   leave the accuracy unchanged) or a value that is not a finite number / a unit
+     */
     constructor(options: AccuracyModifierOptions = {}) {
         super(options);
+        for (const k of Object.keys(options) as (keyof AccuracyModifierOptions)[]) {
+            const v = options[k];
+            const numeric = NUMERIC.includes(k);
+            if (!numeric && !OTHER.includes(k)) throw new InvalidValueError(`AccuracyModifierNode: unknown option "${k}"`);
+            if (v !== undefined && (numeric ? !Number.isFinite(v) : k === 'unit' && !(v instanceof Unit)))
+                throw new InvalidValueError(`AccuracyModifierNode: invalid ${k} ${String(v)}`);
+        }
+        if (options.min! > options.max!) throw new InvalidValueError('AccuracyModifierNode: min > max');
     }
 
     public processObject(object: DataObject): DataObject {
