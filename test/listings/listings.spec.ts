@@ -122,13 +122,18 @@ describe('the paper\'s listings (core network and data model)', function () {
         await model.destroy();
     });
 
-    it('a position set in the reference space is stored as (-5, -5, 5) and read back as (5, 5, 5)', async () => {
+    it('a position set in the reference space is stored in the space\'s unit and read back as (5, 5, 5)', async () => {
         const model = await ModelBuilder.create().from().to().build();
         const refSpace = refSpaceListing.create(model);
         const myObject = new DataObject('spaced');
         refSpaceListing.setPosition(myObject, refSpace);
-        const stored = myObject.getPosition()!.toVector3();
-        expect(stored.toArray()).to.deep.equal([-5, -5, 5]);
+        // the space's translation is in its unit (cm): (5, 5, 5) m is (500, 500, 500) cm in the
+        // space, stored as (490, 490, 500) cm; the paper's (-5, -5, 5) is a point given in cm
+        const stored = myObject.getPosition()!;
+        expect(stored.unit).to.equal(LengthUnit.CENTIMETER);
+        expect(stored.toVector3().toArray()).to.deep.equal([490, 490, 500]);
+        const inCm = new DataObject('spaced-cm').setPosition(new Absolute3DPosition(5, 5, 5, LengthUnit.CENTIMETER), refSpace);
+        expect(inCm.getPosition()!.toVector3().toArray()).to.deep.equal([-5, -5, 5]);
         const back = myObject.getPosition(refSpace)!;
         expect(back.unit).to.equal(LengthUnit.CENTIMETER);
         const v = back.toVector3(LengthUnit.METER);

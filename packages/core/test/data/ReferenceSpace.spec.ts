@@ -85,6 +85,49 @@ describe('ReferenceSpace', () => {
         expect(t.accuracy.unit).to.equal(LengthUnit.METER);
     });
 
+    it('lengths are in the space\'s unit: one point given in m, cm and mm lands on one global point', () => {
+        // a room in cm, turned 90 degrees, its origin 10 cm along x and y; the point (1, 2, 3) m in it
+        const room = new ReferenceSpace(global).unit(LengthUnit.CENTIMETER).rotation(0, 0, 90, AngleUnit.DEGREE).translation(10, 10, 0);
+        const given = [
+            new Absolute3DPosition(1, 2, 3, LengthUnit.METER),
+            new Absolute3DPosition(100, 200, 300, LengthUnit.CENTIMETER),
+            new Absolute3DPosition(1000, 2000, 3000, LengthUnit.MILLIMETER),
+        ];
+        for (const p of given) {
+            const o = new DataObject();
+            o.setPosition(p, room);
+            // (100, 200, 300) cm - (10, 10, 0) cm = (90, 190, 300) cm in the room, turned back by -90 degrees
+            const stored = o.getPosition()!;
+            expect(stored.unit).to.equal(LengthUnit.CENTIMETER);
+            close(stored.toVector3(LengthUnit.METER), 1.9, -0.9, 3, 1e-12);
+            const back = o.getPosition(room)!;
+            expect(back.unit).to.equal(LengthUnit.CENTIMETER);
+            close(back.toVector3(LengthUnit.METER), 1, 2, 3, 1e-12);
+        }
+        // the accuracy is converted with the position: 5 mm is 0.5 cm
+        const p = new Absolute3DPosition(1000, 2000, 3000, LengthUnit.MILLIMETER);
+        p.accuracy = 5;
+        const t = room.transform(p);
+        expect(t.accuracy.unit).to.equal(LengthUnit.CENTIMETER);
+        expect(t.accuracy.valueOf()).to.be.closeTo(0.5, 1e-12);
+    });
+
+    it('nested spaces with their own units: a building in m, a room in cm, a unit-less desk in the room', () => {
+        const building = new ReferenceSpace(global).unit(LengthUnit.METER).translation(-100, 0, 0);
+        const room = new ReferenceSpace(building).unit(LengthUnit.CENTIMETER).translation(-250, -50, 0);
+        const desk = new ReferenceSpace(room).translation(-20, 0, 0); // takes the room's cm
+        expect(desk.effectiveUnit).to.equal(LengthUnit.CENTIMETER);
+        for (const p of [new Absolute3DPosition(0.1, 0.2, 0), new Absolute3DPosition(10, 20, 0, LengthUnit.CENTIMETER)]) {
+            const o = new DataObject();
+            o.setPosition(p, desk);
+            // desk (10, 20) cm -> room (30, 20) cm -> building (2.8, 0.7) m -> global (102.8, 0.7) m
+            const stored = o.getPosition()!;
+            expect(stored.unit).to.equal(LengthUnit.METER);
+            close(stored.toVector3(), 102.8, 0.7, 0, 1e-12);
+            close(o.getPosition(desk)!.toVector3(LengthUnit.METER), 0.1, 0.2, 0, 1e-12);
+        }
+    });
+
     it('composes a 3-level parent chain (room in floor in building)', () => {
         const building = new ReferenceSpace(global).translation(100, 0, 0);
         const floor = new ReferenceSpace(building).translation(0, 0, -3); // the second floor is 3 m up

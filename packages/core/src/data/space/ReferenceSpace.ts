@@ -27,9 +27,14 @@ export interface TransformOptions {
  *
  * - A scale of 0 on an axis (the paper's `scale(1, 1, 0)`) marks an axis the space does not
  *   have: values on it pass through unchanged in both directions.
- * - `unit(U)`: positions transformed into this space are expressed in U (converted at the end);
- *   the translation is in the unit of the positions being transformed. Positions set in the
- *   space and stored globally keep the unit they were given in.
+ * - `unit(U)`: every length of the space (its translation, the perspective's offsets) is in U,
+ *   and a position is converted into U before the space's transformation is applied, so one
+ *   physical point maps to one point whatever unit it was given in. A space without a unit takes
+ *   its parent's; a chain in which no space has one works in the unit of the position (what a
+ *   pixel space such as the paper's video space wants). The result is expressed in the unit of
+ *   the last space on the way that has one (into a space: that space's unit; back to the global
+ *   space: the global space's unit, else the unit of the outermost space that has one), else in
+ *   the position's own unit.
  * - Rotation turns orientation and angular velocity too; the body-frame linear velocity keeps
  *   its components but is scaled, as is the accuracy.
  * - Spaces nest: a room in a floor in a building composes the building's, the floor's and the
@@ -42,7 +47,10 @@ export interface TransformOptions {
  *   .translation(10, 10, 0)
  *   .scale(1, 1, 0)
  *   .rotation(0, 0, 0, AngleUnit.RADIANS);
- * myObject.setPosition(new Absolute3DPosition(5, 5, 5), refSpace); // stored as (-5, -5, 5)
+ * // (5, 5, 5) cm in the space is stored as (-5, -5, 5) cm
+ * myObject.setPosition(new Absolute3DPosition(5, 5, 5, LengthUnit.CENTIMETER), refSpace);
+ * // (5, 5, 5) m is (500, 500, 500) cm in the space, stored as (490, 490, 500) cm
+ * myObject.setPosition(new Absolute3DPosition(5, 5, 5), refSpace);
  * ```
  */
 @SerializableObject({ name: 'ReferenceSpace' })
@@ -81,7 +89,7 @@ export class ReferenceSpace extends DataObject {
         this.parentUID = space?.uid;
     }
 
-    /** Set the translation (in the space's coordinates). */
+    /** Set the translation (in the space's coordinates and in the space's {@link unit}). */
     public translation(x: number, y: number, z = 0): this {
         this._translation.set(x, y, z);
         return this.changed();
@@ -117,7 +125,10 @@ export class ReferenceSpace extends DataObject {
         return this.changed();
     }
 
-    /** Set the length unit that positions in this space are expressed in. */
+    /**
+     * Set the length unit of this space: its translation is in this unit, and positions are
+     * converted into it before they are transformed (undefined: the parent's unit, or none).
+     */
     public unit(unit: LengthUnit | undefined): this {
         this._unit = unit;
         return this;
@@ -196,17 +207,28 @@ export class ReferenceSpace extends DataObject {
         const v = out.toVector3();
         const rot = new Quaternion();
         const scale = { x: 1, y: 1, z: 1 };
+        // the unit the coordinates are in while they pass through the chain: the position's own,
+        // then the unit of each space that has one (an inverse starts in this space's unit)
+        let unit: LengthUnit = out.unit;
+        const into = (target: LengthUnit | undefined): void => {
+            if (target === undefined || target === unit) return;
+            v.multiplyScalar(unit.convert(1, target));
+            unit = target;
+        };
+        if (options.inverse) into(this.effectiveUnit);
         for (const space of spaces) {
             void space.localMatrix; // the getter computes and caches the matrices used below
             const q = space._rotation;
             const s = space._scale;
             if (options.inverse) {
+                into(space.effectiveUnit);
                 v.applyMatrix4(space._inverse!);
                 rot.premultiply(q.clone().invert());
                 scale.x /= s.x || 1;
                 scale.y /= s.y || 1;
                 scale.z /= s.z || 1;
             } else {
+                into(space._unit);
                 v.applyMatrix4(space._matrix!);
                 rot.premultiply(q);
                 scale.x *= s.x || 1;
@@ -214,26 +236,31 @@ export class ReferenceSpace extends DataObject {
                 scale.z *= s.z || 1;
             }
         }
+        if (unit !== out.unit) {
+            const acc = (out as any)._accuracy as AbsolutePosition['accuracy'] | undefined;
+            out.unit = unit;
+            if (acc && acc.unit instanceof LengthUnit) out.accuracy = acc.to(unit);
+        }
         out.fromVector(v);
         if (out.orientation) out.orientation = Orientation.fromQuaternion(rot.clone().multiply(out.orientation));
-        const f = meanScale(scale);
-        out.velocity.linear.multiplyScalar(f);
+        const m = meanScale(scale);
+        out.velocity.linear.multiplyScalar(m);
         out.velocity.angular.applyQuaternion(rot);
         if ((out as any)._accuracy) out.accuracy = out.accuracy.scale(scale);
-        if (options.inverse) {
-            out.referenceSpaceUID = chain[0] === this ? undefined : chain[0].uid;
-        } else {
-            out.referenceSpaceUID = this.uid;
-            if (this._unit && this._unit !== out.unit) convertUnit(out, this._unit);
-        }
+        out.referenceSpaceUID = options.inverse ? (chain[0] === this ? undefined : chain[0].uid) : this.uid;
         return out;
     }
-}
 
-function convertUnit(p: AbsolutePosition, unit: LengthUnit): void {
-    const v = p.toVector3(unit);
-    const acc = (p as any)._accuracy;
-    p.unit = unit;
-    p.fromVector(v);
-    if (acc && acc.unit instanceof LengthUnit) p.accuracy = acc.to(unit);
+    /** This space's unit, or the nearest parent's; undefined when no space up the chain has one. */
+    public get effectiveUnit(): LengthUnit | undefined {
+        // eslint-disable-next-line @typescript-eslint/no-this-alias
+        let s: ReferenceSpace | undefined = this;
+        const seen = new Set<ReferenceSpace>();
+        while (s && !seen.has(s)) {
+            if (s._unit) return s._unit;
+            seen.add(s);
+            s = s._parent;
+        }
+        return undefined;
+    }
 }
