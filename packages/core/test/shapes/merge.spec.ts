@@ -15,6 +15,9 @@ import {
     LinearVelocity,
     averageQuaternions,
     Quaternion,
+    TimeUnit,
+    VelocityProcessingNode,
+    weightedAverage,
 } from '../../src';
 import { positioned } from './helpers';
 
@@ -87,8 +90,8 @@ describe('merge', () => {
         await model.destroy();
     });
 
-    it('a second frame from the same slot replaces the first; units are converted first', async () => {
-        const { model, out } = await mergeModel({ expected: 2 });
+    it('with sameSlot: replace, a second frame from the same slot replaces the first; units are converted first', async () => {
+        const { model, out } = await mergeModel({ expected: 2, sameSlot: 'replace' });
         await push(model, 'a', positioned('obj', 100, 0, 1, 0));
         const cm = positioned('obj', 0, 0, 1, 1);
         const p = cm.source!.position as Absolute2DPosition;
@@ -102,6 +105,66 @@ describe('merge', () => {
         const merged = out[0].source!.position!;
         expect(merged.unit).to.equal(LengthUnit.METER);
         expect(merged.toVector3().x).to.be.closeTo(1, 1e-12);
+        await model.destroy();
+    });
+
+    it('a second frame from a slot flushes an open group that has minCount contributors, else replaces', async () => {
+        const { model, time, out } = await mergeModel({ minCount: 2 });
+        await push(model, 'a', positioned('obj', 0, 0, 1, 0));
+        await push(model, 'a', positioned('obj', 2, 0, 1, 1)); // one contributor: replaces (0, 0)
+        await push(model, 'b', positioned('obj', 4, 0, 1, 2));
+        expect(out).to.have.length(0);
+        await push(model, 'a', positioned('obj', 10, 0, 1, 3)); // {a, b} is complete enough: pushed first
+        await model.whenIdle();
+        expect(out).to.have.length(1);
+        expect((out[0].source!.position as Absolute2DPosition).x).to.be.closeTo(3, 1e-12);
+        await push(model, 'b', positioned('obj', 20, 0, 1, 4));
+        await time.advance(20);
+        expect(out).to.have.length(2);
+        expect((out[1].source!.position as Absolute2DPosition).x).to.be.closeTo(15, 1e-12);
+        await model.destroy();
+    });
+
+    it('the demonstrator\'s shape (pairs every 15 ms, timeout 20 ms, minCount 2, a feedback loop): 20 pairs in, 20 fused out', async () => {
+        const time = new VirtualTimeService();
+        const out: DataFrame[] = [];
+        const merges: string[][] = [];
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .addShape(GraphBuilder.create().from('merged').debounce(10).clone({ repack: true }).via(new VelocityProcessingNode()).to('feedback'))
+            .addShape(
+                GraphBuilder.create()
+                    .from('video', 'input', 'feedback')
+                    .merge((_f: DataFrame, o: any) => o.sourceNode, {
+                        timeout: 20,
+                        timeoutUnit: TimeUnit.MILLISECOND,
+                        minCount: 2,
+                        objectFilter: (o: DataObject) => o.uid === 'sphero',
+                        strategy: (objects, context) => {
+                            merges.push(context.frames.map((f) => f.uid));
+                            return weightedAverage(objects, context);
+                        },
+                    })
+                    .via('merged')
+                    .to(new CallbackSinkNode((f) => {
+                        out.push(f as DataFrame);
+                    })),
+            )
+            .build();
+        const pairs: [string, string][] = [];
+        for (let k = 0; k < 20; k++) {
+            if (k > 0) await time.advance(15);
+            const v = positioned('sphero', k, 0, 1, time.now());
+            const i = positioned('sphero', k, 1, 1, time.now());
+            pairs.push([v.uid, i.uid]);
+            await push(model, 'video', v);
+            await push(model, 'input', i);
+        }
+        await time.advance(100);
+        await model.whenIdle();
+        // every pair was fused, each exactly once, each in a frame of its own
+        for (const [v, i] of pairs) expect(merges.filter((m) => m.includes(v) && m.includes(i)), `pair ${v}`).to.have.length(1);
+        expect(out).to.have.length(20);
         await model.destroy();
     });
 

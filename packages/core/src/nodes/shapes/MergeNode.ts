@@ -60,6 +60,13 @@ export interface MergeOptions extends NodeOptions {
     timeAlign?: boolean;
     /** Accuracy growth per unit of distance when time-aligning. Default 0.1. */
     accuracyGrowth?: number;
+    /**
+     * What a second frame from a slot that already contributed to the open group does.
+     * `flush` (default): if the group already has `minCount` contributors it is pushed first and
+     * the new frame starts the next group, so no complete group is lost; with fewer the new frame
+     * replaces the pending one. `replace`: the new frame always replaces the pending one.
+     */
+    sameSlot?: 'flush' | 'replace';
 }
 
 interface Group {
@@ -71,9 +78,11 @@ interface Group {
 /**
  * Merges frames about the same object that arrive from different nodes into one frame. The key
  * function names the contributor slot (the paper uses the node that pushed,
- * `(frame, options) => options.sourceNode`); a second frame from the same slot replaces the
- * first. A group is pushed when every inlet has contributed, or at the timeout if it has at least
- * `minCount` contributors (else it is dropped).
+ * `(frame, options) => options.sourceNode`). A group is pushed when every inlet has contributed,
+ * or at the timeout if it has at least `minCount` contributors (else it is dropped). A second
+ * frame from a slot that already contributed pushes the open group first when it has `minCount`
+ * contributors and then starts the next group; with fewer it replaces the pending frame (option
+ * `sameSlot: 'replace'` always replaces).
  *
  * The output frame is a copy of the newest contributor (its `createdTimestamp`), its source the
  * merged object. Contributors are first brought to the newest position's time by their own
@@ -145,6 +154,15 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
             if (!group) {
                 group = { slots: new Map(), options };
                 this.groups.set(key, group);
+            }
+            if (group.slots.has(slot) && this.options.sameSlot !== 'replace' && group.slots.size >= (this.options.minCount ?? 1)) {
+                // the group is complete enough: push it before this frame starts the next one
+                this.flush(key);
+                group = this.groups.get(key); // a frame the flush fed back may have opened the next group
+                if (!group) {
+                    group = { slots: new Map(), options };
+                    this.groups.set(key, group);
+                }
             }
             group.slots.set(slot, frame);
             if (group.slots.size >= expected) {
