@@ -23,9 +23,22 @@ export class DataFrame {
     /** Unique identifier, so frames processed in parallel can be merged later. */
     @SerializableMember({ type: String })
     public uid: string;
-    /** When the frame was created, in the TimeService unit. */
+    /** @internal the creation time, undefined until it is given, stamped or read */
+    public _createdTimestamp?: number;
+    /**
+     * When the frame was created, in the TimeService unit of the model that handles it. Unless
+     * set, it is stamped when the frame enters a node (with that node's model's time), or when
+     * first read (with {@link TimeService.current}, else the real-time {@link TimeService.default}).
+     */
     @SerializableMember({ type: Number })
-    public createdTimestamp: number;
+    public get createdTimestamp(): number {
+        return this._createdTimestamp ?? (this._createdTimestamp = TimeService.now());
+    }
+
+    public set createdTimestamp(timestamp: number) {
+        this._createdTimestamp = timestamp;
+    }
+
     @SerializableMember({ type: String, name: 'source' })
     protected _sourceUID?: string;
     @SerializableMapMember(String, DataObject, { name: 'objects' })
@@ -33,8 +46,21 @@ export class DataFrame {
 
     constructor(source?: DataObject) {
         this.uid = generateUUID();
-        this.createdTimestamp = TimeService.now();
+        this._createdTimestamp = TimeService.currentTime();
         if (source) this.source = source;
+    }
+
+    /**
+     * Give the timestamps of this frame that are still unset (the frame's, its objects', their
+     * positions') the current time of `time`. A node does this when an unstamped frame enters it,
+     * so a frame created outside any model takes the time of the model that handles it.
+     */
+    public stamp(time: TimeService): this {
+        if (this._createdTimestamp !== undefined) return this;
+        const now = time.now();
+        this._createdTimestamp = now;
+        for (const o of this._objects.values()) o._stamp(now);
+        return this;
     }
 
     /** The object that obtained the data (one of {@link getObjects}). */

@@ -6,6 +6,7 @@ import { NodeOptions, OverflowPolicy, PullOptions, PushOptions } from './options
 import { BackpressureError, InvalidFrameError, NodeError, DestroyedError } from '../utils/errors';
 import { OpenHPSError } from '../utils/OpenHPSError';
 import type { Model } from '../model/Model';
+import { TimeService } from '../services/TimeService';
 
 const noop = () => undefined;
 
@@ -151,8 +152,19 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         const started = this.listenerCount('handled') !== 0 ? performance.now() : -1;
         let failure: NodeError | undefined;
         try {
-            if (this.listenerCount('push')) this.emit('push', frame, options);
-            await this.handlePush(frame, options);
+            // time belongs to the model: unstamped frames take its time, and so does whatever the
+            // synchronous part of the handler creates
+            const time = model?.timeService;
+            const previous = TimeService.enter(time);
+            let handled: Promise<void> | void;
+            try {
+                if (time !== undefined) stamp(frame, time);
+                if (this.listenerCount('push')) this.emit('push', frame, options);
+                handled = this.handlePush(frame, options);
+            } finally {
+                TimeService.leave(previous);
+            }
+            await handled;
         } catch (e) {
             failure = this.wrapError(e, frame);
             throw failure;
@@ -269,7 +281,14 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         const model = this.model;
         if (model) model._pending++;
         try {
-            await this.handlePull({ ...options, _visited: visited });
+            const previous = TimeService.enter(model?.timeService);
+            let handled: Promise<void>;
+            try {
+                handled = this.handlePull({ ...options, _visited: visited });
+            } finally {
+                TimeService.leave(previous);
+            }
+            await handled;
         } finally {
             if (model) model._pending--;
         }
@@ -293,6 +312,14 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         for (const q of this._queue.splice(0)) q.resolve();
         await this.emitAsync('destroy');
     }
+}
+
+function stamp(frame: DataFrame | DataFrame[], time: TimeService): void {
+    if (!Array.isArray(frame)) {
+        if (frame._createdTimestamp === undefined) frame.stamp(time);
+        return;
+    }
+    for (let i = 0; i < frame.length; i++) if (frame[i]._createdTimestamp === undefined) frame[i].stamp(time);
 }
 
 function describe(v: unknown): string {

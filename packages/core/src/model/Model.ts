@@ -62,9 +62,12 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         return this._services.slice();
     }
 
-    /** The model's time service. */
+    /** @internal the time service, cached for the push path */
+    public _time?: TimeService;
+
+    /** The model's time service: the clock of every frame this model handles. */
     public get timeService(): TimeService {
-        return this.findService(TimeService)!;
+        return this._time ?? (this._time = this.findService(TimeService)!);
     }
 
     /** Number of pushes and pulls being handled in the model. */
@@ -174,6 +177,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     public _addService(service: Service): void {
         this._services.push(service);
         this._serviceCache.clear();
+        if (service instanceof TimeService) this._time = undefined;
     }
 
     protected async handlePush(frame: In | In[], options: PushOptions): Promise<void> {

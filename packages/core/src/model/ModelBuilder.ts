@@ -144,8 +144,8 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
             s.model = model;
             model._addService(s);
         }
+        // the model's own clock; the process default is never changed (time belongs to a model)
         const time = model.timeService;
-        TimeService.default = time;
         if (time instanceof VirtualTimeService) {
             time.track(model);
             model.on('destroy', () => time.untrack(model));

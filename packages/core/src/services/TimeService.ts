@@ -23,7 +23,26 @@ export interface TimeServiceOptions {
     scheduler?: Scheduler;
 }
 
-const GLOBAL_KEY = Symbol.for('@openhps/core/TimeService.default');
+/** Where the current and the fallback time service live (one per process, also across CJS/ESM builds). */
+interface Ambient {
+    /** The time service of the model whose node is running right now. */
+    current?: TimeService;
+    /** The clock for code outside any model: a real-time ms clock unless set explicitly. */
+    fallback?: TimeService;
+}
+const AMBIENT_KEY = Symbol.for('@openhps/core/TimeService.ambient');
+const ambient: Ambient = ((globalThis as any)[AMBIENT_KEY] ??= {});
+
+/** Run a timer callback with `service` as the current time service (no closure per timer). */
+function runTimer(service: TimeService, callback: () => void): void {
+    const previous = ambient.current;
+    ambient.current = service;
+    try {
+        callback();
+    } finally {
+        ambient.current = previous;
+    }
+}
 
 /**
  * The single source of time of a model. Nodes never call `Date.now()` or `setTimeout`
@@ -31,6 +50,14 @@ const GLOBAL_KEY = Symbol.for('@openhps/core/TimeService.default');
  * ({@link VirtualTimeService}) faster than real time and deterministically.
  *
  * Timestamps are integers in {@link TimeService.unit} (milliseconds unless another clock is given).
+ *
+ * Time belongs to a model: while a node of a model handles a push or a pull, and while a timer
+ * of a time service runs, that service is {@link TimeService.current}, and frames, objects and
+ * positions created there take their timestamps from it. A timestamp that is not given stays
+ * unset until the frame enters a node (the node's model stamps it) or until it is first read
+ * (then the current service, or outside any model the {@link TimeService.default} real-time
+ * clock, gives it). Building a model never changes the default, so two models on different
+ * clocks in one process never stamp each other's frames.
  *
  * @example
  * ```ts
@@ -51,14 +78,70 @@ export class TimeService extends Service {
         this.unit = options.unit ?? TimeUnit.MILLISECOND;
         this.clock = options.clock ?? (() => Date.now());
         if (options.scheduler) {
-            this.scheduler = options.scheduler;
+            const scheduler = options.scheduler;
+            this.scheduler = {
+                setTimeout: (cb, delay) => scheduler.setTimeout(() => runTimer(this, cb), delay),
+                clearTimeout: (h) => scheduler.clearTimeout(h),
+            };
         } else {
             const toMs = (d: number) => this.unit.convert(d, TimeUnit.MILLISECOND);
             this.scheduler = {
-                setTimeout: (cb, delay) => setTimeout(cb, Math.max(0, toMs(delay))),
+                setTimeout: (cb, delay) => setTimeout(runTimer, Math.max(0, toMs(delay)), this, cb),
                 clearTimeout: (h) => clearTimeout(h as any),
             };
         }
+    }
+
+    /**
+     * Run `fn` with this service as {@link TimeService.current}: what it creates without a
+     * timestamp is stamped with this service's time.
+     *
+     * @example
+     * ```ts
+     * const frame = model.timeService.run(() => new DataFrame()); // stamped with the model's time
+     * ```
+     */
+    public run<T>(fn: () => T): T {
+        const previous = ambient.current;
+        ambient.current = this;
+        try {
+            return fn();
+        } finally {
+            ambient.current = previous;
+        }
+    }
+
+    /**
+     * The time service of the model whose node is running right now (during the synchronous part
+     * of a push, a pull or a timer callback), or undefined outside any model.
+     */
+    public static get current(): TimeService | undefined {
+        return ambient.current;
+    }
+
+    /**
+     * The time of {@link TimeService.current}, or undefined outside any model. Constructors use it:
+     * what is created while a model runs takes that model's time at once, anything else stays
+     * unstamped until a model handles it.
+     */
+    public static currentTime(): number | undefined {
+        const current = ambient.current;
+        return current === undefined ? undefined : current.now();
+    }
+
+    /**
+     * @internal Make `service` the current time service (nodes do this around a push).
+     * @returns the previous one, to give back to {@link TimeService.leave}
+     */
+    public static enter(service: TimeService | undefined): TimeService | undefined {
+        const previous = ambient.current;
+        if (service !== undefined) ambient.current = service;
+        return previous;
+    }
+
+    /** @internal Restore the time service that {@link TimeService.enter} returned. */
+    public static leave(previous: TimeService | undefined): void {
+        ambient.current = previous;
     }
 
     /**
@@ -130,19 +213,21 @@ export class TimeService extends Service {
         return;
     }
 
-    /** The process-wide default time service (the one of the last built model, or a real ms clock). */
+    /**
+     * The clock for code outside any model: a real-time millisecond service. Building a model
+     * does not change it (time belongs to a model); set it only to give code that runs outside
+     * every model an explicit clock.
+     */
     public static get default(): TimeService {
-        const g = globalThis as any;
-        if (!g[GLOBAL_KEY]) g[GLOBAL_KEY] = new TimeService();
-        return g[GLOBAL_KEY];
+        return (ambient.fallback ??= new TimeService());
     }
 
     public static set default(service: TimeService) {
-        (globalThis as any)[GLOBAL_KEY] = service;
+        ambient.fallback = service;
     }
 
-    /** The current time of the default time service. Used where no model is at hand (new frames). */
+    /** The time of {@link TimeService.current}, or outside any model of {@link TimeService.default}. */
     public static now(): number {
-        return TimeService.default.now();
+        return (ambient.current ?? TimeService.default).now();
     }
 }

@@ -56,6 +56,8 @@ export class VirtualTimeService extends TimeService {
         // eslint-disable-next-line @typescript-eslint/no-this-alias
         self = this;
         this._now = options.start ?? 0;
+        // timers run as this service's (runUntil makes it the current one), without a wrapper each
+        this.scheduler = { setTimeout: (cb, delay) => self._schedule(cb, delay), clearTimeout: (h) => self._cancel(h as number) };
     }
 
     /** Register something (a model, a worker pool) whose pending work must finish before time moves. */
@@ -126,7 +128,12 @@ export class VirtualTimeService extends TimeService {
         while (this._timers.length > 0 && this._timers[0].at <= time) {
             const timer = this._timers.shift()!;
             if (timer.at > this._now) this._now = timer.at;
-            timer.callback();
+            const previous = TimeService.enter(this);
+            try {
+                timer.callback();
+            } finally {
+                TimeService.leave(previous);
+            }
             await settle();
         }
         if (time > this._now) this._now = time;

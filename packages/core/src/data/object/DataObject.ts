@@ -21,9 +21,22 @@ import type { ReferenceSpace } from '../space/ReferenceSpace';
  */
 @SerializableObject({ name: 'DataObject' })
 export class DataObject {
-    /** When the object was created, in the TimeService unit. */
+    /** @internal the creation time, undefined until it is given, stamped or read */
+    public _createdTimestamp?: number;
+
+    /**
+     * When the object was created, in the TimeService unit. Unless set, it is stamped when a frame
+     * holding it enters a node, or when first read (see {@link TimeService.now}).
+     */
     @SerializableMember({ type: Number })
-    public createdTimestamp: number;
+    public get createdTimestamp(): number {
+        return this._createdTimestamp ?? (this._createdTimestamp = TimeService.now());
+    }
+
+    public set createdTimestamp(timestamp: number) {
+        this._createdTimestamp = timestamp;
+    }
+
     /** Unique identifier: given, or a random UUID. */
     @SerializableMember({ type: String })
     public uid: string;
@@ -41,7 +54,15 @@ export class DataObject {
     constructor(uid?: string, displayName?: string) {
         this.uid = uid ?? generateUUID();
         this.displayName = displayName;
-        this.createdTimestamp = TimeService.now();
+        this._createdTimestamp = TimeService.currentTime();
+    }
+
+    /** @internal Give the unset timestamps of this object and its positions the time `now`. */
+    public _stamp(now: number): void {
+        if (this._createdTimestamp === undefined) this._createdTimestamp = now;
+        if (this._position !== undefined && this._position._timestamp === undefined) this._position._timestamp = now;
+        const relative = this._relativePositions;
+        for (let i = 0; i < relative.length; i++) if (relative[i]._timestamp === undefined) relative[i]._timestamp = now;
     }
 
     /** The last known absolute position, in the global reference space. */

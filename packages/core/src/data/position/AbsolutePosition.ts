@@ -24,9 +24,21 @@ import { InvalidValueError } from '../../utils/errors';
  */
 @SerializableObject({ name: 'AbsolutePosition' })
 export abstract class AbsolutePosition {
-    /** When the position was recorded or last modified, in the TimeService unit. */
+    /** @internal the timestamp, undefined until it is given, stamped or read */
+    public _timestamp?: number;
+
+    /**
+     * When the position was recorded or last modified, in the TimeService unit. Unless set, it is stamped
+     * when a frame holding it enters a node, or when first read (see {@link TimeService.now}).
+     */
     @SerializableMember({ type: Number })
-    public timestamp: number;
+    public get timestamp(): number {
+        return this._timestamp ?? (this._timestamp = TimeService.now());
+    }
+
+    public set timestamp(timestamp: number) {
+        this._timestamp = timestamp;
+    }
 
     /** Linear and angular velocity at this position. */
     @SerializableMember({ type: Velocity })
@@ -49,7 +61,7 @@ export abstract class AbsolutePosition {
 
     constructor(unit: LengthUnit = LengthUnit.METER) {
         this.unit = unit;
-        this.timestamp = TimeService.now();
+        this._timestamp = TimeService.currentTime();
     }
 
     /** The accuracy; by default 1 in the position's unit. Set a number for a 1D accuracy in the position's unit. */
@@ -117,7 +129,7 @@ export abstract class AbsolutePosition {
     public clone(): this {
         const copy: this = new (this.constructor as any)();
         copy.unit = this.unit;
-        copy.timestamp = this.timestamp;
+        copy._timestamp = this._timestamp;
         copy.referenceSpaceUID = this.referenceSpaceUID;
         copy.velocity = this.velocity.clone();
         copy.orientation = this.orientation ? (this.orientation.clone() as Orientation) : undefined;

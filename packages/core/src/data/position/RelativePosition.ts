@@ -11,9 +11,21 @@ import { Accuracy1D } from '../values/Accuracy1D';
  */
 @SerializableObject({ name: 'RelativePosition' })
 export abstract class RelativePosition<V = any, U extends Unit = Unit> {
-    /** When the relative position was recorded, in the TimeService unit. */
+    /** @internal the timestamp, undefined until it is given, stamped or read */
+    public _timestamp?: number;
+
+    /**
+     * When the relative position was measured, in the TimeService unit. Unless set, it is stamped
+     * when a frame holding it enters a node, or when first read (see {@link TimeService.now}).
+     */
     @SerializableMember({ type: Number })
-    public timestamp: number;
+    public get timestamp(): number {
+        return this._timestamp ?? (this._timestamp = TimeService.now());
+    }
+
+    public set timestamp(timestamp: number) {
+        this._timestamp = timestamp;
+    }
     /** The uid of the object this position is relative to. */
     @SerializableMember({ type: String })
     public referenceObjectUID: string;
@@ -28,7 +40,7 @@ export abstract class RelativePosition<V = any, U extends Unit = Unit> {
     constructor(referenceObjectUID = '', unit?: U) {
         this.referenceObjectUID = referenceObjectUID;
         this.unit = unit;
-        this.timestamp = TimeService.now();
+        this._timestamp = TimeService.currentTime();
     }
 
     /** The accuracy of the value (default 1 in its unit); a number becomes a 1D accuracy in its unit. */
