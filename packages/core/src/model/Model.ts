@@ -39,7 +39,10 @@ export const defaultLogger: Logger = (level, message, data) => {
 export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends Node<In, Out> {
     /** @internal number of pushes and pulls in progress, for idleness */
     public _pending = 0;
-    /** The global reference space, in which positions are stored. */
+    /**
+     * The global reference space, in which positions are stored. It is kept in the model's
+     * service for ReferenceSpace (`findDataService(ReferenceSpace)`), not among the data objects.
+     */
     public referenceSpace: ReferenceSpace = new ReferenceSpace(undefined, 'global');
     /** The logger of the model. */
     public logger: Logger = defaultLogger;

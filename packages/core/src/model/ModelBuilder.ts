@@ -6,6 +6,7 @@ import { ReferenceSpace } from '../data/space/ReferenceSpace';
 import { Service } from '../services/Service';
 import { DataService } from '../services/DataService';
 import { DataObjectService } from '../services/DataObjectService';
+import { MemoryDataService } from '../services/MemoryDataService';
 import { NodeDataService } from '../services/NodeDataService';
 import { NodeData } from '../services/NodeData';
 import { TimeService } from '../services/TimeService';
@@ -70,7 +71,10 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
 
     /**
      * Build the model: resolve names, wire the edges, check the graph, build the services and
-     * then every node (awaiting their `build` listeners), and emit `ready`.
+     * then every node (awaiting their `build` listeners), and emit `ready`. Services the model
+     * needs and was not given are added: a DataObjectService for DataObject, one for
+     * ReferenceSpace (which holds the global space, so the first counts data objects only), a
+     * NodeDataService and a real-time TimeService.
      * @throws GraphValidationError for a graph that cannot run
      */
     public async build(): Promise<Model<In, Out>> {
@@ -138,6 +142,11 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         // services: defaults for what every model needs
         const services = this._services.slice();
         if (!services.some((s) => s instanceof DataService && s.dataType === DataObject)) services.push(new DataObjectService());
+        // reference spaces (the global one included) have a service of their own, so the data
+        // objects' service counts data objects only
+        if (!services.some((s) => s instanceof DataService && s.dataType === ReferenceSpace)) {
+            services.push(new DataObjectService<ReferenceSpace>(new MemoryDataService(ReferenceSpace)));
+        }
         if (!services.some((s) => s instanceof DataService && s.dataType === NodeData)) services.push(new NodeDataService());
         if (!services.some((s) => s instanceof TimeService)) services.push(new TimeService());
         for (const s of services) {
@@ -153,7 +162,7 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         // the time service first, so others can read the time while they build
         await time.emitAsync('build', model);
         for (const s of services) if (s !== time) await s.emitAsync('build', model);
-        await model.findDataService(DataObject)!.insert(model.referenceSpace.uid, model.referenceSpace);
+        await model.findDataService(ReferenceSpace)!.insert(model.referenceSpace.uid, model.referenceSpace);
 
         model._nodes = Array.from(all);
         model._inlet = inlet;
