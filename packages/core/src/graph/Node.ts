@@ -120,6 +120,9 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (this._destroyed) return Promise.reject(new DestroyedError(`Node "${this.name}" was destroyed`));
         const invalid = this.validateFrame(frame);
         if (invalid) return Promise.reject(new InvalidFrameError(`Node "${this.name}" received ${invalid}`));
+        // time belongs to the model: a frame without a timestamp takes the time of the model it enters
+        const time = this.model?.timeService;
+        if (time !== undefined) stamp(frame, time);
         if (this._active < this._concurrency) return this._run(frame, options);
         return new Promise<void>((resolve, reject) => {
             const item: Queued = { frame, options, resolve, reject };
@@ -152,13 +155,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         const started = this.listenerCount('handled') !== 0 ? performance.now() : -1;
         let failure: NodeError | undefined;
         try {
-            // time belongs to the model: unstamped frames take its time, and so does whatever the
-            // synchronous part of the handler creates
-            const time = model?.timeService;
-            const previous = TimeService.enter(time);
+            // what the synchronous part of the handler creates takes the time of this node's model
+            const previous = TimeService.enter(model?.timeService);
             let handled: Promise<void> | void;
             try {
-                if (time !== undefined) stamp(frame, time);
                 if (this.listenerCount('push')) this.emit('push', frame, options);
                 handled = this.handlePush(frame, options);
             } finally {
