@@ -52,14 +52,19 @@ export class DataFrame {
 
     /**
      * Give the timestamps of this frame that are still unset (the frame's, its objects', their
-     * positions') the current time of `time`. A node does this when an unstamped frame enters it,
-     * so a frame created outside any model takes the time of the model that handles it.
+     * positions') the current time of `time`. A node does this when a frame without a timestamp
+     * is pushed into it, and a sink for every frame before it stores the objects, so what was
+     * created outside any model (or after an `await` in a node) takes the time of the model that
+     * handles it.
      */
     public stamp(time: TimeService): this {
-        if (this._createdTimestamp !== undefined) return this;
-        const now = time.now();
-        this._createdTimestamp = now;
-        for (const o of this._objects.values()) o._stamp(now);
+        let now: number | undefined;
+        if (this._createdTimestamp === undefined) this._createdTimestamp = now = time.now();
+        for (const o of this._objects.values()) {
+            if (!o._unstamped()) continue;
+            if (now === undefined) now = time.now();
+            o._stamp(now);
+        }
         return this;
     }
 

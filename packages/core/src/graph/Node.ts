@@ -314,6 +314,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     }
 }
 
+/** Stamp frames that have no timestamp yet (with their objects); sinks stamp every object. */
 function stamp(frame: DataFrame | DataFrame[], time: TimeService): void {
     if (!Array.isArray(frame)) {
         if (frame._createdTimestamp === undefined) frame.stamp(time);

@@ -38,6 +38,9 @@ export abstract class SinkNode<In extends DataFrame = DataFrame> extends Node<In
 
     protected async handlePush(frame: In | In[], options: PushOptions): Promise<void> {
         const frames = Array.isArray(frame) ? frame : [frame];
+        // what is stored carries the time of this model, also if it was created after an await
+        const time = this.model?.timeService;
+        if (time !== undefined) for (let i = 0; i < frames.length; i++) frames[i].stamp(time);
         if (this.options.persistence !== false) {
             for (const f of frames) await this.persist(f);
         }

@@ -102,6 +102,29 @@ describe('time belongs to a model', () => {
         await real.model.destroy();
     });
 
+    it('what a node creates after an await is stamped with its model\'s time when a sink stores it', async () => {
+        const time = new VirtualTimeService({ start: START });
+        const real = await build(); // another model in the process, on the wall clock
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from()
+            .via(
+                new CallbackNode(async (frame) => {
+                    await new Promise((resolve) => setImmediate(resolve)); // outside any model from here
+                    frame.source!.setPosition(new Absolute2DPosition(3, 4));
+                }),
+            )
+            .to()
+            .build();
+        await time.advance(20);
+        await model.push(new DataFrame(new DataObject('late')));
+        await model.whenIdle();
+        const stored = await model.findDataService(DataObject)!.findByUID('late');
+        expect(stored!.position!.timestamp).to.equal(1020);
+        await model.destroy();
+        await real.model.destroy();
+    });
+
     it('timers of a time service run with it as the current clock; run() makes it current', async () => {
         const time = new VirtualTimeService({ start: START });
         const seen: number[] = [];

@@ -57,6 +57,16 @@ export class DataObject {
         this._createdTimestamp = TimeService.currentTime();
     }
 
+    /** @internal Whether this object or one of its positions has no timestamp yet. */
+    public _unstamped(): boolean {
+        if (this._createdTimestamp === undefined) return true;
+        const p = this._position;
+        if (p !== undefined && p._timestamp === undefined) return true;
+        const relative = this._relativePositions;
+        for (let i = 0; i < relative.length; i++) if (relative[i]._timestamp === undefined) return true;
+        return false;
+    }
+
     /** @internal Give the unset timestamps of this object and its positions the time `now`. */
     public _stamp(now: number): void {
         if (this._createdTimestamp === undefined) this._createdTimestamp = now;
