@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import {
     ReferenceSpace, Absolute2DPosition, Absolute3DPosition, DataObject, AngleUnit, LengthUnit, Orientation, Euler, Matrix4,
-    LinearVelocity, AngularVelocity, Vector3, Accuracy1D,
+    LinearVelocity, AngularVelocity, Vector3, Accuracy1D, InvalidValueError,
 } from '../../src';
 
 const close = (v: Vector3, x: number, y: number, z: number, eps = 1e-9) => {
@@ -110,6 +110,7 @@ describe('ReferenceSpace', () => {
         const t = room.transform(p);
         expect(t.accuracy.unit).to.equal(LengthUnit.CENTIMETER);
         expect(t.accuracy.valueOf()).to.be.closeTo(0.5, 1e-12);
+        expect(() => new ReferenceSpace().unit(AngleUnit.DEGREE as any)).to.throw(InvalidValueError, /must be a LengthUnit, not degree/);
     });
 
     it('nested spaces with their own units: a building in m, a room in cm, a unit-less desk in the room', () => {

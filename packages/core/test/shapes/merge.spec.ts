@@ -18,6 +18,8 @@ import {
     TimeUnit,
     VelocityProcessingNode,
     weightedAverage,
+    MergeNode,
+    InvalidValueError,
 } from '../../src';
 import { positioned } from './helpers';
 
@@ -123,6 +125,7 @@ describe('merge', () => {
         expect(out).to.have.length(2);
         expect((out[1].source!.position as Absolute2DPosition).x).to.be.closeTo(15, 1e-12);
         await model.destroy();
+        expect(() => new MergeNode(undefined, { sameSlot: 'keep' as any })).to.throw(InvalidValueError, /sameSlot must be 'flush' or 'replace', not "keep"/);
     });
 
     it('the demonstrator\'s shape (pairs every 15 ms, timeout 20 ms, minCount 2, a feedback loop): 20 pairs in, 20 fused out', async () => {

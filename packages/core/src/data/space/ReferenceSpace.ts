@@ -130,6 +130,9 @@ export class ReferenceSpace extends DataObject {
      * converted into it before they are transformed (undefined: the parent's unit, or none).
      */
     public unit(unit: LengthUnit | undefined): this {
+        if (unit !== undefined && !(unit instanceof LengthUnit)) {
+            throw new InvalidValueError(`A reference space's unit must be a LengthUnit, not ${(unit as any)?.name ?? String(unit)}`);
+        }
         this._unit = unit;
         return this;
     }

@@ -113,6 +113,9 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
         options: MergeOptions = {},
     ) {
         super({ breaksCycles: (options.minCount ?? 1) >= 2, ...options });
+        if (options.sameSlot !== undefined && options.sameSlot !== 'flush' && options.sameSlot !== 'replace') {
+            throw new InvalidValueError(`Merge option sameSlot must be 'flush' or 'replace', not ${JSON.stringify(options.sameSlot)}`);
+        }
         const s = options.strategy ?? 'weighted-average';
         this.strategy = typeof s === 'function' ? s : s === 'most-accurate' ? mostAccurate : s === 'newest' ? newest : weightedAverage;
         this.on('destroy', () => {
