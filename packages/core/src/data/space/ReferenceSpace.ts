@@ -206,32 +206,36 @@ export class ReferenceSpace extends DataObject {
         if (position instanceof GeographicalPosition) return position.clone(); // geographical positions are global
         const out = position.clone();
         const chain = this.chain();
-        const spaces = options.inverse ? chain.slice().reverse() : chain;
+        const n = chain.length;
         const v = out.toVector3();
         const rot = new Quaternion();
         const scale = { x: 1, y: 1, z: 1 };
         // the unit the coordinates are in while they pass through the chain: the position's own,
-        // then the unit of each space that has one (an inverse starts in this space's unit)
+        // then the unit of each space that has one; a space without a unit works in its parent's
         let unit: LengthUnit = out.unit;
-        const into = (target: LengthUnit | undefined): void => {
-            if (target === undefined || target === unit) return;
-            v.multiplyScalar(unit.convert(1, target));
-            unit = target;
-        };
-        if (options.inverse) into(this.effectiveUnit);
-        for (const space of spaces) {
+        let effective: (LengthUnit | undefined)[] | undefined;
+        if (options.inverse) {
+            effective = new Array(n);
+            for (let i = 0; i < n; i++) effective[i] = chain[i]._unit ?? (i > 0 ? effective[i - 1] : undefined);
+        }
+        for (let k = 0; k < n; k++) {
+            const i = options.inverse ? n - 1 - k : k;
+            const space = chain[i];
             void space.localMatrix; // the getter computes and caches the matrices used below
             const q = space._rotation;
             const s = space._scale;
+            const target = options.inverse ? effective![i] : space._unit;
+            if (target !== undefined && target !== unit) {
+                v.multiplyScalar(unit.convert(1, target));
+                unit = target;
+            }
             if (options.inverse) {
-                into(space.effectiveUnit);
                 v.applyMatrix4(space._inverse!);
                 rot.premultiply(q.clone().invert());
                 scale.x /= s.x || 1;
                 scale.y /= s.y || 1;
                 scale.z /= s.z || 1;
             } else {
-                into(space._unit);
                 v.applyMatrix4(space._matrix!);
                 rot.premultiply(q);
                 scale.x *= s.x || 1;
