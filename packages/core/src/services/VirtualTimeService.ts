@@ -27,6 +27,8 @@ export interface VirtualTimeServiceOptions {
  * A time service on virtual time: `now()` only moves when you call {@link advance} (or
  * {@link runUntil}). Timers run in time order, and before each jump the service waits until the
  * graph is idle, so a simulated minute runs in milliseconds with an exact, repeatable outcome.
+ * While a timer runs, this service is {@link TimeService.current}: what the timer creates is
+ * stamped with virtual time. Other models in the process keep their own clocks.
  *
  * @example
  * ```ts
