@@ -128,48 +128,52 @@ describe('merge', () => {
         expect(() => new MergeNode(undefined, { sameSlot: 'keep' as any })).to.throw(InvalidValueError, /sameSlot must be 'flush' or 'replace', not "keep"/);
     });
 
-    it('the demonstrator\'s shape (pairs every 15 ms, timeout 20 ms, minCount 2, a feedback loop): 20 pairs in, 20 fused out', async () => {
-        const time = new VirtualTimeService();
-        const out: DataFrame[] = [];
-        const merges: string[][] = [];
-        const model = await ModelBuilder.create()
-            .addService(time)
-            .addShape(GraphBuilder.create().from('merged').debounce(10).clone({ repack: true }).via(new VelocityProcessingNode()).to('feedback'))
-            .addShape(
-                GraphBuilder.create()
-                    .from('video', 'input', 'feedback')
-                    .merge((_f: DataFrame, o: any) => o.sourceNode, {
-                        timeout: 20,
-                        timeoutUnit: TimeUnit.MILLISECOND,
-                        minCount: 2,
-                        objectFilter: (o: DataObject) => o.uid === 'sphero',
-                        strategy: (objects, context) => {
-                            merges.push(context.frames.map((f) => f.uid));
-                            return weightedAverage(objects, context);
-                        },
-                    })
-                    .via('merged')
-                    .to(new CallbackSinkNode((f) => {
-                        out.push(f as DataFrame);
-                    })),
-            )
-            .build();
-        const pairs: [string, string][] = [];
-        for (let k = 0; k < 20; k++) {
-            if (k > 0) await time.advance(15);
-            const v = positioned('sphero', k, 0, 1, time.now());
-            const i = positioned('sphero', k, 1, 1, time.now());
-            pairs.push([v.uid, i.uid]);
-            await push(model, 'video', v);
-            await push(model, 'input', i);
-        }
-        await time.advance(100);
-        await model.whenIdle();
-        // every pair was fused, each exactly once, each in a frame of its own
-        for (const [v, i] of pairs) expect(merges.filter((m) => m.includes(v) && m.includes(i)), `pair ${v}`).to.have.length(1);
-        expect(out).to.have.length(20);
-        await model.destroy();
-    });
+    for (const stagger of [0, 5]) {
+        it(`the demonstrator's shape (pairs every 15 ms, ${stagger} ms apart, timeout 20 ms, minCount 2, a feedback loop): 20 pairs in, 20 fused out`, async () => {
+            const time = new VirtualTimeService();
+            const out: DataFrame[] = [];
+            const merges: string[][] = [];
+            const model = await ModelBuilder.create()
+                .addService(time)
+                .addShape(GraphBuilder.create().from('merged').debounce(10).clone({ repack: true }).via(new VelocityProcessingNode()).to('feedback'))
+                .addShape(
+                    GraphBuilder.create()
+                        .from('video', 'input', 'feedback')
+                        .merge((_f: DataFrame, o: any) => o.sourceNode, {
+                            timeout: 20,
+                            timeoutUnit: TimeUnit.MILLISECOND,
+                            minCount: 2,
+                            objectFilter: (o: DataObject) => o.uid === 'sphero',
+                            strategy: (objects, context) => {
+                                merges.push(context.frames.map((f) => f.uid));
+                                return weightedAverage(objects, context);
+                            },
+                        })
+                        .via('merged')
+                        .to(new CallbackSinkNode((f) => {
+                            out.push(f as DataFrame);
+                        })),
+                )
+                .build();
+            const pairs: [string, string][] = [];
+            for (let k = 0; k < 20; k++) {
+                if (k > 0) await time.advance(15 - stagger);
+                const v = positioned('sphero', k, 0, 1, time.now());
+                await push(model, 'video', v);
+                if (stagger > 0) await time.advance(stagger);
+                const i = positioned('sphero', k, 1, 1, time.now());
+                await push(model, 'input', i);
+                pairs.push([v.uid, i.uid]);
+            }
+            await time.advance(100);
+            await model.whenIdle();
+            // every pair was fused, each exactly once, each in a frame of its own (the old
+            // replacement fused 19 of 20 pairs at 0 ms apart and none at 5 ms apart)
+            for (const [v, i] of pairs) expect(merges.filter((m) => m.includes(v) && m.includes(i)), `pair ${v}`).to.have.length(1);
+            expect(out).to.have.length(20);
+            await model.destroy();
+        });
+    }
 
     it('averages orientations as quaternions and velocities with the same weights', async () => {
         const { model, out } = await mergeModel({ expected: 2 });
