@@ -72,9 +72,9 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
     /**
      * Build the model: resolve names, wire the edges, check the graph, build the services and
      * then every node (awaiting their `build` listeners), and emit `ready`. Services the model
-     * needs and was not given are added: a DataObjectService for DataObject, one for
-     * ReferenceSpace (which holds the global space, so the first counts data objects only), a
-     * NodeDataService and a real-time TimeService.
+     * needs and was not given are added: a DataObjectService for DataObject, a DataService for
+     * ReferenceSpace (in memory; it holds the global space, so the first counts data objects
+     * only), a NodeDataService and a real-time TimeService.
      * @throws GraphValidationError for a graph that cannot run
      */
     public async build(): Promise<Model<In, Out>> {
@@ -142,10 +142,11 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         // services: defaults for what every model needs
         const services = this._services.slice();
         if (!services.some((s) => s instanceof DataService && s.dataType === DataObject)) services.push(new DataObjectService());
-        // reference spaces (the global one included) have a service of their own, so the data
-        // objects' service counts data objects only
+        // reference spaces (the global one included) have a data service of their own (a plain
+        // DataService, so the model's DataObjectServices are the user's), and the data objects'
+        // service counts data objects only
         if (!services.some((s) => s instanceof DataService && s.dataType === ReferenceSpace)) {
-            services.push(new DataObjectService<ReferenceSpace>(new MemoryDataService(ReferenceSpace)));
+            services.push(new DataService<string, ReferenceSpace>(new MemoryDataService(ReferenceSpace)));
         }
         if (!services.some((s) => s instanceof DataService && s.dataType === NodeData)) services.push(new NodeDataService());
         if (!services.some((s) => s instanceof TimeService)) services.push(new TimeService());

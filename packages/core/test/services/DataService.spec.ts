@@ -50,6 +50,7 @@ describe('DataService', () => {
         const spaces = model.findDataService(ReferenceSpace)!;
         expect(spaces).to.not.equal(objects);
         expect(spaces.dataType).to.equal(ReferenceSpace);
+        expect(model.findAllServices(DataObjectService)).to.deep.equal([objects]);
         expect(await spaces.count()).to.equal(1);
         expect((await spaces.findByUID(model.referenceSpace.uid))!.uid).to.equal('global');
         // a pushed object is counted, and only that
