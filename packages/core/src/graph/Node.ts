@@ -6,6 +6,7 @@ import { NodeOptions, OverflowPolicy, PullOptions, PushOptions } from './options
 import { BackpressureError, InvalidFrameError, NodeError, DestroyedError } from '../utils/errors';
 import { OpenHPSError } from '../utils/OpenHPSError';
 import type { Model } from '../model/Model';
+import { TimeService } from '../services/TimeService';
 
 const noop = () => undefined;
 
@@ -139,6 +140,9 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (this._destroyed) return Promise.reject(new DestroyedError(`Node "${this.name}" was destroyed`));
         const invalid = this.validateFrame(frame);
         if (invalid) return Promise.reject(new InvalidFrameError(`Node "${this.name}" received ${invalid}`));
+        // time belongs to the model: a frame without a timestamp takes the time of the model it enters
+        const time = this.model?.timeService;
+        if (time !== undefined) stamp(frame, time);
         if (this._active < this._concurrency) return this._run(frame, options);
         return new Promise<void>((resolve, reject) => {
             const item: Queued = { frame, options, resolve, reject };
@@ -171,8 +175,16 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         const started = this.listenerCount('handled') !== 0 ? performance.now() : -1;
         let failure: NodeError | undefined;
         try {
-            if (this.listenerCount('push')) this.emit('push', frame, options);
-            await this.handlePush(frame, options);
+            // what the synchronous part of the handler creates takes the time of this node's model
+            const previous = TimeService.enter(model?.timeService);
+            let handled: Promise<void> | void;
+            try {
+                if (this.listenerCount('push')) this.emit('push', frame, options);
+                handled = this.handlePush(frame, options);
+            } finally {
+                TimeService.leave(previous);
+            }
+            await handled;
         } catch (e) {
             failure = this.wrapError(e, frame);
             throw failure;
@@ -294,7 +306,14 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         const model = this.model;
         if (model) model._pending++;
         try {
-            await this.handlePull({ ...options, _visited: visited });
+            const previous = TimeService.enter(model?.timeService);
+            let handled: Promise<void>;
+            try {
+                handled = this.handlePull({ ...options, _visited: visited });
+            } finally {
+                TimeService.leave(previous);
+            }
+            await handled;
         } catch (e) {
             throw e instanceof OpenHPSError ? e : this.wrapError(e);
         } finally {
@@ -342,6 +361,15 @@ function firstReport(error: unknown): boolean {
     }
     for (const e of chain) reported.add(e);
     return true;
+}
+
+/** Stamp frames that have no timestamp yet (with their objects); sinks stamp every object. */
+function stamp(frame: DataFrame | DataFrame[], time: TimeService): void {
+    if (!Array.isArray(frame)) {
+        if (frame._createdTimestamp === undefined) frame.stamp(time);
+        return;
+    }
+    for (let i = 0; i < frame.length; i++) if (frame[i]._createdTimestamp === undefined) frame[i].stamp(time);
 }
 
 function describe(v: unknown): string {

@@ -39,7 +39,10 @@ export const defaultLogger: Logger = (level, message, data) => {
 export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends Node<In, Out> {
     /** @internal number of pushes and pulls in progress, for idleness */
     public _pending = 0;
-    /** The global reference space, in which positions are stored. */
+    /**
+     * The global reference space, in which positions are stored. It is kept in the model's
+     * service for ReferenceSpace (`findDataService(ReferenceSpace)`), not among the data objects.
+     */
     public referenceSpace: ReferenceSpace = new ReferenceSpace(undefined, 'global');
     /** The logger of the model. */
     public logger: Logger = defaultLogger;
@@ -62,9 +65,12 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         return this._services.slice();
     }
 
-    /** The model's time service. */
+    /** @internal the time service, cached for the push path */
+    public _time?: TimeService;
+
+    /** The model's time service: the clock of every frame this model handles. */
     public get timeService(): TimeService {
-        return this.findService(TimeService)!;
+        return this._time ?? (this._time = this.findService(TimeService)!);
     }
 
     /** Number of pushes and pulls being handled in the model. */
@@ -193,6 +199,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     public _addService(service: Service): void {
         this._services.push(service);
         this._serviceCache.clear();
+        if (service instanceof TimeService) this._time = undefined;
     }
 
     protected async handlePush(frame: In | In[], options: PushOptions): Promise<void> {

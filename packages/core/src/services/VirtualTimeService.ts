@@ -27,6 +27,8 @@ export interface VirtualTimeServiceOptions {
  * A time service on virtual time: `now()` only moves when you call {@link advance} (or
  * {@link runUntil}). Timers run in time order, and before each jump the service waits until the
  * graph is idle, so a simulated minute runs in milliseconds with an exact, repeatable outcome.
+ * While a timer runs, this service is {@link TimeService.current}: what the timer creates is
+ * stamped with virtual time. Other models in the process keep their own clocks.
  *
  * @example
  * ```ts
@@ -56,6 +58,8 @@ export class VirtualTimeService extends TimeService {
         // eslint-disable-next-line @typescript-eslint/no-this-alias
         self = this;
         this._now = options.start ?? 0;
+        // timers run as this service's (runUntil makes it the current one), without a wrapper each
+        this.scheduler = { setTimeout: (cb, delay) => self._schedule(cb, delay), clearTimeout: (h) => self._cancel(h as number) };
     }
 
     /** Register something (a model, a worker pool) whose pending work must finish before time moves. */
@@ -126,7 +130,12 @@ export class VirtualTimeService extends TimeService {
         while (this._timers.length > 0 && this._timers[0].at <= time) {
             const timer = this._timers.shift()!;
             if (timer.at > this._now) this._now = timer.at;
-            timer.callback();
+            const previous = TimeService.enter(this);
+            try {
+                timer.callback();
+            } finally {
+                TimeService.leave(previous);
+            }
             await settle();
         }
         if (time > this._now) this._now = time;

@@ -17,9 +17,21 @@ export interface ReferenceObject {
  */
 @SerializableObject({ name: 'RelativePosition' })
 export abstract class RelativePosition<V = any, U extends Unit = Unit> {
-    /** When the relative position was recorded, in the TimeService unit. */
+    /** @internal the timestamp, undefined until it is given, stamped or read */
+    public _timestamp?: number;
+
+    /**
+     * When the relative position was measured, in the TimeService unit. Unless set, it is stamped
+     * when a frame holding it enters a node, or when first read (see {@link TimeService.now}).
+     */
     @SerializableMember({ type: Number })
-    public timestamp: number;
+    public get timestamp(): number {
+        return this._timestamp ?? (this._timestamp = TimeService.now());
+    }
+
+    public set timestamp(timestamp: number) {
+        this._timestamp = timestamp;
+    }
     /** The uid of the object this position is relative to. */
     @SerializableMember({ type: String })
     public referenceObjectUID: string;
@@ -39,7 +51,7 @@ export abstract class RelativePosition<V = any, U extends Unit = Unit> {
     constructor(referenceObject: string | ReferenceObject = '', unit?: U) {
         this.referenceObjectUID = RelativePosition.referenceUID(referenceObject);
         this.unit = unit;
-        this.timestamp = TimeService.now();
+        this._timestamp = TimeService.currentTime();
     }
 
     /** The uid of a reference given as a uid or as the object itself. */
