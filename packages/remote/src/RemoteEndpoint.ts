@@ -1,7 +1,7 @@
 import { EventEmitter } from 'events';
 import { DataFrame, DataSerializer, DeserializationError, generateUUID, Service } from '@openhps/core';
-import { MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
-import { RemoteClosedError, RemoteError, RemoteTimeoutError } from './errors';
+import { identifierProblem, MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
+import { RemoteClosedError, RemoteError, RemoteIdentifierError, RemoteTimeoutError } from './errors';
 import { decodeValue, encodeValue, fromWireError, toWireError } from './values';
 
 /** A logger, as a model's: `(level, message, data?)`. */
@@ -28,6 +28,28 @@ export interface RemoteStats {
     droppedBy: Record<DropReason, number>;
     /** Reconnections of the transport. */
     reconnects: number;
+}
+
+/** Where a transport received a message (MQTT: from its topic). */
+export interface MessageTopic {
+    /** The uid level of the topic. */
+    uid: string;
+    /** The kind level. */
+    kind: MessageKind;
+    /** Responses: the addressed endpoint level. */
+    to?: string;
+}
+
+/** Who sent a message, as far as the transport can tell. */
+export interface MessageOrigin {
+    /**
+     * The sender the transport saw: the MQTT topic's sender level (proven by the broker when its
+     * ACL binds it to the client id or user name), the endpoint id bound to the socket.io
+     * connection at its handshake. A message whose `from` differs is dropped as invalid.
+     */
+    sender: string;
+    /** The identity the transport's authentication established (socket.io: what the `auth` function returned). */
+    identity?: string;
 }
 
 /** Options every endpoint (transport) accepts. */
@@ -83,6 +105,16 @@ interface Exposed {
 /** The DataService methods a remote caller may call by default. */
 export const DEFAULT_SERVICE_METHODS = ['findByUID', 'findOne', 'findAll', 'insert', 'delete', 'deleteAll', 'count'];
 
+/**
+ * Throw a {@link RemoteIdentifierError} when `value` cannot be an identifier on the wire (see
+ * {@link identifierProblem}).
+ * @param what what the value is, for the message (`node uid`, `endpoint id`...)
+ */
+export function assertIdentifier(what: string, value: unknown): asserts value is string {
+    const problem = identifierProblem(value);
+    if (problem) throw new RemoteIdentifierError(`The ${what} ${JSON.stringify(value)} ${problem}`);
+}
+
 const defaultLogger: RemoteLogger = (level, message) => {
     if (level === 'warn' || level === 'error') console.warn(message);
 };
@@ -136,6 +168,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
     constructor(options: RemoteEndpointOptions = {}) {
         super();
         this.id = options.id ?? `openhps-${generateUUID().replace(/-/g, '').slice(0, 16)}`;
+        assertIdentifier('endpoint id', this.id);
         this.endpointOptions = {
             maxMessageSize: options.maxMessageSize ?? 1024 * 1024,
             ackTimeout: options.ackTimeout ?? 2000,
@@ -186,6 +219,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
 
     /** Receive the messages for a node uid (done by the remote nodes when they are built). */
     public async registerNode(uid: string, handler: RemoteNodeHandler): Promise<void> {
+        assertIdentifier('node uid', uid);
         this._nodes.set(uid, handler);
         await this.connect();
         await this.subscribeUID(uid, ['push', 'pull', 'event']);
@@ -203,6 +237,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
      */
     public async exposeService(service: Service, options: ExposeServiceOptions = {}): Promise<void> {
         const name = options.name ?? service.name;
+        assertIdentifier('service name', name);
         const events = options.events ?? ['insert', 'delete'];
         const listeners = events.map((event) => {
             const listener = (...args: unknown[]) => {
@@ -222,6 +257,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
 
     /** @internal receive the events of a remote service (used by RemoteService) */
     public async watchService(name: string, listener: (event: string, payload: unknown[]) => void): Promise<void> {
+        assertIdentifier('service name', name);
         this._serviceListeners.set(name, listener);
         await this.connect();
         await this.subscribeUID(name, ['event']);
@@ -232,6 +268,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
      * `ackTimeout` and after reconnections, rejected after `requestTimeout`.
      */
     public async request(kind: 'push' | 'pull' | 'service', uid: string, fields: Partial<RemoteMessage>): Promise<unknown> {
+        assertIdentifier(kind === 'service' ? 'service name' : 'node uid', uid);
         await this.connect();
         const id = generateUUID();
         const msg: RemoteMessage = { v: PROTOCOL_VERSION, kind, uid, from: this.id, id, ...fields };
@@ -308,7 +345,16 @@ export abstract class RemoteEndpoint extends EventEmitter {
      * @param data the raw payload
      * @param topic the uid and kind the transport received it for (MQTT topics), if known
      */
-    protected receive(data: string | Uint8Array, topic?: { uid: string; kind: MessageKind }): void {
+    protected receive(data: string | Uint8Array, topic?: MessageTopic, origin?: MessageOrigin): void {
+        try {
+            this.receiveUnsafe(data, topic, origin);
+        } catch (e) {
+            // a listener of ours (drop, a node or service event) threw: the link stays up
+            this.log('error', `@openhps/remote ${this.id}: handling an incoming message failed: ${(e as Error)?.message ?? String(e)}`);
+        }
+    }
+
+    private receiveUnsafe(data: string | Uint8Array, topic?: MessageTopic, origin?: MessageOrigin): void {
         const size = typeof data === 'string' ? Buffer.byteLength(data) : data.byteLength;
         if (size > this.endpointOptions.maxMessageSize) {
             this.drop('oversize', `${size} bytes > ${this.endpointOptions.maxMessageSize}${topic ? ` on ${topic.uid}/${topic.kind}` : ''}`);
@@ -329,6 +375,14 @@ export abstract class RemoteEndpoint extends EventEmitter {
         if (msg.from === this.id) return; // our own message, echoed by a broker
         if (topic && (topic.uid !== msg.uid || topic.kind !== msg.kind)) {
             this.drop('invalid', `a ${msg.kind} message for ${msg.uid} on the topic of ${topic.uid}/${topic.kind}`);
+            return;
+        }
+        if (topic?.to !== undefined && topic.to !== msg.to) {
+            this.drop('invalid', `a ${msg.kind} message to ${msg.to} on the topic of ${topic.to}`);
+            return;
+        }
+        if (origin && origin.sender !== msg.from) {
+            this.drop('invalid', `a ${msg.kind} message that claims to be from ${msg.from} on the link of ${origin.sender}`);
             return;
         }
         if (msg.to !== undefined && msg.to !== this.id) return; // addressed to another endpoint

@@ -27,3 +27,27 @@ export class RemoteClosedError extends RemoteError {}
 
 /** The server refused the connection (a wrong or missing token). */
 export class RemoteAuthError extends RemoteError {}
+
+/**
+ * An identifier (node uid, service name, endpoint id, MQTT prefix) that cannot go on the wire: it
+ * contains topic syntax (`/ + # $`), NUL or control characters, or is empty or too long.
+ *
+ * @example
+ * ```ts
+ * new MQTTClient({ id: 'a/b' }); // throws RemoteIdentifierError: endpoint id "a/b" contains "/"
+ * ```
+ */
+export class RemoteIdentifierError extends RemoteError {}
+
+/**
+ * A request was refused before it ran: the method is not exposed (services are read-only unless
+ * writes are allowed) or the `authorize` hook said no. The remote end answers it; the local call
+ * rejects with this error (`remoteName` is `RemoteForbiddenError`).
+ */
+export class RemoteForbiddenError extends RemoteError {}
+
+/**
+ * A limit was reached: too many requests waiting for their answers here (`maxPending`), or too
+ * many pushes in flight at the remote end (`maxInFlight`). Nothing was executed; try again later.
+ */
+export class RemoteBusyError extends RemoteError {}

@@ -56,6 +56,42 @@ export interface RemoteMessage {
 
 const KINDS = new Set<MessageKind>(['push', 'pull', 'event', 'service', 'response']);
 
+/** Longest accepted identifier (uid, service name, endpoint id, request id), in characters. */
+export const MAX_IDENTIFIER_LENGTH = 256;
+
+// topic syntax (`/`, MQTT wildcards `+ #`, `$` of broker system topics), NUL and every control
+// character (C0, DEL, C1), and the Unicode line/paragraph separators
+// eslint-disable-next-line no-control-regex
+const FORBIDDEN_IDENTIFIER_CHARS = /[/+#$\u0000-\u001f\u007f-\u009f\u2028\u2029]/;
+
+/**
+ * Why a string cannot be an identifier on the wire (a node uid, service name, endpoint id or
+ * request id), or undefined when it can. Identifiers become MQTT topic levels and socket.io
+ * addresses, so they are data, never topic syntax: 1 to {@link MAX_IDENTIFIER_LENGTH} characters,
+ * without `/ + # $`, NUL or control characters.
+ *
+ * @example
+ * ```ts
+ * identifierProblem('fusion'); // undefined
+ * identifierProblem('#');      // 'contains "#"'
+ * ```
+ */
+export function identifierProblem(value: unknown, maxLength = MAX_IDENTIFIER_LENGTH): string | undefined {
+    if (typeof value !== 'string') return `is not a string (${value === null ? 'null' : typeof value})`;
+    if (value.length === 0) return 'is empty';
+    if (value.length > maxLength) return `is longer than ${maxLength} characters (${value.length})`;
+    const bad = FORBIDDEN_IDENTIFIER_CHARS.exec(value);
+    if (bad) {
+        const c = bad[0];
+        const shown =
+            c.charCodeAt(0) < 0x20 || (c.charCodeAt(0) >= 0x7f && c.charCodeAt(0) <= 0x9f) || c.charCodeAt(0) > 0x2000
+                ? `control character U+${c.charCodeAt(0).toString(16).toUpperCase().padStart(4, '0')}`
+                : `"${c}"`;
+        return `contains ${shown}`;
+    }
+    return undefined;
+}
+
 /**
  * Check that a parsed document is a well-formed message.
  * @returns the reason it is not, or undefined when it is
@@ -65,9 +101,11 @@ export function validateMessage(m: unknown): string | undefined {
     const msg = m as Record<string, unknown>;
     if (msg.v !== PROTOCOL_VERSION) return `unsupported protocol version ${JSON.stringify(msg.v)}`;
     if (typeof msg.kind !== 'string' || !KINDS.has(msg.kind as MessageKind)) return `unknown kind ${JSON.stringify(msg.kind)}`;
-    if (typeof msg.uid !== 'string' || msg.uid.length === 0 || msg.uid.length > 256) return 'missing or invalid uid';
-    if (typeof msg.from !== 'string' || msg.from.length === 0 || msg.from.length > 256) return 'missing or invalid sender';
-    if (msg.id !== undefined && (typeof msg.id !== 'string' || msg.id.length > 128)) return 'invalid request id';
+    let problem = identifierProblem(msg.uid);
+    if (problem) return `uid ${problem}`;
+    if ((problem = identifierProblem(msg.from))) return `sender (from) ${problem}`;
+    if (msg.to !== undefined && (problem = identifierProblem(msg.to))) return `addressee (to) ${problem}`;
+    if (msg.id !== undefined && (problem = identifierProblem(msg.id, 128))) return `request id ${problem}`;
     switch (msg.kind) {
         case 'push':
             if (typeof msg.id !== 'string') return 'push without a request id';

@@ -1,6 +1,6 @@
 import { DataSerializer } from '@openhps/core';
 import type { WireError } from './protocol';
-import { RemoteError } from './errors';
+import { RemoteBusyError, RemoteError, RemoteForbiddenError } from './errors';
 
 /**
  * Encode a value for the wire: registered objects (frames, data objects, positions) become
@@ -46,5 +46,7 @@ export function toWireError(e: unknown): WireError {
 export function fromWireError(w: WireError): RemoteError {
     const name = typeof w?.name === 'string' ? w.name.slice(0, 100) : 'Error';
     const message = typeof w?.message === 'string' ? w.message.slice(0, 10000) : 'unknown remote error';
+    if (name === 'RemoteForbiddenError') return new RemoteForbiddenError(message, name);
+    if (name === 'RemoteBusyError') return new RemoteBusyError(message, name);
     return new RemoteError(message, name);
 }

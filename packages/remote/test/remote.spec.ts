@@ -120,11 +120,11 @@ for (const kind of ['mqtt', 'socket'] as const) {
             const big = JSON.stringify({ ...good, id: 'r2', frame: { pad: 'x'.repeat(100 * 1024) } });
             if (target === 'mqtt') {
                 const raw = await mqtt.connectAsync(broker);
-                await raw.publishAsync(`${prefix}/in/push`, '{not json', { qos: 1 });
-                await raw.publishAsync(`${prefix}/in/push`, JSON.stringify({ v: PROTOCOL_VERSION, kind: 'push' }), { qos: 1 });
-                await raw.publishAsync(`${prefix}/in/push`, JSON.stringify({ ...good, uid: 'elsewhere' }), { qos: 1 });
-                await raw.publishAsync(`${prefix}/in/push`, big, { qos: 1 });
-                await raw.publishAsync(`${prefix}/in/push`, JSON.stringify(good), { qos: 1 });
+                await raw.publishAsync(`${prefix}/in/push/rogue`, '{not json', { qos: 1 });
+                await raw.publishAsync(`${prefix}/in/push/rogue`, JSON.stringify({ v: PROTOCOL_VERSION, kind: 'push' }), { qos: 1 });
+                await raw.publishAsync(`${prefix}/in/push/rogue`, JSON.stringify({ ...good, uid: 'elsewhere' }), { qos: 1 });
+                await raw.publishAsync(`${prefix}/in/push/rogue`, big, { qos: 1 });
+                await raw.publishAsync(`${prefix}/in/push/rogue`, JSON.stringify(good), { qos: 1 });
                 await raw.endAsync();
             } else {
                 const raw = ioClient(`${url()}/openhps`, { auth: { token: TOKEN }, transports: ['websocket'] });

@@ -1,7 +1,7 @@
 import type { IClientOptions, MqttClient } from 'mqtt';
-import { RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
+import { assertIdentifier, RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
 import type { MessageKind, RemoteMessage } from '../protocol';
-import { RemoteError } from '../errors';
+import { RemoteError, RemoteIdentifierError } from '../errors';
 
 /** Options of an {@link MQTTClient}. */
 export interface MQTTClientOptions extends RemoteEndpointOptions {
@@ -44,11 +44,16 @@ export interface MQTTClientOptions extends RemoteEndpointOptions {
  * **Topic layout** (per node uid, or per service name for services; `{prefix}` default `openhps`):
  * | topic | carries |
  * | --- | --- |
- * | `{prefix}/{uid}/push` | frames pushed to the node `uid` (request with id and frame uid) |
- * | `{prefix}/{uid}/pull` | pull requests |
- * | `{prefix}/{uid}/event` | `completed` / `error` events of the node, `insert` / `delete` of a service |
- * | `{prefix}/{uid}/service` | calls of the exposed service `uid` |
- * | `{prefix}/{uid}/response/{endpointId}` | acknowledgements and results, to the requesting endpoint |
+ * | `{prefix}/{uid}/push/{sender}` | frames pushed to the node `uid` (request with id and frame uid) |
+ * | `{prefix}/{uid}/pull/{sender}` | pull requests |
+ * | `{prefix}/{uid}/event/{sender}` | `completed` / `error` events of the node, `insert` / `delete` of a service |
+ * | `{prefix}/{uid}/service/{sender}` | calls of the exposed service `uid` |
+ * | `{prefix}/{uid}/response/{endpointId}/{sender}` | acknowledgements and results, to the requesting endpoint |
+ *
+ * `{sender}` is the sending endpoint's id, which must equal the message's `from` (else it is
+ * dropped as invalid). With a broker ACL that lets a client publish only under its own client id
+ * or user name (Mosquitto: `pattern write openhps/+/+/%c`, see docs/remote.md) the sender level
+ * is proven by the broker, and it is the identity the `authorize` hook gets.
  *
  * Every message is one JSON document (see `RemoteMessage`). Both ends subscribe to a node's
  * push/pull/event topics and ignore their own messages. mqtt.js reconnects automatically
@@ -75,7 +80,12 @@ export class MQTTClient extends RemoteEndpoint {
         this.prefix = (options.prefix ?? 'openhps').replace(/\/+$/, '');
         this.qos = options.qos ?? 1;
         if (![0, 1, 2].includes(this.qos)) throw new RemoteError(`MQTT QoS must be 0, 1 or 2 (got ${options.qos})`);
-        if (/[#+]/.test(this.prefix)) throw new RemoteError(`MQTT topic prefix must not contain wildcards (got ${this.prefix})`);
+        // eslint-disable-next-line no-control-regex
+        if (this.prefix.length === 0 || /[#+\u0000-\u001f\u007f-\u009f]/.test(this.prefix) || this.prefix.startsWith('$'))
+            throw new RemoteIdentifierError(
+                `MQTT topic prefix must be non-empty, without wildcards, control characters or a leading "$" (got ${JSON.stringify(this.prefix)})`,
+            );
+        if (options.clientId !== undefined) assertIdentifier('MQTT client id', options.clientId);
     }
 
     /** The broker url without credentials (safe to log). */
@@ -89,9 +99,14 @@ export class MQTTClient extends RemoteEndpoint {
         return this._client;
     }
 
-    /** The topic of a uid and kind (responses: add the endpoint id). */
-    public topic(uid: string, kind: MessageKind, endpointId?: string): string {
-        return kind === 'response' ? `${this.prefix}/${uid}/response/${endpointId ?? this.id}` : `${this.prefix}/${uid}/${kind}`;
+    /**
+     * The topic of a uid and kind sent by `sender` (default this endpoint); responses also name
+     * the addressed endpoint. `'+'` as sender gives the subscription filter.
+     */
+    public topic(uid: string, kind: MessageKind, endpointId?: string, sender: string = this.id): string {
+        return kind === 'response'
+            ? `${this.prefix}/${uid}/response/${endpointId ?? this.id}/${sender}`
+            : `${this.prefix}/${uid}/${kind}/${sender}`;
     }
 
     protected async openTransport(): Promise<void> {
@@ -139,14 +154,20 @@ export class MQTTClient extends RemoteEndpoint {
             client.once('connect', onConnect);
             client.once('error', onError);
         });
-        await this.subscribe([`${this.prefix}/+/response/${this.id}`]);
+        await this.subscribe([`${this.prefix}/+/response/${this.id}/+`]);
     }
 
     private onMessage(topic: string, payload: Buffer): void {
         if (!topic.startsWith(this.prefix + '/')) return;
         const parts = topic.slice(this.prefix.length + 1).split('/');
         const kind = parts[1] as MessageKind;
-        this.receive(payload, parts.length >= 2 ? { uid: parts[0], kind } : undefined);
+        const levels = kind === 'response' ? 4 : 3;
+        if (parts.length !== levels) {
+            this.drop('invalid', `a message on the topic ${JSON.stringify(topic.slice(0, 300))}, which is not of the layout`);
+            return;
+        }
+        const sender = parts[levels - 1];
+        this.receive(payload, { uid: parts[0], kind, ...(kind === 'response' ? { to: parts[2] } : {}) }, { sender });
     }
 
     private async subscribe(topics: string[]): Promise<void> {
@@ -162,14 +183,14 @@ export class MQTTClient extends RemoteEndpoint {
     }
 
     protected async subscribeUID(uid: string, kinds: MessageKind[]): Promise<void> {
-        if (/[#+/]/.test(uid)) throw new RemoteError(`A remote uid must not contain "/", "+" or "#" (got ${uid})`);
-        await this.subscribe(kinds.map((k) => this.topic(uid, k)));
+        assertIdentifier('remote uid', uid);
+        await this.subscribe(kinds.map((k) => this.topic(uid, k, undefined, '+')));
     }
 
     protected async unsubscribeUID(uid: string, kinds: MessageKind[]): Promise<void> {
         const client = this._client;
         if (!client) return;
-        const topics = kinds.map((k) => this.topic(uid, k)).filter((t) => this._subscriptions.delete(t));
+        const topics = kinds.map((k) => this.topic(uid, k, undefined, '+')).filter((t) => this._subscriptions.delete(t));
         if (topics.length === 0) return;
         await new Promise<void>((resolve) => client.unsubscribe(topics, () => resolve()));
     }

@@ -68,6 +68,10 @@ export class SocketClient extends RemoteEndpoint {
                 socket.off('connect', onConnect);
                 socket.disconnect();
                 if (e.message === 'unauthorized') reject(new RemoteAuthError(`The socket.io server at ${base} refused the token`));
+                else if (e.message === 'endpoint in use')
+                    reject(new RemoteAuthError(`The socket.io server at ${base} already has a client with the endpoint id ${this.id}`));
+                else if (e.message === 'invalid endpoint')
+                    reject(new RemoteAuthError(`The socket.io server at ${base} refused the endpoint id ${this.id}`));
                 else reject(new RemoteError(`Cannot connect to ${base}: ${e.message}`, undefined, e));
             };
             socket.once('connect', onConnect);

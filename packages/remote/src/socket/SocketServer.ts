@@ -1,7 +1,7 @@
 import type { Server as HttpServer } from 'http';
 import type { Namespace, Server as IOServer, Socket } from 'socket.io';
 import { RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
-import type { MessageKind, RemoteMessage } from '../protocol';
+import { identifierProblem, MessageKind, RemoteMessage } from '../protocol';
 
 /** The socket.io event name every message travels on. */
 export const SOCKET_EVENT = 'openhps';
@@ -16,9 +16,11 @@ export interface SocketServerOptions extends RemoteEndpointOptions {
     path?: string;
     /**
      * Authentication: a token the clients must present (`auth: { token }`), or a function that
-     * accepts or refuses a token. Without it every client is accepted.
+     * accepts or refuses a token. The function gets the endpoint id the client claims, too, and
+     * may return a string: the identity the token proves, given to the `authorize` hook (bind a
+     * token to one endpoint by refusing other endpoint ids). Without it every client is accepted.
      */
-    auth?: string | ((token: string | undefined) => boolean | Promise<boolean>);
+    auth?: string | ((token: string | undefined, endpoint: string) => boolean | string | Promise<boolean | string>);
 }
 
 /**
@@ -61,32 +63,44 @@ export class SocketServer extends RemoteEndpoint {
         const nsp = io.of(this.options.namespace ?? '/openhps');
         this.nsp = nsp;
         const auth = this.options.auth;
-        if (auth !== undefined) {
-            nsp.use((socket, next) => {
-                const token = typeof socket.handshake.auth?.token === 'string' ? socket.handshake.auth.token : undefined;
-                Promise.resolve(typeof auth === 'string' ? token === auth : auth(token)).then(
-                    (ok) => {
-                        if (ok) return next();
-                        this.refused++;
-                        this.log(
-                            'warn',
-                            `@openhps/remote ${this.id}: refused a socket.io client from ${socket.handshake.address} (bad or missing token)`,
-                        );
-                        next(new Error('unauthorized'));
-                    },
-                    () => next(new Error('unauthorized')),
-                );
-            });
-        }
+        const refuse = (socket: Socket, next: (e?: Error) => void, why: string, reason: string) => {
+            this.refused++;
+            this.log('warn', `@openhps/remote ${this.id}: refused a socket.io client from ${socket.handshake.address} (${why})`);
+            next(new Error(reason));
+        };
+        nsp.use((socket, next) => {
+            const claimed = socket.handshake.auth?.endpoint;
+            const endpoint = claimed === undefined ? socket.id : claimed;
+            const problem = identifierProblem(endpoint);
+            if (problem) return refuse(socket, next, `its endpoint id ${problem}`, 'invalid endpoint');
+            const existing = this._sockets.get(endpoint as string);
+            if (existing?.connected || endpoint === this.id)
+                return refuse(socket, next, `endpoint ${endpoint} is already connected`, 'endpoint in use');
+            socket.data.endpoint = endpoint;
+            if (auth === undefined) return next();
+            const token = typeof socket.handshake.auth?.token === 'string' ? socket.handshake.auth.token : undefined;
+            Promise.resolve(typeof auth === 'string' ? token === auth : auth(token, endpoint as string)).then(
+                (ok) => {
+                    if (ok === false) return refuse(socket, next, 'bad or missing token', 'unauthorized');
+                    if (typeof ok === 'string') socket.data.identity = ok;
+                    // a second connection for the same endpoint may have been accepted meanwhile
+                    if (this._sockets.get(endpoint as string)?.connected)
+                        return refuse(socket, next, `endpoint ${endpoint} is already connected`, 'endpoint in use');
+                    next();
+                },
+                () => refuse(socket, next, 'the auth function failed', 'unauthorized'),
+            );
+        });
         nsp.on('connection', (socket) => {
-            const endpoint = typeof socket.handshake.auth?.endpoint === 'string' ? socket.handshake.auth.endpoint : socket.id;
+            const endpoint: string = socket.data.endpoint;
+            const origin = { sender: endpoint, ...(typeof socket.data.identity === 'string' ? { identity: socket.data.identity } : {}) };
             this._sockets.set(endpoint, socket);
             socket.on(SOCKET_EVENT, (data: unknown) => {
                 if (typeof data !== 'string' && !(data instanceof Uint8Array)) {
                     this.drop('malformed', `a socket.io message of type ${typeof data}`);
                     return;
                 }
-                this.receive(data);
+                this.receive(data, undefined, origin);
             });
             socket.on('disconnect', () => {
                 if (this._sockets.get(endpoint) === socket) this._sockets.delete(endpoint);
