@@ -8,7 +8,51 @@ import { decodeValue, encodeValue, fromWireError, toWireError } from './values';
 export type RemoteLogger = (level: 'debug' | 'info' | 'warn' | 'error', message: string, data?: unknown) => void;
 
 /** Why an incoming message was dropped. */
-export type DropReason = 'oversize' | 'malformed' | 'invalid' | 'deserialize' | 'unknown-node' | 'unknown-service' | 'forbidden-method';
+export type DropReason =
+    | 'oversize'
+    | 'malformed'
+    | 'invalid'
+    | 'deserialize'
+    | 'unknown-node'
+    | 'unknown-service'
+    | 'forbidden-method'
+    | 'unauthorized'
+    | 'unexpected-sender';
+
+/**
+ * What the `authorize` hook knows about a request: who sent it, as far as the transport proves it.
+ */
+export interface RemoteContext {
+    /** The receiving endpoint. */
+    endpoint: RemoteEndpoint;
+    /** The sender's endpoint id (the message's `from`, which the transport checked against `origin`). */
+    sender: string;
+    /**
+     * Whether the transport vouches for `sender`: over socket.io the endpoint id bound at the
+     * handshake; over MQTT the topic's sender level, which the broker proves only when its ACL
+     * binds it to the client id or user name (docs/remote.md). False for transports that cannot tell.
+     */
+    proven: boolean;
+    /** The identity the transport's authentication gave (socket.io: what the server's `auth` function returned). */
+    identity?: string;
+    /** `push`, `pull` or `service`. */
+    kind: MessageKind;
+    /** The node uid or service name. */
+    uid: string;
+    /** Service calls: the method. */
+    method?: string;
+}
+
+/**
+ * Decides a request before it runs: return (or resolve) true to run it. A refused request is
+ * answered with a {@link RemoteForbiddenError} and counted (`droppedBy.unauthorized`).
+ *
+ * @example
+ * ```ts
+ * const authorize: RemoteAuthorizer = (ctx) => ctx.method === 'count' || (ctx.proven && ctx.sender === 'admin');
+ * ```
+ */
+export type RemoteAuthorizer = (context: RemoteContext, message: RemoteMessage) => boolean | Promise<boolean>;
 
 /** Counters of an endpoint, for monitoring and tests. */
 export interface RemoteStats {
@@ -66,6 +110,20 @@ export interface RemoteEndpointOptions {
     dedupWindow?: number;
     /** Where warnings (dropped messages) go. Default: warnings and errors to the console. */
     logger?: RemoteLogger;
+    /**
+     * Decides every push, pull and service request this endpoint receives (after the service's
+     * own `authorize`, if any). Default: every request that reaches an exposed method or a
+     * registered node runs.
+     */
+    authorize?: RemoteAuthorizer;
+    /**
+     * The endpoint id of the remote end requests go to by default (a {@link RemoteService} or
+     * remote node may name another). With it, only that endpoint handles them, a response from
+     * any other endpoint is dropped (`droppedBy['unexpected-sender']`), and node events are
+     * accepted only from it. Without it a request goes to whoever holds the uid, and the first
+     * response wins.
+     */
+    peer?: string;
 }
 
 /** What a {@link RemoteNode} does with messages for it. Implemented by the remote nodes. */
@@ -82,8 +140,16 @@ export interface RemoteNodeHandler {
 export interface ExposeServiceOptions {
     /** Name the service is called by (default `service.name`). */
     name?: string;
-    /** Methods remote callers may call. Default the DataService methods (findByUID, findOne, findAll, insert, delete, deleteAll, count). */
+    /**
+     * Methods remote callers may call. Default the read-only DataService methods
+     * ({@link READ_SERVICE_METHODS}: findByUID, findOne, findAll, count), plus
+     * {@link WRITE_SERVICE_METHODS} (insert, delete, deleteAll) with `allowWrites`.
+     */
     methods?: string[];
+    /** Also let remote callers insert and delete (ignored when `methods` is given). Default false. */
+    allowWrites?: boolean;
+    /** Decides every call of this service (before the endpoint's `authorize`). */
+    authorize?: RemoteAuthorizer;
     /** Events forwarded to remote listeners. Default `insert` and `delete`. */
     events?: string[];
 }
@@ -99,11 +165,16 @@ interface Pending {
 interface Exposed {
     service: Service;
     methods: Set<string>;
+    authorize?: RemoteAuthorizer;
     detach: () => void;
 }
 
-/** The DataService methods a remote caller may call by default. */
-export const DEFAULT_SERVICE_METHODS = ['findByUID', 'findOne', 'findAll', 'insert', 'delete', 'deleteAll', 'count'];
+/** The DataService methods that only read: what an exposed service allows by default. */
+export const READ_SERVICE_METHODS: readonly string[] = Object.freeze(['findByUID', 'findOne', 'findAll', 'count']);
+/** The DataService methods that change data: allowed with `exposeService(service, { allowWrites: true })`. */
+export const WRITE_SERVICE_METHODS: readonly string[] = Object.freeze(['insert', 'delete', 'deleteAll']);
+/** The methods an exposed service allows by default ({@link READ_SERVICE_METHODS}). */
+export const DEFAULT_SERVICE_METHODS = READ_SERVICE_METHODS;
 
 /**
  * Throw a {@link RemoteIdentifierError} when `value` cannot be an identifier on the wire (see
@@ -151,11 +222,18 @@ export abstract class RemoteEndpoint extends EventEmitter {
             'unknown-node': 0,
             'unknown-service': 0,
             'forbidden-method': 0,
+            unauthorized: 0,
+            'unexpected-sender': 0,
         },
     };
     /** The options the endpoint was created with. */
-    public readonly endpointOptions: Required<Omit<RemoteEndpointOptions, 'id' | 'logger'>> & { logger: RemoteLogger };
+    public readonly endpointOptions: Required<Omit<RemoteEndpointOptions, 'id' | 'logger' | 'authorize' | 'peer'>> & {
+        logger: RemoteLogger;
+        authorize?: RemoteAuthorizer;
+        peer?: string;
+    };
     private _nodes = new Map<string, RemoteNodeHandler>();
+    private _eventSenders = new Map<string, string>();
     private _services = new Map<string, Exposed>();
     private _pending = new Map<string, Pending>();
     private _handledFrames = new Map<string, Promise<void>>();
@@ -175,7 +253,10 @@ export abstract class RemoteEndpoint extends EventEmitter {
             requestTimeout: options.requestTimeout ?? 60000,
             dedupWindow: options.dedupWindow ?? 100000,
             logger: options.logger ?? defaultLogger,
+            authorize: options.authorize,
+            peer: options.peer,
         };
+        if (options.peer !== undefined) assertIdentifier('peer endpoint id', options.peer);
     }
 
     /** Open the transport; calling it again returns the same promise. */
@@ -217,9 +298,20 @@ export abstract class RemoteEndpoint extends EventEmitter {
         this.emit('close');
     }
 
-    /** Receive the messages for a node uid (done by the remote nodes when they are built). */
-    public async registerNode(uid: string, handler: RemoteNodeHandler): Promise<void> {
+    /**
+     * Receive the messages for a node uid (done by the remote nodes when they are built).
+     * @param peer the only endpoint whose events for this uid are accepted (default the endpoint's `peer`; none: any)
+     */
+    public async registerNode(
+        uid: string,
+        handler: RemoteNodeHandler,
+        peer: string | undefined = this.endpointOptions.peer,
+    ): Promise<void> {
         assertIdentifier('node uid', uid);
+        if (peer !== undefined) {
+            assertIdentifier('peer endpoint id', peer);
+            this._eventSenders.set(uid, peer);
+        }
         this._nodes.set(uid, handler);
         await this.connect();
         await this.subscribeUID(uid, ['push', 'pull', 'event']);
@@ -228,12 +320,20 @@ export abstract class RemoteEndpoint extends EventEmitter {
     /** Stop receiving the messages for a node uid. */
     public async unregisterNode(uid: string): Promise<void> {
         this._nodes.delete(uid);
+        this._eventSenders.delete(uid);
         if (!this._closed) await this.unsubscribeUID(uid, ['push', 'pull', 'event']);
     }
 
     /**
-     * Let remote {@link RemoteService}s call a service of this model: only the listed methods, and
-     * its events are forwarded.
+     * Let remote {@link RemoteService}s call a service of this model: only the listed methods
+     * (read-only by default: writes need `allowWrites` or an explicit `methods` list), each call
+     * decided by `authorize` hooks, and its events are forwarded.
+     *
+     * @example
+     * ```ts
+     * await link.exposeService(objects); // findByUID, findOne, findAll, count
+     * await link.exposeService(objects, { allowWrites: true, authorize: (ctx) => ctx.proven && ctx.sender === 'editor' });
+     * ```
      */
     public async exposeService(service: Service, options: ExposeServiceOptions = {}): Promise<void> {
         const name = options.name ?? service.name;
@@ -250,14 +350,27 @@ export abstract class RemoteEndpoint extends EventEmitter {
             for (const [event, listener] of listeners) service.off(event, listener);
         };
         this._services.get(name)?.detach();
-        this._services.set(name, { service, methods: new Set(options.methods ?? DEFAULT_SERVICE_METHODS), detach });
+        const methods =
+            options.methods ?? (options.allowWrites ? [...READ_SERVICE_METHODS, ...WRITE_SERVICE_METHODS] : READ_SERVICE_METHODS);
+        this._services.set(name, { service, methods: new Set(methods), authorize: options.authorize, detach });
         await this.connect();
         await this.subscribeUID(name, ['service']);
     }
 
-    /** @internal receive the events of a remote service (used by RemoteService) */
-    public async watchService(name: string, listener: (event: string, payload: unknown[]) => void): Promise<void> {
+    /**
+     * @internal receive the events of a remote service (used by RemoteService)
+     * @param peer the only endpoint whose events are accepted (default the endpoint's `peer`; none: any)
+     */
+    public async watchService(
+        name: string,
+        listener: (event: string, payload: unknown[]) => void,
+        peer: string | undefined = this.endpointOptions.peer,
+    ): Promise<void> {
         assertIdentifier('service name', name);
+        if (peer !== undefined) {
+            assertIdentifier('peer endpoint id', peer);
+            this._eventSenders.set(`service:${name}`, peer);
+        }
         this._serviceListeners.set(name, listener);
         await this.connect();
         await this.subscribeUID(name, ['event']);
@@ -265,13 +378,16 @@ export abstract class RemoteEndpoint extends EventEmitter {
 
     /**
      * Send a request and resolve with the remote result once it is acknowledged. Re-sent after
-     * `ackTimeout` and after reconnections, rejected after `requestTimeout`.
+     * `ackTimeout` and after reconnections, rejected after `requestTimeout`. `fields.to` (default
+     * the endpoint's `peer`) addresses one endpoint: only its response is accepted.
      */
     public async request(kind: 'push' | 'pull' | 'service', uid: string, fields: Partial<RemoteMessage>): Promise<unknown> {
         assertIdentifier(kind === 'service' ? 'service name' : 'node uid', uid);
+        const to = fields.to ?? this.endpointOptions.peer;
+        if (to !== undefined) assertIdentifier('addressed endpoint id', to);
         await this.connect();
         const id = generateUUID();
-        const msg: RemoteMessage = { v: PROTOCOL_VERSION, kind, uid, from: this.id, id, ...fields };
+        const msg: RemoteMessage = { v: PROTOCOL_VERSION, kind, uid, from: this.id, id, ...fields, ...(to !== undefined ? { to } : {}) };
         return new Promise((resolve, reject) => {
             const p: Pending = { msg, resolve, reject, deadline: Date.now() + this.endpointOptions.requestTimeout };
             this._pending.set(id, p);
@@ -279,9 +395,16 @@ export abstract class RemoteEndpoint extends EventEmitter {
         });
     }
 
-    /** Push a frame to the remote node `uid`; resolves when the remote end handled it. */
-    public pushFrame(uid: string, frame: DataFrame): Promise<void> {
-        return this.request('push', uid, { frame: DataSerializer.serialize(frame), frameUID: frame.uid }).then(() => undefined);
+    /**
+     * Push a frame to the remote node `uid`; resolves when the remote end handled it.
+     * @param to the endpoint to push to (default the endpoint's `peer`)
+     */
+    public pushFrame(uid: string, frame: DataFrame, to?: string): Promise<void> {
+        return this.request('push', uid, {
+            frame: DataSerializer.serialize(frame),
+            frameUID: frame.uid,
+            ...(to !== undefined ? { to } : {}),
+        }).then(() => undefined);
     }
 
     /** Send an event (no acknowledgement). */
@@ -394,9 +517,8 @@ export abstract class RemoteEndpoint extends EventEmitter {
                 return this.onEvent(msg);
             case 'push':
             case 'pull':
-                return this.onNodeRequest(msg);
             case 'service':
-                return this.onServiceRequest(msg);
+                return this.onRequest(msg, origin);
         }
     }
 
@@ -404,6 +526,10 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const p = this._pending.get(msg.id!);
         if (!p) {
             this.stats.lateResponses++;
+            return;
+        }
+        if (p.msg.to !== undefined && msg.from !== p.msg.to) {
+            this.drop('unexpected-sender', `a response to ${p.msg.kind} ${msg.id} from ${msg.from}; the request went to ${p.msg.to}`);
             return;
         }
         this._pending.delete(msg.id!);
@@ -433,6 +559,11 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const node = this._nodes.get(msg.uid);
         const serviceListener = this._serviceListeners.get(msg.uid);
         if (!node && !serviceListener) return; // events are broadcast: not every endpoint has every node
+        const expected = node ? this._eventSenders.get(msg.uid) : this._eventSenders.get(`service:${msg.uid}`);
+        if (expected !== undefined && msg.from !== expected) {
+            this.drop('unexpected-sender', `event ${msg.event} of ${msg.uid} from ${msg.from}; only ${expected} is listened to`);
+            return;
+        }
         let payload: unknown;
         try {
             payload = decodeValue(msg.payload);
@@ -447,7 +578,16 @@ export abstract class RemoteEndpoint extends EventEmitter {
                 this.log('error', `@openhps/remote ${this.id}: a listener of ${msg.event} on ${msg.uid} failed: ${(e as Error).message}`);
             }
         }
-        if (serviceListener) serviceListener(msg.event!, Array.isArray(payload) ? payload : [payload]);
+        if (serviceListener) {
+            try {
+                serviceListener(msg.event!, Array.isArray(payload) ? payload : [payload]);
+            } catch (e) {
+                this.log(
+                    'error',
+                    `@openhps/remote ${this.id}: a listener of ${msg.event} on service ${msg.uid} failed: ${(e as Error)?.message ?? String(e)}`,
+                );
+            }
+        }
     }
 
     private respond(req: RemoteMessage, answer: Promise<Partial<RemoteMessage>>): void {
@@ -468,6 +608,47 @@ export abstract class RemoteEndpoint extends EventEmitter {
     private remember<V>(map: Map<string, V>, key: string, value: V): void {
         map.set(key, value);
         if (map.size > this.endpointOptions.dedupWindow) map.delete(map.keys().next().value as string);
+    }
+
+    /** Authorise a request (service hook, then endpoint hook), then run it; refusals are answered. */
+    private onRequest(msg: RemoteMessage, origin?: MessageOrigin): void {
+        const exposed = msg.kind === 'service' ? this._services.get(msg.uid) : undefined;
+        const hooks = [exposed?.authorize, this.endpointOptions.authorize].filter((h): h is RemoteAuthorizer => h !== undefined);
+        const known = msg.kind === 'service' ? exposed !== undefined : this._nodes.has(msg.uid);
+        const seen = this._handledRequests.has(`${msg.from}/${msg.id}`);
+        if (hooks.length === 0 || !known || seen) return msg.kind === 'service' ? this.onServiceRequest(msg) : this.onNodeRequest(msg);
+        const context: RemoteContext = {
+            endpoint: this,
+            sender: msg.from,
+            proven: origin !== undefined,
+            ...(origin?.identity !== undefined ? { identity: origin.identity } : {}),
+            kind: msg.kind,
+            uid: msg.uid,
+            ...(msg.method !== undefined ? { method: msg.method } : {}),
+        };
+        const decide = async (): Promise<boolean> => {
+            for (const hook of hooks) if ((await hook(context, msg)) !== true) return false;
+            return true;
+        };
+        decide().then(
+            (ok) => {
+                if (this._closed) return;
+                if (ok) return msg.kind === 'service' ? this.onServiceRequest(msg) : this.onNodeRequest(msg);
+                this.refuse(
+                    msg,
+                    `${msg.kind === 'service' ? `Calling ${msg.method} of service` : `A ${msg.kind} of node`} ${msg.uid} is not authorised for ${msg.from}`,
+                );
+            },
+            (e) => {
+                this.log('error', `@openhps/remote ${this.id}: the authorize hook failed: ${(e as Error)?.message ?? String(e)}`);
+                this.refuse(msg, `The authorisation of ${msg.kind} ${msg.id} failed`);
+            },
+        );
+    }
+
+    private refuse(msg: RemoteMessage, message: string): void {
+        this.drop('unauthorized', message);
+        this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteForbiddenError', message } }));
     }
 
     private onNodeRequest(msg: RemoteMessage): void {
@@ -545,7 +726,14 @@ export abstract class RemoteEndpoint extends EventEmitter {
                 msg,
                 Promise.resolve({
                     ok: false,
-                    error: { name: 'RemoteError', message: `Method ${msg.method} of service ${msg.uid} cannot be called remotely` },
+                    error: {
+                        name: 'RemoteForbiddenError',
+                        message: `Method ${msg.method} of service ${msg.uid} cannot be called remotely${
+                            WRITE_SERVICE_METHODS.includes(msg.method!)
+                                ? ' (the service is exposed read-only: expose it with allowWrites)'
+                                : ''
+                        }`,
+                    },
                 }),
             );
             return;

@@ -11,6 +11,11 @@ export interface RemoteNodeOptions extends NodeOptions {
     remoteUID?: string;
     /** Forward `completed` and `error` events that reach this node to the remote end. Default true. */
     forwardEvents?: boolean;
+    /**
+     * The endpoint id of the remote model (default the transport's `peer`): pushes and pulls go
+     * to it only, only its acknowledgements and events are accepted.
+     */
+    remoteEndpoint?: string;
 }
 
 /**
@@ -25,7 +30,7 @@ class RemoteBinding {
         handler: RemoteNodeHandler,
     ) {
         const transport = options.transport;
-        node.on('build', () => transport.registerNode(this.key, handler));
+        node.on('build', () => transport.registerNode(this.key, handler, options.remoteEndpoint ?? transport.endpointOptions.peer));
         node.on('destroy', () => transport.unregisterNode(this.key));
         if (options.forwardEvents !== false) {
             for (const event of ['completed', 'error']) {
@@ -44,12 +49,15 @@ class RemoteBinding {
     /** Send every frame over the link and wait until the remote end handled it. */
     public async push(frame: DataFrame | DataFrame[]): Promise<void> {
         const frames = Array.isArray(frame) ? frame : [frame];
-        await Promise.all(frames.map((f) => this.options.transport.pushFrame(this.key, f)));
+        await Promise.all(frames.map((f) => this.options.transport.pushFrame(this.key, f, this.options.remoteEndpoint)));
     }
 
     /** Ask the remote end to pull (its sources answer with pushes that come back over the link). */
     public async pull(options: PullOptions): Promise<void> {
-        await this.options.transport.request('pull', this.key, options.count !== undefined ? { count: options.count } : {});
+        await this.options.transport.request('pull', this.key, {
+            ...(options.count !== undefined ? { count: options.count } : {}),
+            ...(this.options.remoteEndpoint !== undefined ? { to: this.options.remoteEndpoint } : {}),
+        });
     }
 
     /** Emit an event that came from the remote end upstream here, without sending it back. */
@@ -147,6 +155,8 @@ export interface RemoteSourceNodeOptions extends SourceNodeOptions {
     remoteUID?: string;
     /** Forward `completed` and `error` events that reach this node to the remote end. Default true. */
     forwardEvents?: boolean;
+    /** The endpoint id of the remote model (see {@link RemoteNodeOptions.remoteEndpoint}). */
+    remoteEndpoint?: string;
 }
 
 /**

@@ -17,27 +17,45 @@ import { encodeValue } from './values';
  * objects.on('insert', (uid, object) => console.log(uid, object.getPosition()));
  * ```
  */
+/** Options of a {@link RemoteService}. */
+export interface RemoteServiceOptions {
+    /**
+     * The endpoint id of the model that exposes the service (default the transport's `peer`).
+     * With it, calls go to that endpoint only, only its responses are accepted, and only its
+     * events are listened to.
+     */
+    endpoint?: string;
+}
+
 export class RemoteService<T = any, I = string> extends Service {
     /** The transport to the remote model. */
     public readonly transport: RemoteEndpoint;
     /** The name the remote service was exposed under. */
     public readonly remoteName: string;
-    private _watching = false;
+    /** The endpoint id of the exposing model, if named (see {@link RemoteServiceOptions.endpoint}). */
+    public readonly endpoint?: string;
+    private _watching?: Promise<void>;
 
     /**
      * @param transport the link to the remote model
      * @param remoteName the name the service was exposed under (default `DataObjectService`)
+     * @param options the exposing endpoint
      */
-    constructor(transport: RemoteEndpoint, remoteName = 'DataObjectService') {
+    constructor(transport: RemoteEndpoint, remoteName = 'DataObjectService', options: RemoteServiceOptions = {}) {
         super();
         this.transport = transport;
         this.remoteName = remoteName;
         this.name = remoteName;
+        this.endpoint = options.endpoint ?? transport.endpointOptions.peer;
     }
 
     /** Call a method of the remote service by name and resolve with its (deserialised) result. */
     public call<R = unknown>(method: string, ...args: unknown[]): Promise<R> {
-        return this.transport.request('service', this.remoteName, { method, args: args.map(encodeValue) }) as Promise<R>;
+        return this.transport.request('service', this.remoteName, {
+            method,
+            args: args.map(encodeValue),
+            ...(this.endpoint !== undefined ? { to: this.endpoint } : {}),
+        }) as Promise<R>;
     }
 
     /** The value with a uid, or undefined. */
@@ -79,12 +97,22 @@ export class RemoteService<T = any, I = string> extends Service {
      * Subscribe to the remote service's events now (listening with `on` does it too); resolves
      * once the subscription is in place, so no event after it is missed.
      */
-    public async watch(): Promise<void> {
-        if (this._watching) return;
-        this._watching = true;
-        await this.transport.watchService(this.remoteName, (event, payload) => {
-            super.emit(event, ...payload);
-        });
+    public watch(): Promise<void> {
+        // every caller waits for the same subscription (a listener added with `on` starts it)
+        if (!this._watching) {
+            const watching = this.transport.watchService(
+                this.remoteName,
+                (event, payload) => {
+                    super.emit(event, ...payload);
+                },
+                this.endpoint,
+            );
+            this._watching = watching;
+            watching.catch(() => {
+                if (this._watching === watching) this._watching = undefined; // a later call tries again
+            });
+        }
+        return this._watching;
     }
 
     /** Listen to an event of the remote service (`insert`: (uid, value), `delete`: (uid)). */

@@ -2,9 +2,7 @@
 // Control messages arrive over the IPC channel: emit, pull, stats, stop.
 import * as http from 'http';
 import { AddressInfo } from 'net';
-import {
-    CallbackNode, CallbackSourceNode, DataFrame, DataObject, DataObjectService, MemoryDataService, ModelBuilder,
-} from '@openhps/core';
+import { CallbackNode, CallbackSourceNode, DataFrame, DataObject, DataObjectService, MemoryDataService, ModelBuilder } from '@openhps/core';
 import { MQTTClient, RemoteEndpoint, RemoteSinkNode, RemoteSourceNode, SocketServer } from '../src';
 
 const config = JSON.parse(process.argv[2]);
@@ -15,7 +13,14 @@ async function main(): Promise<void> {
     let transport: RemoteEndpoint;
     let server: http.Server | undefined;
     if (config.transport === 'mqtt') {
-        transport = new MQTTClient({ url: config.url, prefix: config.prefix, ackTimeout: 1000, maxMessageSize: 64 * 1024, logger, reconnectPeriod: 100 });
+        transport = new MQTTClient({
+            url: config.url,
+            prefix: config.prefix,
+            ackTimeout: 1000,
+            maxMessageSize: 64 * 1024,
+            logger,
+            reconnectPeriod: 100,
+        });
     } else {
         server = http.createServer();
         await new Promise<void>((r) => server!.listen(0, '127.0.0.1', () => r()));
@@ -40,7 +45,7 @@ async function main(): Promise<void> {
         .build();
     model.on('completed', (e: any) => completed.push(e.frameUID));
     model.on('error', (e: any) => errors.push(String(e?.message ?? e)));
-    await transport.exposeService(objects);
+    await transport.exposeService(objects, { allowWrites: true });
     const port = server ? (server.address() as AddressInfo).port : undefined;
     process.on('message', async (m: any) => {
         try {
@@ -65,7 +70,15 @@ async function main(): Promise<void> {
                 }
                 process.send!({ id: m.id, ok: true });
             } else if (m.cmd === 'stats') {
-                process.send!({ id: m.id, ok: true, stats: transport.stats, completed, errors, warnings, refused: (transport as any).refused });
+                process.send!({
+                    id: m.id,
+                    ok: true,
+                    stats: transport.stats,
+                    completed,
+                    errors,
+                    warnings,
+                    refused: (transport as any).refused,
+                });
             } else if (m.cmd === 'stop') {
                 await model.destroy();
                 await transport.close();

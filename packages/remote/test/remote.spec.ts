@@ -127,7 +127,7 @@ for (const kind of ['mqtt', 'socket'] as const) {
                 await raw.publishAsync(`${prefix}/in/push/rogue`, JSON.stringify(good), { qos: 1 });
                 await raw.endAsync();
             } else {
-                const raw = ioClient(`${url()}/openhps`, { auth: { token: TOKEN }, transports: ['websocket'] });
+                const raw = ioClient(`${url()}/openhps`, { auth: { token: TOKEN, endpoint: 'rogue' }, transports: ['websocket'] });
                 await new Promise<void>((r) => raw.once("connect", () => r()));
                 raw.emit('openhps', 42);
                 raw.emit('openhps', '{not json');

@@ -9,6 +9,8 @@ import {
     PROTOCOL_VERSION,
     RemoteAuthError,
     RemoteEndpoint,
+    RemoteContext,
+    RemoteForbiddenError,
     RemoteIdentifierError,
     RemoteService,
     SocketClient,
@@ -189,6 +191,225 @@ describe('remote trust: identifiers are data, never topic syntax', function () {
                 { v: PROTOCOL_VERSION, kind: 'response', uid: 'objects', from: 'server', to: 'rogue', id: 's2', ok: true, result: 2 },
             ]);
             raw.disconnect();
+        });
+    });
+});
+
+describe('remote trust: authorisation', function () {
+    this.timeout(20000);
+
+    describe('over Mosquitto', () => {
+        let broker: string;
+        let prefix: string;
+        let server: MQTTClient;
+        let client: MQTTClient;
+        let local: DataObjectService<DataObject>;
+        let raw: mqtt.MqttClient;
+
+        beforeEach(async () => {
+            broker = (await testServices.mqtt()).url;
+            prefix = newPrefix();
+            local = await objectService();
+            server = new MQTTClient({ url: broker, prefix, id: 'server', clientId: `server-${prefix}`, logger: quiet });
+            client = new MQTTClient({ url: broker, prefix, id: 'client', clientId: `client-${prefix}`, logger: quiet });
+            raw = await mqtt.connectAsync(broker, { clientId: `rogue-${prefix}` });
+        });
+
+        afterEach(async () => {
+            await raw?.endAsync();
+            await client?.close();
+            await server?.close();
+        });
+
+        it("exposes a service read-only by default: an outsider's deleteAll and insert are refused and the data is unchanged", async () => {
+            await server.exposeService(local, { name: 'objects' });
+            const objects = new RemoteService<DataObject>(client, 'objects');
+            await expect(objects.deleteAll()).to.be.rejectedWith(
+                RemoteForbiddenError,
+                /deleteAll of service objects cannot be called remotely \(the service is exposed read-only/,
+            );
+            await expect(objects.insert('obj-0', new DataObject('obj-0', 'overwritten'))).to.be.rejectedWith(
+                RemoteForbiddenError,
+                /insert/,
+            );
+            await expect(objects.delete('obj-1')).to.be.rejectedWith(RemoteForbiddenError, /delete/);
+            expect(server.stats.droppedBy['forbidden-method']).to.equal(3);
+            expect(await local.count()).to.equal(2);
+            expect((await local.findByUID('obj-0'))!.displayName).to.equal('object 0');
+            // reading still works
+            expect((await objects.findAll()).map((o) => o.uid).sort()).to.deep.equal(['obj-0', 'obj-1']);
+            expect((await objects.findByUID('obj-1'))!.displayName).to.equal('object 1');
+        });
+
+        it('allowWrites with an authorize hook: the hook sees the topic-proven sender and decides each call', async () => {
+            const contexts: Omit<RemoteContext, 'endpoint'>[] = [];
+            await server.exposeService(local, {
+                name: 'objects',
+                allowWrites: true,
+                authorize: ({ endpoint, ...ctx }) => {
+                    contexts.push(ctx);
+                    return ctx.method === 'count' || ctx.sender === 'editor';
+                },
+            });
+            const editorLink = new MQTTClient({ url: broker, prefix, id: 'editor', clientId: `editor-${prefix}`, logger: quiet });
+            try {
+                await new RemoteService<DataObject>(editorLink, 'objects').insert('obj-2', new DataObject('obj-2', 'by the editor'));
+                const objects = new RemoteService<DataObject>(client, 'objects');
+                await expect(objects.deleteAll()).to.be.rejectedWith(
+                    RemoteForbiddenError,
+                    /Calling deleteAll of service objects is not authorised for client/,
+                );
+                expect(await objects.count()).to.equal(3);
+                expect(server.stats.droppedBy.unauthorized).to.equal(1);
+                expect(contexts).to.deep.equal([
+                    { sender: 'editor', proven: true, kind: 'service', uid: 'objects', method: 'insert' },
+                    { sender: 'client', proven: true, kind: 'service', uid: 'objects', method: 'deleteAll' },
+                    { sender: 'client', proven: true, kind: 'service', uid: 'objects', method: 'count' },
+                ]);
+                expect(await local.count()).to.equal(3);
+            } finally {
+                await editorLink.close();
+            }
+        });
+
+        it('ignores a forged response that arrives first (and forged events); the real response resolves the call', async () => {
+            const forgedSeen = nextDrop(client);
+            const count = local.count.bind(local);
+            // the real answer waits until the client has dropped the forged one: the forger always wins the race
+            local.count = async (q?: any) => {
+                await forgedSeen;
+                return count(q);
+            };
+            await server.exposeService(local, { name: 'objects' });
+            await raw.subscribeAsync(`${prefix}/objects/service/+`, { qos: 1 });
+            raw.on('message', (_topic, payload) => {
+                const req = JSON.parse(payload.toString());
+                const forged = {
+                    v: PROTOCOL_VERSION,
+                    kind: 'response',
+                    uid: 'objects',
+                    from: 'rogue',
+                    to: req.from,
+                    id: req.id,
+                    ok: true,
+                    result: 999,
+                };
+                raw.publish(`${prefix}/objects/response/${req.from}/rogue`, JSON.stringify(forged), { qos: 1 });
+            });
+            const objects = new RemoteService<DataObject>(client, 'objects', { endpoint: 'server' });
+            expect(await objects.count()).to.equal(2);
+            expect((await forgedSeen).reason).to.equal('unexpected-sender');
+            expect(client.stats.droppedBy['unexpected-sender']).to.equal(1);
+
+            // events: only from the endpoint the service lives at
+            const inserted: string[] = [];
+            objects.on('insert', (uid: string) => inserted.push(uid));
+            await objects.watch();
+            const forgedEvent = nextDrop(client);
+            const event = { v: PROTOCOL_VERSION, kind: 'event', uid: 'objects', from: 'rogue', event: 'insert', payload: ['forged'] };
+            await raw.publishAsync(`${prefix}/objects/event/rogue`, JSON.stringify(event), { qos: 1 });
+            expect((await forgedEvent).detail).to.contain('event insert of objects from rogue; only server is listened to');
+            const real = new Promise<void>((r) => objects.once('insert', () => r()));
+            await local.insert('obj-9', new DataObject('obj-9'));
+            await real;
+            expect(inserted).to.deep.equal(['obj-9']);
+        });
+
+        it('drops a retained request: endpoints never retain, so it is replayed injection', async () => {
+            const evil = {
+                v: PROTOCOL_VERSION,
+                kind: 'service',
+                uid: 'objects',
+                from: 'rogue',
+                id: 'retained-1',
+                method: 'count',
+                args: [],
+            };
+            await raw.publishAsync(`${prefix}/objects/service/rogue`, JSON.stringify(evil), { qos: 1, retain: true });
+            const dropped = nextDrop(server);
+            await server.exposeService(local, { name: 'objects' });
+            expect((await dropped).detail).to.contain('a retained message');
+            await raw.publishAsync(`${prefix}/objects/service/rogue`, '', { qos: 1, retain: true }); // clear it
+            expect(server.stats.received).to.equal(0);
+        });
+    });
+
+    describe('over socket.io', () => {
+        let httpServer: http.Server;
+        let server: SocketServer;
+        let url: string;
+        let local: DataObjectService<DataObject>;
+        const contexts: Omit<RemoteContext, 'endpoint'>[] = [];
+
+        beforeEach(async () => {
+            contexts.length = 0;
+            httpServer = http.createServer();
+            await new Promise<void>((r) => httpServer.listen(0, '127.0.0.1', () => r()));
+            url = `http://127.0.0.1:${(httpServer.address() as AddressInfo).port}`;
+            server = new SocketServer({
+                server: httpServer,
+                id: 'server',
+                logger: quiet,
+                // each token proves one identity and is bound to one endpoint id
+                auth: (token, endpoint) =>
+                    token === 'alice-token' && endpoint === 'alice'
+                        ? 'user:alice'
+                        : token === 'bob-token' && endpoint === 'bob'
+                          ? 'user:bob'
+                          : false,
+                authorize: ({ endpoint, ...ctx }) => {
+                    contexts.push(ctx);
+                    return ctx.method !== 'deleteAll' || ctx.identity === 'user:alice';
+                },
+            });
+            local = await objectService();
+            await server.exposeService(local, { name: 'objects', allowWrites: true });
+        });
+
+        afterEach(async () => {
+            await server.close();
+            await new Promise((r) => httpServer.close(r));
+        });
+
+        it('the authorize hook gets the identity the handshake proved; a token works only for its endpoint id', async () => {
+            const mallory = new SocketClient({ url, id: 'mallory', token: 'alice-token', reconnection: false, logger: quiet });
+            await expect(mallory.connect()).to.be.rejectedWith(RemoteAuthError, /refused the token/);
+            await mallory.close();
+            const bob = new SocketClient({ url, id: 'bob', token: 'bob-token', logger: quiet });
+            const alice = new SocketClient({ url, id: 'alice', token: 'alice-token', logger: quiet });
+            try {
+                await expect(new RemoteService(bob, 'objects').deleteAll()).to.be.rejectedWith(
+                    RemoteForbiddenError,
+                    /not authorised for bob/,
+                );
+                expect(await local.count()).to.equal(2);
+                await new RemoteService(alice, 'objects').deleteAll();
+                expect(await local.count()).to.equal(0);
+                expect(contexts).to.deep.equal([
+                    { sender: 'bob', proven: true, identity: 'user:bob', kind: 'service', uid: 'objects', method: 'deleteAll' },
+                    { sender: 'alice', proven: true, identity: 'user:alice', kind: 'service', uid: 'objects', method: 'deleteAll' },
+                ]);
+            } finally {
+                await alice.close();
+                await bob.close();
+            }
+        });
+
+        it('a request addressed to one client goes to it only, and only its response is accepted', async () => {
+            const phone = new SocketClient({ url, id: 'alice', token: 'alice-token', logger: quiet });
+            await phone.exposeService(await objectService(5), { name: 'phone-objects' });
+            const rogue = ioClient(`${url}/openhps`, { auth: { token: 'bob-token', endpoint: 'bob' }, transports: ['websocket'] });
+            await new Promise<void>((r) => rogue.once('connect', () => r()));
+            const rogueGot: string[] = [];
+            rogue.on('openhps', (d: string) => rogueGot.push(d));
+            try {
+                const remote = new RemoteService(server, 'phone-objects', { endpoint: 'alice' });
+                expect(await remote.count()).to.equal(5);
+                expect(rogueGot).to.deep.equal([]);
+            } finally {
+                rogue.disconnect();
+                await phone.close();
+            }
         });
     });
 });

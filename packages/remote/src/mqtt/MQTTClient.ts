@@ -127,7 +127,9 @@ export class MQTTClient extends RemoteEndpoint {
         };
         const client = (mqtt.connect ?? (mqtt as any).default.connect)(o.url ?? 'mqtt://127.0.0.1:1883', opts);
         this._client = client;
-        client.on('message', (topic: string, payload: Buffer) => this.onMessage(topic, payload));
+        client.on('message', (topic: string, payload: Buffer, packet: { retain?: boolean }) =>
+            this.onMessage(topic, payload, packet?.retain === true),
+        );
         client.on('error', (e: Error) => this.log('warn', `@openhps/remote ${this.id}: MQTT error at ${this.safeUrl}: ${e.message}`));
         client.on('connect', () => {
             // small request/acknowledgement messages: do not let Nagle's algorithm hold them back
@@ -157,8 +159,13 @@ export class MQTTClient extends RemoteEndpoint {
         await this.subscribe([`${this.prefix}/+/response/${this.id}/+`]);
     }
 
-    private onMessage(topic: string, payload: Buffer): void {
+    private onMessage(topic: string, payload: Buffer, retained: boolean): void {
         if (!topic.startsWith(this.prefix + '/')) return;
+        if (retained) {
+            // endpoints never retain: a retained message is someone else's, replayed to every later subscriber
+            this.drop('invalid', `a retained message on ${JSON.stringify(topic.slice(0, 300))}`);
+            return;
+        }
         const parts = topic.slice(this.prefix.length + 1).split('/');
         const kind = parts[1] as MessageKind;
         const levels = kind === 'response' ? 4 : 3;
