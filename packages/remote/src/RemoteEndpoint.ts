@@ -1,7 +1,7 @@
 import { EventEmitter } from 'events';
 import { DataFrame, DataSerializer, DeserializationError, generateUUID, Service } from '@openhps/core';
 import { identifierProblem, MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
-import { RemoteClosedError, RemoteError, RemoteIdentifierError, RemoteTimeoutError } from './errors';
+import { RemoteBusyError, RemoteClosedError, RemoteError, RemoteIdentifierError, RemoteTimeoutError } from './errors';
 import { decodeValue, encodeValue, fromWireError, toWireError } from './values';
 
 /** A logger, as a model's: `(level, message, data?)`. */
@@ -17,7 +17,8 @@ export type DropReason =
     | 'unknown-service'
     | 'forbidden-method'
     | 'unauthorized'
-    | 'unexpected-sender';
+    | 'unexpected-sender'
+    | 'busy';
 
 /**
  * What the `authorize` hook knows about a request: who sent it, as far as the transport proves it.
@@ -108,6 +109,19 @@ export interface RemoteEndpointOptions {
     requestTimeout?: number;
     /** How many handled frame uids (and request ids) are remembered for de-duplication. Default 100000. */
     dedupWindow?: number;
+    /**
+     * Bytes (as JSON text) of service results kept to answer duplicate requests. Past it the
+     * oldest results are let go and only their outcome is kept: a duplicate of such a request is
+     * answered with a RemoteError saying it ran, never run twice. Default 8 MiB.
+     */
+    dedupBytes?: number;
+    /** Requests of this endpoint that may wait for their answers at once; more reject with a RemoteBusyError. Default 10000. */
+    maxPending?: number;
+    /**
+     * Incoming requests (pushes, pulls, service calls) that may run here at once; more are answered
+     * with a RemoteBusyError (and not remembered, so a re-send later runs). Default 1000.
+     */
+    maxInFlight?: number;
     /** Where warnings (dropped messages) go. Default: warnings and errors to the console. */
     logger?: RemoteLogger;
     /**
@@ -224,6 +238,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
             'forbidden-method': 0,
             unauthorized: 0,
             'unexpected-sender': 0,
+            busy: 0,
         },
     };
     /** The options the endpoint was created with. */
@@ -238,6 +253,9 @@ export abstract class RemoteEndpoint extends EventEmitter {
     private _pending = new Map<string, Pending>();
     private _handledFrames = new Map<string, Promise<void>>();
     private _handledRequests = new Map<string, Promise<Partial<RemoteMessage>>>();
+    private _cachedResults = new Map<string, number>(); // request keys whose cached answer holds a result: its bytes, oldest first
+    private _cachedBytes = 0;
+    private _inFlight = 0;
     private _serviceListeners = new Map<string, (event: string, payload: unknown[]) => void>();
     private _connecting?: Promise<void>;
     private _closed = false;
@@ -252,6 +270,9 @@ export abstract class RemoteEndpoint extends EventEmitter {
             ackTimeout: options.ackTimeout ?? 2000,
             requestTimeout: options.requestTimeout ?? 60000,
             dedupWindow: options.dedupWindow ?? 100000,
+            dedupBytes: options.dedupBytes ?? 8 * 1024 * 1024,
+            maxPending: options.maxPending ?? 10000,
+            maxInFlight: options.maxInFlight ?? 1000,
             logger: options.logger ?? defaultLogger,
             authorize: options.authorize,
             peer: options.peer,
@@ -386,6 +407,10 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const to = fields.to ?? this.endpointOptions.peer;
         if (to !== undefined) assertIdentifier('addressed endpoint id', to);
         await this.connect();
+        if (this._pending.size >= this.endpointOptions.maxPending)
+            throw new RemoteBusyError(
+                `${this._pending.size} requests of ${this.id} are waiting for their answers (maxPending ${this.endpointOptions.maxPending}): ${kind} to ${uid} not sent`,
+            );
         const id = generateUUID();
         const msg: RemoteMessage = { v: PROTOCOL_VERSION, kind, uid, from: this.id, id, ...fields, ...(to !== undefined ? { to } : {}) };
         return new Promise((resolve, reject) => {
@@ -434,12 +459,16 @@ export abstract class RemoteEndpoint extends EventEmitter {
         }, wait);
     }
 
-    private send(msg: RemoteMessage): void {
+    /** @returns the bytes sent (of the JSON text), 0 when it could not be sent */
+    private send(msg: RemoteMessage): number {
         this.stats.sent++;
         try {
-            this.sendMessage(msg, JSON.stringify(msg));
+            const data = JSON.stringify(msg);
+            this.sendMessage(msg, data);
+            return data.length;
         } catch (e) {
             this.log('warn', `@openhps/remote ${this.id}: could not send a ${msg.kind} message to ${msg.uid}: ${(e as Error).message}`);
+            return 0;
         }
     }
 
@@ -590,10 +619,14 @@ export abstract class RemoteEndpoint extends EventEmitter {
         }
     }
 
-    private respond(req: RemoteMessage, answer: Promise<Partial<RemoteMessage>>): void {
+    /**
+     * Answer a request once `answer` settles.
+     * @param cacheKey the request's key when `answer` is the one just remembered for it: its result's bytes count against `dedupBytes`
+     */
+    private respond(req: RemoteMessage, answer: Promise<Partial<RemoteMessage>>, cacheKey?: string): void {
         answer.then((fields) => {
             if (this._closed) return;
-            this.send({
+            const bytes = this.send({
                 v: PROTOCOL_VERSION,
                 kind: 'response',
                 uid: req.uid,
@@ -602,12 +635,54 @@ export abstract class RemoteEndpoint extends EventEmitter {
                 id: req.id,
                 ...fields,
             } as RemoteMessage);
+            if (cacheKey !== undefined && fields.result !== undefined && this._handledRequests.get(cacheKey) === answer)
+                this.countCachedResult(cacheKey, req, bytes);
         });
+    }
+
+    /** Count a cached result's bytes; past `dedupBytes`, keep only the outcome of the oldest ones. */
+    private countCachedResult(key: string, req: RemoteMessage, bytes: number): void {
+        this._cachedResults.set(key, bytes);
+        this._cachedBytes += bytes;
+        while (this._cachedBytes > this.endpointOptions.dedupBytes && this._cachedResults.size > 0) {
+            const [oldest, size] = this._cachedResults.entries().next().value as [string, number];
+            this.forgetCachedResult(oldest);
+            if (!this._handledRequests.has(oldest)) continue;
+            const outcome: Partial<RemoteMessage> = {
+                ok: false,
+                error: {
+                    name: 'RemoteError',
+                    message: `request ${oldest.slice(oldest.lastIndexOf('/') + 1)} (${req.method ?? req.kind}) ran once here; its result (${size} bytes) is no longer kept for duplicates`,
+                },
+            };
+            this._handledRequests.set(oldest, Promise.resolve(outcome));
+        }
+    }
+
+    private forgetCachedResult(key: string): void {
+        const size = this._cachedResults.get(key);
+        if (size === undefined) return;
+        this._cachedResults.delete(key);
+        this._cachedBytes -= size;
+    }
+
+    /** Bytes of service results kept for duplicate requests (at most about `dedupBytes`). */
+    public get cachedResultBytes(): number {
+        return this._cachedBytes;
+    }
+
+    /** Incoming requests running here now (at most `maxInFlight`). */
+    public get inFlightCount(): number {
+        return this._inFlight;
     }
 
     private remember<V>(map: Map<string, V>, key: string, value: V): void {
         map.set(key, value);
-        if (map.size > this.endpointOptions.dedupWindow) map.delete(map.keys().next().value as string);
+        if (map.size > this.endpointOptions.dedupWindow) {
+            const oldest = map.keys().next().value as string;
+            map.delete(oldest);
+            if (map === (this._handledRequests as Map<string, unknown>)) this.forgetCachedResult(oldest);
+        }
     }
 
     /** Authorise a request (service hook, then endpoint hook), then run it; refusals are answered. */
@@ -616,7 +691,22 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const hooks = [exposed?.authorize, this.endpointOptions.authorize].filter((h): h is RemoteAuthorizer => h !== undefined);
         const known = msg.kind === 'service' ? exposed !== undefined : this._nodes.has(msg.uid);
         const seen = this._handledRequests.has(`${msg.from}/${msg.id}`);
-        if (hooks.length === 0 || !known || seen) return msg.kind === 'service' ? this.onServiceRequest(msg) : this.onNodeRequest(msg);
+        const run = () => (msg.kind === 'service' ? this.onServiceRequest(msg) : this.onNodeRequest(msg));
+        if (!known || seen) return void run();
+        if (this._inFlight >= this.endpointOptions.maxInFlight) {
+            const message = `${this._inFlight} requests are running at ${this.id} (maxInFlight ${this.endpointOptions.maxInFlight}): ${msg.kind} ${msg.id} not run`;
+            this.drop('busy', message);
+            this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteBusyError', message } }));
+            return;
+        }
+        this._inFlight++;
+        const release = () => void this._inFlight--;
+        if (hooks.length === 0) {
+            const work = run();
+            if (work) work.then(release, release);
+            else release();
+            return;
+        }
         const context: RemoteContext = {
             endpoint: this,
             sender: msg.from,
@@ -632,14 +722,21 @@ export abstract class RemoteEndpoint extends EventEmitter {
         };
         decide().then(
             (ok) => {
-                if (this._closed) return;
-                if (ok) return msg.kind === 'service' ? this.onServiceRequest(msg) : this.onNodeRequest(msg);
+                if (this._closed) return release();
+                if (ok) {
+                    const work = run();
+                    if (work) work.then(release, release);
+                    else release();
+                    return;
+                }
+                release();
                 this.refuse(
                     msg,
                     `${msg.kind === 'service' ? `Calling ${msg.method} of service` : `A ${msg.kind} of node`} ${msg.uid} is not authorised for ${msg.from}`,
                 );
             },
             (e) => {
+                release();
                 this.log('error', `@openhps/remote ${this.id}: the authorize hook failed: ${(e as Error)?.message ?? String(e)}`);
                 this.refuse(msg, `The authorisation of ${msg.kind} ${msg.id} failed`);
             },
@@ -651,7 +748,8 @@ export abstract class RemoteEndpoint extends EventEmitter {
         this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteForbiddenError', message } }));
     }
 
-    private onNodeRequest(msg: RemoteMessage): void {
+    /** @returns the answer when the request ran here */
+    private onNodeRequest(msg: RemoteMessage): Promise<unknown> | undefined {
         const node = this._nodes.get(msg.uid);
         if (!node) {
             this.drop('unknown-node', `${msg.kind} ${msg.id} for node ${msg.uid}`);
@@ -661,7 +759,8 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const seen = this._handledRequests.get(requestKey);
         if (seen) {
             if (msg.kind === 'push') this.stats.duplicates++;
-            return this.respond(msg, seen);
+            this.respond(msg, seen);
+            return undefined;
         }
         let answer: Promise<Partial<RemoteMessage>>;
         if (msg.kind === 'push') {
@@ -709,9 +808,11 @@ export abstract class RemoteEndpoint extends EventEmitter {
         }
         this.remember(this._handledRequests, requestKey, answer);
         this.respond(msg, answer);
+        return answer;
     }
 
-    private onServiceRequest(msg: RemoteMessage): void {
+    /** @returns the answer when the call ran here */
+    private onServiceRequest(msg: RemoteMessage): Promise<unknown> | undefined {
         const exposed = this._services.get(msg.uid);
         if (!exposed) {
             this.drop('unknown-service', `call of ${msg.method} on service ${msg.uid}`);
@@ -719,7 +820,10 @@ export abstract class RemoteEndpoint extends EventEmitter {
         }
         const requestKey = `${msg.from}/${msg.id}`;
         const seen = this._handledRequests.get(requestKey);
-        if (seen) return this.respond(msg, seen);
+        if (seen) {
+            this.respond(msg, seen);
+            return undefined;
+        }
         if (!exposed.methods.has(msg.method!) || typeof (exposed.service as any)[msg.method!] !== 'function') {
             this.drop('forbidden-method', `${msg.method} of service ${msg.uid}`);
             this.respond(
@@ -753,7 +857,8 @@ export abstract class RemoteEndpoint extends EventEmitter {
                 (e) => ({ ok: false, error: toWireError(e) }),
             );
         this.remember(this._handledRequests, requestKey, answer);
-        this.respond(msg, answer);
+        this.respond(msg, answer, requestKey);
+        return answer;
     }
 
     /** Open the connection. */

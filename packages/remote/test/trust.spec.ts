@@ -8,6 +8,8 @@ import {
     MQTTClient,
     PROTOCOL_VERSION,
     RemoteAuthError,
+    RemoteBusyError,
+    RemoteClosedError,
     RemoteEndpoint,
     RemoteContext,
     RemoteForbiddenError,
@@ -411,5 +413,211 @@ describe('remote trust: authorisation', function () {
                 await phone.close();
             }
         });
+    });
+});
+
+/** Node's gc, switched on at run time (mocha is not started with --expose-gc). */
+function gc(): void {
+    // eslint-disable-next-line @typescript-eslint/no-require-imports
+    require('v8').setFlagsFromString('--expose-gc');
+    // eslint-disable-next-line @typescript-eslint/no-require-imports
+    const collect = require('vm').runInNewContext('gc') as () => void;
+    collect();
+    collect();
+}
+
+describe('remote trust: bounded memory and isolated listeners', function () {
+    this.timeout(120000);
+    let httpServer: http.Server;
+    let server: SocketServer;
+    let url: string;
+
+    beforeEach(async () => {
+        httpServer = http.createServer();
+        await new Promise<void>((r) => httpServer.listen(0, '127.0.0.1', () => r()));
+        url = `http://127.0.0.1:${(httpServer.address() as AddressInfo).port}`;
+    });
+
+    afterEach(async () => {
+        await server?.close();
+        await new Promise((r) => httpServer.close(r));
+    });
+
+    describe('limits and listeners over Mosquitto', () => {
+        let broker: string;
+        let prefix: string;
+        let mqttServer: MQTTClient | undefined;
+        let mqttClient: MQTTClient | undefined;
+
+        beforeEach(async () => {
+            broker = (await testServices.mqtt()).url;
+            prefix = newPrefix();
+        });
+
+        afterEach(async () => {
+            await mqttClient?.close();
+            await mqttServer?.close();
+            mqttClient = mqttServer = undefined;
+        });
+
+        it('maxPending: a request past the limit rejects with a RemoteBusyError and is not sent', async () => {
+            mqttClient = new MQTTClient({ url: broker, prefix, id: 'client', maxPending: 2, logger: quiet });
+            const waiting = [
+                mqttClient.request('service', 'nobody', { method: 'count', args: [] }),
+                mqttClient.request('service', 'nobody', { method: 'count', args: [] }),
+            ];
+            for (const w of waiting) w.catch(() => undefined);
+            await expect(mqttClient.request('service', 'nobody', { method: 'count', args: [] })).to.be.rejectedWith(
+                RemoteBusyError,
+                /2 requests of client are waiting for their answers \(maxPending 2\)/,
+            );
+            expect(mqttClient.pendingRequests).to.equal(2);
+            await mqttClient.close();
+            for (const w of waiting) await expect(w).to.be.rejectedWith(RemoteClosedError);
+        });
+
+        it('maxInFlight: a call past the limit is answered with a RemoteBusyError, not run; the next call resolves', async () => {
+            let release!: () => void;
+            const gate = new Promise<void>((r) => (release = r));
+            const local = await objectService();
+            const count = local.count.bind(local);
+            let runs = 0;
+            let started!: () => void;
+            const running = new Promise<void>((r) => (started = r));
+            local.count = async (q?: any) => {
+                runs++;
+                started();
+                await gate;
+                return count(q);
+            };
+            mqttServer = new MQTTClient({ url: broker, prefix, id: 'server', maxInFlight: 1, logger: quiet });
+            await mqttServer.exposeService(local, { name: 'objects' });
+            mqttClient = new MQTTClient({ url: broker, prefix, id: 'client', logger: quiet });
+            const objects = new RemoteService(mqttClient, 'objects');
+            const first = objects.count();
+            await running;
+            const busy = nextDrop(mqttServer);
+            const second = objects.count();
+            expect((await busy).reason).to.equal('busy');
+            await expect(second).to.be.rejectedWith(RemoteBusyError, /maxInFlight 1/);
+            release();
+            expect(await first).to.equal(2);
+            expect(await objects.count()).to.equal(2);
+            expect(runs).to.equal(2);
+            expect(mqttServer.inFlightCount).to.equal(0);
+        });
+
+        it('a throwing service-event listener is logged and isolated: no uncaughtException, the next call resolves', async () => {
+            const local = await objectService();
+            mqttServer = new MQTTClient({ url: broker, prefix, id: 'server', logger: quiet });
+            await mqttServer.exposeService(local, { name: 'objects' });
+            let logged!: (m: string) => void;
+            const errorLogged = new Promise<string>((r) => (logged = r));
+            mqttClient = new MQTTClient({ url: broker, prefix, id: 'client', logger: (level, m) => level === 'error' && logged(m) });
+            const objects = new RemoteService<DataObject>(mqttClient, 'objects');
+            objects.on('insert', (_uid: string, object: DataObject) => void object.getPosition().x);
+            await objects.watch();
+            let uncaught = 0;
+            const onUncaught = () => uncaught++;
+            process.prependListener('uncaughtException', onUncaught);
+            const raw = await mqtt.connectAsync(broker, { clientId: `rogue-${prefix}` });
+            try {
+                // a forged event with a plain object where a DataObject was expected
+                const event = {
+                    v: PROTOCOL_VERSION,
+                    kind: 'event',
+                    uid: 'objects',
+                    from: 'rogue',
+                    event: 'insert',
+                    payload: ['x', { plain: true }],
+                };
+                await raw.publishAsync(`${prefix}/objects/event/rogue`, JSON.stringify(event), { qos: 1 });
+                expect(await errorLogged).to.match(/a listener of insert on service objects failed: .*getPosition/);
+                expect(await objects.count()).to.equal(2);
+                expect(uncaught).to.equal(0);
+                expect(mqttClient.stats.reconnects).to.equal(0);
+            } finally {
+                process.off('uncaughtException', onUncaught);
+                await raw.endAsync();
+            }
+        });
+    });
+
+    it('10 000 findAll calls with distinct ids and ~300 KB results grow the heap by less than 50 MB after GC (Mosquitto)', async () => {
+        const broker = (await testServices.mqtt()).url;
+        const prefix = newPrefix();
+        const mqttServer = new MQTTClient({ url: broker, prefix, id: 'server', clientId: `server-${prefix}`, logger: quiet });
+        const local = new DataObjectService(new MemoryDataService(DataObject));
+        for (let i = 0; i < 10; i++) await local.insert(`big-${i}`, new DataObject(`big-${i}`, `${i}`.padEnd(30 * 1024, 'x')));
+        await mqttServer.exposeService(local, { name: 'objects' });
+        // the caller is a bare MQTT client: its own memory is not what is measured
+        const caller = await mqtt.connectAsync(broker, { clientId: `flood-${prefix}` });
+        await caller.subscribeAsync(`${prefix}/objects/response/flood/+`, { qos: 0 });
+        let answered = 0;
+        let answeredBytes = 0;
+        let wake: (() => void) | undefined;
+        caller.on('message', (_t, payload) => {
+            answered++;
+            answeredBytes = payload.length;
+            wake?.();
+        });
+        let sent = 0;
+        const calls = async (n: number) => {
+            const target = answered + n;
+            while (answered < target) {
+                while (sent < target && sent - answered < 16) {
+                    const req = {
+                        v: PROTOCOL_VERSION,
+                        kind: 'service',
+                        uid: 'objects',
+                        from: 'flood',
+                        id: `call-${++sent}`,
+                        method: 'findAll',
+                        args: [],
+                    };
+                    caller.publish(`${prefix}/objects/service/flood`, JSON.stringify(req), { qos: 0 });
+                }
+                await new Promise<void>((r) => (wake = r));
+            }
+        };
+        try {
+            await calls(200);
+            gc();
+            const before = process.memoryUsage().heapUsed;
+            const started = Date.now();
+            await calls(10000);
+            const ms = Date.now() - started;
+            gc();
+            const grown = (process.memoryUsage().heapUsed - before) / 1024 / 1024;
+            const cached = mqttServer.cachedResultBytes;
+            console.log(
+                `      10 000 findAll answered (${Math.round(answeredBytes / 1024)} KB each) in ${ms} ms; ${(cached / 1024 / 1024).toFixed(1)} MiB of results cached; heap +${grown.toFixed(1)} MB after GC`,
+            );
+            expect(answered).to.equal(10200);
+            expect(answeredBytes).to.be.greaterThan(300 * 1024);
+            expect(grown).to.be.lessThan(50);
+            expect(cached).to.be.at.most(8 * 1024 * 1024);
+            expect(cached).to.be.greaterThan(7 * 1024 * 1024); // the budget is used, not skipped
+            // a duplicate of an old call is not run again: it gets its outcome
+            const dup = new Promise<any>((r) => caller.once('message', (_t, p) => r(JSON.parse(p.toString()))));
+            caller.publish(
+                `${prefix}/objects/service/flood`,
+                JSON.stringify({
+                    v: PROTOCOL_VERSION,
+                    kind: 'service',
+                    uid: 'objects',
+                    from: 'flood',
+                    id: 'call-1',
+                    method: 'findAll',
+                    args: [],
+                }),
+            );
+            const answer = await dup;
+            expect(answer).to.deep.include({ id: 'call-1', ok: false });
+            expect(answer.error.message).to.match(/request call-1 \(findAll\) ran once here; its result \(\d+ bytes\) is no longer kept/);
+        } finally {
+            await caller.endAsync();
+            await mqttServer.close();
+        }
     });
 });
