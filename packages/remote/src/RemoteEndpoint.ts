@@ -844,7 +844,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
         }
         let args: unknown[];
         try {
-            args = msg.args!.map(decodeValue);
+            args = msg.args!.map((a, i) => decodeValue(a, `$.args[${i}]`));
         } catch (e) {
             this.drop('deserialize', `arguments of ${msg.method} on service ${msg.uid}: ${(e as Error).message}`);
             this.respond(msg, Promise.resolve({ ok: false, error: { name: 'DeserializationError', message: (e as Error).message } }));

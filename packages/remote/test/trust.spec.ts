@@ -18,6 +18,7 @@ import {
     SocketClient,
     SocketServer,
     identifierProblem,
+    decodeValue,
 } from '../src';
 import { testServices } from '../../../test/services';
 
@@ -618,6 +619,47 @@ describe('remote trust: bounded memory and isolated listeners', function () {
         } finally {
             await caller.endAsync();
             await mqttServer.close();
+        }
+    });
+});
+
+describe('remote trust: plain values from the wire', function () {
+    this.timeout(20000);
+
+    it('decodeValue applies the forbidden-key rule to plain values, at any depth', () => {
+        expect(() => decodeValue(JSON.parse('{"__proto__": {"isAdmin": true}}'))).to.throw(/Forbidden key "__proto__" at \$\.__proto__/);
+        expect(() => decodeValue(JSON.parse('[1, {"a": {"constructor": {"prototype": 1}}}]'))).to.throw(
+            /Forbidden key "constructor" at \$\[1\]\.a\.constructor/,
+        );
+        expect(() => decodeValue(JSON.parse('{"$or": [{"prototype": 1}]}'))).to.throw(
+            /Forbidden key "prototype" at \$\.\$or\[0\]\.prototype/,
+        );
+        expect(decodeValue({ a: [{ b: 1 }], c: 'constructor' })).to.deep.equal({ a: [{ b: 1 }], c: 'constructor' });
+    });
+
+    it('an inserted {"__proto__": {"isAdmin": true}} is refused with a DeserializationError; nothing is stored', async () => {
+        const broker = (await testServices.mqtt()).url;
+        const prefix = newPrefix();
+        const local = new DataObjectService(new MemoryDataService(DataObject));
+        const server = new MQTTClient({ url: broker, prefix, id: 'server', logger: quiet });
+        await server.exposeService(local, { name: 'objects', allowWrites: true });
+        const raw = await mqtt.connectAsync(broker, { clientId: `rogue-${prefix}` });
+        try {
+            await raw.subscribeAsync(`${prefix}/objects/response/rogue/+`, { qos: 1 });
+            const answer = new Promise<any>((r) => raw.once('message', (_t, p) => r(JSON.parse(p.toString()))));
+            const text = `{"v":${PROTOCOL_VERSION},"kind":"service","uid":"objects","from":"rogue","id":"p1","method":"insert","args":["evil",{"uid":"evil","__proto__":{"isAdmin":true}}]}`;
+            await raw.publishAsync(`${prefix}/objects/service/rogue`, text, { qos: 1 });
+            const a = await answer;
+            expect(a.ok).to.equal(false);
+            expect(a.error.name).to.equal('DeserializationError');
+            expect(a.error.message).to.contain('Forbidden key "__proto__" at $.args[1].__proto__');
+            expect(server.stats.droppedBy.deserialize).to.equal(1);
+            expect(await local.findByUID('evil')).to.equal(undefined);
+            expect(await local.count()).to.equal(0);
+            expect(({} as any).isAdmin).to.equal(undefined);
+        } finally {
+            await raw.endAsync();
+            await server.close();
         }
     });
 });
