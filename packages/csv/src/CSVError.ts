@@ -8,9 +8,12 @@ import { OpenHPSError } from '@openhps/core';
  * - `CSV_TYPE`: a field of a typed column cannot be converted (`types: { x: 'number' }`);
  * - `CSV_HEADER`: the header row does not fit the options (a typed column it does not have);
  * - `CSV_ROW`: the row callback threw or returned something that is not a frame (or object);
- * - `CSV_RECORD`: a sink's write callback threw or returned something that is not a record.
+ * - `CSV_RECORD`: a sink's write callback threw or returned something that is not a record;
+ * - `CSV_LIMIT`: a row is larger than `maxRecordSize` or has more fields than `maxFields` (the
+ *   file is not read further: the error is fatal).
  */
-export type CSVErrorCode = 'CSV_FILE' | 'CSV_PARSE' | 'CSV_COLUMN_COUNT' | 'CSV_TYPE' | 'CSV_HEADER' | 'CSV_ROW' | 'CSV_RECORD';
+export type CSVErrorCode =
+    'CSV_FILE' | 'CSV_PARSE' | 'CSV_COLUMN_COUNT' | 'CSV_TYPE' | 'CSV_HEADER' | 'CSV_ROW' | 'CSV_RECORD' | 'CSV_LIMIT';
 
 /** Details of a {@link CSVError}. */
 export interface CSVErrorDetails {

@@ -4,6 +4,7 @@ import { pipeline } from 'stream';
 import { parse, normalize_options, Options as ParseOptions, Parser, CsvError, InfoRecord } from 'csv-parse';
 import { InvalidValueError } from '@openhps/core';
 import { CSVError } from './CSVError';
+import { unescapeFormula } from './CSVWriter';
 
 /**
  * How a typed column converts its field: `'string'` (as is), `'number'` (any finite number,
@@ -85,7 +86,23 @@ export interface CSVReaderOptions {
      */
     highWaterMark?: number;
     /**
-     * Further csv-parse options (`relax_quotes`, `ltrim`, `max_record_size`, `to_line`, ...).
+     * Largest row, in characters of its fields (csv-parse's `max_record_size`). A larger row
+     * ends the reading with a fatal {@link CSVError} `CSV_LIMIT`. Default 1 MiB (1 048 576); 0: no limit.
+     */
+    maxRecordSize?: number;
+    /**
+     * Most fields in a row. A row with more ends the reading with a fatal {@link CSVError}
+     * `CSV_LIMIT` as soon as the limit is passed (a 200 MB line of commas never becomes an
+     * array of 200 million fields). Default 10 000; 0: no limit.
+     */
+    maxFields?: number;
+    /**
+     * Read back what a {@link CSVWriter} escaped: a field `'=...` (a `'` before `= + - @`, tab or
+     * CR) is read as `=...`. Default `true`; `false` reads every field as it is.
+     */
+    escapeFormulae?: boolean;
+    /**
+     * Further csv-parse options (`relax_quotes`, `ltrim`, `to_line`, ...).
      * The options above win over these; `columns`, `cast`, `info`, `raw`, `objname`,
      * `on_record`, `on_skip`, `relax_column_count` and `skip_records_with_error` are the
      * reader's own and cannot be set here.
@@ -102,6 +119,8 @@ interface Parsed {
     fields: string[];
     line: number;
     errors: CSVError[];
+    /** A row passed maxFields or maxRecordSize: reading ends with a CSV_LIMIT error. */
+    limit?: CSVError;
 }
 
 const NEWLINE = /\r\n|\r|\n/g;
@@ -134,6 +153,8 @@ export class CSVReader {
     private _iterator?: AsyncIterator<Parsed>;
     private _queue: CSVReadResult[] = [];
     private _skipped: CSVError[] = [];
+    private _limit?: CSVError;
+    private _limitSent = false;
     private _header?: string[];
     private _headerSeen = false;
     private _expected?: number;
@@ -232,6 +253,11 @@ export class CSVReader {
             if (this._closed) return undefined;
             if (r.done) {
                 for (const error of this._skipped.splice(0)) this._queue.push({ error, fatal: false });
+                if (this._limit && !this._limitSent) {
+                    this._limitSent = true;
+                    this._fatal(this._limit);
+                    continue;
+                }
                 this._done = true;
                 this.close();
                 continue;
@@ -258,6 +284,8 @@ export class CSVReader {
         this._stream = undefined;
         this._queue = [];
         this._skipped = [];
+        this._limit = undefined;
+        this._limitSent = false;
         this._header = this.options.headers?.slice();
         this._headerSeen = false;
         this._expected = undefined;
@@ -278,7 +306,15 @@ export class CSVReader {
         if (o.trim !== undefined) named.trim = o.trim;
         if (o.fromLine !== undefined) named.from_line = o.fromLine;
         if (o.encoding !== undefined) named.encoding = o.encoding;
+        if (o.maxRecordSize !== undefined) {
+            if (!Number.isInteger(o.maxRecordSize) || o.maxRecordSize < 0)
+                throw new InvalidValueError(`CSV "${this.file}": maxRecordSize must be a non-negative integer, got ${o.maxRecordSize}`);
+            named.max_record_size = o.maxRecordSize;
+        }
+        if (o.maxFields !== undefined && (!Number.isInteger(o.maxFields) || o.maxFields < 0))
+            throw new InvalidValueError(`CSV "${this.file}": maxFields must be a non-negative integer, got ${o.maxFields}`);
         return {
+            max_record_size: 1024 * 1024,
             delimiter: ',',
             skip_empty_lines: true,
             comment_no_infix: true,
@@ -303,6 +339,12 @@ export class CSVReader {
         const parser: Parser = parse({
             ...this._parserOptions,
             on_record: (record: string[], context: InfoRecord): any => {
+                if (this._limit) {
+                    // everything after the row that passed a limit is not read: one marker, then nothing
+                    if (this._limitSent) return null;
+                    this._limitSent = true;
+                    return { fields: [], line: this._limit.line ?? context.lines, errors: this._skipped.splice(0), limit: this._limit };
+                }
                 let newlines = 0;
                 for (const field of record) if (field.length > 0) newlines += field.match(NEWLINE)?.length ?? 0;
                 const parsed: Parsed = { fields: record, line: context.lines - newlines, errors: this._skipped.splice(0) };
@@ -310,10 +352,20 @@ export class CSVReader {
             },
             on_skip: (error: CsvError | undefined) => {
                 if (!error) return;
+                if (error.code === 'CSV_MAX_RECORD_SIZE') {
+                    const line = (error as any).lines;
+                    this._limit ??= this.limitError(
+                        `a row is larger than ${this._parserOptions.max_record_size} characters (maxRecordSize)`,
+                        line,
+                        error,
+                    );
+                    return;
+                }
                 const line = typeof (error as any).lines === 'number' ? (error as any).lines : undefined;
                 this._skipped.push(new CSVError(error.message, this.file, line, { code: 'CSV_PARSE', cause: error }));
             },
         });
+        this.limitFields(parser);
         const stream = fs.createReadStream(this.path, { highWaterMark: this.options.highWaterMark ?? 64 * 1024 });
         this._stream = stream;
         // errors reach the parser (pipeline destroys it with them) and so the iterator
@@ -322,9 +374,44 @@ export class CSVReader {
         return this._iterator;
     }
 
+    /**
+     * Make the parser fail as soon as a row has more than `maxFields` fields. csv-parse has no
+     * such option, so its field hook (`api.__onField`, csv-parse 5 and 6) is wrapped; when a
+     * future csv-parse has no such hook, the count is checked once the row is complete.
+     */
+    private limitFields(parser: Parser): void {
+        const max = this.options.maxFields ?? 10000;
+        if (max === 0) return;
+        type Api = { __onField?: () => unknown; __resetField?: () => void; state?: { record?: unknown[] }; info?: { lines?: number } };
+        const api = (parser as unknown as { api?: Api }).api;
+        const onField = api?.__onField;
+        if (!api || typeof onField !== 'function' || typeof api.__resetField !== 'function') return;
+        // eslint-disable-next-line @typescript-eslint/no-this-alias
+        const reader = this;
+        api.__onField = function (this: Api) {
+            if ((this.state?.record?.length ?? 0) < max) return onField.call(this);
+            // past the limit: the field is dropped (memory stays flat); the row ends the reading
+            reader._limit ??= reader.limitError(`a row has more than ${max} fields (maxFields)`, this.info?.lines);
+            this.__resetField!();
+            return undefined;
+        };
+    }
+
+    private limitError(what: string, line: unknown, cause?: unknown): CSVError {
+        return new CSVError(`${what}; the file is not read further`, this.file, typeof line === 'number' ? line : undefined, {
+            code: 'CSV_LIMIT',
+            cause,
+        });
+    }
+
     /** Turn a parsed record into a row (undefined for the header row) or an error. */
     protected record(parsed: Parsed): CSVReadResult | undefined {
         const { fields, line } = parsed;
+        const maxFields = this.options.maxFields ?? 10000;
+        if (parsed.limit || (maxFields !== 0 && fields.length > maxFields)) {
+            this._fatal(parsed.limit ?? this.limitError(`a row has more than ${maxFields} fields (maxFields)`, line));
+            return undefined;
+        }
         if (this._headerRow && !this._headerSeen) {
             this._headerSeen = true;
             if (this.options.headers === undefined) {
@@ -349,6 +436,7 @@ export class CSVReader {
         }
         const index = this._index++;
         const header = this._header;
+        if (this.options.escapeFormulae !== false) for (let i = 0; i < fields.length; i++) fields[i] = unescapeFormula(fields[i]);
         const expected = (this._expected ??= header ? header.length : fields.length);
         const relax = this.options.relaxColumnCount ?? false;
         if (fields.length !== expected) {

@@ -32,10 +32,50 @@ export interface CSVWriterOptions {
     /** Quote every non-empty field, not only the ones that need it. Default `false`. */
     quoted?: boolean;
     /**
+     * Escape text that a spreadsheet would run as a formula: a string field that starts with
+     * `=`, `+`, `-`, `@`, a tab or a carriage return is written with a leading `'`
+     * (`=HYPERLINK("x")` becomes `'=HYPERLINK("x")`). Numbers, and strings that are plain
+     * numbers (`-1.5`), stay as they are. A {@link CSVReader} with the same option (its default)
+     * reads the original text back. Default `true`; `false` writes every value unchanged.
+     */
+    escapeFormulae?: boolean;
+    /**
      * Further csv-stringify options (`cast` for dates and booleans, `quote`, `escape`, `bom`, ...).
      * The options above win; `columns` and `header` are the writer's own.
      */
     stringify?: StringifyOptions;
+}
+
+/** A string a spreadsheet would read as a formula (or that starts with a tab or CR). */
+const FORMULA_START = /^[=+\-@\t\r]/;
+/** A plain number written as text: not a formula, left alone. */
+const NUMERIC = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+
+/**
+ * The text a spreadsheet shows for `value` without running it: a leading `'` before a
+ * formula-like start (see {@link CSVWriterOptions.escapeFormulae}); other values unchanged.
+ *
+ * @example
+ * ```ts
+ * escapeFormula('=HYPERLINK("x")'); // '\'=HYPERLINK("x")'
+ * escapeFormula('-1.5');            // '-1.5'
+ * ```
+ */
+export function escapeFormula<T>(value: T): T | string {
+    return typeof value === 'string' && FORMULA_START.test(value) && !NUMERIC.test(value) ? `'${value}` : value;
+}
+
+/**
+ * The inverse of {@link escapeFormula}: the leading `'` before a formula-like start is removed.
+ */
+export function unescapeFormula<T>(value: T): T | string {
+    return typeof value === 'string' &&
+        value.length > 1 &&
+        value[0] === "'" &&
+        FORMULA_START.test(value.slice(1)) &&
+        !NUMERIC.test(value.slice(1))
+        ? value.slice(1)
+        : value;
 }
 
 /**
@@ -255,6 +295,20 @@ export class CSVWriter {
         this._handle = handle;
     }
 
+    /** The records with formula-like strings escaped (unless `escapeFormulae: false`). */
+    private _escaped(records: CSVRecord[]): CSVRecord[] {
+        if (this.options.escapeFormulae === false) return records;
+        return records.map((record) => {
+            if (record === null || typeof record !== 'object') return record;
+            let copy: CSVRecord | undefined;
+            for (const key of Object.keys(record)) {
+                const escaped = escapeFormula(record[key]);
+                if (escaped !== record[key]) (copy ??= { ...record })[key] = escaped;
+            }
+            return copy ?? record;
+        });
+    }
+
     private _recordDelimiter(): string {
         const d = this.options.recordDelimiter ?? this.options.stringify?.record_delimiter ?? '\n';
         if (d === 'unix') return '\n';
@@ -286,7 +340,7 @@ export class CSVWriter {
                         continue;
                     }
                     try {
-                        text += stringify(slot.records!, this._stringifyOptions);
+                        text += stringify(this._escaped(slot.records!), this._stringifyOptions);
                         rows += slot.records!.length;
                         written.push(slot);
                     } catch (e) {

@@ -1,0 +1,99 @@
+import { expect } from 'chai';
+import * as fs from 'fs';
+import { CSVError, CSVReader, CSVReadResult, CSVWriter, escapeFormula, unescapeFormula } from '../src';
+import * as path from 'path';
+import { tmpDir, cleanup } from './fixtures';
+
+async function readAll(reader: CSVReader): Promise<CSVReadResult[]> {
+    const out: CSVReadResult[] = [];
+    for (let r = await reader.next(); r; r = await reader.next()) out.push(r);
+    return out;
+}
+
+describe('CSV with untrusted input', function () {
+    this.timeout(60000);
+    let dir: string;
+    before(() => (dir = tmpDir()));
+    after(() => cleanup());
+
+    it('escapeFormula escapes = + - @ tab CR starts; numbers and numeric text stay as they are', () => {
+        expect(escapeFormula('=HYPERLINK("x")')).to.equal(`'=HYPERLINK("x")`);
+        expect(escapeFormula('+cmd')).to.equal(`'+cmd`);
+        expect(escapeFormula('-2+3+cmd|')).to.equal(`'-2+3+cmd|`);
+        expect(escapeFormula('@SUM(A1)')).to.equal(`'@SUM(A1)`);
+        expect(escapeFormula('\t=1')).to.equal(`'\t=1`);
+        expect(escapeFormula('\r=1')).to.equal(`'\r=1`);
+        expect(escapeFormula('-1.5')).to.equal('-1.5');
+        expect(escapeFormula('+3e-7')).to.equal('+3e-7');
+        expect(escapeFormula(-1.5)).to.equal(-1.5);
+        expect(escapeFormula('a=b')).to.equal('a=b');
+        expect(unescapeFormula(`'=HYPERLINK("x")`)).to.equal('=HYPERLINK("x")');
+        expect(unescapeFormula(`'plain`)).to.equal(`'plain`);
+    });
+
+    it('writes =HYPERLINK("x") escaped by default, reads it back as the original text; escapeFormulae: false writes it as it is', async () => {
+        const file = path.join(dir, 'formula.csv');
+        const writer = new CSVWriter(file, [{ id: 'label' }, { id: 'x' }]);
+        await writer.write([
+            { label: '=HYPERLINK("x")', x: -2 },
+            { label: '@cmd', x: 1.5 },
+            { label: 'ok', x: '-7' },
+        ]);
+        await writer.close();
+        expect(fs.readFileSync(file, 'utf8')).to.equal(`label,x\n"'=HYPERLINK(""x"")",-2\n'@cmd,1.5\nok,-7\n`);
+        const rows = (await readAll(new CSVReader(file, { types: { x: 'number' } }))).map((r) => r.row);
+        expect(rows).to.deep.equal([
+            { label: '=HYPERLINK("x")', x: -2 },
+            { label: '@cmd', x: 1.5 },
+            { label: 'ok', x: -7 },
+        ]);
+        const raw = (await readAll(new CSVReader(file, { escapeFormulae: false }))).map((r) => r.row);
+        expect(raw[0]).to.deep.equal({ label: `'=HYPERLINK("x")`, x: '-2' });
+
+        const plain = path.join(dir, 'plain.csv');
+        const w2 = new CSVWriter(plain, [{ id: 'label' }], { escapeFormulae: false });
+        await w2.write({ label: '=HYPERLINK("x")' });
+        await w2.close();
+        expect(fs.readFileSync(plain, 'utf8')).to.equal('label\n"=HYPERLINK(""x"")"\n');
+    });
+
+    it('a 200 MB line of commas gives a fatal CSVError CSV_LIMIT (maxFields) and the process lives', async () => {
+        const file = path.join(dir, 'commas.csv');
+        const fd = fs.openSync(file, 'w');
+        fs.writeSync(fd, 'a,b\n1,2\n');
+        const chunk = Buffer.alloc(8 * 1024 * 1024, ',');
+        for (let i = 0; i < 25; i++) fs.writeSync(fd, chunk);
+        fs.writeSync(fd, '\n3,4\n');
+        fs.closeSync(fd);
+        expect(fs.statSync(file).size).to.be.greaterThan(200 * 1000 * 1000);
+        const heapBefore = process.memoryUsage().heapUsed;
+        const results = await readAll(new CSVReader(file));
+        expect(results).to.have.length(2);
+        expect(results[0].row).to.deep.equal({ a: '1', b: '2' });
+        const error = results[1].error!;
+        expect(error).to.be.instanceOf(CSVError);
+        expect(error.code).to.equal('CSV_LIMIT');
+        expect(error.line).to.equal(3);
+        expect(results[1].fatal).to.equal(true);
+        expect(error.message).to.contain('more than 10000 fields (maxFields)');
+        expect((process.memoryUsage().heapUsed - heapBefore) / 1024 / 1024).to.be.lessThan(100);
+        fs.unlinkSync(file);
+    });
+
+    it('a row larger than maxRecordSize gives a fatal CSVError CSV_LIMIT', async () => {
+        const file = path.join(dir, 'wide.csv');
+        fs.writeFileSync(file, `a,b\n1,2\n${'x'.repeat(5000)},3\n5,6\n`);
+        const results = await readAll(new CSVReader(file, { maxRecordSize: 4096 }));
+        expect(results.map((r) => r.row ?? r.error!.code)).to.deep.equal([{ a: '1', b: '2' }, 'CSV_LIMIT']);
+        expect(results[1].error!.message).to.contain('larger than 4096 characters (maxRecordSize)');
+        expect(results[1].fatal).to.equal(true);
+        // a row within the limits is read
+        const ok = await readAll(new CSVReader(file, { maxRecordSize: 8192, maxFields: 2 }));
+        expect(ok.map((r) => r.row)).to.deep.equal([
+            { a: '1', b: '2' },
+            { a: 'x'.repeat(5000), b: '3' },
+            { a: '5', b: '6' },
+        ]);
+        expect(() => new CSVReader(file, { maxFields: -1 })).to.throw(/maxFields must be a non-negative integer/);
+    });
+});
