@@ -53,16 +53,22 @@ function comparable(value: unknown, arg: unknown): boolean {
     return (t === 'number' || t === 'string') && t === typeof arg;
 }
 
+/** Deepest accepted nesting of `$and` / `$or` in a query; deeper is a QueryError. */
+export const MAX_QUERY_DEPTH = 32;
+
 /**
- * Check a query for unknown operators and bad shapes without running it.
+ * Check a query for unknown operators and bad shapes without running it. `$and`/`$or` may nest
+ * {@link MAX_QUERY_DEPTH} levels deep (a deeper query, e.g. from the wire, is refused before any
+ * recursion could overflow the stack).
  * @throws QueryError naming the operator or path
  */
-export function validateQuery(query: FilterQuery): void {
+export function validateQuery(query: FilterQuery, depth = 0): void {
     if (query === null || typeof query !== 'object' || Array.isArray(query)) throw new QueryError('A query must be an object');
     for (const [key, value] of Object.entries(query)) {
         if (key === '$and' || key === '$or') {
             if (!Array.isArray(value)) throw new QueryError(`${key} needs an array of queries`);
-            value.forEach(validateQuery);
+            if (depth >= MAX_QUERY_DEPTH) throw new QueryError(`${key} nests deeper than ${MAX_QUERY_DEPTH} levels`);
+            for (const sub of value) validateQuery(sub, depth + 1);
         } else if (key.startsWith('$')) {
             throw new QueryError(`Unknown query operator "${key}"`);
         } else if (isOperatorObject(value)) {

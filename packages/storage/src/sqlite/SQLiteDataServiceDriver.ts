@@ -169,8 +169,21 @@ export class SQLiteDataServiceDriver<I = string, T = any> extends SQLDataService
 
     private static _bind(params: unknown[]): Record<string, unknown> {
         const out: Record<string, unknown> = {};
-        for (let i = 0; i < params.length; i++) out[`p${i + 1}`] = params[i];
+        for (let i = 0; i < params.length; i++) out[`p${i + 1}`] = SQLiteDataServiceDriver._exact(params[i]);
         return out;
+    }
+
+    /**
+     * A number as SQLite reads it from the stored JSON text. JSON.stringify writes an integer of
+     * 2^53 and more in its shortest decimal form (2^60 as `1152921504606847000`), which SQLite
+     * parses as that exact 64-bit integer, not as the double: bound as a double it would compare
+     * unequal to itself. Such integers are bound as the same exact integer (a BigInt of that
+     * text), so comparisons agree with the memory driver's. Other values are bound as they are.
+     */
+    private static _exact(v: unknown): unknown {
+        if (typeof v !== 'number' || !Number.isInteger(v)) return v;
+        const abs = Math.abs(v);
+        return abs >= 2 ** 53 && abs < 2 ** 63 ? BigInt(String(v)) : v;
     }
 
     /**
