@@ -20,6 +20,16 @@ export interface SocketClientOptions extends RemoteEndpointOptions {
     reconnectionDelay?: number;
     /** Milliseconds to wait for the first connection. Default 10000. */
     connectTimeout?: number;
+    /**
+     * TLS for an `https://` url: the CA certificate(s) to trust (a private CA), a client
+     * certificate and key (PEM), `rejectUnauthorized` (default true: never turn it off outside tests).
+     */
+    tls?: {
+        ca?: string | Buffer | Array<string | Buffer>;
+        cert?: string | Buffer;
+        key?: string | Buffer;
+        rejectUnauthorized?: boolean;
+    };
 }
 
 /**
@@ -49,7 +59,8 @@ export class SocketClient extends RemoteEndpoint {
             reconnectionDelay: this.options.reconnectionDelay ?? 500,
             timeout: this.options.connectTimeout ?? 10000,
             transports: ['websocket'],
-        });
+            ...(this.options.tls ?? {}),
+        } as Parameters<typeof io>[1]);
         this.socket = socket;
         socket.on(SOCKET_EVENT, (data: unknown) => {
             if (typeof data !== 'string' && !(data instanceof Uint8Array)) {

@@ -1,0 +1,245 @@
+import { expect } from 'chai';
+import { execFileSync } from 'child_process';
+import * as fs from 'fs';
+import * as https from 'https';
+import * as os from 'os';
+import * as path from 'path';
+import { AddressInfo } from 'net';
+import * as mqtt from 'mqtt';
+import { DataObject, DataObjectService, MemoryDataService } from '@openhps/core';
+import { MQTTClient, PROTOCOL_VERSION, RemoteContext, RemoteError, RemoteService, SocketClient, SocketServer } from '../src';
+import { startMosquitto, MosquittoBroker } from '../../../test/services';
+
+const quiet = () => undefined;
+
+/** A CA and a server certificate for 127.0.0.1/localhost, made with openssl in a temporary directory. */
+function makeCertificates(): { ca: string; cert: string; key: string } {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-tls-'));
+    const run = (...args: string[]) => execFileSync('openssl', args, { cwd: dir, stdio: 'pipe' });
+    try {
+        run(
+            'req',
+            '-x509',
+            '-newkey',
+            'rsa:2048',
+            '-nodes',
+            '-keyout',
+            'ca.key',
+            '-out',
+            'ca.crt',
+            '-days',
+            '2',
+            '-subj',
+            '/CN=OpenHPS test CA',
+        );
+        run('req', '-newkey', 'rsa:2048', '-nodes', '-keyout', 'server.key', '-out', 'server.csr', '-subj', '/CN=localhost');
+        fs.writeFileSync(path.join(dir, 'san.ext'), 'subjectAltName=IP:127.0.0.1,DNS:localhost\n');
+        run(
+            'x509',
+            '-req',
+            '-in',
+            'server.csr',
+            '-CA',
+            'ca.crt',
+            '-CAkey',
+            'ca.key',
+            '-CAcreateserial',
+            '-out',
+            'server.crt',
+            '-days',
+            '2',
+            '-extfile',
+            'san.ext',
+        );
+        const read = (f: string) => fs.readFileSync(path.join(dir, f), 'utf8');
+        return { ca: read('ca.crt'), cert: read('server.crt'), key: read('server.key') };
+    } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+    }
+}
+
+/** A Mosquitto password file (mosquitto_passwd) for these users. */
+function passwordFile(users: Record<string, string>): string {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-passwd-'));
+    const file = path.join(dir, 'passwd');
+    try {
+        fs.writeFileSync(file, '');
+        for (const [user, pw] of Object.entries(users)) execFileSync('mosquitto_passwd', ['-b', file, user, pw], { stdio: 'pipe' });
+        return fs.readFileSync(file, 'utf8');
+    } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+    }
+}
+
+/** The ACL of docs/remote.md (prefix `openhps`), with the read grants of this test's two endpoints. */
+export const ACL = `# every user publishes only under its own name (the sender level is its user name)
+pattern write openhps/+/push/%u
+pattern write openhps/+/pull/%u
+pattern write openhps/+/event/%u
+pattern write openhps/+/service/%u
+pattern write openhps/+/response/+/%u
+# and reads the responses addressed to it
+pattern read openhps/+/response/%u/+
+
+# the model that exposes the service "objects": it reads the calls of it
+user server
+topic read openhps/objects/service/+
+
+# the model that calls it: it reads the service's events, from server only
+user phone
+topic read openhps/objects/event/server
+`;
+
+describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
+    this.timeout(60000);
+    let broker: MosquittoBroker;
+    let certs: { ca: string; cert: string; key: string };
+    const links: MQTTClient[] = [];
+    const link = (user: string, password: string, extra: Record<string, unknown> = {}) => {
+        const l = new MQTTClient({
+            url: `mqtts://127.0.0.1:${broker.ports.tls}`,
+            tls: { ca: certs.ca },
+            id: user,
+            username: user,
+            password,
+            reconnectPeriod: 0,
+            connectTimeout: 5000,
+            logger: quiet,
+            ...extra,
+        });
+        links.push(l);
+        return l;
+    };
+
+    before(async function () {
+        this.timeout(120000);
+        certs = makeCertificates();
+        broker = await startMosquitto({
+            allowAnonymous: false,
+            files: {
+                passwd: passwordFile({ server: 'server-pw', phone: 'phone-pw', mallory: 'mallory-pw' }),
+                acl: ACL,
+                'ca.crt': certs.ca,
+                'server.crt': certs.cert,
+                'server.key': certs.key,
+            },
+            ports: ['tls'],
+            config: (b) => [
+                `password_file ${b.file('passwd')}`,
+                `acl_file ${b.file('acl')}`,
+                `listener ${b.ports.tls} 127.0.0.1`,
+                `cafile ${b.file('ca.crt')}`,
+                `certfile ${b.file('server.crt')}`,
+                `keyfile ${b.file('server.key')}`,
+            ],
+            log: quiet,
+        });
+    });
+
+    after(async () => {
+        for (const l of links) await l.close();
+        await broker?.stop();
+    });
+
+    it('refuses wrong credentials and an unknown CA over TLS; the right ones connect', async () => {
+        await expect(link('phone', 'wrong').connect()).to.be.rejectedWith(
+            RemoteError,
+            /Cannot connect to the MQTT broker at mqtts:\/\/127\.0\.0\.1:\d+: .*(Not authorized|Bad username or password)/,
+        );
+        await expect(link('nobody', 'x').connect()).to.be.rejectedWith(RemoteError, /Not authorized|Bad username or password/);
+        const untrusting = link('phone', 'phone-pw', { tls: {} });
+        await expect(untrusting.connect()).to.be.rejectedWith(RemoteError, /self.signed|unable to verify|certificate/i);
+        const anonymous = await mqtt.connectAsync(broker.url, { reconnectPeriod: 0 }).then(
+            (c) => c.endAsync().then(() => 'connected'),
+            (e: Error) => e.message,
+        );
+        expect(anonymous).to.match(/Not authorized|Bad username or password/);
+        await link('phone', 'phone-pw').connect();
+    });
+
+    it('with the ACL a broker user reads nothing of the layout, cannot impersonate an endpoint or forge its responses; the real call resolves', async () => {
+        const local = new DataObjectService(new MemoryDataService(DataObject));
+        await local.insert('tag', new DataObject('tag', 'a tag'));
+        const contexts: Omit<RemoteContext, 'endpoint'>[] = [];
+        const server = link('server', 'server-pw', {
+            authorize: ({ endpoint, ...ctx }: RemoteContext) => {
+                contexts.push(ctx);
+                return ctx.sender !== 'mallory';
+            },
+        });
+        await server.exposeService(local, { name: 'objects', allowWrites: true });
+        const phone = link('phone', 'phone-pw');
+        const objects = new RemoteService<DataObject>(phone, 'objects', { endpoint: 'server' });
+        expect(await objects.count()).to.equal(1);
+
+        const mallory = await mqtt.connectAsync(`mqtts://127.0.0.1:${broker.ports.tls}`, {
+            ca: certs.ca,
+            username: 'mallory',
+            password: 'mallory-pw',
+            clientId: 'mallory',
+            reconnectPeriod: 0,
+        });
+        try {
+            // Mosquitto 2.0 grants the subscription but delivers nothing without a read grant
+            const seen: string[] = [];
+            mallory.on('message', (topic) => seen.push(topic));
+            await mallory.subscribeAsync(['openhps/#'], { qos: 1 });
+            expect(await objects.count()).to.equal(1); // a request and a response mallory must not see
+            // impersonating phone, and forging a response of server: the broker drops both (write ACL)
+            const call = (from: string, id: string, method = 'deleteAll') =>
+                JSON.stringify({ v: PROTOCOL_VERSION, kind: 'service', uid: 'objects', from, id, method, args: [] });
+            await mallory.publishAsync('openhps/objects/service/phone', call('phone', 'imp-1'), { qos: 1 });
+            const forged = {
+                v: PROTOCOL_VERSION,
+                kind: 'response',
+                uid: 'objects',
+                from: 'server',
+                to: 'phone',
+                id: 'x',
+                ok: true,
+                result: 99,
+            };
+            await mallory.publishAsync('openhps/objects/response/phone/server', JSON.stringify(forged), { qos: 1 });
+            // under her own name she gets through, proven as mallory, and the hook refuses her; the
+            // refusal is the one message she may read, and it comes after everything published before it
+            const answer = new Promise<any>((r) => mallory.on('message', (_t, p) => r(JSON.parse(p.toString()))));
+            await mallory.publishAsync('openhps/objects/service/mallory', call('mallory', 'own-1'), { qos: 1 });
+            expect(await answer).to.deep.include({ id: 'own-1', ok: false });
+            expect(seen).to.deep.equal(['openhps/objects/response/mallory/server']);
+            expect(server.stats.droppedBy.unauthorized).to.equal(1);
+            expect(contexts.map((c) => `${c.sender}:${c.method}`)).to.deep.equal(['phone:count', 'phone:count', 'mallory:deleteAll']);
+            expect(contexts.every((c) => c.proven)).to.equal(true);
+            expect(phone.stats.lateResponses).to.equal(0); // the forged response never reached phone
+            expect(await local.count()).to.equal(1);
+            expect(await objects.count()).to.equal(1);
+        } finally {
+            await mallory.endAsync();
+        }
+    });
+});
+
+describe('remote over socket.io on HTTPS', function () {
+    this.timeout(60000);
+
+    it('a SocketClient trusts the CA it is given and calls the service; without it the connection fails', async () => {
+        const certs = makeCertificates();
+        const server = https.createServer({ cert: certs.cert, key: certs.key });
+        await new Promise<void>((r) => server.listen(0, '127.0.0.1', () => r()));
+        const url = `https://127.0.0.1:${(server.address() as AddressInfo).port}`;
+        const endpoint = new SocketServer({ server, id: 'server', auth: 'tls-token', logger: quiet });
+        const local = new DataObjectService(new MemoryDataService(DataObject));
+        await local.insert('tag', new DataObject('tag', 'a tag'));
+        await endpoint.exposeService(local, { name: 'objects' });
+        const good = new SocketClient({ url, token: 'tls-token', id: 'phone', tls: { ca: certs.ca }, logger: quiet });
+        const bad = new SocketClient({ url, token: 'tls-token', id: 'other', reconnection: false, logger: quiet });
+        try {
+            expect(await new RemoteService(good, 'objects').count()).to.equal(1);
+            await expect(bad.connect()).to.be.rejectedWith(RemoteError, /self.signed|unable to verify|certificate|websocket error/i);
+        } finally {
+            await bad.close();
+            await good.close();
+            await endpoint.close();
+            await new Promise((r) => server.close(r));
+        }
+    });
+});
