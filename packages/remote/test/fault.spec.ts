@@ -1,7 +1,8 @@
 import { expect } from 'chai';
 import { CallbackSinkNode, DataFrame, DataObject, Model, ModelBuilder } from '@openhps/core';
 import { EmbeddedBroker, MQTTClient, RemoteSinkNode, RemoteSourceNode } from '../src';
-import { startMqttBroker } from '../../../test/services';
+import { startMosquitto, startMqttBroker } from '../../../test/services';
+import { makeCertificates, passwordFile } from './tls';
 
 const FRAMES = 10000;
 
@@ -13,10 +14,11 @@ interface Pair {
     seen: Map<string, number>;
 }
 
-async function pair(url: string): Promise<Pair> {
+async function pair(url: string, secure?: { ca: string }): Promise<Pair> {
     const opts = { url, prefix: `fault-${process.pid}`, qos: 1 as const, ackTimeout: 1000, reconnectPeriod: 100, logger: () => undefined };
-    const a = new MQTTClient(opts);
-    const b = new MQTTClient(opts);
+    const as = (user: string) => (secure ? { id: user, username: user, password: `${user}-pw`, tls: { ca: secure.ca } } : {});
+    const a = new MQTTClient({ ...opts, ...as('producer') });
+    const b = new MQTTClient({ ...opts, ...as('consumer') });
     const seen = new Map<string, number>();
     const consumer = await ModelBuilder.create()
         .from(new RemoteSourceNode({ uid: 'stream', transport: b, persistence: false }))
@@ -65,8 +67,13 @@ function check(p: Pair, uids: string[]): void {
 }
 
 /** Stream through a broker at `url`, restarting it mid-stream; check that every frame came once. */
-async function throughRestart(url: string, restart: () => Promise<void>, shutdown: () => Promise<unknown>): Promise<void> {
-    const p = await pair(url);
+async function throughRestart(
+    url: string,
+    restart: () => Promise<void>,
+    shutdown: () => Promise<unknown>,
+    secure?: { ca: string },
+): Promise<void> {
+    const p = await pair(url, secure);
     try {
         const uids = await stream(p, restart);
         check(p, uids);
@@ -83,7 +90,53 @@ describe('a broker restart in the middle of 10 000 frames (QoS 1)', function () 
     it('private broker (Mosquitto when installed, else aedes): every frame arrives once, counted by uid', async () => {
         const broker = await startMqttBroker();
         console.log(`      ${broker.description}`);
-        await throughRestart(broker.url, () => broker.restart(), () => broker.stop());
+        await throughRestart(
+            broker.url,
+            () => broker.restart(),
+            () => broker.stop(),
+        );
+    });
+
+    it('private Mosquitto with TLS, passwords and the ACL of docs/remote.md: every frame arrives once', async () => {
+        const certs = makeCertificates();
+        const prefix = `fault-${process.pid}`;
+        const acl = [
+            `pattern write ${prefix}/+/push/%u`,
+            `pattern write ${prefix}/+/event/%u`,
+            `pattern write ${prefix}/+/response/+/%u`,
+            `pattern read ${prefix}/+/response/%u/+`,
+            'user consumer',
+            `topic read ${prefix}/stream/push/+`,
+            `topic read ${prefix}/stream/event/+`,
+            'user producer',
+            `topic read ${prefix}/stream/event/+`,
+        ].join('\n');
+        const broker = await startMosquitto({
+            allowAnonymous: false,
+            files: {
+                passwd: passwordFile({ producer: 'producer-pw', consumer: 'consumer-pw' }),
+                acl,
+                'ca.crt': certs.ca,
+                'server.crt': certs.cert,
+                'server.key': certs.key,
+            },
+            ports: ['tls'],
+            config: (b) => [
+                `password_file ${b.file('passwd')}`,
+                `acl_file ${b.file('acl')}`,
+                `listener ${b.ports.tls} 127.0.0.1`,
+                `cafile ${b.file('ca.crt')}`,
+                `certfile ${b.file('server.crt')}`,
+                `keyfile ${b.file('server.key')}`,
+            ],
+            log: () => undefined,
+        });
+        await throughRestart(
+            `mqtts://127.0.0.1:${broker.ports.tls}`,
+            () => broker.restart(),
+            () => broker.stop(),
+            { ca: certs.ca },
+        );
     });
 
     it('embedded broker (aedes): every frame arrives once, counted by uid', async () => {

@@ -1,0 +1,63 @@
+import { execFileSync } from 'child_process';
+import * as fs from 'fs';
+import * as os from 'os';
+import * as path from 'path';
+
+/** A CA and a server certificate for 127.0.0.1/localhost, made with openssl in a temporary directory. */
+export function makeCertificates(): { ca: string; cert: string; key: string } {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-tls-'));
+    const run = (...args: string[]) => execFileSync('openssl', args, { cwd: dir, stdio: 'pipe' });
+    try {
+        run(
+            'req',
+            '-x509',
+            '-newkey',
+            'rsa:2048',
+            '-nodes',
+            '-keyout',
+            'ca.key',
+            '-out',
+            'ca.crt',
+            '-days',
+            '2',
+            '-subj',
+            '/CN=OpenHPS test CA',
+        );
+        run('req', '-newkey', 'rsa:2048', '-nodes', '-keyout', 'server.key', '-out', 'server.csr', '-subj', '/CN=localhost');
+        fs.writeFileSync(path.join(dir, 'san.ext'), 'subjectAltName=IP:127.0.0.1,DNS:localhost\n');
+        run(
+            'x509',
+            '-req',
+            '-in',
+            'server.csr',
+            '-CA',
+            'ca.crt',
+            '-CAkey',
+            'ca.key',
+            '-CAcreateserial',
+            '-out',
+            'server.crt',
+            '-days',
+            '2',
+            '-extfile',
+            'san.ext',
+        );
+        const read = (f: string) => fs.readFileSync(path.join(dir, f), 'utf8');
+        return { ca: read('ca.crt'), cert: read('server.crt'), key: read('server.key') };
+    } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+    }
+}
+
+/** A Mosquitto password file (mosquitto_passwd) for these users. */
+export function passwordFile(users: Record<string, string>): string {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-passwd-'));
+    const file = path.join(dir, 'passwd');
+    try {
+        fs.writeFileSync(file, '');
+        for (const [user, pw] of Object.entries(users)) execFileSync('mosquitto_passwd', ['-b', file, user, pw], { stdio: 'pipe' });
+        return fs.readFileSync(file, 'utf8');
+    } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+    }
+}
