@@ -3,7 +3,7 @@ import * as http from 'http';
 import { AddressInfo } from 'net';
 import * as mqtt from 'mqtt';
 import { io as ioClient } from 'socket.io-client';
-import { DataObject, DataObjectService, MemoryDataService } from '@openhps/core';
+import { CallbackSinkNode, DataFrame, DataObject, DataObjectService, MemoryDataService, ModelBuilder } from '@openhps/core';
 import {
     MQTTClient,
     PROTOCOL_VERSION,
@@ -15,6 +15,8 @@ import {
     RemoteForbiddenError,
     RemoteIdentifierError,
     RemoteService,
+    RemoteSinkNode,
+    RemoteSourceNode,
     SocketClient,
     SocketServer,
     identifierProblem,
@@ -318,6 +320,57 @@ describe('remote trust: authorisation', function () {
             expect(inserted).to.deep.equal(['obj-9']);
         });
 
+        it('node pushes are authorised per sender, and a node listens to events of its remoteEndpoint only', async () => {
+            const received: string[] = [];
+            server = new MQTTClient({
+                url: broker,
+                prefix,
+                id: 'server',
+                clientId: `server-${prefix}`,
+                logger: quiet,
+                authorize: (ctx) => ctx.kind !== 'push' || ctx.sender === 'client',
+            });
+            const consumer = await ModelBuilder.create()
+                .from(new RemoteSourceNode({ uid: 'stream', transport: server, remoteEndpoint: 'client' }))
+                .to(new CallbackSinkNode((f) => void received.push((f as DataFrame).source!.uid)))
+                .build();
+            const otherLink = new MQTTClient({ url: broker, prefix, id: 'other', clientId: `other-${prefix}`, logger: quiet });
+            const producers = await Promise.all(
+                [client, otherLink].map((transport) =>
+                    ModelBuilder.create()
+                        .from()
+                        .to(new RemoteSinkNode({ uid: 'stream', transport, remoteEndpoint: 'server' }))
+                        .build(),
+                ),
+            );
+            try {
+                await producers[0].push(new DataFrame(new DataObject('from-client')));
+                const err = await producers[1].push(new DataFrame(new DataObject('from-other'))).then(
+                    () => undefined,
+                    (e) => e,
+                );
+                expect(err?.message).to.contain('A push of node stream is not authorised for other');
+                expect(err.cause).to.be.instanceOf(RemoteForbiddenError); // the model's NodeError wraps it
+                expect(received).to.deep.equal(['from-client']);
+                // a completed event of another endpoint than client does not reach the consumer's source
+                const dropped = nextDrop(server);
+                const forged = {
+                    v: PROTOCOL_VERSION,
+                    kind: 'event',
+                    uid: 'stream',
+                    from: 'rogue',
+                    event: 'completed',
+                    payload: { frameUID: 'x' },
+                };
+                await raw.publishAsync(`${prefix}/stream/event/rogue`, JSON.stringify(forged), { qos: 1 });
+                expect((await dropped).detail).to.contain('event completed of stream from rogue; only client is listened to');
+            } finally {
+                for (const m of producers) await m.destroy();
+                await consumer.destroy();
+                await otherLink.close();
+            }
+        });
+
         it('drops a retained request: endpoints never retain, so it is replayed injection', async () => {
             const evil = {
                 v: PROTOCOL_VERSION,
@@ -429,20 +482,6 @@ function gc(): void {
 
 describe('remote trust: bounded memory and isolated listeners', function () {
     this.timeout(120000);
-    let httpServer: http.Server;
-    let server: SocketServer;
-    let url: string;
-
-    beforeEach(async () => {
-        httpServer = http.createServer();
-        await new Promise<void>((r) => httpServer.listen(0, '127.0.0.1', () => r()));
-        url = `http://127.0.0.1:${(httpServer.address() as AddressInfo).port}`;
-    });
-
-    afterEach(async () => {
-        await server?.close();
-        await new Promise((r) => httpServer.close(r));
-    });
 
     describe('limits and listeners over Mosquitto', () => {
         let broker: string;
@@ -516,7 +555,7 @@ describe('remote trust: bounded memory and isolated listeners', function () {
             const errorLogged = new Promise<string>((r) => (logged = r));
             mqttClient = new MQTTClient({ url: broker, prefix, id: 'client', logger: (level, m) => level === 'error' && logged(m) });
             const objects = new RemoteService<DataObject>(mqttClient, 'objects');
-            objects.on('insert', (_uid: string, object: DataObject) => void object.getPosition().x);
+            objects.on('insert', (_uid: string, object: DataObject) => void object.getPosition()!.unit);
             await objects.watch();
             let uncaught = 0;
             const onUncaught = () => uncaught++;
