@@ -583,7 +583,9 @@ describe('remote trust: bounded memory and isolated listeners', function () {
         });
     });
 
-    it('10 000 findAll calls with distinct ids and ~300 KB results grow the heap by less than 50 MB after GC (Mosquitto)', async () => {
+    it('10 000 findAll calls with distinct ids and ~300 KB results grow the heap by less than 50 MB after GC (Mosquitto)', async function () {
+        this.timeout(300000);
+        // 10 000 results of 301 KB through the broker: 70-110 s on this shared 2-core machine
         const broker = (await testServices.mqtt()).url;
         const prefix = newPrefix();
         const mqttServer = new MQTTClient({ url: broker, prefix, id: 'server', clientId: `server-${prefix}`, logger: quiet });
