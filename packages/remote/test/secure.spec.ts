@@ -31,7 +31,7 @@ topic read openhps/objects/event/server
 describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
     this.timeout(60000);
     let broker: MosquittoBroker;
-    let certs: { ca: string; cert: string; key: string };
+    let certs: ReturnType<typeof makeCertificates>;
     const links: MQTTClient[] = [];
     const link = (user: string, password: string, extra: Record<string, unknown> = {}) => {
         const l = new MQTTClient({
@@ -51,7 +51,7 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
 
     before(async function () {
         this.timeout(120000);
-        certs = makeCertificates();
+        certs = makeCertificates(['phone', 'mallory']);
         broker = await startMosquitto({
             allowAnonymous: false,
             files: {
@@ -61,7 +61,7 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
                 'server.crt': certs.cert,
                 'server.key': certs.key,
             },
-            ports: ['tls'],
+            ports: ['tls', 'mtls'],
             config: (b) => [
                 `password_file ${b.file('passwd')}`,
                 `acl_file ${b.file('acl')}`,
@@ -69,6 +69,13 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
                 `cafile ${b.file('ca.crt')}`,
                 `certfile ${b.file('server.crt')}`,
                 `keyfile ${b.file('server.key')}`,
+                // client certificates: the certificate's common name is the user name the ACL sees
+                `listener ${b.ports.mtls} 127.0.0.1`,
+                `cafile ${b.file('ca.crt')}`,
+                `certfile ${b.file('server.crt')}`,
+                `keyfile ${b.file('server.key')}`,
+                'require_certificate true',
+                'use_identity_as_username true',
             ],
             log: quiet,
         });
@@ -153,6 +160,43 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
         } finally {
             await mallory.endAsync();
         }
+    });
+    it("with client certificates the common name is the identity: phone is served, mallory's certificate cannot speak as phone", async () => {
+        const local = new DataObjectService(new MemoryDataService(DataObject));
+        await local.insert('tag', new DataObject('tag', 'a tag'));
+        const server = link('server', 'server-pw', { authorize: (ctx: RemoteContext) => ctx.sender === 'phone' });
+        await server.exposeService(local, { name: 'objects' });
+        const byCertificate = (cn: string, id: string) => {
+            const l = new MQTTClient({
+                url: `mqtts://127.0.0.1:${broker.ports.mtls}`,
+                tls: { ca: certs.ca, cert: certs.clients[cn].cert, key: certs.clients[cn].key },
+                id,
+                reconnectPeriod: 0,
+                connectTimeout: 5000,
+                requestTimeout: 1500,
+                ackTimeout: 500,
+                logger: quiet,
+            });
+            links.push(l);
+            return l;
+        };
+        expect(await new RemoteService(byCertificate('phone', 'phone'), 'objects', { endpoint: 'server' }).count()).to.equal(1);
+        // mallory's certificate with the endpoint id phone: the broker drops the request (write ACL)
+        // and does not deliver responses for phone to her (read ACL): the call times out
+        await expect(new RemoteService(byCertificate('mallory', 'phone'), 'objects', { endpoint: 'server' }).count()).to.be.rejectedWith(
+            RemoteError,
+            /No acknowledgement of service/,
+        );
+        // no certificate at all: refused by the listener
+        const none = new MQTTClient({
+            url: `mqtts://127.0.0.1:${broker.ports.mtls}`,
+            tls: { ca: certs.ca },
+            reconnectPeriod: 0,
+            connectTimeout: 3000,
+            logger: quiet,
+        });
+        links.push(none);
+        await expect(none.connect()).to.be.rejectedWith(RemoteError, /Cannot connect/);
     });
 });
 

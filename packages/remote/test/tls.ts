@@ -3,8 +3,16 @@ import * as fs from 'fs';
 import * as os from 'os';
 import * as path from 'path';
 
-/** A CA and a server certificate for 127.0.0.1/localhost, made with openssl in a temporary directory. */
-export function makeCertificates(): { ca: string; cert: string; key: string } {
+/**
+ * A CA and a server certificate for 127.0.0.1/localhost, made with openssl in a temporary
+ * directory; and a client certificate (`clients`) for each common name given.
+ */
+export function makeCertificates(clientNames: string[] = []): {
+    ca: string;
+    cert: string;
+    key: string;
+    clients: Record<string, { cert: string; key: string }>;
+} {
     const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-tls-'));
     const run = (...args: string[]) => execFileSync('openssl', args, { cwd: dir, stdio: 'pipe' });
     try {
@@ -43,7 +51,27 @@ export function makeCertificates(): { ca: string; cert: string; key: string } {
             'san.ext',
         );
         const read = (f: string) => fs.readFileSync(path.join(dir, f), 'utf8');
-        return { ca: read('ca.crt'), cert: read('server.crt'), key: read('server.key') };
+        const clients: Record<string, { cert: string; key: string }> = {};
+        for (const [i, cn] of clientNames.entries()) {
+            run('req', '-newkey', 'rsa:2048', '-nodes', '-keyout', `c${i}.key`, '-out', `c${i}.csr`, '-subj', `/CN=${cn}`);
+            run(
+                'x509',
+                '-req',
+                '-in',
+                `c${i}.csr`,
+                '-CA',
+                'ca.crt',
+                '-CAkey',
+                'ca.key',
+                '-CAcreateserial',
+                '-out',
+                `c${i}.crt`,
+                '-days',
+                '2',
+            );
+            clients[cn] = { cert: read(`c${i}.crt`), key: read(`c${i}.key`) };
+        }
+        return { ca: read('ca.crt'), cert: read('server.crt'), key: read('server.key'), clients };
     } finally {
         fs.rmSync(dir, { recursive: true, force: true });
     }
