@@ -8,8 +8,9 @@ async function main(): Promise<void> {
     const phoneLink = new MQTTClient({ url: broker.url });
     const server = await ModelBuilder.create().from().to().build();
 
-    await serverLink.exposeService(server.getDataService(DataObject));             // on the server
-    const objects = new RemoteService<DataObject>(phoneLink, 'DataObjectService'); // on the phone
+    await serverLink.exposeService(server.getDataService(DataObject)); // on the server: read-only
+    // on the phone: answers and events are accepted from the server's endpoint only
+    const objects = new RemoteService<DataObject>(phoneLink, 'DataObjectService', { endpoint: serverLink.id });
     const inserted = new Promise<void>((resolve) => {
         objects.on('insert', (uid: string, object: DataObject) => {
             console.log('insert event:', uid, object.getPosition()?.toVector3().toArray());
