@@ -37,3 +37,6 @@ export class DestroyedError extends OpenHPSError {}
 
 /** No position could be had in time (LocationBasedService), or the object has none. */
 export class PositionUnavailableError extends OpenHPSError {}
+
+/** A state estimator received a frame from a source it has no input configuration for. */
+export class UnknownSourceError extends OpenHPSError {}

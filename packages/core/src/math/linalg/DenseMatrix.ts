@@ -235,6 +235,65 @@ export class DenseMatrix {
         return x;
     }
 
+    /**
+     * The Cholesky factor L (lower triangular, L * transpose(L) = this) of a symmetric positive
+     * definite matrix. Only the lower triangle is read.
+     * @returns L, or undefined when the matrix is not positive definite (a pivot <= 0 or not finite)
+     *
+     * @example
+     * ```ts
+     * DenseMatrix.fromArray([[4, 2], [2, 3]]).cholesky()!.toArray(); // [[2, 0], [1, 1.4142...]]
+     * DenseMatrix.fromArray([[1, 2], [2, 1]]).cholesky();            // undefined (indefinite)
+     * ```
+     */
+    public cholesky(): DenseMatrix | undefined {
+        const n = this.rows;
+        if (n !== this.cols) throw new RangeError('cholesky() needs a square matrix');
+        const a = this.data;
+        const L = new DenseMatrix(n, n);
+        const l = L.data;
+        for (let j = 0; j < n; j++) {
+            let d = a[j * n + j];
+            for (let k = 0; k < j; k++) d -= l[j * n + k] * l[j * n + k];
+            if (!(d > 0) || !Number.isFinite(d)) return undefined;
+            const ljj = Math.sqrt(d);
+            l[j * n + j] = ljj;
+            for (let i = j + 1; i < n; i++) {
+                let s = a[i * n + j];
+                for (let k = 0; k < j; k++) s -= l[i * n + k] * l[j * n + k];
+                l[i * n + j] = s / ljj;
+            }
+        }
+        return L;
+    }
+
+    /**
+     * Solve (L * transpose(L)) x = b, with `this` the Cholesky factor L from {@link cholesky}.
+     *
+     * @example
+     * ```ts
+     * const L = DenseMatrix.fromArray([[4, 2], [2, 3]]).cholesky()!;
+     * L.choleskySolve([6, 5]); // [1, 1]
+     * ```
+     */
+    public choleskySolve(b: ArrayLike<number>): number[] {
+        const n = this.rows;
+        if (b.length !== n) throw new RangeError(`Right-hand side of length ${b.length}, expected ${n}`);
+        const l = this.data;
+        const y = Array.from(b);
+        for (let i = 0; i < n; i++) {
+            let s = y[i];
+            for (let k = 0; k < i; k++) s -= l[i * n + k] * y[k];
+            y[i] = s / l[i * n + i];
+        }
+        for (let i = n - 1; i >= 0; i--) {
+            let s = y[i];
+            for (let k = i + 1; k < n; k++) s -= l[k * n + i] * y[k];
+            y[i] = s / l[i * n + i];
+        }
+        return y;
+    }
+
     /** The inverse of a square matrix, or undefined when it is singular. */
     public inverse(): DenseMatrix | undefined {
         const n = this.rows;

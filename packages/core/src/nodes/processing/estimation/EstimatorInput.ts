@@ -1,0 +1,50 @@
+import { DataFrame } from '../../../data/DataFrame';
+import { DataObject } from '../../../data/object/DataObject';
+import { PushOptions } from '../../../graph/options';
+import { StateVariable } from './StateVariable';
+
+/**
+ * The configuration of one input of a {@link StateEstimationNode} (one "sensor" in
+ * robot_localization's terms).
+ *
+ * @example
+ * ```ts
+ * const video: EstimatorInput = { source: 'video', measure: ['x', 'y'], rejectionThreshold: 5 };
+ * const odometry: EstimatorInput = { source: 'odometry', measure: ['x', 'y'], differential: true };
+ * const gyro: EstimatorInput = { source: 'imu', measure: ['vyaw'], noise: { vyaw: 0.01 } };
+ * ```
+ */
+export interface EstimatorInput {
+    /**
+     * Which frames this input is: the name or uid of the node that pushed the frame to the
+     * estimator (`PushOptions.sourceNode`), or a predicate. The first input that matches is used.
+     */
+    source: string | ((frame: DataFrame, object: DataObject, options: PushOptions) => boolean);
+    /**
+     * The state variables this input measures (robot_localization's `_config` vector, by name).
+     * x, y, z are read from the object's position (global coordinates, converted to metres),
+     * roll, pitch, yaw from its orientation (radians), vx, vy, vz from the body-frame linear
+     * velocity (m/s) and vroll, vpitch, vyaw from the angular velocity (rad/s).
+     */
+    measure: StateVariable[];
+    /**
+     * Measurement standard deviation per variable, in the variable's SI unit (m, rad, m/s,
+     * rad/s). For x, y, z it overrides the position's accuracy (Accuracy1D/2D/3D, converted to
+     * metres); for every other measured variable it is required, because the data model has no
+     * accuracy for it.
+     */
+    noise?: Partial<Record<StateVariable, number>>;
+    /**
+     * Mahalanobis distance (in standard deviations of the innovation, not squared) beyond which a
+     * measurement is rejected and counted in `rejected`. Default Infinity (robot_localization's
+     * default: accept everything).
+     */
+    rejectionThreshold?: number;
+    /**
+     * Differential mode: the change between consecutive measurements of this input is used as a
+     * velocity (x, y[, z] become body-frame vx, vy[, vz]; roll, pitch, yaw become their rates),
+     * with the variances of both measurements. For drifting absolute sources (dead reckoning):
+     * a constant bias cancels. The first measurement only sets the reference. Default false.
+     */
+    differential?: boolean;
+}

@@ -1,0 +1,75 @@
+import { DenseMatrix } from '../../../math/linalg/DenseMatrix';
+import { MotionModel, MotionModelOptions } from './MotionModel';
+
+/** Options of a {@link MotionModel2D}. */
+export interface MotionModel2DOptions extends MotionModelOptions {
+    /** Also hold the body-frame linear acceleration (ax, ay) as state (constant acceleration). Default false (constant velocity). */
+    acceleration?: boolean;
+}
+
+/**
+ * Planar motion (robot_localization's `two_d_mode`): state x, y (m), yaw (rad), body-frame
+ * vx, vy (m/s), yaw rate vyaw (rad/s), and optionally body-frame ax, ay (m/s^2). Over dt the
+ * position moves by the body velocity rotated by the yaw, `p += R(yaw) (v dt + a dt^2 / 2)`,
+ * `yaw += vyaw dt`, `v += a dt`. The Jacobian is analytic.
+ *
+ * @example
+ * ```ts
+ * const model = new MotionModel2D({ processNoise: { vx: 0.5, vy: 0.5 } });
+ * model.transition([0, 0, Math.PI / 2, 1, 0, 0], 2); // [~0, 2, pi/2, 1, 0, 0]
+ * ```
+ */
+export class MotionModel2D extends MotionModel {
+    /** Whether ax, ay are part of the state. */
+    public readonly acceleration: boolean;
+
+    constructor(options: MotionModel2DOptions = {}) {
+        super(options.acceleration ? ['x', 'y', 'yaw', 'vx', 'vy', 'vyaw', 'ax', 'ay'] : ['x', 'y', 'yaw', 'vx', 'vy', 'vyaw'], options);
+        this.acceleration = options.acceleration ?? false;
+    }
+
+    public transition(s: readonly number[], dt: number): number[] {
+        const [x, y, yaw, vx, vy, vyaw] = s;
+        const ax = this.acceleration ? s[6] : 0;
+        const ay = this.acceleration ? s[7] : 0;
+        const c = Math.cos(yaw);
+        const sn = Math.sin(yaw);
+        const h = 0.5 * dt * dt;
+        const dx = vx * dt + ax * h;
+        const dy = vy * dt + ay * h;
+        const out = [x + c * dx - sn * dy, y + sn * dx + c * dy, yaw + vyaw * dt, vx + ax * dt, vy + ay * dt, vyaw];
+        if (this.acceleration) out.push(ax, ay);
+        return out;
+    }
+
+    public jacobian(s: readonly number[], dt: number): DenseMatrix {
+        const n = this.size;
+        const J = DenseMatrix.identity(n);
+        const [, , yaw, vx, vy] = s;
+        const ax = this.acceleration ? s[6] : 0;
+        const ay = this.acceleration ? s[7] : 0;
+        const c = Math.cos(yaw);
+        const sn = Math.sin(yaw);
+        const h = 0.5 * dt * dt;
+        const dx = vx * dt + ax * h;
+        const dy = vy * dt + ay * h;
+        const d = J.data;
+        // rows: 0 x, 1 y, 2 yaw, 3 vx, 4 vy, 5 vyaw, 6 ax, 7 ay
+        d[0 * n + 2] = -sn * dx - c * dy;
+        d[1 * n + 2] = c * dx - sn * dy;
+        d[0 * n + 3] = c * dt;
+        d[0 * n + 4] = -sn * dt;
+        d[1 * n + 3] = sn * dt;
+        d[1 * n + 4] = c * dt;
+        d[2 * n + 5] = dt;
+        if (this.acceleration) {
+            d[0 * n + 6] = c * h;
+            d[0 * n + 7] = -sn * h;
+            d[1 * n + 6] = sn * h;
+            d[1 * n + 7] = c * h;
+            d[3 * n + 6] = dt;
+            d[4 * n + 7] = dt;
+        }
+        return J;
+    }
+}

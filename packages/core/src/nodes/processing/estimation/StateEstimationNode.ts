@@ -1,0 +1,706 @@
+import { ObjectProcessingNode, ObjectProcessingNodeOptions } from '../../ObjectProcessingNode';
+import { DataFrame } from '../../../data/DataFrame';
+import { DataObject } from '../../../data/object/DataObject';
+import { AbsolutePosition } from '../../../data/position/AbsolutePosition';
+import { Accuracy1D } from '../../../data/values/Accuracy1D';
+import { Accuracy2D } from '../../../data/values/Accuracy2D';
+import { Accuracy3D } from '../../../data/values/Accuracy3D';
+import { LinearVelocity } from '../../../data/values/LinearVelocity';
+import { AngularVelocity } from '../../../data/values/AngularVelocity';
+import { Orientation } from '../../../data/values/Orientation';
+import { DenseMatrix } from '../../../math/linalg/DenseMatrix';
+import { AngleUnit, LengthUnit, TimeUnit } from '../../../units';
+import { NodeDataService } from '../../../services/NodeDataService';
+import { NodeData } from '../../../services/NodeData';
+import { InvalidValueError, ServiceNotFoundError, UnknownSourceError } from '../../../utils/errors';
+import { PushOptions } from '../../../graph/options';
+import { MotionModel } from './MotionModel';
+import { MotionModel2D } from './MotionModel2D';
+import { EstimatorInput } from './EstimatorInput';
+import { STATE_VARIABLES, StateVariable, wrapAngle } from './StateVariable';
+
+/** Options of a {@link StateEstimationNode}. */
+export interface StateEstimationOptions extends ObjectProcessingNodeOptions {
+    /** The motion model. Default `new MotionModel2D()` (constant velocity, robot_localization's process noise). */
+    model?: MotionModel;
+    /** The inputs, one per source. At least one. */
+    inputs: EstimatorInput[];
+    /**
+     * How far back (in seconds, before the newest measurement of an object) a late measurement
+     * is still inserted in time order, the later ones being re-applied. Older ones are dropped
+     * with a `drop` event. Default 1. 0 drops every measurement older than the state.
+     */
+    historyLength?: number;
+    /**
+     * Initial variance of the state variables that the first measurement of an object does not
+     * set, in the variable's unit squared. Default 1 for every variable. The variables that the
+     * first measurement measures start at its value and variance.
+     */
+    initialCovariance?: Partial<Record<StateVariable, number>>;
+    /**
+     * What to do with a frame from a source that matches no input: `error` (default) rejects the
+     * push with an {@link UnknownSourceError}; `drop` drops the measurement with a warning and a
+     * `drop` event and leaves the object as it came.
+     */
+    unknownSource?: 'error' | 'drop';
+    /**
+     * Reset policy: when a variance exceeds this (unit squared) or the state stops being finite
+     * or positive definite, the object's state is re-initialised from the measurement that
+     * caused it, with a `reset` event and a warning. Default 1e9.
+     */
+    maxVariance?: number;
+}
+
+/** Why a measurement was dropped (the second argument of the `drop` event). */
+export interface EstimatorDrop {
+    /**
+     * `rejected`: beyond the input's Mahalanobis threshold; `too-old`: older than the history;
+     * `invalid-value`: NaN or infinite value or timestamp; `invalid-noise`: a variance that is not
+     * positive and finite; `not-positive-definite`: the innovation covariance is not positive
+     * definite; `unknown-source`: no input matches; `out-of-order`: a differential input's
+     * measurement is not newer than its previous one.
+     */
+    reason: 'rejected' | 'too-old' | 'invalid-value' | 'invalid-noise' | 'not-positive-definite' | 'unknown-source' | 'out-of-order';
+    /** The object the measurement was about. */
+    objectUID: string;
+    /** The measurement's timestamp (TimeService unit). */
+    timestamp: number;
+    /** A readable explanation. */
+    message: string;
+}
+
+/** One measurement as the filter uses it: state indices, values and their covariance (m x m, row-major). */
+interface Measurement {
+    t: number;
+    seq: number;
+    idx: number[];
+    z: number[];
+    R: number[];
+    threshold: number;
+}
+
+interface HistoryEntry {
+    m: Measurement;
+    t: number;
+    x: number[];
+    P: number[];
+}
+
+interface Reference {
+    t: number;
+    vars: StateVariable[];
+    z: number[];
+    r: number[];
+}
+
+/** The per-object state kept in the NodeDataService (plain numbers, so any driver can store it). */
+interface ObjectState {
+    t: number;
+    x: number[];
+    P: number[];
+    seq: number;
+    /** False while only differential references are known (nothing to estimate from yet). */
+    initialised: boolean;
+    history: HistoryEntry[];
+    references: Record<string, Reference>;
+}
+
+type Outcome = 'accepted' | 'rejected' | 'not-positive-definite';
+
+const POSITION_VARS: StateVariable[] = ['x', 'y', 'z'];
+const ANGLE_VARS: StateVariable[] = ['roll', 'pitch', 'yaw'];
+const RATE_OF: Partial<Record<StateVariable, StateVariable>> = {
+    x: 'vx',
+    y: 'vy',
+    z: 'vz',
+    roll: 'vroll',
+    pitch: 'vpitch',
+    yaw: 'vyaw',
+};
+
+/**
+ * A state estimator: an extended Kalman filter per tracked object that fuses any number of
+ * sources in time order, as robot_localization's `ekf_localization_node` does. Each input says
+ * which state variables it measures, with what noise (by default the position's accuracy), how
+ * far off a measurement may be (Mahalanobis threshold) and whether it is a drifting source to be
+ * used differentially. The filter predicts with its {@link MotionModel} to each measurement's
+ * timestamp (the position's `timestamp`, in the model's TimeService unit), inserts late
+ * measurements within `historyLength` in time order and re-applies the later ones, and writes
+ * the fused position, orientation, velocities and an accuracy from the covariance on the object.
+ * State and covariance live in the model's NodeDataService.
+ *
+ * Events: `drop` (frame, {@link EstimatorDrop}) for every measurement that is not used, `reset`
+ * (objectUID, reason) when the reset policy re-initialises an object.
+ *
+ * @example
+ * ```ts
+ * ModelBuilder.create()
+ *   .from('video', 'odometry')
+ *   .estimate({
+ *     model: new MotionModel2D({ processNoise: { vx: 0.5, vy: 0.5 } }),
+ *     inputs: [
+ *       { source: 'video', measure: ['x', 'y'], rejectionThreshold: 5 },
+ *       { source: 'odometry', measure: ['x', 'y'], differential: true },
+ *     ],
+ *   })
+ *   .to();
+ * ```
+ */
+export class StateEstimationNode<In extends DataFrame = DataFrame> extends ObjectProcessingNode<In> {
+    declare public options: StateEstimationOptions;
+    /** The motion model. */
+    public readonly motionModel: MotionModel;
+    /** Measurements rejected by a Mahalanobis threshold (counted when they arrive). */
+    public rejected = 0;
+    /** Measurements dropped for any reason, rejections included. */
+    public dropped = 0;
+    /** Late measurements that were inserted into the history. */
+    public reordered = 0;
+    private readonly initialVariance: number[];
+    private readonly historyLength: number;
+    private readonly maxVariance: number;
+
+    constructor(options: StateEstimationOptions) {
+        super({ concurrency: 1, overflow: 'queue', ...options });
+        const model = options?.model ?? new MotionModel2D();
+        this.motionModel = model;
+        if (!options || !Array.isArray(options.inputs) || options.inputs.length === 0)
+            throw new InvalidValueError('StateEstimationNode needs at least one input in options.inputs');
+        this.historyLength = options.historyLength ?? 1;
+        if (!(this.historyLength >= 0) || !Number.isFinite(this.historyLength))
+            throw new InvalidValueError(`historyLength must be a finite number of seconds >= 0, got ${options.historyLength}`);
+        this.maxVariance = options.maxVariance ?? 1e9;
+        if (!(this.maxVariance > 0)) throw new InvalidValueError(`maxVariance must be > 0, got ${options.maxVariance}`);
+        this.initialVariance = model.variables.map((v) => {
+            const c = options.initialCovariance?.[v] ?? 1;
+            if (!(c > 0) || !Number.isFinite(c))
+                throw new InvalidValueError(`initialCovariance.${v} must be a finite number > 0, got ${c}`);
+            return c;
+        });
+        options.inputs.forEach((input, i) => this.validateInput(input, i));
+        this.on('build', () => {
+            if (!this.model!.findDataService(NodeData)) throw new ServiceNotFoundError('StateEstimationNode needs a NodeDataService');
+        });
+    }
+
+    private validateInput(input: EstimatorInput, i: number): void {
+        const name = `inputs[${i}]`;
+        if (typeof input.source !== 'string' && typeof input.source !== 'function')
+            throw new InvalidValueError(`${name}.source must be a node name or uid, or a predicate`);
+        if (!Array.isArray(input.measure) || input.measure.length === 0)
+            throw new InvalidValueError(`${name}.measure names no state variable`);
+        const model = this.motionModel;
+        for (const v of input.measure) {
+            if (!STATE_VARIABLES.includes(v)) throw new InvalidValueError(`${name}.measure: "${v}" is not a state variable`);
+            if (v === 'ax' || v === 'ay' || v === 'az')
+                throw new InvalidValueError(`${name}.measure: "${v}" cannot be measured: positions carry no linear acceleration`);
+            const target = input.differential ? (RATE_OF[v] ?? v) : v;
+            if (!model.has(target))
+                throw new InvalidValueError(
+                    `${name}.measure: "${v}"${target !== v ? ` (differential: ${target})` : ''} is not held by the motion model`,
+                );
+            if (!POSITION_VARS.includes(v) && input.noise?.[v] === undefined)
+                throw new InvalidValueError(`${name}.noise.${v} is required: the data model has no accuracy for ${v}`);
+        }
+        for (const [v, sigma] of Object.entries(input.noise ?? {})) {
+            if (!(sigma! > 0) || !Number.isFinite(sigma))
+                throw new InvalidValueError(`${name}.noise.${v} must be a finite standard deviation > 0, got ${sigma}`);
+        }
+        if (input.rejectionThreshold !== undefined && !(input.rejectionThreshold > 0))
+            throw new InvalidValueError(`${name}.rejectionThreshold must be > 0, got ${input.rejectionThreshold}`);
+        if (input.differential) {
+            const pos = input.measure.filter((v) => POSITION_VARS.includes(v));
+            const need = model.has('z') ? POSITION_VARS : ['x', 'y'];
+            if (pos.length > 0 && !need.every((v) => pos.includes(v as StateVariable)))
+                throw new InvalidValueError(`${name}: a differential position input must measure ${need.join(', ')} together`);
+        }
+    }
+
+    private seconds(d: number): number {
+        return this.model!.timeService.unit.convert(d, TimeUnit.SECOND);
+    }
+
+    private findInput(frame: In, object: DataObject, options?: PushOptions): number {
+        const uid = options?.sourceNode ?? options?.lastNode;
+        const name = uid !== undefined ? this.model?.findNodeByUID(uid)?.name : undefined;
+        return this.options.inputs.findIndex((input) =>
+            typeof input.source === 'function' ? input.source(frame, object, options ?? {}) : input.source === uid || input.source === name,
+        );
+    }
+
+    private drop(frame: In, objectUID: string, timestamp: number, reason: EstimatorDrop['reason'], message: string, warn: boolean): void {
+        this.dropped++;
+        if (reason === 'rejected') this.rejected++;
+        if (warn) this.model?.logger('warn', `StateEstimationNode ${this.name}: ${message}`, { objectUID, timestamp, reason });
+        const info: EstimatorDrop = { reason, objectUID, timestamp, message };
+        this.emit('drop', frame, info);
+    }
+
+    public async processObject(object: DataObject, frame: In, options?: PushOptions): Promise<DataObject> {
+        const position = object.position;
+        if (!position) return object;
+        const inputIndex = this.findInput(frame, object, options);
+        const t = position.timestamp;
+        if (inputIndex < 0) {
+            const message = `a frame from source node ${options?.sourceNode ?? '(none)'} matches no input`;
+            if ((this.options.unknownSource ?? 'error') === 'error')
+                throw new UnknownSourceError(`StateEstimationNode ${this.name}: ${message}`);
+            this.drop(frame, object.uid, t, 'unknown-source', message, true);
+            return object;
+        }
+        const input = this.options.inputs[inputIndex];
+        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
+        const state = await service.findData<ObjectState>(this.uid, object.uid);
+        const raw = this.read(position, input);
+        if (typeof raw === 'string' || !Number.isFinite(t)) {
+            const reason = raw === 'invalid-noise' ? 'invalid-noise' : 'invalid-value';
+            this.drop(frame, object.uid, t, reason, `${reason} in a measurement of ${object.uid} from inputs[${inputIndex}]`, true);
+            return state ? this.write(object, state) : object;
+        }
+        let m: Measurement | undefined;
+        const references = state?.references ?? {};
+        if (input.differential) {
+            const key = `input:${inputIndex}`;
+            const ref = references[key];
+            if (ref && t <= ref.t) {
+                this.drop(
+                    frame,
+                    object.uid,
+                    t,
+                    'out-of-order',
+                    `differential inputs[${inputIndex}] measurement at ${t} is not newer than ${ref.t}`,
+                    true,
+                );
+                return state ? this.write(object, state) : object;
+            }
+            if (ref) m = this.differentiate(ref, raw, t, state, input);
+            references[key] = { t, vars: raw.vars, z: raw.z, r: raw.r };
+        } else {
+            m = this.measurement(raw, t, input);
+        }
+        let next: ObjectState;
+        if (!m) {
+            // a differential input's first measurement: only the reference is kept
+            next = state ?? this.emptyState(t, references);
+        } else if (!state || !state.initialised) {
+            next = this.initialise(m, references);
+        } else {
+            next = this.insert(state, m, frame, object.uid);
+        }
+        await service.insertData(this.uid, object.uid, next);
+        return this.write(object, next);
+    }
+
+    /** Read the measured variables from a position: values and variances, or why it cannot be used. */
+    private read(
+        p: AbsolutePosition,
+        input: EstimatorInput,
+    ): { vars: StateVariable[]; z: number[]; r: number[] } | 'invalid-value' | 'invalid-noise' {
+        const vars: StateVariable[] = [];
+        const z: number[] = [];
+        const r: number[] = [];
+        let pos: { x: number; y: number; z: number } | undefined;
+        let acc: number[] | undefined;
+        let ypr: { yaw: number; pitch: number; roll: number } | undefined;
+        for (const v of input.measure) {
+            let value: number;
+            let sigma = input.noise?.[v];
+            if (POSITION_VARS.includes(v)) {
+                pos ??= p.toVector3(LengthUnit.METER);
+                value = pos[v as 'x' | 'y' | 'z'];
+                if (sigma === undefined) {
+                    acc ??= accuracyInMetres(p);
+                    sigma = acc[POSITION_VARS.indexOf(v)];
+                }
+            } else if (ANGLE_VARS.includes(v)) {
+                if (!p.orientation) continue;
+                ypr ??= p.orientation.toYawPitchRoll(AngleUnit.RADIAN);
+                value = ypr[v as 'yaw' | 'pitch' | 'roll'];
+            } else if (v === 'vx' || v === 'vy' || v === 'vz') {
+                value = p.velocity.linear[v === 'vx' ? 'x' : v === 'vy' ? 'y' : 'z'];
+            } else {
+                value = p.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
+            }
+            if (typeof value !== 'number' || !Number.isFinite(value)) return 'invalid-value';
+            if (!(sigma! > 0) || !Number.isFinite(sigma)) return 'invalid-noise';
+            vars.push(v);
+            z.push(value);
+            r.push(sigma! * sigma!);
+        }
+        if (vars.length === 0) return 'invalid-value';
+        return { vars, z, r };
+    }
+
+    private measurement(raw: { vars: StateVariable[]; z: number[]; r: number[] }, t: number, input: EstimatorInput): Measurement {
+        const n = raw.vars.length;
+        const R = new Array<number>(n * n).fill(0);
+        for (let i = 0; i < n; i++) R[i * n + i] = raw.r[i];
+        return {
+            t,
+            seq: 0,
+            idx: raw.vars.map((v) => this.motionModel.indexOf(v)),
+            z: raw.z.slice(),
+            R,
+            threshold: input.rejectionThreshold ?? Infinity,
+        };
+    }
+
+    /** Turn two consecutive measurements of a differential input into a velocity measurement. */
+    private differentiate(
+        ref: Reference,
+        raw: { vars: StateVariable[]; z: number[]; r: number[] },
+        t: number,
+        state: ObjectState | undefined,
+        input: EstimatorInput,
+    ): Measurement | undefined {
+        const dt = this.seconds(t - ref.t);
+        const model = this.motionModel;
+        const idx: number[] = [];
+        const z: number[] = [];
+        const blocks: number[][] = []; // covariance blocks (flattened, square)
+        const value = (vars: StateVariable[], vals: number[], v: StateVariable) => {
+            const i = vars.indexOf(v);
+            return i < 0 ? undefined : vals[i];
+        };
+        const x = state?.x;
+        const angle = (v: StateVariable) => (x && model.has(v) ? x[model.indexOf(v)] : 0);
+        // position: world displacement over dt, rotated into the body frame of the current estimate
+        const posVars = raw.vars.filter((v) => POSITION_VARS.includes(v));
+        if (posVars.length > 0) {
+            const dims = posVars.length;
+            const dw: number[] = [];
+            const cw: number[] = [];
+            for (const v of posVars) {
+                const a = value(ref.vars, ref.z, v);
+                const ra = value(ref.vars, ref.r, v);
+                if (a === undefined || ra === undefined) return undefined;
+                dw.push((value(raw.vars, raw.z, v)! - a) / dt);
+                cw.push((value(raw.vars, raw.r, v)! + ra) / (dt * dt));
+            }
+            const Rm = rotation(angle('roll'), angle('pitch'), angle('yaw'));
+            // body = R' world (only the measured axes: x, y or x, y, z)
+            const Rt: number[][] = [];
+            for (let i = 0; i < dims; i++) {
+                Rt.push([]);
+                for (let j = 0; j < dims; j++) Rt[i].push(Rm[j][i]);
+            }
+            const C: number[] = new Array(dims * dims).fill(0);
+            for (let i = 0; i < dims; i++) {
+                let s = 0;
+                for (let j = 0; j < dims; j++) s += Rt[i][j] * dw[j];
+                z.push(s);
+                idx.push(model.indexOf(RATE_OF[posVars[i]]!));
+                for (let j = 0; j < dims; j++) {
+                    let c = 0;
+                    for (let k = 0; k < dims; k++) c += Rt[i][k] * cw[k] * Rt[j][k];
+                    C[i * dims + j] = c;
+                }
+            }
+            blocks.push(C);
+        }
+        for (const v of raw.vars) {
+            if (POSITION_VARS.includes(v)) continue;
+            const i = raw.vars.indexOf(v);
+            if (ANGLE_VARS.includes(v)) {
+                const a = value(ref.vars, ref.z, v);
+                const ra = value(ref.vars, ref.r, v);
+                if (a === undefined || ra === undefined) continue;
+                z.push(wrapAngle(raw.z[i] - a) / dt);
+                idx.push(model.indexOf(RATE_OF[v]!));
+                blocks.push([(raw.r[i] + ra) / (dt * dt)]);
+            } else {
+                z.push(raw.z[i]);
+                idx.push(model.indexOf(v));
+                blocks.push([raw.r[i]]);
+            }
+        }
+        if (idx.length === 0) return undefined;
+        const n = idx.length;
+        const R = new Array<number>(n * n).fill(0);
+        let off = 0;
+        for (const b of blocks) {
+            const d = Math.round(Math.sqrt(b.length));
+            for (let i = 0; i < d; i++) for (let j = 0; j < d; j++) R[(off + i) * n + off + j] = b[i * d + j];
+            off += d;
+        }
+        return { t, seq: 0, idx, z, R, threshold: input.rejectionThreshold ?? Infinity };
+    }
+
+    private emptyState(t: number, references: Record<string, Reference>): ObjectState {
+        return {
+            t,
+            x: new Array(this.motionModel.size).fill(0),
+            P: diagonal(this.initialVariance),
+            seq: 0,
+            initialised: false,
+            history: [],
+            references,
+        };
+    }
+
+    /** A new state from a first measurement: measured variables take its values and covariance. */
+    private initialise(m: Measurement, references: Record<string, Reference>): ObjectState {
+        const s = this.emptyState(m.t, references);
+        s.initialised = true;
+        const n = this.motionModel.size;
+        const k = m.idx.length;
+        for (let i = 0; i < k; i++) {
+            s.x[m.idx[i]] = m.z[i];
+            for (let j = 0; j < k; j++) s.P[m.idx[i] * n + m.idx[j]] = m.R[i * k + j];
+        }
+        this.wrap(s.x);
+        m.seq = s.seq++;
+        s.history.push({ m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+        return s;
+    }
+
+    /** Insert a measurement in time order (re-applying later ones), or drop it when it is too old. */
+    private insert(s: ObjectState, m: Measurement, frame: In, objectUID: string): ObjectState {
+        m.seq = s.seq++;
+        const unit = this.model!.timeService;
+        const cutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
+        if (m.t >= s.t) {
+            const outcome = this.apply(s, m);
+            this.afterApply(s, m, outcome, frame, objectUID);
+            s.history.push({ m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+        } else {
+            let k = -1;
+            for (let i = s.history.length - 1; i >= 0; i--)
+                if (s.history[i].t <= m.t) {
+                    k = i;
+                    break;
+                }
+            if (m.t < cutoff || k < 0) {
+                this.drop(
+                    frame,
+                    objectUID,
+                    m.t,
+                    'too-old',
+                    `measurement of ${objectUID} at ${m.t} is older than the history (state at ${s.t})`,
+                    true,
+                );
+                return s;
+            }
+            this.reordered++;
+            const later = s.history.slice(k + 1);
+            const anchor = s.history[k];
+            s.history = s.history.slice(0, k + 1);
+            s.x = anchor.x.slice();
+            s.P = anchor.P.slice();
+            s.t = anchor.t;
+            const outcome = this.apply(s, m);
+            this.afterApply(s, m, outcome, frame, objectUID);
+            s.history.push({ m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+            for (const e of later) {
+                this.apply(s, e.m);
+                s.history.push({ m: e.m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+            }
+        }
+        if (!this.healthy(s)) {
+            this.model?.logger(
+                'warn',
+                `StateEstimationNode ${this.name}: state of ${objectUID} diverged; reset from the measurement at ${m.t}`,
+            );
+            this.emit('reset', objectUID, 'diverged');
+            return this.initialise(m, s.references);
+        }
+        // prune: keep the newest entry at or before the cutoff as the anchor for late measurements
+        const newCutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
+        while (s.history.length > 1 && s.history[1].t <= newCutoff) s.history.shift();
+        return s;
+    }
+
+    private afterApply(s: ObjectState, m: Measurement, outcome: Outcome, frame: In, objectUID: string): void {
+        if (outcome === 'rejected')
+            this.drop(
+                frame,
+                objectUID,
+                m.t,
+                'rejected',
+                `measurement of ${objectUID} at ${m.t} beyond the Mahalanobis threshold ${m.threshold}`,
+                false,
+            );
+        else if (outcome === 'not-positive-definite')
+            this.drop(
+                frame,
+                objectUID,
+                m.t,
+                'not-positive-definite',
+                `innovation covariance of ${objectUID} at ${m.t} is not positive definite`,
+                true,
+            );
+        void s;
+    }
+
+    /** Predict to the measurement's time, then correct (unless rejected). */
+    private apply(s: ObjectState, m: Measurement): Outcome {
+        const dt = this.seconds(m.t - s.t);
+        if (dt > 0) this.predict(s, dt);
+        if (m.t > s.t) s.t = m.t;
+        return this.correct(s, m);
+    }
+
+    private predict(s: ObjectState, dt: number): void {
+        const model = this.motionModel;
+        const n = model.size;
+        const F = model.jacobian(s.x, dt);
+        s.x = model.transition(s.x, dt);
+        this.wrap(s.x);
+        const P = new DenseMatrix(n, n, s.P);
+        const out = F.multiply(P).multiply(F.transpose());
+        for (let i = 0; i < n; i++) out.data[i * n + i] += model.processNoise[i] * dt;
+        s.P = symmetric(out.data, n);
+    }
+
+    private correct(s: ObjectState, m: Measurement): Outcome {
+        const model = this.motionModel;
+        const n = model.size;
+        const k = m.idx.length;
+        const y = new Array<number>(k);
+        for (let i = 0; i < k; i++) {
+            const d = m.z[i] - s.x[m.idx[i]];
+            y[i] = model.angular[m.idx[i]] ? wrapAngle(d) : d;
+        }
+        const S = new DenseMatrix(k, k);
+        for (let i = 0; i < k; i++) for (let j = 0; j < k; j++) S.data[i * k + j] = s.P[m.idx[i] * n + m.idx[j]] + m.R[i * k + j];
+        const L = S.cholesky();
+        if (!L) return 'not-positive-definite';
+        const Siy = L.choleskySolve(y);
+        let d2 = 0;
+        for (let i = 0; i < k; i++) d2 += y[i] * Siy[i];
+        if (Math.sqrt(d2) > m.threshold) return 'rejected';
+        // K = P H' S^-1 (n x k): row i solves S k_i = (P H')_i
+        const K = new DenseMatrix(n, k);
+        const row = new Array<number>(k);
+        for (let i = 0; i < n; i++) {
+            for (let j = 0; j < k; j++) row[j] = s.P[i * n + m.idx[j]];
+            const ki = L.choleskySolve(row);
+            for (let j = 0; j < k; j++) K.data[i * k + j] = ki[j];
+        }
+        const x = s.x;
+        for (let i = 0; i < n; i++) {
+            let dx = 0;
+            for (let j = 0; j < k; j++) dx += K.data[i * k + j] * y[j];
+            x[i] += dx;
+        }
+        this.wrap(x);
+        // Joseph form: P = (I - K H) P (I - K H)' + K R K'
+        const A = DenseMatrix.identity(n);
+        for (let i = 0; i < n; i++) for (let j = 0; j < k; j++) A.data[i * n + m.idx[j]] -= K.data[i * k + j];
+        const P = new DenseMatrix(n, n, s.P);
+        const APA = A.multiply(P).multiply(A.transpose());
+        const KRK = K.multiply(new DenseMatrix(k, k, m.R)).multiply(K.transpose());
+        s.P = symmetric(APA.add(KRK).data, n);
+        return 'accepted';
+    }
+
+    private wrap(x: number[]): void {
+        const angular = this.motionModel.angular;
+        for (let i = 0; i < x.length; i++) if (angular[i]) x[i] = wrapAngle(x[i]);
+    }
+
+    /** Finite state, positive finite variances below maxVariance, and a Cholesky factor. */
+    private healthy(s: ObjectState): boolean {
+        const n = this.motionModel.size;
+        for (let i = 0; i < n; i++) {
+            if (!Number.isFinite(s.x[i])) return false;
+            const v = s.P[i * n + i];
+            if (!(v > 0) || !(v <= this.maxVariance)) return false;
+        }
+        return new DenseMatrix(n, n, s.P).cholesky() !== undefined;
+    }
+
+    /** Write the estimate on (a copy of) the object's position. */
+    private write(object: DataObject, s: ObjectState): DataObject {
+        if (!s.initialised) return object;
+        const model = this.motionModel;
+        const n = model.size;
+        const get = (v: StateVariable) => (model.has(v) ? s.x[model.indexOf(v)] : undefined);
+        const sd = (v: StateVariable) => (model.has(v) ? Math.sqrt(s.P[model.indexOf(v) * n + model.indexOf(v)]) : undefined);
+        const p = object.position!.clone();
+        const v3 = p.toVector3(LengthUnit.METER);
+        p.fromVector({ x: get('x') ?? v3.x, y: get('y') ?? v3.y, z: get('z') ?? v3.z }, LengthUnit.METER);
+        p.timestamp = s.t;
+        const unit = p.unit;
+        if (model.has('z') && p.dimensions === 3) p.accuracy = new Accuracy3D(sd('x')!, sd('y')!, sd('z')!, LengthUnit.METER).to(unit);
+        else p.accuracy = new Accuracy2D(sd('x')!, sd('y')!, LengthUnit.METER).to(unit);
+        if (model.has('yaw'))
+            p.orientation = Orientation.fromEuler({
+                yaw: get('yaw')!,
+                pitch: get('pitch') ?? 0,
+                roll: get('roll') ?? 0,
+                unit: AngleUnit.RADIAN,
+            });
+        p.velocity.linear = new LinearVelocity(get('vx') ?? 0, get('vy') ?? 0, get('vz') ?? 0);
+        p.velocity.angular = new AngularVelocity(get('vroll') ?? 0, get('vpitch') ?? 0, get('vyaw') ?? 0);
+        object.position = p;
+        return object;
+    }
+
+    /**
+     * The current state of an object: the variables by name, the covariance (row-major, in the
+     * model's variable order) and the time of the state. `undefined` when the object is unknown.
+     */
+    public async getState(objectUID: string): Promise<{ t: number; state: Record<string, number>; covariance: number[][] } | undefined> {
+        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
+        const s = await service.findData<ObjectState>(this.uid, objectUID);
+        if (!s || !s.initialised) return undefined;
+        const n = this.motionModel.size;
+        const state: Record<string, number> = {};
+        this.motionModel.variables.forEach((v, i) => (state[v] = s.x[i]));
+        const covariance: number[][] = [];
+        for (let i = 0; i < n; i++) covariance.push(s.P.slice(i * n, (i + 1) * n));
+        return { t: s.t, state, covariance };
+    }
+}
+
+function accuracyInMetres(p: AbsolutePosition): number[] {
+    const a = p.accuracy;
+    if (a instanceof Accuracy3D) {
+        const m = a.to(LengthUnit.METER as any);
+        return [m.x, m.y, m.z];
+    }
+    if (a instanceof Accuracy2D) {
+        const m = a.to(LengthUnit.METER as any);
+        return [m.x, m.y, (m.x + m.y) / 2];
+    }
+    if (a instanceof Accuracy1D) {
+        const v = (a.unit as unknown as LengthUnit).convert(a.value, LengthUnit.METER);
+        return [v, v, v];
+    }
+    const v = a.valueIn(LengthUnit.METER as any);
+    return [v, v, v];
+}
+
+function diagonal(values: number[]): number[] {
+    const n = values.length;
+    const P = new Array<number>(n * n).fill(0);
+    for (let i = 0; i < n; i++) P[i * n + i] = values[i];
+    return P;
+}
+
+function symmetric(data: ArrayLike<number>, n: number): number[] {
+    const P = Array.from(data);
+    for (let i = 0; i < n; i++)
+        for (let j = i + 1; j < n; j++) {
+            const v = (P[i * n + j] + P[j * n + i]) / 2;
+            P[i * n + j] = v;
+            P[j * n + i] = v;
+        }
+    return P;
+}
+
+/** The rotation matrix Rz(yaw) Ry(pitch) Rx(roll), rows. */
+function rotation(roll: number, pitch: number, yaw: number): number[][] {
+    const cr = Math.cos(roll),
+        sr = Math.sin(roll);
+    const cp = Math.cos(pitch),
+        sp = Math.sin(pitch);
+    const cy = Math.cos(yaw),
+        sy = Math.sin(yaw);
+    return [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ];
+}

@@ -1,0 +1,6 @@
+export * from './StateVariable';
+export * from './MotionModel';
+export * from './MotionModel2D';
+export * from './MotionModel3D';
+export * from './EstimatorInput';
+export * from './StateEstimationNode';

@@ -1,0 +1,497 @@
+import { expect } from 'chai';
+import {
+    DataFrame,
+    DataObject,
+    Absolute2DPosition,
+    Absolute3DPosition,
+    LinearVelocity,
+    AngularVelocity,
+    Orientation,
+    AngleUnit,
+    LengthUnit,
+    ModelBuilder,
+    CallbackSinkNode,
+    VirtualTimeService,
+    Model,
+    StateEstimationNode,
+    StateEstimationOptions,
+    EstimatorDrop,
+    MotionModel2D,
+    MotionModel3D,
+    MotionModel,
+    InvalidValueError,
+    UnknownSourceError,
+    DataSerializer,
+    NodeData,
+    NodeDataService,
+    DenseMatrix,
+    Accuracy1D,
+} from '../../src';
+
+interface Meas {
+    source: string;
+    t: number;
+    x?: number;
+    y?: number;
+    accuracy?: number;
+    yaw?: number;
+    vx?: number;
+    vy?: number;
+    vyaw?: number;
+    /** Applied after setPosition, to smuggle in what the data model refuses (NaN, a negative accuracy). */
+    mutate?: (p: Absolute2DPosition) => void;
+}
+
+function frame(m: Meas, uid = 'obj'): DataFrame {
+    const o = new DataObject(uid);
+    const p = new Absolute2DPosition(m.x ?? 0, m.y ?? 0);
+    p.timestamp = m.t;
+    p.accuracy = m.accuracy ?? 0.1;
+    if (m.yaw !== undefined) p.orientation = Orientation.fromEuler({ yaw: m.yaw, unit: AngleUnit.RADIAN });
+    p.velocity.linear = new LinearVelocity(m.vx ?? 0, m.vy ?? 0, 0);
+    p.velocity.angular = new AngularVelocity(0, 0, m.vyaw ?? 0);
+    o.setPosition(p);
+    m.mutate?.(o.position as Absolute2DPosition);
+    const f = new DataFrame(o);
+    f.createdTimestamp = m.t;
+    return f;
+}
+
+interface Run {
+    out: DataFrame[];
+    node: StateEstimationNode;
+    model: Model;
+    drops: EstimatorDrop[];
+    warnings: string[];
+    errors: unknown[];
+}
+
+/** Build inlets per source name, an estimator and a sink; push the measurements in the order given, on virtual time. */
+async function run(options: StateEstimationOptions, measurements: Meas[], sources = ['a', 'b']): Promise<Run> {
+    const time = new VirtualTimeService();
+    const out: DataFrame[] = [];
+    const warnings: string[] = [];
+    const node = new StateEstimationNode(options);
+    const drops: EstimatorDrop[] = [];
+    node.on('drop', (_f: DataFrame, info: EstimatorDrop) => drops.push(info));
+    const model = await ModelBuilder.create()
+        .withLogger((level, message) => {
+            if (level === 'warn') warnings.push(message);
+        })
+        .addService(time)
+        .from(...sources)
+        .via(node)
+        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+        .build();
+    const errors: unknown[] = [];
+    for (const m of measurements) {
+        time.setTime(Math.max(time.now(), m.t));
+        try {
+            await model.findNodeByName(m.source)!.push(frame(m));
+        } catch (e) {
+            errors.push(e);
+        }
+        await model.whenIdle();
+    }
+    return { out, node, model, drops, warnings, errors };
+}
+
+/** A seeded generator of standard normal numbers (mulberry32 + Box-Muller). */
+function gaussian(seed: number): () => number {
+    let a = seed >>> 0;
+    const uniform = () => {
+        a = (a + 0x6d2b79f5) >>> 0;
+        let t = a;
+        t = Math.imul(t ^ (t >>> 15), t | 1);
+        t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+        return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+    };
+    return () => Math.sqrt(-2 * Math.log(1 - uniform())) * Math.cos(2 * Math.PI * uniform());
+}
+
+const xy = (source: string, t: number, x: number, y: number, accuracy = 0.1): Meas => ({ source, t, x, y, accuracy });
+
+describe('StateEstimationNode', () => {
+    it('converges to the discrete algebraic Riccati solution of the 1D constant-velocity model (to 1e-9)', async () => {
+        const T = 0.1; // s between measurements
+        const r = 0.1 * 0.1; // measurement variance, m^2
+        const qx = 0.01; // process noise of x, m^2/s
+        const qv = 0.1; // process noise of vx, (m/s)^2/s
+        // Steady state of the prediction covariance [[a, b], [b, c]] for F = [[1, T], [0, 1]],
+        // H = [1, 0], Q = diag(qx, qv) T, s = a + r:
+        //   b^2 = qv T s,  c = a b / (s T) + qv T,  a^2 = T b (2 r + a) + qx T s.
+        const b = (a: number) => Math.sqrt(qv * T * (a + r));
+        const f = (a: number) => a * a - T * b(a) * (2 * r + a) - qx * T * (a + r);
+        let lo = 0,
+            hi = 10;
+        for (let i = 0; i < 200; i++) {
+            const mid = (lo + hi) / 2;
+            if (f(mid) > 0) hi = mid;
+            else lo = mid;
+        }
+        const a = (lo + hi) / 2;
+        const s = a + r;
+        const c = (a * b(a)) / (s * T) + qv * T;
+        // the filter reports the corrected covariance
+        const expected = { xx: (a * r) / s, xv: (b(a) * r) / s, vv: c - (b(a) * b(a)) / s };
+
+        const measurements: Meas[] = [];
+        const noise = gaussian(7);
+        for (let i = 0; i < 600; i++) measurements.push({ source: 'a', t: i * 100, x: 0.1 * noise(), y: 0, accuracy: 0.1 });
+        const { node, model } = await run(
+            { model: new MotionModel2D({ processNoise: { x: qx, vx: qv } }), inputs: [{ source: 'a', measure: ['x'] }] },
+            measurements,
+        );
+        const st = (await node.getState('obj'))!;
+        const ix = node.motionModel.indexOf('x');
+        const iv = node.motionModel.indexOf('vx');
+        expect(st.covariance[ix][ix]).to.be.closeTo(expected.xx, 1e-9);
+        expect(st.covariance[ix][iv]).to.be.closeTo(expected.xv, 1e-9);
+        expect(st.covariance[iv][iv]).to.be.closeTo(expected.vv, 1e-9);
+        // the numbers themselves: a = 0.0054..., so the steady-state sigma of x is ~5.9 cm
+        expect(Math.sqrt(expected.xx)).to.be.within(0.04, 0.08);
+        await model.destroy();
+    });
+
+    it('tracks a constant-velocity target measured without noise exactly, along a heading (to 1e-12)', async () => {
+        const heading = Math.PI / 6;
+        const speed = 0.5;
+        const truth = (t: number) => ({ x: 1 + speed * Math.cos(heading) * t, y: -2 + speed * Math.sin(heading) * t });
+        const ms: Meas[] = [];
+        for (let i = 0; i <= 50; i++) {
+            const t = i * 0.04;
+            ms.push({ source: 'a', t: i * 40, ...truth(t), accuracy: 0.01, yaw: heading, vx: speed, vy: 0 });
+        }
+        const { out, model } = await run(
+            { inputs: [{ source: 'a', measure: ['x', 'y', 'yaw', 'vx', 'vy'], noise: { yaw: 0.01, vx: 0.01, vy: 0.01 } }] },
+            ms,
+        );
+        expect(out.length).to.equal(51);
+        out.forEach((f, i) => {
+            const p = f.source!.position as Absolute2DPosition;
+            const tr = truth(i * 0.04);
+            expect(Math.abs(p.x - tr.x), `x at step ${i}`).to.be.lessThan(1e-12);
+            expect(Math.abs(p.y - tr.y), `y at step ${i}`).to.be.lessThan(1e-12);
+            expect(p.velocity.linear.x).to.be.closeTo(speed, 1e-12);
+            expect(p.orientation!.toYawPitchRoll(AngleUnit.RADIAN).yaw).to.be.closeTo(heading, 1e-12);
+            expect(p.timestamp).to.equal(i * 40);
+        });
+        await model.destroy();
+    });
+
+    /** Two sources with seeded noise, one every 100 ms alternating, on a target moving at 0.5 m/s along x. */
+    function twoSources(seed: number): Meas[] {
+        const n = gaussian(seed);
+        const ms: Meas[] = [];
+        for (let i = 0; i < 20; i++) {
+            const t = i * 100;
+            const a = i % 2 === 0;
+            const sigma = a ? 0.05 : 0.2;
+            ms.push(xy(a ? 'a' : 'b', t, 0.5 * (t / 1000) + sigma * n(), sigma * n(), sigma));
+        }
+        return ms;
+    }
+    const twoInputs = (historyLength = 1): StateEstimationOptions => ({
+        historyLength,
+        inputs: [
+            { source: 'a', measure: ['x', 'y'] },
+            { source: 'b', measure: ['x', 'y'] },
+        ],
+    });
+
+    it('gives the same state for a late measurement within the history as for in-order arrival (to 1e-12)', async () => {
+        const inOrder = twoSources(3);
+        // the measurement at 1200 ms arrives after the one at 1500 ms
+        const late = inOrder.filter((m) => m.t !== 1200);
+        late.splice(
+            late.findIndex((m) => m.t === 1500) + 1,
+            0,
+            inOrder.find((m) => m.t === 1200)!,
+        );
+        expect(late.map((m) => m.t).slice(11, 16)).to.deep.equal([1100, 1300, 1400, 1500, 1200]);
+        const r1 = await run(twoInputs(), inOrder);
+        const r2 = await run(twoInputs(), late);
+        const s1 = (await r1.node.getState('obj'))!;
+        const s2 = (await r2.node.getState('obj'))!;
+        expect(r2.node.reordered).to.equal(1);
+        expect(r2.drops).to.deep.equal([]);
+        expect(s2.t).to.equal(s1.t);
+        for (const k of Object.keys(s1.state)) expect(Math.abs(s2.state[k] - s1.state[k]), k).to.be.lessThan(1e-12);
+        for (let i = 0; i < s1.covariance.length; i++)
+            for (let j = 0; j < s1.covariance.length; j++)
+                expect(Math.abs(s2.covariance[i][j] - s1.covariance[i][j])).to.be.lessThan(1e-12);
+        // the late frame's output is the re-computed state at the newest time, 1900 ms at the end
+        expect(s1.t).to.equal(1900);
+        // and it did change something: without the late measurement the state differs
+        const r3 = await run(
+            twoInputs(),
+            inOrder.filter((m) => m.t !== 1200),
+        );
+        const s3 = (await r3.node.getState('obj'))!;
+        expect(Math.abs(s3.state.x - s1.state.x)).to.be.greaterThan(1e-6);
+        // a history of 0.2 s is too short for a measurement 0.3 s late: dropped with a drop event and a warning
+        const r4 = await run(twoInputs(0.2), late);
+        expect(r4.drops.map((d) => [d.reason, d.timestamp])).to.deep.equal([['too-old', 1200]]);
+        expect(r4.warnings.length).to.equal(1);
+        expect(r4.node.dropped).to.equal(1);
+        const s4 = (await r4.node.getState('obj'))!;
+        for (const k of Object.keys(s3.state)) expect(s4.state[k]).to.equal(s3.state[k]);
+        for (const r of [r1, r2, r3, r4]) await r.model.destroy();
+    });
+
+    it('rejects and counts a measurement 10 sigma off, and accepts one 2 sigma off', async () => {
+        const ms: Meas[] = [];
+        for (let i = 0; i < 30; i++) ms.push(xy('a', i * 100, 0, 0, 0.1));
+        const options: StateEstimationOptions = {
+            model: new MotionModel2D({ processNoise: { x: 0.001, y: 0.001, vx: 0.001, vy: 0.001 } }),
+            inputs: [{ source: 'a', measure: ['x', 'y'], rejectionThreshold: 5 }],
+        };
+        const base = await run(options, ms);
+        const st = (await base.node.getState('obj'))!;
+        // innovation variance of x for a measurement 100 ms later: predicted P_xx + r
+        const n = base.node.motionModel;
+        const ix = n.indexOf('x'),
+            iv = n.indexOf('vx');
+        const P = st.covariance;
+        const Sxx = P[ix][ix] + 2 * 0.1 * P[ix][iv] + 0.01 * P[iv][iv] + 0.001 * 0.1 + 0.01;
+        const sigma = Math.sqrt(Sxx);
+        const off = await run(options, [
+            ...ms,
+            xy('a', 3000, st.state.x + 10 * sigma, 0, 0.1),
+            xy('a', 3100, st.state.x + 2 * sigma, 0, 0.1),
+        ]);
+        expect(off.node.rejected).to.equal(1);
+        expect(off.drops.map((d) => [d.reason, d.timestamp])).to.deep.equal([['rejected', 3000]]);
+        // after the rejection only the prediction: x did not move towards the outlier
+        const outX = off.out.map((f) => (f.source!.position as Absolute2DPosition).x);
+        expect(Math.abs(outX[30] - st.state.x)).to.be.lessThan(1e-9);
+        // the 2 sigma one is used: the estimate moves towards it (by the gain, P_xx / S of 2 sigma)
+        expect(off.node.rejected).to.equal(1);
+        expect(outX[31] - st.state.x).to.be.within(0.01, 2 * sigma);
+        await base.model.destroy();
+        await off.model.destroy();
+    });
+
+    it('in differential mode, a source with a constant 1 m bias does not move the estimate', async () => {
+        const ms: Meas[] = [];
+        for (let i = 0; i < 40; i++) {
+            ms.push(xy('a', i * 100, 0, 0, 0.1)); // unbiased absolute source
+            ms.push(xy('b', i * 100 + 50, 1, 0, 0.05)); // more precise, but 1 m off
+        }
+        const inputs = (differential: boolean): StateEstimationOptions => ({
+            inputs: [
+                { source: 'a', measure: ['x', 'y'] },
+                { source: 'b', measure: ['x', 'y'], differential },
+            ],
+        });
+        const diff = await run(inputs(true), ms);
+        const abs = await run(inputs(false), ms);
+        const xs = diff.out.map((f) => (f.source!.position as Absolute2DPosition).x);
+        expect(xs.length).to.equal(80);
+        for (const x of xs) expect(Math.abs(x)).to.be.lessThan(1e-12);
+        // used as an absolute source, it pulls the estimate most of the way to its bias
+        const last = abs.out[abs.out.length - 1].source!.position as Absolute2DPosition;
+        expect(last.x).to.be.greaterThan(0.5);
+        await diff.model.destroy();
+        await abs.model.destroy();
+    });
+
+    it('gives byte-identical output for the same input on virtual time', async () => {
+        const ms = twoSources(11);
+        const late = [...ms.slice(0, 5), ms[6], ms[5], ...ms.slice(7)];
+        const serialise = async () => {
+            const r = await run(twoInputs(), late);
+            await r.model.destroy();
+            return r.out.map((f) => JSON.stringify(DataSerializer.serialize(f.source!.position)));
+        };
+        const first = await serialise();
+        const second = await serialise();
+        expect(first.length).to.equal(20);
+        expect(second).to.deep.equal(first);
+        expect(first[19]).to.not.equal(JSON.stringify(DataSerializer.serialize(frame(late[19]).source!.position)));
+    });
+
+    it('writes position, orientation, velocity and an accuracy from the covariance; keeps its state in the NodeDataService', async () => {
+        const ms: Meas[] = [];
+        for (let i = 0; i < 10; i++) ms.push(xy('a', i * 100, 0.1 * i, 0, 0.1));
+        const { out, node, model } = await run({ inputs: [{ source: 'a', measure: ['x', 'y'] }] }, ms);
+        const p = out[9].source!.position as Absolute2DPosition;
+        const st = (await node.getState('obj'))!;
+        expect(p.x).to.equal(st.state.x);
+        expect(p.velocity.linear.x).to.equal(st.state.vx);
+        expect(p.velocity.linear.x).to.be.within(0.5, 1.5);
+        expect((p.accuracy as any).x).to.be.closeTo(Math.sqrt(st.covariance[0][0]), 1e-15);
+        expect((p.accuracy as any).x).to.be.lessThan(0.1);
+        const stored = await model.findDataService<NodeDataService>(NodeData)!.findData(node.uid, 'obj');
+        expect(stored.x).to.deep.equal(Object.values(st.state));
+        await model.destroy();
+    });
+
+    it('converts centimetre positions and accuracies to metres and writes back in the position unit', async () => {
+        const time = new VirtualTimeService();
+        const out: DataFrame[] = [];
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from('a')
+            .estimate({ inputs: [{ source: 'a', measure: ['x', 'y'] }] })
+            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+            .build();
+        const o = new DataObject('obj');
+        const p = new Absolute2DPosition(150, 20, LengthUnit.CENTIMETER);
+        p.timestamp = 0;
+        p.accuracy = 5;
+        o.setPosition(p);
+        await model.findNodeByName('a')!.push(new DataFrame(o));
+        const q = out[0].source!.position as Absolute2DPosition;
+        expect(q.unit).to.equal(LengthUnit.CENTIMETER);
+        expect(q.x).to.be.closeTo(150, 1e-9);
+        expect((q.accuracy as any).x).to.be.closeTo(5, 1e-9);
+        await model.destroy();
+    });
+
+    describe('bad input', () => {
+        it('drops NaN and infinite measurements and non-positive accuracies with a warning; never emits NaN', async () => {
+            const ms: Meas[] = [
+                xy('a', 0, 0, 0),
+                { ...xy('a', 100, 0, 0), mutate: (p) => (p.x = NaN) },
+                { ...xy('a', 200, 0, 0), vx: Infinity },
+                xy('a', 300, 0.01, 0, 0),
+                { ...xy('a', 400, 0.01, 0), mutate: (p) => (p.accuracy = new Accuracy1D(-1, LengthUnit.METER)) },
+                xy('a', 500, 0.02, 0),
+            ];
+            const r = await run({ inputs: [{ source: 'a', measure: ['x', 'y', 'vx'], noise: { vx: 0.1 } }] }, ms);
+            expect(r.errors).to.deep.equal([]);
+            expect(r.drops.map((d) => d.reason)).to.deep.equal(['invalid-value', 'invalid-value', 'invalid-noise', 'invalid-noise']);
+            expect(r.warnings.length).to.equal(4);
+            expect(r.out.length).to.equal(6);
+            for (const f of r.out) {
+                const p = f.source!.position as Absolute2DPosition;
+                expect(Number.isFinite(p.x) && Number.isFinite(p.y) && Number.isFinite(p.accuracy.valueOf())).to.equal(true);
+            }
+            // the dropped ones leave the state where it was
+            expect((r.out[1].source!.position as Absolute2DPosition).x).to.equal(0);
+            await r.model.destroy();
+        });
+
+        it('rejects a frame from an unconfigured source with an UnknownSourceError, or drops it when asked', async () => {
+            const r = await run({ inputs: [{ source: 'a', measure: ['x', 'y'] }] }, [xy('a', 0, 0, 0), xy('b', 100, 5, 5)]);
+            expect(r.errors.length).to.equal(1);
+            // the graph wraps it in a NodeError naming the node; the cause is the typed error
+            const cause = (r.errors[0] as { cause?: unknown }).cause;
+            expect(cause).to.be.instanceOf(UnknownSourceError);
+            expect((cause as Error).message).to.contain('matches no input');
+            const d = await run({ unknownSource: 'drop', inputs: [{ source: 'a', measure: ['x', 'y'] }] }, [
+                xy('a', 0, 0, 0),
+                xy('b', 100, 5, 5),
+            ]);
+            expect(d.errors).to.deep.equal([]);
+            expect(d.drops.map((x) => x.reason)).to.deep.equal(['unknown-source']);
+            expect((d.out[1].source!.position as Absolute2DPosition).x).to.equal(5); // left as it came
+            expect((await d.node.getState('obj'))!.state.x).to.equal(0);
+            await r.model.destroy();
+            await d.model.destroy();
+        });
+
+        it('refuses configurations it cannot honour with an InvalidValueError naming the option', () => {
+            const bad: Array<[StateEstimationOptions, string]> = [
+                [{ inputs: [] }, 'at least one input'],
+                [{ inputs: [{ source: 'a', measure: ['yaw'] }] }, 'noise.yaw is required'],
+                [{ inputs: [{ source: 'a', measure: ['ax'] }] }, 'cannot be measured'],
+                [{ inputs: [{ source: 'a', measure: ['z'] }] }, 'not held by the motion model'],
+                [{ inputs: [{ source: 'a', measure: ['x'], noise: { x: -1 } }] }, 'noise.x'],
+                [{ inputs: [{ source: 'a', measure: ['x'], differential: true }] }, 'x, y together'],
+                [{ inputs: [{ source: 'a', measure: ['x', 'y'], rejectionThreshold: 0 }] }, 'rejectionThreshold'],
+                [{ historyLength: -1, inputs: [{ source: 'a', measure: ['x'] }] }, 'historyLength'],
+                [{ initialCovariance: { x: 0 }, inputs: [{ source: 'a', measure: ['x'] }] }, 'initialCovariance.x'],
+            ];
+            for (const [options, text] of bad) expect(() => new StateEstimationNode(options), text).to.throw(InvalidValueError, text);
+            expect(() => new MotionModel2D({ processNoise: { z: 1 } })).to.throw(InvalidValueError, 'z');
+            expect(() => new MotionModel2D({ processNoise: { x: NaN } })).to.throw(InvalidValueError, 'processNoise.x');
+        });
+
+        it('drops an out-of-order measurement of a differential input', async () => {
+            const ms = [xy('a', 0, 0, 0), xy('b', 100, 1, 0), xy('b', 300, 1, 0), xy('b', 200, 1, 0)];
+            const r = await run(
+                {
+                    inputs: [
+                        { source: 'a', measure: ['x', 'y'] },
+                        { source: 'b', measure: ['x', 'y'], differential: true },
+                    ],
+                },
+                ms,
+            );
+            expect(r.drops.map((d) => [d.reason, d.timestamp])).to.deep.equal([['out-of-order', 200]]);
+            await r.model.destroy();
+        });
+    });
+
+    describe('motion models', () => {
+        it('MotionModel2D: body-frame velocity moves along the yaw; the analytic Jacobian matches central differences', () => {
+            const m = new MotionModel2D({ acceleration: true });
+            const x = [1, 2, Math.PI / 2, 1, 0.5, 0.3, 0.2, -0.1];
+            const next = m.transition(x, 2);
+            // p += R(90 deg) (v dt + a dt^2 / 2) = R(90) (2.4, 0.8) = (-0.8, 2.4)
+            expect(next[0]).to.be.closeTo(1 - 0.8, 1e-12);
+            expect(next[1]).to.be.closeTo(2 + 2.4, 1e-12);
+            expect(next[2]).to.be.closeTo(Math.PI / 2 + 0.6, 1e-12);
+            expect(next[3]).to.be.closeTo(1.4, 1e-12);
+            const analytic = m.jacobian(x, 0.3);
+            const numeric = MotionModel.prototype.jacobian.call(m, x, 0.3);
+            for (let i = 0; i < analytic.data.length; i++) expect(analytic.data[i]).to.be.closeTo(numeric.data[i], 1e-8);
+        });
+
+        it('MotionModel3D: yaw 90 degrees and vx 1 m/s moves +y; pitch up moves +z; a yaw rate turns the yaw', () => {
+            const m = new MotionModel3D();
+            const s = (o: Record<string, number>) => m.variables.map((v) => o[v] ?? 0);
+            const a = m.transition(s({ yaw: Math.PI / 2, vx: 1 }), 1);
+            expect(a[0]).to.be.closeTo(0, 1e-12);
+            expect(a[1]).to.be.closeTo(1, 1e-12);
+            const b = m.transition(s({ pitch: -Math.PI / 6, vx: 2 }), 1); // nose up (ZYX pitch about +y points +x down)
+            expect(b[2]).to.be.closeTo(1, 1e-12);
+            const c = m.transition(s({ vyaw: 0.5 }), 2);
+            expect(c[5]).to.be.closeTo(1, 1e-12);
+        });
+
+        it('a 3D estimator fuses 3D positions and writes an Accuracy3D', async () => {
+            const time = new VirtualTimeService();
+            const out: DataFrame[] = [];
+            const model = await ModelBuilder.create()
+                .addService(time)
+                .from('a')
+                .estimate({ model: new MotionModel3D(), inputs: [{ source: 'a', measure: ['x', 'y', 'z'] }] })
+                .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+                .build();
+            for (let i = 0; i < 5; i++) {
+                const o = new DataObject('obj');
+                const p = new Absolute3DPosition(0, 0, 1 + 0.1 * i);
+                p.timestamp = i * 100;
+                p.accuracy = 0.05;
+                o.setPosition(p);
+                await model.findNodeByName('a')!.push(new DataFrame(o));
+            }
+            const q = out[4].source!.position as Absolute3DPosition;
+            expect(q.z).to.be.within(1.3, 1.41);
+            expect((q.accuracy as any).z).to.be.lessThan(0.05);
+            await model.destroy();
+        });
+    });
+
+    it('DenseMatrix.cholesky factors positive definite matrices and refuses others', () => {
+        const L = DenseMatrix.fromArray([
+            [4, 2],
+            [2, 3],
+        ]).cholesky()!;
+        expect(L.get(0, 0)).to.equal(2);
+        expect(L.get(1, 0)).to.equal(1);
+        expect(L.get(1, 1)).to.be.closeTo(Math.SQRT2, 1e-15);
+        const x = L.choleskySolve([6, 5]);
+        expect(x[0]).to.be.closeTo(1, 1e-15);
+        expect(x[1]).to.be.closeTo(1, 1e-15);
+        expect(
+            DenseMatrix.fromArray([
+                [1, 2],
+                [2, 1],
+            ]).cholesky(),
+        ).to.equal(undefined);
+    });
+});
