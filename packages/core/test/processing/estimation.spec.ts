@@ -324,6 +324,9 @@ describe('StateEstimationNode', () => {
         expect((p.accuracy as any).x).to.be.lessThan(0.1);
         const stored = await model.findDataService<NodeDataService>(NodeData)!.findData(node.uid, 'obj');
         expect(stored.x).to.deep.equal(Object.values(st.state));
+        // plain numbers only (no Infinity, no typed arrays): a JSON-storing driver keeps it exactly
+        expect(JSON.parse(JSON.stringify(stored))).to.deep.equal(stored);
+        expect(await node.getHistoryDepth('obj')).to.equal(10); // 0..900 ms, all within the default 1 s
         await model.destroy();
     });
 

@@ -99,9 +99,14 @@ interface ObjectState {
     x: number[];
     P: number[];
     seq: number;
+    /**
+     * The updates kept for late measurements, flattened into one array of numbers (cheap to copy
+     * and to store): per update `t, seq, k, idx[k], z[k], R[k*k], threshold (-1: Infinity),
+     * x[n], P[n*n]` (state after the update).
+     */
+    history: number[];
     /** False while only differential references are known (nothing to estimate from yet). */
     initialised: boolean;
-    history: HistoryEntry[];
     references: Record<string, Reference>;
 }
 
@@ -450,23 +455,25 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         }
         this.wrap(s.x);
         m.seq = s.seq++;
-        s.history.push({ m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+        encodeEntry(s.history, m, s, n);
         return s;
     }
 
     /** Insert a measurement in time order (re-applying later ones), or drop it when it is too old. */
     private insert(s: ObjectState, m: Measurement, frame: In, objectUID: string): ObjectState {
         m.seq = s.seq++;
+        const n = this.motionModel.size;
         const unit = this.model!.timeService;
         const cutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
         if (m.t >= s.t) {
             const outcome = this.apply(s, m);
             this.afterApply(s, m, outcome, frame, objectUID);
-            s.history.push({ m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+            encodeEntry(s.history, m, s, n);
         } else {
+            const entries = decodeHistory(s.history, n);
             let k = -1;
-            for (let i = s.history.length - 1; i >= 0; i--)
-                if (s.history[i].t <= m.t) {
+            for (let i = entries.length - 1; i >= 0; i--)
+                if (entries[i].t <= m.t) {
                     k = i;
                     break;
                 }
@@ -482,18 +489,18 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 return s;
             }
             this.reordered++;
-            const later = s.history.slice(k + 1);
-            const anchor = s.history[k];
-            s.history = s.history.slice(0, k + 1);
+            const anchor = entries[k];
+            s.history = [];
+            for (let i = 0; i <= k; i++) encodeEntry(s.history, entries[i].m, entries[i], n);
             s.x = anchor.x.slice();
             s.P = anchor.P.slice();
             s.t = anchor.t;
             const outcome = this.apply(s, m);
             this.afterApply(s, m, outcome, frame, objectUID);
-            s.history.push({ m, t: s.t, x: s.x.slice(), P: s.P.slice() });
-            for (const e of later) {
-                this.apply(s, e.m);
-                s.history.push({ m: e.m, t: s.t, x: s.x.slice(), P: s.P.slice() });
+            encodeEntry(s.history, m, s, n);
+            for (let i = k + 1; i < entries.length; i++) {
+                this.apply(s, entries[i].m);
+                encodeEntry(s.history, entries[i].m, s, n);
             }
         }
         if (!this.healthy(s)) {
@@ -506,7 +513,14 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         }
         // prune: keep the newest entry at or before the cutoff as the anchor for late measurements
         const newCutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
-        while (s.history.length > 1 && s.history[1].t <= newCutoff) s.history.shift();
+        const h = s.history;
+        let first = 0;
+        for (;;) {
+            const second = first + entryLength(h, first, n);
+            if (second >= h.length || h[second] > newCutoff) break;
+            first = second;
+        }
+        if (first > 0) s.history = h.slice(first);
         return s;
     }
 
@@ -652,6 +666,13 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         for (let i = 0; i < n; i++) covariance.push(s.P.slice(i * n, (i + 1) * n));
         return { t: s.t, state, covariance };
     }
+
+    /** How many updates of an object the history holds (for late measurements), or undefined for an unknown object. */
+    public async getHistoryDepth(objectUID: string): Promise<number | undefined> {
+        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
+        const s = await service.findData<ObjectState>(this.uid, objectUID);
+        return s ? decodeHistory(s.history, this.motionModel.size).length : undefined;
+    }
 }
 
 function accuracyInMetres(p: AbsolutePosition): number[] {
@@ -670,6 +691,43 @@ function accuracyInMetres(p: AbsolutePosition): number[] {
     }
     const v = a.valueIn(LengthUnit.METER as any);
     return [v, v, v];
+}
+
+function entryLength(h: number[], off: number, n: number): number {
+    const k = h[off + 2];
+    return 4 + 2 * k + k * k + n + n * n;
+}
+
+function encodeEntry(h: number[], m: Measurement, s: { t: number; x: number[]; P: number[] }, n: number): void {
+    const k = m.idx.length;
+    h.push(s.t, m.seq, k);
+    for (let i = 0; i < k; i++) h.push(m.idx[i]);
+    for (let i = 0; i < k; i++) h.push(m.z[i]);
+    for (let i = 0; i < k * k; i++) h.push(m.R[i]);
+    h.push(m.threshold === Infinity ? -1 : m.threshold);
+    for (let i = 0; i < n; i++) h.push(s.x[i]);
+    for (let i = 0; i < n * n; i++) h.push(s.P[i]);
+}
+
+function decodeHistory(h: number[], n: number): HistoryEntry[] {
+    const out: HistoryEntry[] = [];
+    let o = 0;
+    while (o < h.length) {
+        const t = h[o];
+        const seq = h[o + 1];
+        const k = h[o + 2];
+        let p = o + 3;
+        const idx = h.slice(p, (p += k));
+        const z = h.slice(p, (p += k));
+        const R = h.slice(p, (p += k * k));
+        const thr = h[p++];
+        const x = h.slice(p, (p += n));
+        const P = h.slice(p, (p += n * n));
+        // the measurement's own time is the entry's time (the state is at it after the update)
+        out.push({ m: { t, seq, idx, z, R, threshold: thr < 0 ? Infinity : thr }, t, x, P });
+        o = p;
+    }
+    return out;
 }
 
 function diagonal(values: number[]): number[] {
