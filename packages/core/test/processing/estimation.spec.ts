@@ -296,6 +296,42 @@ describe('StateEstimationNode', () => {
         await abs.model.destroy();
     });
 
+    it('starts unmeasured variables at initialState, and applies every input that matches a source', async () => {
+        // a velocity-only source: the position comes from the known start
+        const v = await run(
+            {
+                initialState: { x: 2, y: -1 },
+                initialCovariance: { x: 1e-6, y: 1e-6 },
+                model: new MotionModel2D({ processNoise: { x: 0, y: 0 } }),
+                inputs: [{ source: 'a', measure: ['vx', 'vy'], noise: { vx: 1e-6, vy: 1e-6 } }],
+            },
+            [
+                { source: 'a', t: 0, vx: 1 },
+                { source: 'a', t: 1000, vx: 1 },
+            ],
+        );
+        const p = v.out[1].source!.position as Absolute2DPosition;
+        expect(p.x).to.be.closeTo(3, 1e-9);
+        expect(p.y).to.be.closeTo(-1, 1e-12);
+        // one source, two inputs: its position differentially, its yaw absolutely
+        const two = await run(
+            {
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['x', 'y'], differential: true, noise: { x: 0.001, y: 0.001 } },
+                    { source: 'b', measure: ['yaw'], noise: { yaw: 0.001 } },
+                ],
+            },
+            [xy('a', 0, 0, 0), { ...xy('b', 100, 5, 5), yaw: 0 }, { ...xy('b', 200, 5.1, 5), yaw: 0.5 }],
+        );
+        const st = (await two.node.getState('obj'))!;
+        expect(st.state.yaw).to.be.within(0.45, 0.5);
+        // 0.1 m in 0.1 s along x, converted with the yaw before this frame's yaw (inputs apply in order)
+        expect(st.state.vx).to.be.within(0.5, 1.01);
+        expect(Math.abs(st.state.vy)).to.be.lessThan(0.05);
+        for (const r of [v, two]) await r.model.destroy();
+    });
+
     it('gives byte-identical output for the same input on virtual time', async () => {
         const ms = twoSources(11);
         const late = [...ms.slice(0, 5), ms[6], ms[5], ...ms.slice(7)];
@@ -406,6 +442,8 @@ describe('StateEstimationNode', () => {
                 [{ inputs: [{ source: 'a', measure: ['x', 'y'], rejectionThreshold: 0 }] }, 'rejectionThreshold'],
                 [{ historyLength: -1, inputs: [{ source: 'a', measure: ['x'] }] }, 'historyLength'],
                 [{ initialCovariance: { x: 0 }, inputs: [{ source: 'a', measure: ['x'] }] }, 'initialCovariance.x'],
+                [{ initialState: { z: 1 }, inputs: [{ source: 'a', measure: ['x'] }] }, 'not a variable of the motion model'],
+                [{ initialState: { x: NaN }, inputs: [{ source: 'a', measure: ['x'] }] }, 'initialState.x'],
             ];
             for (const [options, text] of bad) expect(() => new StateEstimationNode(options), text).to.throw(InvalidValueError, text);
             expect(() => new MotionModel2D({ processNoise: { z: 1 } })).to.throw(InvalidValueError, 'z');

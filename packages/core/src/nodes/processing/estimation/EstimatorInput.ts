@@ -17,7 +17,9 @@ import { StateVariable } from './StateVariable';
 export interface EstimatorInput {
     /**
      * Which frames this input is: the name or uid of the node that pushed the frame to the
-     * estimator (`PushOptions.sourceNode`), or a predicate. The first input that matches is used.
+     * estimator (`PushOptions.sourceNode`), or a predicate. Every input that matches is applied,
+     * in the order of `inputs` (one source can be two inputs, e.g. a differential position and an
+     * absolute yaw).
      */
     source: string | ((frame: DataFrame, object: DataObject, options: PushOptions) => boolean);
     /**
@@ -47,4 +49,10 @@ export interface EstimatorInput {
      * a constant bias cancels. The first measurement only sets the reference. Default false.
      */
     differential?: boolean;
+    /**
+     * Which timestamp is the measurement's time: `position` (default) the position's
+     * `timestamp`, `frame` the frame's `createdTimestamp` (for sources that re-send a stored
+     * position with fresh velocities, such as a commanded-velocity source).
+     */
+    time?: 'position' | 'frame';
 }

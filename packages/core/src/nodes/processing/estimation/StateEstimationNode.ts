@@ -38,6 +38,13 @@ export interface StateEstimationOptions extends ObjectProcessingNodeOptions {
      */
     initialCovariance?: Partial<Record<StateVariable, number>>;
     /**
+     * Initial value of the state variables that the first measurement of an object does not set,
+     * in the variable's SI unit (m, rad, m/s, rad/s; positions global). Default 0 for every
+     * variable (robot_localization's `initial_state`). For example the known start of a robot
+     * whose sources measure only velocities.
+     */
+    initialState?: Partial<Record<StateVariable, number>>;
+    /**
      * What to do with a frame from a source that matches no input: `error` (default) rejects the
      * push with an {@link UnknownSourceError}; `drop` drops the measurement with a warning and a
      * `drop` event and leaves the object as it came.
@@ -162,6 +169,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     /** Late measurements that were inserted into the history. */
     public reordered = 0;
     private readonly initialVariance: number[];
+    private readonly initialState: number[];
     private readonly historyLength: number;
     private readonly maxVariance: number;
 
@@ -182,6 +190,14 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 throw new InvalidValueError(`initialCovariance.${v} must be a finite number > 0, got ${c}`);
             return c;
         });
+        this.initialState = model.variables.map((v) => {
+            const x = options.initialState?.[v] ?? 0;
+            if (!Number.isFinite(x)) throw new InvalidValueError(`initialState.${v} must be a finite number, got ${x}`);
+            return x;
+        });
+        for (const key of [...Object.keys(options.initialState ?? {}), ...Object.keys(options.initialCovariance ?? {})])
+            if (!model.has(key as StateVariable))
+                throw new InvalidValueError(`"${key}" in initialState/initialCovariance is not a variable of the motion model`);
         options.inputs.forEach((input, i) => this.validateInput(input, i));
         this.on('build', () => {
             if (!this.model!.findDataService(NodeData)) throw new ServiceNotFoundError('StateEstimationNode needs a NodeDataService');
@@ -225,12 +241,18 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         return this.model!.timeService.unit.convert(d, TimeUnit.SECOND);
     }
 
-    private findInput(frame: In, object: DataObject, options?: PushOptions): number {
+    private findInputs(frame: In, object: DataObject, options?: PushOptions): number[] {
         const uid = options?.sourceNode ?? options?.lastNode;
         const name = uid !== undefined ? this.model?.findNodeByUID(uid)?.name : undefined;
-        return this.options.inputs.findIndex((input) =>
-            typeof input.source === 'function' ? input.source(frame, object, options ?? {}) : input.source === uid || input.source === name,
-        );
+        const out: number[] = [];
+        this.options.inputs.forEach((input, i) => {
+            const match =
+                typeof input.source === 'function'
+                    ? input.source(frame, object, options ?? {})
+                    : input.source === uid || input.source === name;
+            if (match) out.push(i);
+        });
+        return out;
     }
 
     private drop(frame: In, objectUID: string, timestamp: number, reason: EstimatorDrop['reason'], message: string, warn: boolean): void {
@@ -244,23 +266,36 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     public async processObject(object: DataObject, frame: In, options?: PushOptions): Promise<DataObject> {
         const position = object.position;
         if (!position) return object;
-        const inputIndex = this.findInput(frame, object, options);
-        const t = position.timestamp;
-        if (inputIndex < 0) {
+        const matched = this.findInputs(frame, object, options);
+        if (matched.length === 0) {
             const message = `a frame from source node ${options?.sourceNode ?? '(none)'} matches no input`;
             if ((this.options.unknownSource ?? 'error') === 'error')
                 throw new UnknownSourceError(`StateEstimationNode ${this.name}: ${message}`);
-            this.drop(frame, object.uid, t, 'unknown-source', message, true);
+            this.drop(frame, object.uid, position.timestamp, 'unknown-source', message, true);
             return object;
         }
-        const input = this.options.inputs[inputIndex];
         const service = this.model!.findDataService<NodeDataService>(NodeData)!;
-        const state = await service.findData<ObjectState>(this.uid, object.uid);
+        let state = await service.findData<ObjectState>(this.uid, object.uid);
+        for (const i of matched) state = this.measure(state, i, position, frame, object.uid);
+        if (state) await service.insertData(this.uid, object.uid, state);
+        return state ? this.write(object, state) : object;
+    }
+
+    /** Use one input's measurement of an object; returns the new state (or the old one when the measurement was dropped). */
+    private measure(
+        state: ObjectState | undefined,
+        inputIndex: number,
+        position: AbsolutePosition,
+        frame: In,
+        objectUID: string,
+    ): ObjectState | undefined {
+        const input = this.options.inputs[inputIndex];
+        const t = input.time === 'frame' ? frame.createdTimestamp : position.timestamp;
         const raw = this.read(position, input);
         if (typeof raw === 'string' || !Number.isFinite(t)) {
             const reason = raw === 'invalid-noise' ? 'invalid-noise' : 'invalid-value';
-            this.drop(frame, object.uid, t, reason, `${reason} in a measurement of ${object.uid} from inputs[${inputIndex}]`, true);
-            return state ? this.write(object, state) : object;
+            this.drop(frame, objectUID, t, reason, `${reason} in a measurement of ${objectUID} from inputs[${inputIndex}]`, true);
+            return state;
         }
         let m: Measurement | undefined;
         const references = state?.references ?? {};
@@ -270,30 +305,23 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             if (ref && t <= ref.t) {
                 this.drop(
                     frame,
-                    object.uid,
+                    objectUID,
                     t,
                     'out-of-order',
                     `differential inputs[${inputIndex}] measurement at ${t} is not newer than ${ref.t}`,
                     true,
                 );
-                return state ? this.write(object, state) : object;
+                return state;
             }
             if (ref) m = this.differentiate(ref, raw, t, state, input);
             references[key] = { t, vars: raw.vars, z: raw.z, r: raw.r };
         } else {
             m = this.measurement(raw, t, input);
         }
-        let next: ObjectState;
-        if (!m) {
-            // a differential input's first measurement: only the reference is kept
-            next = state ?? this.emptyState(t, references);
-        } else if (!state || !state.initialised) {
-            next = this.initialise(m, references);
-        } else {
-            next = this.insert(state, m, frame, object.uid);
-        }
-        await service.insertData(this.uid, object.uid, next);
-        return this.write(object, next);
+        // a differential input's first measurement: only the reference is kept
+        if (!m) return state ?? this.emptyState(t, references);
+        if (!state || !state.initialised) return this.initialise(m, references);
+        return this.insert(state, m, frame, objectUID);
     }
 
     /** Read the measured variables from a position: values and variances, or why it cannot be used. */
@@ -434,7 +462,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     private emptyState(t: number, references: Record<string, Reference>): ObjectState {
         return {
             t,
-            x: new Array(this.motionModel.size).fill(0),
+            x: this.initialState.slice(),
             P: diagonal(this.initialVariance),
             seq: 0,
             initialised: false,
