@@ -145,6 +145,13 @@ async function main(argv: string[]): Promise<number> {
         console.log(formatTable(result.rows));
         console.log('');
         for (const r of result.rows) if (r.recovery) console.log(`${r.name}: recovered within ${(r.recovery.worst / 1000).toFixed(2)} s after the blind spot`);
+        if (result.estimatorRows.length > 0) {
+            console.log('');
+            console.log('State estimator (StateEstimationNode), the same recording:');
+            console.log(formatTable(result.estimatorRows));
+            console.log('');
+            for (const r of result.estimatorRows) if (r.recovery) console.log(`estimator, ${r.name}: recovered within ${(r.recovery.worst / 1000).toFixed(2)} s after the blind spot`);
+        }
         console.log(`wall time: ${Object.entries(result.phases).map(([k, v]) => `${k} ${(v / 1000).toFixed(1)} s`).join(', ')}`);
         console.log(`seed ${result.seed}, ${(result.duration / 1000).toFixed(1)} s simulated in ${(result.wallMs / 1000).toFixed(1)} s; wrote ${result.files.join(', ')}`);
         if (live) {

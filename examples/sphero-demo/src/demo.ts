@@ -14,6 +14,7 @@ import { ReplayDriver, DetectionReplaySource, Detection } from './replay';
 import { Track, BlindSpot, inBlindSpot, keyPoints, trackError, recoveryTime, median } from './evaluation';
 import { VideoSetup } from './video';
 import { AREA, START, BLIND_SPOTS } from './floor';
+import { buildEstimatorModel, estimatorTrackSink } from './estimator';
 export { AREA, START, BLIND_SPOTS };
 
 /** Options of a demonstrator run. */
@@ -34,6 +35,8 @@ export interface DemoOptions {
     plots?: boolean;
     /** Also run the evaluation variants. Default true. */
     variants?: boolean;
+    /** Also run the state estimator's variants (the second table). Default true. */
+    estimator?: boolean;
     /** Called with progress (virtual ms done, ms total, frames fused). */
     onProgress?: (done: number, total: number, frames: number, phase: string) => void;
     /** Video parts (given by the CLI; tests may inject them). */
@@ -62,6 +65,8 @@ export interface DemoResult {
     commands: RollCommand[];
     truth?: Track;
     rows: ResultRow[];
+    /** The state estimator's rows (the second table), if run. */
+    estimatorRows: ResultRow[];
     files: string[];
     detections: number;
     sensorSamples: number;
@@ -184,21 +189,25 @@ async function runLive(options: Required<Pick<DemoOptions, 'seed' | 'sphero' | '
     return { fused, truth, recording };
 }
 
-/** A variant: the recorded data replayed through a model with some of the sources. */
-async function runReplay(recording: Recording, sources: SourceName[], blind?: BlindSpot): Promise<Track> {
+/**
+ * A variant: the recorded data replayed through a model with some of the sources, fused by the
+ * paper's merge (default) or by the state estimator.
+ */
+async function runReplay(recording: Recording, sources: SourceName[], blind?: BlindSpot, fusion: 'merge' | 'estimator' = 'merge'): Promise<Track> {
     const time = new VirtualTimeService({ start: recording.start });
     const global = new ReferenceSpace(undefined, 'global');
     const space = spheroSpace(global, START);
     const track: Track = [];
-    const sink: SinkNode = trackSink(track);
+    const sink: SinkNode = fusion === 'merge' ? trackSink(track) : estimatorTrackSink(track);
     const sensor = new SpheroSensorSource({ driver: new ReplayDriver(time, recording.sensor), intervalMs: 100, referenceSpace: space });
     const input = new SpheroInputSource({ referenceSpace: space, updateInterval: 50 });
     const video = GraphBuilder.create()
         .from(new DetectionReplaySource(recording.detections, blind ? (d) => inBlindSpot(blind, d) : undefined))
         .to('video');
-    const model: Model = await buildDemoModel({ time, referenceSpace: global, video, sensor, input, sink, sources });
+    const build = fusion === 'merge' ? buildDemoModel : buildEstimatorModel;
+    const model: Model = await build({ time, referenceSpace: global, video, sensor, input, sink, sources });
     const driving = (async () => {
-        if (!sources.includes('input')) return;
+        if (!sources.includes('input') || fusion === 'estimator') return; // the estimator does not use the input control
         for (const { t, command } of recording.commands) {
             if (t > time.now()) await new Promise<void>((r) => time.setTimeout(r, t - time.now(), TimeUnit.MILLISECOND));
             await input.roll(command.speed, command.heading, command.duration);
@@ -216,6 +225,14 @@ export const VARIANTS: { name: string; sources: SourceName[]; blind?: keyof type
     { name: 'internal position only', sources: ['internal'] },
     { name: 'dead reckoning only', sources: ['deadreckoning'] },
     { name: 'video source only', sources: ['video'] },
+    { name: 'all sources excl. video', sources: ['input', 'internal', 'deadreckoning'] },
+    { name: 'blind spot left', sources: ALL_SOURCES, blind: 'left' },
+    { name: 'blind spot right', sources: ALL_SOURCES, blind: 'right' },
+];
+
+/** The state estimator's variants (the second table). */
+export const ESTIMATOR_VARIANTS: { name: string; sources: SourceName[]; blind?: keyof typeof BLIND_SPOTS }[] = [
+    { name: 'all sources', sources: ALL_SOURCES },
     { name: 'all sources excl. video', sources: ['input', 'internal', 'deadreckoning'] },
     { name: 'blind spot left', sources: ALL_SOURCES, blind: 'left' },
     { name: 'blind spot right', sources: ALL_SOURCES, blind: 'right' },
@@ -259,8 +276,18 @@ export async function runDemo(opts: DemoOptions = {}): Promise<DemoResult> {
         }
         lap('variants');
     }
+    const estimatorRows: ResultRow[] = [];
+    if (options.estimator !== false) {
+        for (const v of ESTIMATOR_VARIANTS) {
+            if (v.sources.includes('video') && recording.detections.length === 0) continue;
+            options.onProgress?.(0, 1, 0, `estimator: ${v.name}`);
+            const blind = v.blind ? BLIND_SPOTS[v.blind] : undefined;
+            estimatorRows.push(row(v.name, v.sources, await runReplay(recording, v.sources, blind, 'estimator'), blind));
+        }
+        lap('estimator');
+    }
     const { writeOutputs } = await import('./report');
-    const files = await writeOutputs(options.out, { options, rows, truth, commands, total, recording }, options.plots !== false);
+    const files = await writeOutputs(options.out, { options, rows, estimatorRows, truth, commands, total, recording }, options.plots !== false);
     lap('report and plots');
     return {
         seed: options.seed,
@@ -268,6 +295,7 @@ export async function runDemo(opts: DemoOptions = {}): Promise<DemoResult> {
         commands,
         truth,
         rows,
+        estimatorRows,
         files: [path.join(options.out, 'position.csv'), ...files],
         detections: recording.detections.length,
         sensorSamples: recording.sensor.length,

@@ -10,6 +10,8 @@ import { renderPlot, Series } from './plot/plots';
 export interface ReportData {
     options: { seed: number; sphero: string; camera?: string; realtime?: boolean };
     rows: ResultRow[];
+    /** The state estimator's rows (the second table). */
+    estimatorRows?: ResultRow[];
     truth?: Track;
     commands: RollCommand[];
     total: number;
@@ -60,6 +62,18 @@ export async function writeOutputs(out: string, data: ReportData, plots: boolean
     md.push(formatTable(rows), '');
     for (const r of rows) if (r.recovery) md.push(`- ${r.name}: back within tolerance at most ${(r.recovery.worst / 1000).toFixed(2)} s after leaving the blind spot (${r.recovery.exits} exits).`);
     md.push('');
+    const est = data.estimatorRows ?? [];
+    if (est.length > 0) {
+        md.push('## The state estimator', '');
+        md.push('The same recording fused by a `StateEstimationNode` (an extended Kalman filter; see docs/fusion.md) instead of the merge; "Avg error" is again against the merge\'s fused position of all sources.', '');
+        md.push(formatTable(est), '');
+        for (const r of est) if (r.recovery) md.push(`- estimator, ${r.name}: back within tolerance at most ${(r.recovery.worst / 1000).toFixed(2)} s after leaving the blind spot (${r.recovery.exits} exits).`);
+        md.push('');
+        for (const [file, n] of [['estimator', 'all sources'], ['estimator-novideo', 'all sources excl. video']] as const) {
+            const r = est.find((x) => x.name === n);
+            if (r) figures.push({ file, title: `State estimator: ${n}`, series: [...truthSeries, { name: `estimator, ${n}`, track: r.track }] });
+        }
+    }
     if (plots) {
         for (const f of figures) {
             const { svg, png } = await renderPlot({ title: f.title, series: f.series, blindSpots: f.blind ? [f.blind] : undefined, width: 260, height: 200 });

@@ -80,6 +80,12 @@ export interface EstimatorDrop {
 interface Measurement {
     t: number;
     seq: number;
+    /**
+     * How many of the first components are world-frame velocities (from a differential position
+     * input): their prediction is R(roll, pitch, yaw) (vx, vy[, vz]), a nonlinear observation.
+     * The others observe the state variable `idx[i]` directly.
+     */
+    w: number;
     idx: number[];
     z: number[];
     R: number[];
@@ -108,7 +114,7 @@ interface ObjectState {
     seq: number;
     /**
      * The updates kept for late measurements, flattened into one array of numbers (cheap to copy
-     * and to store): per update `t, seq, k, idx[k], z[k], R[k*k], threshold (-1: Infinity),
+     * and to store): per update `t, seq, k, w, idx[k], z[k], R[k*k], threshold (-1: Infinity),
      * x[n], P[n*n]` (state after the update).
      */
     history: number[];
@@ -172,6 +178,8 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     private readonly initialState: number[];
     private readonly historyLength: number;
     private readonly maxVariance: number;
+    /** The time of the reference a differential measurement was taken against (set by measure()). */
+    private previousReference?: number;
 
     constructor(options: StateEstimationOptions) {
         super({ concurrency: 1, overflow: 'queue', ...options });
@@ -313,7 +321,8 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 );
                 return state;
             }
-            if (ref) m = this.differentiate(ref, raw, t, state, input);
+            if (ref) m = this.differentiate(ref, raw, t, input);
+            this.previousReference = ref?.t;
             references[key] = { t, vars: raw.vars, z: raw.z, r: raw.r };
         } else {
             m = this.measurement(raw, t, input);
@@ -321,6 +330,17 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         // a differential input's first measurement: only the reference is kept
         if (!m) return state ?? this.emptyState(t, references);
         if (!state || !state.initialised) return this.initialise(m, references);
+        if (input.differential) {
+            // the displacement is the mean velocity over [previous, now]: fuse it at the start of
+            // that interval (re-applying what came after), so that the prediction over the interval
+            // uses it and the position does not lag by one interval; at `now` when the history does
+            // not reach back that far
+            const start = references[`input:${inputIndex}`] && this.previousReference;
+            if (start !== undefined && this.reachable(state, start)) {
+                m.t = start;
+                return this.insert(state, m, frame, objectUID, false);
+            }
+        }
         return this.insert(state, m, frame, objectUID);
     }
 
@@ -371,6 +391,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         return {
             t,
             seq: 0,
+            w: 0,
             idx: raw.vars.map((v) => this.motionModel.indexOf(v)),
             z: raw.z.slice(),
             R,
@@ -383,7 +404,6 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         ref: Reference,
         raw: { vars: StateVariable[]; z: number[]; r: number[] },
         t: number,
-        state: ObjectState | undefined,
         input: EstimatorInput,
     ): Measurement | undefined {
         const dt = this.seconds(t - ref.t);
@@ -391,12 +411,11 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const idx: number[] = [];
         const z: number[] = [];
         const blocks: number[][] = []; // covariance blocks (flattened, square)
+        let w = 0;
         const value = (vars: StateVariable[], vals: number[], v: StateVariable) => {
             const i = vars.indexOf(v);
             return i < 0 ? undefined : vals[i];
         };
-        const x = state?.x;
-        const angle = (v: StateVariable) => (x && model.has(v) ? x[model.indexOf(v)] : 0);
         // position: world displacement over dt, rotated into the body frame of the current estimate
         const posVars = raw.vars.filter((v) => POSITION_VARS.includes(v));
         if (posVars.length > 0) {
@@ -410,25 +429,15 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 dw.push((value(raw.vars, raw.z, v)! - a) / dt);
                 cw.push((value(raw.vars, raw.r, v)! + ra) / (dt * dt));
             }
-            const Rm = rotation(angle('roll'), angle('pitch'), angle('yaw'));
-            // body = R' world (only the measured axes: x, y or x, y, z)
-            const Rt: number[][] = [];
-            for (let i = 0; i < dims; i++) {
-                Rt.push([]);
-                for (let j = 0; j < dims; j++) Rt[i].push(Rm[j][i]);
-            }
+            // world-frame velocity: observed as R(roll, pitch, yaw) (vx, vy[, vz]) of the state, so
+            // that it stays right when the orientation estimate changes (also on re-application)
             const C: number[] = new Array(dims * dims).fill(0);
             for (let i = 0; i < dims; i++) {
-                let s = 0;
-                for (let j = 0; j < dims; j++) s += Rt[i][j] * dw[j];
-                z.push(s);
+                z.push(dw[i]);
                 idx.push(model.indexOf(RATE_OF[posVars[i]]!));
-                for (let j = 0; j < dims; j++) {
-                    let c = 0;
-                    for (let k = 0; k < dims; k++) c += Rt[i][k] * cw[k] * Rt[j][k];
-                    C[i * dims + j] = c;
-                }
+                C[i * dims + i] = cw[i];
             }
+            w = dims;
             blocks.push(C);
         }
         for (const v of raw.vars) {
@@ -456,7 +465,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             for (let i = 0; i < d; i++) for (let j = 0; j < d; j++) R[(off + i) * n + off + j] = b[i * d + j];
             off += d;
         }
-        return { t, seq: 0, idx, z, R, threshold: input.rejectionThreshold ?? Infinity };
+        return { t, seq: 0, w, idx, z, R, threshold: input.rejectionThreshold ?? Infinity };
     }
 
     private emptyState(t: number, references: Record<string, Reference>): ObjectState {
@@ -481,6 +490,16 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             s.x[m.idx[i]] = m.z[i];
             for (let j = 0; j < k; j++) s.P[m.idx[i] * n + m.idx[j]] = m.R[i * k + j];
         }
+        if (m.w > 0) {
+            // world velocities into the body frame of the initial orientation: v = R' z
+            const ang = (v: StateVariable) => (this.motionModel.has(v) ? s.x[this.motionModel.indexOf(v)] : 0);
+            const R = rotation(ang('roll'), ang('pitch'), ang('yaw'));
+            for (let i = 0; i < m.w; i++) {
+                let v = 0;
+                for (let j = 0; j < m.w; j++) v += R[j][i] * m.z[j];
+                s.x[m.idx[i]] = v;
+            }
+        }
         this.wrap(s.x);
         m.seq = s.seq++;
         encodeEntry(s.history, m, s, n);
@@ -488,7 +507,14 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     }
 
     /** Insert a measurement in time order (re-applying later ones), or drop it when it is too old. */
-    private insert(s: ObjectState, m: Measurement, frame: In, objectUID: string): ObjectState {
+    /** Whether a measurement at time t can be fused in time order (t within the history). */
+    private reachable(s: ObjectState, t: number): boolean {
+        if (t >= s.t) return true;
+        const cutoff = s.t - this.model!.timeService.toUnit(this.historyLength, TimeUnit.SECOND);
+        return t >= cutoff && s.history.length > 0 && s.history[0] <= t;
+    }
+
+    private insert(s: ObjectState, m: Measurement, frame: In, objectUID: string, countLate = true): ObjectState {
         m.seq = s.seq++;
         const n = this.motionModel.size;
         const unit = this.model!.timeService;
@@ -516,7 +542,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 );
                 return s;
             }
-            this.reordered++;
+            if (countLate) this.reordered++;
             const anchor = entries[k];
             s.history = [];
             for (let i = 0; i <= k; i++) encodeEntry(s.history, entries[i].m, entries[i], n);
@@ -594,17 +620,63 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         s.P = symmetric(out.data, n);
     }
 
+    /** The predicted measurement h(x) and its Jacobian H (k x n, row-major). */
+    private observe(x: number[], m: Measurement): { h: number[]; H: number[] } {
+        const model = this.motionModel;
+        const n = model.size;
+        const k = m.idx.length;
+        const h = new Array<number>(k);
+        const H = new Array<number>(k * n).fill(0);
+        const w = m.w;
+        if (w > 0) {
+            const angles = (['roll', 'pitch', 'yaw'] as StateVariable[]).map((v) => model.indexOf(v));
+            const a = angles.map((i) => (i >= 0 ? x[i] : 0));
+            const v = [0, 0, 0];
+            for (let i = 0; i < w; i++) v[i] = x[m.idx[i]];
+            const rotate = (r: number, p: number, y: number) => {
+                const R = rotation(r, p, y);
+                return [0, 1, 2].map((i) => R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2]);
+            };
+            const R = rotation(a[0], a[1], a[2]);
+            const hw = rotate(a[0], a[1], a[2]);
+            for (let i = 0; i < w; i++) {
+                h[i] = hw[i];
+                for (let j = 0; j < w; j++) H[i * n + m.idx[j]] += R[i][j];
+            }
+            // d h / d angle, by central differences (exact to ~1e-10 for these smooth functions)
+            for (let q = 0; q < 3; q++) {
+                if (angles[q] < 0) continue;
+                const e = 1e-6;
+                const ap = a.slice();
+                const am = a.slice();
+                ap[q] += e;
+                am[q] -= e;
+                const hp = rotate(ap[0], ap[1], ap[2]);
+                const hm = rotate(am[0], am[1], am[2]);
+                for (let i = 0; i < w; i++) H[i * n + angles[q]] += (hp[i] - hm[i]) / (2 * e);
+            }
+        }
+        for (let i = w; i < k; i++) {
+            h[i] = x[m.idx[i]];
+            H[i * n + m.idx[i]] = 1;
+        }
+        return { h, H };
+    }
+
     private correct(s: ObjectState, m: Measurement): Outcome {
         const model = this.motionModel;
         const n = model.size;
         const k = m.idx.length;
+        const { h, H: Hd } = this.observe(s.x, m);
         const y = new Array<number>(k);
         for (let i = 0; i < k; i++) {
-            const d = m.z[i] - s.x[m.idx[i]];
-            y[i] = model.angular[m.idx[i]] ? wrapAngle(d) : d;
+            const d = m.z[i] - h[i];
+            y[i] = i >= m.w && model.angular[m.idx[i]] ? wrapAngle(d) : d;
         }
-        const S = new DenseMatrix(k, k);
-        for (let i = 0; i < k; i++) for (let j = 0; j < k; j++) S.data[i * k + j] = s.P[m.idx[i] * n + m.idx[j]] + m.R[i * k + j];
+        const H = new DenseMatrix(k, n, Hd);
+        const P = new DenseMatrix(n, n, s.P);
+        const PHt = P.multiply(H.transpose()); // n x k
+        const S = H.multiply(PHt).add(new DenseMatrix(k, k, m.R));
         const L = S.cholesky();
         if (!L) return 'not-positive-definite';
         const Siy = L.choleskySolve(y);
@@ -615,7 +687,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const K = new DenseMatrix(n, k);
         const row = new Array<number>(k);
         for (let i = 0; i < n; i++) {
-            for (let j = 0; j < k; j++) row[j] = s.P[i * n + m.idx[j]];
+            for (let j = 0; j < k; j++) row[j] = PHt.data[i * k + j];
             const ki = L.choleskySolve(row);
             for (let j = 0; j < k; j++) K.data[i * k + j] = ki[j];
         }
@@ -627,9 +699,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         }
         this.wrap(x);
         // Joseph form: P = (I - K H) P (I - K H)' + K R K'
-        const A = DenseMatrix.identity(n);
-        for (let i = 0; i < n; i++) for (let j = 0; j < k; j++) A.data[i * n + m.idx[j]] -= K.data[i * k + j];
-        const P = new DenseMatrix(n, n, s.P);
+        const A = DenseMatrix.identity(n).add(K.multiply(H).scale(-1));
         const APA = A.multiply(P).multiply(A.transpose());
         const KRK = K.multiply(new DenseMatrix(k, k, m.R)).multiply(K.transpose());
         s.P = symmetric(APA.add(KRK).data, n);
@@ -723,12 +793,12 @@ function accuracyInMetres(p: AbsolutePosition): number[] {
 
 function entryLength(h: number[], off: number, n: number): number {
     const k = h[off + 2];
-    return 4 + 2 * k + k * k + n + n * n;
+    return 5 + 2 * k + k * k + n + n * n;
 }
 
 function encodeEntry(h: number[], m: Measurement, s: { t: number; x: number[]; P: number[] }, n: number): void {
     const k = m.idx.length;
-    h.push(s.t, m.seq, k);
+    h.push(s.t, m.seq, k, m.w);
     for (let i = 0; i < k; i++) h.push(m.idx[i]);
     for (let i = 0; i < k; i++) h.push(m.z[i]);
     for (let i = 0; i < k * k; i++) h.push(m.R[i]);
@@ -744,7 +814,8 @@ function decodeHistory(h: number[], n: number): HistoryEntry[] {
         const t = h[o];
         const seq = h[o + 1];
         const k = h[o + 2];
-        let p = o + 3;
+        const w = h[o + 3];
+        let p = o + 4;
         const idx = h.slice(p, (p += k));
         const z = h.slice(p, (p += k));
         const R = h.slice(p, (p += k * k));
@@ -752,7 +823,7 @@ function decodeHistory(h: number[], n: number): HistoryEntry[] {
         const x = h.slice(p, (p += n));
         const P = h.slice(p, (p += n * n));
         // the measurement's own time is the entry's time (the state is at it after the update)
-        out.push({ m: { t, seq, idx, z, R, threshold: thr < 0 ? Infinity : thr }, t, x, P });
+        out.push({ m: { t, seq, w, idx, z, R, threshold: thr < 0 ? Infinity : thr }, t, x, P });
         o = p;
     }
     return out;
