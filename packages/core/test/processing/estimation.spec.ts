@@ -332,6 +332,37 @@ describe('StateEstimationNode', () => {
         for (const r of [v, two]) await r.model.destroy();
     });
 
+    it('in differential mode, tracks a constant velocity without lagging by an interval', async () => {
+        // only a differential source, started at the known position: its displacement over each
+        // interval is fused at the start of the interval, so the position follows it exactly
+        const heading = Math.PI / 3;
+        const truth = (t: number) => ({ x: 0.4 * Math.cos(heading) * t, y: 0.4 * Math.sin(heading) * t });
+        const ms: Meas[] = [];
+        for (let i = 0; i <= 20; i++) ms.push({ source: 'a', t: i * 100, ...truth(i * 0.1), accuracy: 0.001 });
+        const r = await run(
+            {
+                initialState: { x: 0, y: 0, yaw: 0.3 },
+                initialCovariance: { x: 1e-6, y: 1e-6 },
+                model: new MotionModel2D({ processNoise: { x: 0, y: 0, yaw: 0, vx: 0, vy: 0, vyaw: 0 } }),
+                inputs: [{ source: 'a', measure: ['x', 'y'], differential: true }],
+            },
+            ms,
+        );
+        expect(r.out.length).to.equal(21);
+        for (let i = 1; i <= 20; i++) {
+            const p = r.out[i].source!.position as Absolute2DPosition;
+            const tr = truth(i * 0.1);
+            expect(p.timestamp).to.equal(i * 100);
+            expect(Math.hypot(p.x - tr.x, p.y - tr.y), `step ${i}`).to.be.lessThan(1e-9);
+        }
+        // the body-frame velocity is the world velocity seen from the estimated yaw (0.3 rad)
+        const st = (await r.node.getState('obj'))!;
+        expect(st.state.vx).to.be.closeTo(0.4 * Math.cos(heading - 0.3), 1e-9);
+        expect(st.state.vy).to.be.closeTo(0.4 * Math.sin(heading - 0.3), 1e-9);
+        expect(r.node.reordered).to.equal(0); // inserting at the interval's start is not a late measurement
+        await r.model.destroy();
+    });
+
     it('gives byte-identical output for the same input on virtual time', async () => {
         const ms = twoSources(11);
         const late = [...ms.slice(0, 5), ms[6], ms[5], ...ms.slice(7)];

@@ -329,7 +329,17 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         }
         // a differential input's first measurement: only the reference is kept
         if (!m) return state ?? this.emptyState(t, references);
-        if (!state || !state.initialised) return this.initialise(m, references);
+        if (!state || !state.initialised) {
+            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references);
+            // a differential input's velocity holds from the start of its interval: initialise
+            // there, then predict to now
+            m.t = this.previousReference;
+            const s = this.initialise(m, references);
+            const dt = this.seconds(t - s.t);
+            if (dt > 0) this.predict(s, dt);
+            s.t = t;
+            return s;
+        }
         if (input.differential) {
             // the displacement is the mean velocity over [previous, now]: fuse it at the start of
             // that interval (re-applying what came after), so that the prediction over the interval
@@ -338,7 +348,14 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             const start = references[`input:${inputIndex}`] && this.previousReference;
             if (start !== undefined && this.reachable(state, start)) {
                 m.t = start;
-                return this.insert(state, m, frame, objectUID, false);
+                const next = this.insert(state, m, frame, objectUID, false);
+                // and on to now: the state is at the newest measurement's time
+                const dt = this.seconds(t - next.t);
+                if (dt > 0) {
+                    this.predict(next, dt);
+                    next.t = t;
+                }
+                return next;
             }
         }
         return this.insert(state, m, frame, objectUID);
