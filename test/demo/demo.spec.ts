@@ -74,10 +74,30 @@ describe('the Sphero demonstrator (20 s on virtual time)', function () {
         }
     });
 
+    it('the state estimator (second table): closer to the truth than the best single source, and far better in the blind spots', () => {
+        const est = (name: string) => {
+            const r = result.estimatorRows.find((x) => x.name === name);
+            expect(r, `estimator: ${name}`).to.not.equal(undefined);
+            return r!;
+        };
+        expect(result.estimatorRows.map((r) => r.name)).to.deep.equal(['all sources', 'all sources excl. video', 'blind spot left', 'blind spot right']);
+        const singles = ['input control only', 'internal position only', 'dead reckoning only', 'video source only'];
+        const best = Math.min(...singles.map((n) => row(n).vsTruth!.avg));
+        expect(est('all sources').vsTruth!.avg).to.be.lessThan(best);
+        for (const side of ['left', 'right'] as const) {
+            const e = est(`blind spot ${side}`);
+            // the merge's worst error in a blind spot is about 10 cm; the estimator's stays under 0.8 of it
+            expect(e.vsTruth!.max, `${side}: max error`).to.be.lessThan(0.8 * row(`blind spot ${side}`).vsTruth!.max);
+            expect(e.recovery!.exits, side).to.be.at.least(1);
+            expect(e.recovery!.worst, `${side}: recovery ms`).to.be.at.most(500);
+        }
+        expect(fs.readFileSync(path.join(out, 'report.md'), 'utf8')).to.contain('## The state estimator');
+    });
+
     it('the same seed gives the same CSV byte for byte', async () => {
         const again = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-demo-'));
         try {
-            await runDemo({ seed: 7, duration: 20000, out: again, plots: false, variants: false, video: await videoSetup('sim', 7) });
+            await runDemo({ seed: 7, duration: 20000, out: again, plots: false, variants: false, estimator: false, video: await videoSetup('sim', 7) });
             expect(fs.readFileSync(path.join(again, 'position.csv'))).to.deep.equal(fs.readFileSync(path.join(out, 'position.csv')));
         } finally {
             fs.rmSync(again, { recursive: true, force: true });
