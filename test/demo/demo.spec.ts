@@ -109,5 +109,6 @@ describe('the Sphero demonstrator (20 s on virtual time)', function () {
         expect(() => parseArgs(['--sphero', 'usb'])).to.throw(UsageError, /--sphero takes sim, ble or serial:PATH/);
         expect(() => parseArgs(['--duration', '-3'])).to.throw(UsageError, /positive number of seconds/);
         expect(parseArgs(['--seed', '3', '--no-plots', '--sphero', 'serial:/dev/ttyS9'])).to.include({ seed: 3, plots: false, sphero: 'serial:/dev/ttyS9' });
+        expect(parseArgs(['--no-estimator'])).to.include({ estimator: false });
     });
 });

@@ -23,6 +23,7 @@ Options:
   --full-resolution    simulate the listing's video resolution (1040x800 warp) instead of 520x400
   --no-plots           skip the plots
   --no-variants        only the live run with all sources, no evaluation variants
+  --no-estimator       skip the state estimator's table (the second table)
   --live               watch the model in the browser: serves a live view on 127.0.0.1 (floor plan,
                        positions per source, the graph with its counters, a replay slider); with
                        --realtime at real speed, on virtual time the page replays when the run ends.
@@ -80,6 +81,7 @@ export function parseArgs(argv: string[]): CliOptions {
             case '--no-plots': o.plots = false; break;
             case '--full-resolution': o.fullResolution = true; break;
             case '--no-variants': o.variants = false; break;
+            case '--no-estimator': o.estimator = false; break;
             case '--live': o.live = true; break;
             case '--port': {
                 const n = Number(value(i++, a));
