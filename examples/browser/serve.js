@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // A static server for this example: the page, and the core's browser bundles (/openhps-core.min.js,
-// the add-ons /openhps-core-rf.min.js and /openhps-core-worker.min.js, their unminified and ESM variants).
+// the add-ons /openhps-core-rf.min.js, /openhps-core-worker.min.js and /openhps-core-fusion.min.js, their unminified and ESM variants).
 //
 //   npm run build:web && node examples/browser/serve.js [port]     then open http://127.0.0.1:8080/
 'use strict';
@@ -22,7 +22,7 @@ function fileFor(urlPath) {
     const name = decodeURIComponent(urlPath.split('?')[0]);
     if (name === '/' || name === '/index.html') return path.join(ROOT, 'index.html');
     if (name === '/app.js') return path.join(ROOT, 'app.js');
-    const m = /^\/(openhps-core(?:-rf|-worker)?(?:\.min|\.esm)?\.js(?:\.map)?)$/.exec(name);
+    const m = /^\/(openhps-core(?:-rf|-worker|-fusion)?(?:\.min|\.esm)?\.js(?:\.map)?)$/.exec(name);
     if (m) return path.join(WEB, m[1]);
     return undefined;
 }

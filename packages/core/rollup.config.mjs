@@ -11,6 +11,7 @@
 //   dist/web/openhps-core-rf.min.js algebra (entry src/web/rf.ts): UMD that adds its classes to the
 //   dist/web/openhps-core-rf.esm.js `OpenHPS` global and takes everything else from the core bundle
 //                                   (ESM: imports ./openhps-core.esm.js)
+//   dist/web/openhps-core-fusion.*  the add-on with the state estimator (entry src/web/fusion.ts)
 //   dist/esm/index.mjs              Node ESM: a thin wrapper over dist/cjs, so the CJS and ESM
 //                                   entry points share one registry, unit table and clock
 //   dist/web/stats.json, stats-rf.json  the bytes each module contributes to the minified bundles
@@ -311,5 +312,6 @@ export default () => {
         },
         addOnBuild('rf', 'RF positioning add-on'),
         addOnBuild('worker', 'Web Worker add-on'),
+        addOnBuild('fusion', 'state estimation add-on'),
     ];
 };

@@ -147,4 +147,36 @@ describe('examples/browser in headless Chromium', function () {
         expect(esmErrors).to.deep.equal([]);
         expect(pageErrors).to.deep.equal([]);
     });
+
+    it('loads the fusion add-on after the core bundle: .estimate() fuses two sources in the page', async function () {
+        const before = await page.evaluate(() => typeof (window as any).OpenHPS.StateEstimationNode);
+        expect(before).to.equal('undefined');
+        await page.addScriptTag({ url: '/openhps-core-fusion.min.js' });
+        const result = await page.evaluate(async () => {
+            const O = (window as any).OpenHPS;
+            const time = new O.VirtualTimeService();
+            const out: any[] = [];
+            const model = await O.ModelBuilder.create()
+                .addService(time)
+                .from('a', 'b')
+                .estimate({ inputs: [{ source: 'a', measure: ['x', 'y'] }, { source: 'b', measure: ['x', 'y'] }] })
+                .to(new O.CallbackSinkNode((f: any) => out.push(f.source.position)))
+                .build();
+            const push = async (name: string, t: number, x: number, accuracy: number) => {
+                const p = new O.Absolute2DPosition(x, 0);
+                p.timestamp = t;
+                p.accuracy = accuracy;
+                await model.findNodeByName(name).push(new O.DataFrame(new O.DataObject('o').setPosition(p)));
+            };
+            await push('a', 0, 1, 0.1);
+            await push('b', 0, 2, 0.1);
+            await model.destroy();
+            return { n: out.length, x: out[1].x, sd: out[1].accuracy.x, extendsCore: model instanceof O.Model };
+        });
+        // two equally precise measurements at the same time: their mean, with sigma / sqrt(2)
+        expect(result.n).to.equal(2);
+        expect(result.x).to.be.closeTo(1.5, 1e-12);
+        expect(result.sd).to.be.closeTo(0.1 / Math.SQRT2, 1e-12);
+        expect(pageErrors).to.deep.equal([]);
+    });
 });

@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { ensureWebBundle, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE } from './bundle';
+import { ensureWebBundle, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE, FUSION_MIN_BUNDLE } from './bundle';
 import { formatReport, sizeReport } from './sizeReport';
 
 /**
@@ -10,25 +10,30 @@ import { formatReport, sizeReport } from './sizeReport';
 export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
 export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
 export const WORKER_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
+/** The state estimator add-on (issue 18): the filter, its motion models and the linear algebra it uses. */
+export const FUSION_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);
     let report: ReturnType<typeof sizeReport>;
     let rf: ReturnType<typeof sizeReport>;
     let worker: ReturnType<typeof sizeReport>;
+    let fusion: ReturnType<typeof sizeReport>;
 
     before(function () {
         report = sizeReport(ensureWebBundle());
         rf = sizeReport(RF_MIN_BUNDLE);
         worker = sizeReport(WORKER_MIN_BUNDLE);
+        fusion = sizeReport(FUSION_MIN_BUNDLE);
         // The tree maps as tables, in the test output.
         console.log(formatReport(report).replace(/^/gm, '      '));
         console.log(formatReport(rf).replace(/^/gm, '      '));
         console.log(formatReport(worker).replace(/^/gm, '      '));
+        console.log(formatReport(fusion).replace(/^/gm, '      '));
     });
 
     it('attributes every byte to a source', function () {
-        for (const r of [report, rf, worker]) {
+        for (const r of [report, rf, worker, fusion]) {
             const sum = r.groups.reduce((a, g) => a + g.bytes, 0);
             expect(sum).to.equal(r.bytes);
             // the UMD wrapper and the bundle-URL recorder: a small share of the core, at most 1.5 KB of an add-on
@@ -67,6 +72,15 @@ describe('@openhps/core browser bundle size', function () {
     it(`the worker add-on is at most ${WORKER_BUDGET.minified / 1024} KB minified and ${WORKER_BUDGET.gzip / 1024} KB gzipped`, function () {
         expect(worker.bytes, `${(worker.bytes / 1024).toFixed(1)} KB`).to.be.at.most(WORKER_BUDGET.minified);
         expect(worker.gzip, `${(worker.gzip / 1024).toFixed(1)} KB`).to.be.at.most(WORKER_BUDGET.gzip);
+    });
+
+    it(`keeps the state estimator in the fusion add-on (at most ${FUSION_BUDGET.minified / 1024} KB minified and ${FUSION_BUDGET.gzip / 1024} KB gzipped)`, function () {
+        expect(report.sources.filter((s) => /processing\/estimation\//.test(s))).to.deep.equal([]);
+        expect(
+            fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s)),
+        ).to.deep.equal([]);
+        expect(fusion.bytes, `${(fusion.bytes / 1024).toFixed(1)} KB`).to.be.at.most(FUSION_BUDGET.minified);
+        expect(fusion.gzip, `${(fusion.gzip / 1024).toFixed(1)} KB`).to.be.at.most(FUSION_BUDGET.gzip);
     });
 
     it(`the RF add-on is at most ${RF_BUDGET.minified / 1024} KB minified and ${RF_BUDGET.gzip / 1024} KB gzipped`, function () {

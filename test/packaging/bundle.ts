@@ -17,6 +17,8 @@ export const MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core.min.js');
 export const RF_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-rf.min.js');
 /** The minified UMD add-on with WorkerNode on Web Workers. */
 export const WORKER_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-worker.min.js');
+/** The minified UMD add-on with the state estimator. */
+export const FUSION_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-fusion.min.js');
 
 function newest(dir: string): number {
     let t = 0;
@@ -29,7 +31,7 @@ function newest(dir: string): number {
 
 /** Whether the bundle is missing or older than its inputs. */
 export function bundleIsStale(): boolean {
-    const bundles = [MIN_BUNDLE, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE];
+    const bundles = [MIN_BUNDLE, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE, FUSION_MIN_BUNDLE];
     for (const file of bundles) if (!fs.existsSync(file) || !fs.existsSync(`${file}.map`)) return true;
     const inputs = Math.max(
         newest(path.join(CORE, 'src')),

@@ -32,7 +32,6 @@ import {
     MergeNode,
     MergeOptions,
 } from '../nodes/shapes';
-import { StateEstimationNode, StateEstimationOptions } from '../nodes/processing/estimation/StateEstimationNode';
 
 /**
  * The builder of one flow within a graph: `from(...)` returns it, `via(...)` adds nodes after
@@ -67,20 +66,6 @@ export class GraphShapeBuilder<Builder extends GraphBuilder<any, any> = GraphBui
      */
     public merge(key?: (frame: DataFrame, options: PushOptions) => unknown, options?: MergeOptions): this {
         return this.via(new MergeNode(key, options));
-    }
-
-    /**
-     * Fuse the frames of the nodes before this one with a state estimator (an extended Kalman
-     * filter per object, inputs configured per source). See {@link StateEstimationNode}.
-     *
-     * @example
-     * ```ts
-     * .from('video', 'odometry')
-     * .estimate({ inputs: [{ source: 'video', measure: ['x', 'y'] }, { source: 'odometry', measure: ['x', 'y'], differential: true }] })
-     * ```
-     */
-    public estimate(options: StateEstimationOptions): this {
-        return this.via(new StateEstimationNode(options));
     }
 
     /** Pass the first frame and drop those that follow within `interval`. See {@link DebounceNode}. */

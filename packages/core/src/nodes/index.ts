@@ -1,2 +1,3 @@
 export * from './base';
 export * from './processing/rf';
+export * from './processing/estimation';

@@ -4,4 +4,3 @@ export * from './AccuracyModifierNode';
 export * from './filters';
 export * from './AccelerationProcessingNode';
 export * from './CalibrationNode';
-export * from './estimation';

@@ -4,3 +4,4 @@ export * from './MotionModel2D';
 export * from './MotionModel3D';
 export * from './EstimatorInput';
 export * from './StateEstimationNode';
+import './estimateShape';
