@@ -44,9 +44,11 @@ export interface EstimatorInput {
     rejectionThreshold?: number;
     /**
      * Differential mode: the change between consecutive measurements of this input is used as a
-     * velocity (x, y[, z] become body-frame vx, vy[, vz]; roll, pitch, yaw become their rates),
-     * with the variances of both measurements. For drifting absolute sources (dead reckoning):
-     * a constant bias cancels. The first measurement only sets the reference. Default false.
+     * velocity (x, y[, z] become a world-frame velocity, observed as R(roll, pitch, yaw) (vx, vy,
+     * vz) of the state; roll, pitch, yaw become their rates), with the variances of both
+     * measurements, fused at the start of the interval it covers. For drifting absolute sources
+     * (dead reckoning): a constant bias cancels. The first measurement only sets the reference.
+     * Default false.
      */
     differential?: boolean;
     /**
