@@ -363,6 +363,40 @@ describe('StateEstimationNode', () => {
         await r.model.destroy();
     });
 
+    it('outputs predictions at a rate between measurements, without changing the state', async () => {
+        const time = new VirtualTimeService();
+        const out: DataFrame[] = [];
+        const node = new StateEstimationNode({
+            predictionInterval: 100,
+            model: new MotionModel2D({ processNoise: { x: 0, y: 0, vx: 0, vy: 0 } }),
+            inputs: [{ source: 'a', measure: ['x', 'y', 'vx', 'vy'], noise: { vx: 0.001, vy: 0.001 } }],
+        });
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from('a')
+            .via(node)
+            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+            .build();
+        for (let i = 0; i <= 10; i++) {
+            time.setTime(i * 100);
+            await model.findNodeByName('a')!.push(frame({ source: 'a', t: i * 100, x: i * 0.1, y: 0, accuracy: 0.001, vx: 1 }));
+            await model.whenIdle();
+        }
+        const measured = out.length;
+        await time.advance(300);
+        expect(out.length).to.equal(measured + 3);
+        const last = out[out.length - 1].source!.position as Absolute2DPosition;
+        expect(last.timestamp).to.equal(1300);
+        expect(last.x).to.be.closeTo(1.3, 1e-9);
+        expect(last.accuracy.valueOf()).to.be.greaterThan((out[measured - 1].source!.position as Absolute2DPosition).accuracy.valueOf());
+        expect((await node.getState('obj'))!.t).to.equal(1000); // the predictions are not stored
+        await model.destroy();
+        expect(() => new StateEstimationNode({ predictionInterval: 0, inputs: [{ source: 'a', measure: ['x'] }] })).to.throw(
+            InvalidValueError,
+            'predictionInterval',
+        );
+    });
+
     it('gives byte-identical output for the same input on virtual time', async () => {
         const ms = twoSources(11);
         const late = [...ms.slice(0, 5), ms[6], ms[5], ...ms.slice(7)];

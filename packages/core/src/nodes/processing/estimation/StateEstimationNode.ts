@@ -56,6 +56,15 @@ export interface StateEstimationOptions extends ObjectProcessingNodeOptions {
      * caused it, with a `reset` event and a warning. Default 1e9.
      */
     maxVariance?: number;
+    /**
+     * Output at a rate as well: every `predictionInterval` (in `predictionUnit`), each object
+     * whose state had no update for that long is pushed again (a copy of its last frame) with the
+     * state predicted to now. The prediction is not stored: the filter's state changes only with
+     * measurements. Default off (robot_localization's `frequency`).
+     */
+    predictionInterval?: number;
+    /** Unit of `predictionInterval`. Default milliseconds. */
+    predictionUnit?: TimeUnit;
 }
 
 /** Why a measurement was dropped (the second argument of the `drop` event). */
@@ -178,11 +187,19 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     private readonly initialState: number[];
     private readonly historyLength: number;
     private readonly maxVariance: number;
+    /** The last frame per object, for the predictions at a rate. */
+    private readonly lastFrames = new Map<string, { frame: In; options?: PushOptions }>();
+    private stopPrediction?: () => void;
     /** The time of the reference a differential measurement was taken against (set by measure()). */
     private previousReference?: number;
 
     constructor(options: StateEstimationOptions) {
-        super({ concurrency: 1, overflow: 'queue', ...options });
+        super({
+            concurrency: 1,
+            overflow: 'queue',
+            ...options,
+            breaksCycles: options?.predictionInterval === undefined ? options?.breaksCycles : false,
+        });
         const model = options?.model ?? new MotionModel2D();
         this.motionModel = model;
         if (!options || !Array.isArray(options.inputs) || options.inputs.length === 0)
@@ -207,9 +224,20 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             if (!model.has(key as StateVariable))
                 throw new InvalidValueError(`"${key}" in initialState/initialCovariance is not a variable of the motion model`);
         options.inputs.forEach((input, i) => this.validateInput(input, i));
+        if (options.predictionInterval !== undefined && !(options.predictionInterval > 0))
+            throw new InvalidValueError(`predictionInterval must be > 0, got ${options.predictionInterval}`);
         this.on('build', () => {
             if (!this.model!.findDataService(NodeData)) throw new ServiceNotFoundError('StateEstimationNode needs a NodeDataService');
         });
+        this.on('ready', () => {
+            if (this.options.predictionInterval === undefined) return;
+            this.stopPrediction = this.model!.timeService.setInterval(
+                () => void this.predictAll().catch((e) => this.emit('error', e)),
+                this.options.predictionInterval,
+                this.options.predictionUnit ?? TimeUnit.MILLISECOND,
+            );
+        });
+        this.on('destroy', () => this.stopPrediction?.());
     }
 
     private validateInput(input: EstimatorInput, i: number): void {
@@ -286,6 +314,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         let state = await service.findData<ObjectState>(this.uid, object.uid);
         for (const i of matched) state = this.measure(state, i, position, frame, object.uid);
         if (state) await service.insertData(this.uid, object.uid, state);
+        if (this.options.predictionInterval !== undefined) this.lastFrames.set(object.uid, { frame, options });
         return state ? this.write(object, state) : object;
     }
 
@@ -764,6 +793,27 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         p.velocity.angular = new AngularVelocity(get('vroll') ?? 0, get('vpitch') ?? 0, get('vyaw') ?? 0);
         object.position = p;
         return object;
+    }
+
+    /** Push the prediction to now of every object without an update for one prediction interval. */
+    protected async predictAll(): Promise<void> {
+        const time = this.model!.timeService;
+        const now = time.now();
+        const interval = time.toUnit(this.options.predictionInterval!, this.options.predictionUnit ?? TimeUnit.MILLISECOND);
+        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
+        for (const [uid, last] of this.lastFrames) {
+            const s = await service.findData<ObjectState>(this.uid, uid);
+            if (!s || !s.initialised || now - s.t < interval) continue;
+            const frame = last.frame.clone();
+            const object = frame.getObjectByUID(uid);
+            if (!object?.position) continue;
+            const dt = this.seconds(now - s.t);
+            if (dt > 0) this.predict(s, dt);
+            s.t = now;
+            this.write(object, s);
+            frame.createdTimestamp = now;
+            this.forward(frame, last.options);
+        }
     }
 
     /**
