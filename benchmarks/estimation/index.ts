@@ -7,6 +7,7 @@
  */
 import {
     Absolute2DPosition,
+    CallbackNode,
     CallbackSinkNode,
     DataFrame,
     DataObject,
@@ -44,8 +45,8 @@ async function build(
     return { model, node, time, count: () => n };
 }
 
-async function updatesPerSecond(objects: number, historyLength: number): Promise<{ rate: number; depth: number }> {
-    const { model, time, node } = await build(historyLength);
+async function updatesPerSecond(objects: number, historyLength: number, passThrough = false): Promise<{ rate: number; depth: number }> {
+    const { model, time, node } = await build(historyLength, passThrough);
     const inlet = model.findNodeByName('fix')!;
     const uids = Array.from({ length: objects }, (_, i) => `o${i}`);
     let t = 0;
@@ -66,7 +67,7 @@ async function updatesPerSecond(objects: number, historyLength: number): Promise
         updates += objects;
         now = process.hrtime.bigint();
     }
-    const depth = (await node.getHistoryDepth('o0')) ?? 0;
+    const depth = passThrough ? 0 : ((await node.getHistoryDepth('o0')) ?? 0);
     await model.destroy();
     return { rate: updates / (Number(now - start) / 1e9), depth };
 }
@@ -113,14 +114,20 @@ async function main(): Promise<void> {
         rows.push([n, Math.round(a.rate), Math.round(b.rate), b.depth]);
     }
     console.log(table(rows));
+    const pass = await updatesPerSecond(1, 0, true);
     console.log(
-        '(measurements every 20 ms of virtual time per object; a pass-through node in the same model costs about 130 us per frame)',
+        `(measurements every 20 ms of virtual time per object; the same model with a pass-through node instead: ${Math.round(pass.rate)} frames/s)`,
     );
     const late = await lateCost();
     console.log(
         `one late measurement (0.9 s late, 1 s history at 50 Hz, ${late.reapplied} later updates re-applied): ${late.late.toFixed(0)} us; an in-order one: ${late.inOrder.toFixed(0)} us`,
     );
-    const file = writeResult('estimation', { updatesPerSecond: results, lateMeasurementMicros: late.late, inOrderMicros: late.inOrder });
+    const file = writeResult('estimation', {
+        updatesPerSecond: results,
+        passThroughFramesPerSecond: pass.rate,
+        lateMeasurementMicros: late.late,
+        inOrderMicros: late.inOrder,
+    });
     console.log(`written to ${file}`);
 }
 
