@@ -32,6 +32,7 @@ function frame(uid: string, t: number, x: number, y: number): DataFrame {
 
 async function build(
     historyLength = 1,
+    passThrough = false,
 ): Promise<{ model: Model; node: StateEstimationNode; time: VirtualTimeService; count: () => number }> {
     const time = new VirtualTimeService();
     let n = 0;
@@ -39,7 +40,7 @@ async function build(
     const model = await ModelBuilder.create()
         .addService(time)
         .from('fix')
-        .via(node)
+        .via(passThrough ? new CallbackNode((f) => f) : node)
         .to(new CallbackSinkNode(() => void n++))
         .build();
     return { model, node, time, count: () => n };

@@ -3,6 +3,8 @@ import type { GraphBuilder } from '../../../model/GraphBuilder';
 import { StateEstimationNode, StateEstimationOptions } from './StateEstimationNode';
 
 declare module '../../../model/GraphShapeBuilder' {
+    // the type parameters must match the class's to merge with it
+    // eslint-disable-next-line @typescript-eslint/no-unused-vars
     interface GraphShapeBuilder<Builder extends GraphBuilder<any, any> = GraphBuilder<any, any>> {
         /**
          * Fuse the frames of the nodes before this one with a state estimator (an extended Kalman
