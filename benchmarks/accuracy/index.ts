@@ -28,8 +28,11 @@ import * as path from 'path';
 import {
     Absolute2DPosition,
     AngleUnit,
+    CallbackNode,
     CallbackSinkNode,
     CellIdentificationNode,
+    MotionModel2D,
+    StateEstimationNode,
     CallbackSourceNode,
     DataFrame,
     DataObject,
@@ -195,6 +198,32 @@ async function liwste(root: string): Promise<Record<string, Stats>> {
     return out;
 }
 
+/**
+ * The walk as one tracked object: each frame's fix (on the frame's own object) is moved onto
+ * the object "walker", which a StateEstimationNode tracks with a pedestrian constant-velocity
+ * model (walking speeds change by about 0.5 m/s within a second: velocity process noise
+ * 0.5 (m/s)^2/s). The fix's noise is `sigma` (m), or its own accuracy. Frames without a fix pass
+ * through without an estimate.
+ */
+function walker(sigma?: number): Node<any, any>[] {
+    return [
+        new CallbackNode((frame: DataFrame) => {
+            const p = frame.source?.getPosition();
+            if (!p) return frame;
+            const w = new DataObject('walker');
+            w.setPosition(p.clone());
+            frame.removeObject(frame.source!);
+            frame.source = w;
+            return frame;
+        }),
+        new StateEstimationNode({
+            objectFilter: (o) => o.uid === 'walker',
+            model: new MotionModel2D({ processNoise: { x: 0.01, y: 0.01, vx: 0.5, vy: 0.5 } }),
+            inputs: [{ source: () => true, measure: ['x', 'y'], ...(sigma ? { noise: { x: sigma, y: sigma } } : {}) }],
+        }),
+    ];
+}
+
 // ---------------------------------------------------------------- baronti2018
 
 /** An anchor with its calibrated path-loss parameters, read by RelativeRSSIProcessing. */
@@ -345,6 +374,20 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
         walkTruth,
     );
     results['baronti2018 kNN (node defaults: per point, k=3, weighted)'] = errorsOf(await knn(3, true, 'point'), walkTruth);
+    // the state estimator on the per-frame kNN fixes of the walk: one walker, a pedestrian
+    // constant-velocity model; the fixes' noise is the kNN's cross-validated error on the survey
+    // (per axis: mean 2D error / 1.25, the Rayleigh relation), nothing tuned on the walk
+    const fixSigma = best!.cv.mean / 1.25;
+    results[`baronti2018 kNN (CV choice) + state estimator (sigma ${fixSigma.toFixed(2)} m)`] = errorsOf(
+        await run(
+            walkFrames(),
+            [new FingerprintingNode({ k: best!.k, weighted: best!.weighted, missingValue: -100 }), ...walker(fixSigma)],
+            {
+                services: [databases[best!.aggregation]],
+            },
+        ),
+        walkTruth,
+    );
 
     // ---- RSSI ranging + multilateration: offline calibration of A and n per anchor
     const anchors = ANCHORS.map((id) => {
@@ -380,6 +423,10 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
     const ranging = () => [new RelativeRSSIProcessing({ rssiStdDev }), new MultilaterationNode({ bounds })];
     results['baronti2018 RSSI ranging + multilateration (walk)'] = errorsOf(
         await run(walkFrames(), ranging(), { setup: storeAnchors }),
+        walkTruth,
+    );
+    results['baronti2018 RSSI ranging + multilateration + state estimator (walk)'] = errorsOf(
+        await run(walkFrames(), [...ranging(), ...walker()], { setup: storeAnchors }),
         walkTruth,
     );
     // the baseline: the strongest anchor's position
