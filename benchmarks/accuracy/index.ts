@@ -202,16 +202,15 @@ async function liwste(root: string): Promise<Record<string, Stats>> {
  * The walk as one tracked object: each frame's fix (on the frame's own object) is moved onto
  * the object "walker", which a StateEstimationNode tracks with a pedestrian constant-velocity
  * model (walking speeds change by about 0.5 m/s within a second: velocity process noise
- * 0.5 (m/s)^2/s). The fix's noise is `sigma` (m), or its own accuracy. Frames without a fix pass
- * through without an estimate.
+ * 0.5 (m/s)^2/s). The fix's noise is `sigma` (m), or its own accuracy. A frame without a fix
+ * gets the estimator's prediction to its time, with the prediction's accuracy.
  */
 function walker(sigma?: number): Node<any, any>[] {
     return [
         new CallbackNode((frame: DataFrame) => {
             const p = frame.source?.getPosition();
-            if (!p) return frame;
             const w = new DataObject('walker');
-            w.setPosition(p.clone());
+            if (p) w.setPosition(p.clone());
             frame.removeObject(frame.source!);
             frame.source = w;
             return frame;

@@ -397,6 +397,35 @@ describe('StateEstimationNode', () => {
         );
     });
 
+    it("gives a tracked object that arrives without a position the prediction to the frame's time", async () => {
+        const time = new VirtualTimeService();
+        const out: DataFrame[] = [];
+        const node = new StateEstimationNode({
+            model: new MotionModel2D({ processNoise: { x: 0, y: 0, vx: 0, vy: 0 } }),
+            inputs: [{ source: () => true, measure: ['x', 'y', 'vx', 'vy'], noise: { vx: 0.001, vy: 0.001 } }],
+        });
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from()
+            .via(node)
+            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+            .build();
+        await model.push(frame({ source: 'a', t: 0, x: 1, y: 2, accuracy: 0.01, vx: 0.5 }));
+        const bare = new DataFrame(new DataObject('obj'));
+        bare.createdTimestamp = 2000;
+        await model.push(bare);
+        const unknown = new DataFrame(new DataObject('other'));
+        await model.push(unknown);
+        const p = out[1].source!.position as Absolute2DPosition;
+        expect(p.x).to.be.closeTo(2, 1e-9);
+        expect(p.y).to.be.closeTo(2, 1e-9);
+        expect(p.timestamp).to.equal(2000);
+        expect((p.accuracy as any).x).to.be.greaterThan(0.01); // the prediction's uncertainty
+        expect(out[2].source!.position).to.equal(undefined);
+        expect((await node.getState('obj'))!.t).to.equal(0); // not stored
+        await model.destroy();
+    });
+
     it('gives byte-identical output for the same input on virtual time', async () => {
         const ms = twoSources(11);
         const late = [...ms.slice(0, 5), ms[6], ms[5], ...ms.slice(7)];

@@ -2,6 +2,8 @@ import { ObjectProcessingNode, ObjectProcessingNodeOptions } from '../../ObjectP
 import { DataFrame } from '../../../data/DataFrame';
 import { DataObject } from '../../../data/object/DataObject';
 import { AbsolutePosition } from '../../../data/position/AbsolutePosition';
+import { Absolute2DPosition } from '../../../data/position/Absolute2DPosition';
+import { Absolute3DPosition } from '../../../data/position/Absolute3DPosition';
 import { Accuracy1D } from '../../../data/values/Accuracy1D';
 import { Accuracy2D } from '../../../data/values/Accuracy2D';
 import { Accuracy3D } from '../../../data/values/Accuracy3D';
@@ -301,7 +303,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
 
     public async processObject(object: DataObject, frame: In, options?: PushOptions): Promise<DataObject> {
         const position = object.position;
-        if (!position) return object;
+        if (!position) return this.predictWithout(object, frame);
         const matched = this.findInputs(frame, object, options);
         if (matched.length === 0) {
             const message = `a frame from source node ${options?.sourceNode ?? '(none)'} matches no input`;
@@ -793,6 +795,23 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         p.velocity.angular = new AngularVelocity(get('vroll') ?? 0, get('vpitch') ?? 0, get('vyaw') ?? 0);
         object.position = p;
         return object;
+    }
+
+    /**
+     * An object without a position that the filter tracks gets the state predicted to the frame's
+     * time (not stored), with the accuracy of that prediction; an unknown one passes unchanged.
+     */
+    private async predictWithout(object: DataObject, frame: In): Promise<DataObject> {
+        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
+        const s = await service.findData<ObjectState>(this.uid, object.uid);
+        if (!s || !s.initialised) return object;
+        const dt = this.seconds(frame.createdTimestamp - s.t);
+        if (dt > 0) {
+            this.predict(s, dt);
+            s.t = frame.createdTimestamp;
+        }
+        object.position = this.motionModel.has('z') ? new Absolute3DPosition(0, 0, 0) : new Absolute2DPosition(0, 0);
+        return this.write(object, s);
     }
 
     /** Push the prediction to now of every object without an update for one prediction interval. */
