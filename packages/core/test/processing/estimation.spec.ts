@@ -544,6 +544,40 @@ describe('StateEstimationNode', () => {
             expect(() => new MotionModel2D({ processNoise: { x: NaN } })).to.throw(InvalidValueError, 'processNoise.x');
         });
 
+        it('resets an object whose covariance grows beyond maxVariance, with a reset event and a warning', async () => {
+            const resets: unknown[][] = [];
+            const options: StateEstimationOptions = {
+                maxVariance: 2,
+                initialCovariance: { yaw: 0.1, vx: 0.1, vy: 0.1, vyaw: 0.1 },
+                model: new MotionModel2D({ processNoise: { vx: 1, vy: 1 } }),
+                inputs: [{ source: 'a', measure: ['x', 'y'] }],
+            };
+            const node = new StateEstimationNode(options);
+            node.on('reset', (...args: unknown[]) => resets.push(args));
+            const time = new VirtualTimeService();
+            const out: DataFrame[] = [];
+            const warnings: string[] = [];
+            const model = await ModelBuilder.create()
+                .withLogger((level, message) => void (level === 'warn' && warnings.push(message)))
+                .addService(time)
+                .from('a')
+                .via(node)
+                .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+                .build();
+            const push = (t: number, x: number) => model.findNodeByName('a')!.push(frame(xy('a', t, x, 0, 0.1)));
+            await push(0, 0);
+            await push(100, 0.01);
+            expect(resets).to.deep.equal([]);
+            await push(10_000, 7); // 10 s later: the velocity variance alone has grown past 2
+            expect(resets).to.deep.equal([['obj', 'diverged']]);
+            expect(warnings.some((w) => w.includes('diverged'))).to.equal(true);
+            const st = (await node.getState('obj'))!;
+            expect(st.state.x).to.equal(7); // re-initialised from the measurement
+            expect(st.covariance[0][0]).to.be.closeTo(0.01, 1e-15);
+            expect(st.t).to.equal(10_000);
+            await model.destroy();
+        });
+
         it('drops an out-of-order measurement of a differential input', async () => {
             const ms = [xy('a', 0, 0, 0), xy('b', 100, 1, 0), xy('b', 300, 1, 0), xy('b', 200, 1, 0)];
             const r = await run(
