@@ -10,7 +10,7 @@ const { execFileSync } = require('child_process');
 
 const root = path.resolve(__dirname, '..');
 const docs = process.argv.slice(2);
-const files = docs.length > 0 ? docs : ['README.md', ...fs.readdirSync(path.join(root, 'docs')).filter((f) => f.endsWith('.md') && f !== 'fusion.md').map((f) => `docs/${f}`)];
+const files = docs.length > 0 ? docs : ['README.md', ...fs.readdirSync(path.join(root, 'docs')).filter((f) => f.endsWith('.md')).map((f) => `docs/${f}`)];
 const re = /<!-- example: (\S+) -->\n```(\w*)\n[\s\S]*?```\n(<!-- output -->\n```text\n[\s\S]*?```\n)?/g;
 
 for (const doc of files) {

@@ -3,8 +3,8 @@ import * as fs from 'fs';
 import * as path from 'path';
 
 const ROOT = path.resolve(__dirname, '..', '..');
-/** docs/fusion.md is written elsewhere and not (yet) held to this rule. */
-const SKIPPED = new Set(['fusion.md']);
+/** Guides not held to this rule (none). */
+const SKIPPED = new Set<string>();
 
 /** An example included in a guide: `<!-- example: FILE -->`, a fenced block, optionally `<!-- output -->` and a `text` block. */
 export interface Included {
