@@ -9,3 +9,4 @@ export * from './graph';
 export * from './nodes';
 export * from './model';
 export * from './worker';
+export * from './compat';

@@ -3,6 +3,8 @@ import { DataObject } from './object/DataObject';
 import { TimeService } from '../services/TimeService';
 import { generateUUID } from '../utils/uuid';
 import { deepClone } from '../utils/deepClone';
+import { InvalidValueError } from '../utils/errors';
+import { SensorObject } from './object/SensorObject';
 
 /**
  * The unit of data that travels through a positioning model: a uniquely identified,
@@ -51,10 +53,43 @@ export class DataFrame {
         this._objects.set(object.uid, object);
     }
 
-    /** Add (or replace, by uid) an object. */
+    /**
+     * Add (or replace, by uid) an object.
+     *
+     * @throws {InvalidValueError} When `object` is not a DataObject (e.g. `undefined`)
+     */
     public addObject(object: DataObject): this {
+        if (!(object instanceof DataObject)) {
+            throw new InvalidValueError(`DataFrame.addObject needs a DataObject, got ${object === null ? 'null' : typeof object}`);
+        }
         this._objects.set(object.uid, object);
         return this;
+    }
+
+    /**
+     * Add (or replace, by uid) a sensor: an object of the frame like any other, found again with
+     * {@link getSensor}.
+     *
+     * @example
+     * ```ts
+     * frame.addSensor(new Gyroscope('imu-gyro', AngularVelocity.fromArray([0, 0, 0.1]), 100));
+     * frame.getSensor(Gyroscope)!.value; // (0, 0, 0.1) rad/s
+     * ```
+     * @throws {InvalidValueError} When `sensor` is not a SensorObject
+     */
+    public addSensor(sensor: SensorObject): this {
+        if (!(sensor instanceof SensorObject)) {
+            throw new InvalidValueError(
+                `DataFrame.addSensor needs a SensorObject, got ${(sensor as any)?.constructor?.name ?? String(sensor)}`,
+            );
+        }
+        return this.addObject(sensor);
+    }
+
+    /** The first sensor of a class in the frame (in insertion order), or `undefined`. */
+    public getSensor<T extends SensorObject>(type: new (...args: any[]) => T): T | undefined {
+        for (const o of this._objects.values()) if (o instanceof type) return o as T;
+        return undefined;
     }
 
     /** Remove an object (by instance or uid). Removing the source also clears the source. */

@@ -1,5 +1,7 @@
 import * as THREE from 'three';
 import { AngleUnit } from '../units';
+import { Vector3 } from './Vector3';
+import { Matrix4 } from './Matrix4';
 
 /** Rotation order of Euler angles, e.g. `'XYZ'` or `'ZXY'`. */
 export type EulerOrder = THREE.EulerOrder;
@@ -22,6 +24,21 @@ export class Euler extends THREE.Euler {
     /** Euler angles from a vector of (x, y, z) angles. */
     public static fromVector(v: THREE.Vector3, order: EulerOrder = 'XYZ', unit: AngleUnit = AngleUnit.RADIAN): Euler {
         return new this(v.x, v.y, v.z, order, unit);
+    }
+
+    /** Euler angles (in `order`, default 'XYZ') of the rotation part of a matrix. */
+    public static fromRotationMatrix(m: THREE.Matrix4, order: EulerOrder = 'XYZ'): Euler {
+        return new this(0, 0, 0, order).setFromRotationMatrix(m, order) as Euler;
+    }
+
+    /** The angles about X, Y and Z (radians) as a vector. */
+    public toVector(): Vector3 {
+        return new Vector3(this.x, this.y, this.z);
+    }
+
+    /** The rotation matrix of these angles. */
+    public toRotationMatrix(): Matrix4 {
+        return new Matrix4().makeRotationFromEuler(this);
     }
 
     /** The three angles as numbers in `unit` (default radians). */

@@ -30,6 +30,21 @@ export class Matrix4 extends THREE.Matrix4 {
         return m;
     }
 
+    /**
+     * A matrix from row-major rows (`[[...], [...], [...], [...]]`), or from 16 numbers in
+     * column-major order (three.js's `fromArray`).
+     */
+    public static fromArray(array: number[][] | ArrayLike<number>, offset = 0): Matrix4 {
+        if (Array.isArray(array) && Array.isArray(array[0])) return this.fromRows(array as number[][]);
+        return new this().fromArray(array as ArrayLike<number>, offset);
+    }
+
+    /** A copy of `m` with every element rounded to `decimals` decimals (default 0). */
+    public static round(m: THREE.Matrix4, decimals = 0): Matrix4 {
+        const f = 10 ** decimals;
+        return new this().fromArray(m.elements.map((e) => Math.round(e * f) / f));
+    }
+
     /** A rotation matrix from a quaternion. */
     public static rotationFromQuaternion(q: THREE.Quaternion): Matrix4 {
         return new this().makeRotationFromQuaternion(q);

@@ -1,5 +1,18 @@
 import * as THREE from 'three';
 import { Euler } from './Euler';
+import { Matrix4 } from './Matrix4';
+import { AxisAngle } from './AxisAngle';
+import { InvalidValueError } from '../utils/errors';
+
+/** Three numbers given as a vector, an `{ x, y, z }` object or an array `[x, y, z]`. */
+export type XYZ = { x: number; y: number; z: number } | ArrayLike<number>;
+
+function xyz(v: XYZ, what: string): [number, number, number] {
+    const a: any = v;
+    const out: [number, number, number] = a && typeof a.x === 'number' ? [a.x, a.y ?? 0, a.z ?? 0] : [a?.[0], a?.[1] ?? 0, a?.[2] ?? 0];
+    if (!out.every((n) => Number.isFinite(n))) throw new InvalidValueError(`${what} needs three finite numbers, got ${JSON.stringify(v)}`);
+    return out;
+}
 
 /**
  * A unit quaternion: the three.js `Quaternion`, used for orientations and space rotations.
@@ -11,14 +24,52 @@ import { Euler } from './Euler';
  * ```
  */
 export class Quaternion extends THREE.Quaternion {
-    /** A quaternion from Euler angles. */
-    public static fromEuler(euler: THREE.Euler): Quaternion {
-        return new this().setFromEuler(euler);
+    /**
+     * A quaternion from Euler angles: an Euler, or the angles about X, Y and Z in radians as a
+     * vector, `{ x, y, z }` or `[x, y, z]`, applied in `order` (default the Euler's own, else 'XYZ').
+     *
+     * @example
+     * ```ts
+     * Quaternion.fromEuler([Math.PI / 4, Math.PI / 2, 0]); // same as fromEuler(new Euler(PI/4, PI/2, 0))
+     * ```
+     */
+    public static fromEuler(euler: THREE.Euler | XYZ, order?: THREE.EulerOrder): Quaternion {
+        if (euler instanceof THREE.Euler) {
+            return new this().setFromEuler(order && order !== euler.order ? new THREE.Euler(euler.x, euler.y, euler.z, order) : euler);
+        }
+        const [x, y, z] = xyz(euler, 'Quaternion.fromEuler');
+        return new this().setFromEuler(new THREE.Euler(x, y, z, order ?? (euler as any).order ?? 'XYZ'));
     }
 
-    /** A quaternion from a rotation axis and an angle in radians. */
-    public static fromAxisAngle(axis: THREE.Vector3, angle: number): Quaternion {
-        return new this().setFromAxisAngle(axis, angle);
+    /**
+     * A quaternion from a rotation axis and an angle in radians. Without an angle, `axis` is a
+     * rotation vector (its direction the axis, its length the angle); an {@link AxisAngle} brings
+     * its own angle.
+     *
+     * @example
+     * ```ts
+     * Quaternion.fromAxisAngle(new Vector3(0, 0, 1), Math.PI / 2); // yaw of 90 degrees
+     * Quaternion.fromAxisAngle([0, 0, Math.PI / 2]);               // the same, as a rotation vector
+     * ```
+     */
+    public static fromAxisAngle(axis: THREE.Vector3 | XYZ, angle?: number): Quaternion {
+        if (angle === undefined && axis instanceof AxisAngle) angle = axis.angle;
+        const v = new THREE.Vector3(...xyz(axis, 'Quaternion.fromAxisAngle'));
+        if (angle === undefined) {
+            angle = v.length();
+            if (angle === 0) return new this();
+        }
+        return new this().setFromAxisAngle(v.normalize(), angle);
+    }
+
+    /** The rotation matrix of this quaternion. */
+    public toRotationMatrix(): Matrix4 {
+        return new Matrix4().makeRotationFromQuaternion(this);
+    }
+
+    /** This rotation as an axis and an angle (radians). */
+    public toAxisAngle(): AxisAngle {
+        return AxisAngle.fromQuaternion(this);
     }
 
     /** A quaternion from a rotation matrix. */

@@ -28,4 +28,10 @@ export class TemperatureUnit extends Unit {
         aliases: ['°F', 'degF', 'degree fahrenheit', 'degrees fahrenheit'],
         definitions: [{ magnitude: 5 / 9, offset: -32, unit: TemperatureUnit.CELSIUS }],
     });
+    /** degree Rankine ('rankine', '°R'), the absolute scale in Fahrenheit degrees: K = °R × 5/9 */
+    static readonly RANKINE: TemperatureUnit = new TemperatureUnit('rankine', {
+        baseName: 'temperature',
+        aliases: ['°R', 'degR', 'degree rankine', 'degrees rankine'],
+        definitions: [{ magnitude: 5 / 9, unit: TemperatureUnit.KELVIN }],
+    });
 }

@@ -1,4 +1,5 @@
-import { Vector3 } from '../../math/Vector3';
+import { SensorValue } from './SensorValue';
+import { Unit } from '../../units/Unit';
 import { AccelerationUnit } from '../../units';
 import { DataSerializer } from '../../serialization/DataSerializer';
 
@@ -11,7 +12,11 @@ import { DataSerializer } from '../../serialization/DataSerializer';
  * Acceleration.fromArray([0, 0, 1], AccelerationUnit.GRAVITATIONAL_FORCE); // (0, 0, 9.80665)
  * ```
  */
-export class Acceleration extends Vector3 {
+export class Acceleration extends SensorValue {
+    public static get storedUnit(): Unit {
+        return AccelerationUnit.METER_PER_SECOND_SQUARE;
+    }
+
     /** An acceleration from components in `unit` (default m/s^2). */
     public static fromArray(array: ArrayLike<number>, unit: AccelerationUnit = AccelerationUnit.METER_PER_SECOND_SQUARE): Acceleration {
         const a = new Acceleration(array[0] ?? 0, array[1] ?? 0, array[2] ?? 0);

@@ -1,4 +1,5 @@
-import { Vector3 } from '../../math/Vector3';
+import { SensorValue } from './SensorValue';
+import { Unit } from '../../units/Unit';
 import { AngularVelocityUnit } from '../../units';
 import { DataSerializer } from '../../serialization/DataSerializer';
 
@@ -10,7 +11,11 @@ import { DataSerializer } from '../../serialization/DataSerializer';
  * const w = AngularVelocity.fromArray([0, 0, 90], AngularVelocityUnit.DEGREE_PER_SECOND); // pi/2 rad/s
  * ```
  */
-export class AngularVelocity extends Vector3 {
+export class AngularVelocity extends SensorValue {
+    public static get storedUnit(): Unit {
+        return AngularVelocityUnit.RADIAN_PER_SECOND;
+    }
+
     /** An angular velocity from components in `unit` (default rad/s). */
     public static fromArray(array: ArrayLike<number>, unit: AngularVelocityUnit = AngularVelocityUnit.RADIAN_PER_SECOND): AngularVelocity {
         const v = new AngularVelocity(array[0] ?? 0, array[1] ?? 0, array[2] ?? 0);

@@ -1,4 +1,5 @@
-import { Vector3 } from '../../math/Vector3';
+import { SensorValue } from './SensorValue';
+import { Unit } from '../../units/Unit';
 import { LinearVelocityUnit } from '../../units';
 import { DataSerializer } from '../../serialization/DataSerializer';
 
@@ -10,7 +11,11 @@ import { DataSerializer } from '../../serialization/DataSerializer';
  * const v = LinearVelocity.fromArray([50, 0, 0], LinearVelocityUnit.CENTIMETER_PER_SECOND); // 0.5 m/s
  * ```
  */
-export class LinearVelocity extends Vector3 {
+export class LinearVelocity extends SensorValue {
+    public static get storedUnit(): Unit {
+        return LinearVelocityUnit.METER_PER_SECOND;
+    }
+
     /** A velocity from components in `unit` (default m/s). */
     public static fromArray(array: ArrayLike<number>, unit: LinearVelocityUnit = LinearVelocityUnit.METER_PER_SECOND): LinearVelocity {
         const v = new LinearVelocity(array[0] ?? 0, array[1] ?? 0, array[2] ?? 0);

@@ -3,12 +3,27 @@ import { Quaternion } from '../../math/Quaternion';
 import { Euler } from '../../math/Euler';
 import { AngleUnit } from '../../units';
 import { DataSerializer } from '../../serialization/DataSerializer';
+import { InvalidValueError } from '../../utils/errors';
 
 /** Yaw (about Z, counter-clockwise from +X), pitch (about Y) and roll (about X) with a unit. */
 export interface YawPitchRoll {
     yaw?: number;
     pitch?: number;
     roll?: number;
+    /** Unit of the three angles; default radians. */
+    unit?: AngleUnit;
+}
+
+function isArrayLike(v: unknown): v is ArrayLike<number> {
+    return Array.isArray(v) || ArrayBuffer.isView(v);
+}
+
+/** Euler angles about X, Y and Z applied in `order` (default 'XYZ'), with a unit. */
+export interface EulerComponents {
+    x?: number;
+    y?: number;
+    z?: number;
+    order?: 'XYZ' | 'YXZ' | 'ZXY' | 'ZYX' | 'YZX' | 'XZY';
     /** Unit of the three angles; default radians. */
     unit?: AngleUnit;
 }
@@ -24,12 +39,29 @@ export interface YawPitchRoll {
  * ```
  */
 export class Orientation extends Quaternion {
-    /** An orientation from yaw/pitch/roll (order ZYX: yaw, then pitch, then roll) or an Euler. */
-    public static fromEuler(value: YawPitchRoll | THREE.Euler): Orientation {
-        if (value instanceof THREE.Euler) return new Orientation().setFromEuler(value);
+    /**
+     * An orientation from yaw/pitch/roll (order ZYX: yaw, then pitch, then roll), from Euler
+     * components `{ x, y, z, order }` (upstream 1.x's form, rotations about X, Y and Z in `order`,
+     * default 'XYZ') or from an Euler.
+     *
+     * @throws {InvalidValueError} When yaw/pitch/roll and x/y/z are mixed
+     */
+    public static fromEuler(
+        value: YawPitchRoll | EulerComponents | THREE.Euler | ArrayLike<number>,
+        order?: THREE.EulerOrder,
+    ): Orientation {
+        if (value instanceof THREE.Euler || isArrayLike(value)) return Orientation.fromQuaternion(Quaternion.fromEuler(value, order));
         const unit = value.unit ?? AngleUnit.RADIAN;
         const c = (v: number | undefined) => (v === undefined ? 0 : unit.convert(v, AngleUnit.RADIAN));
-        return new Orientation().setFromEuler(new Euler(c(value.roll), c(value.pitch), c(value.yaw), 'ZYX'));
+        const e = value as EulerComponents;
+        const v = value as YawPitchRoll;
+        if (e.x !== undefined || e.y !== undefined || e.z !== undefined) {
+            if (v.yaw !== undefined || v.pitch !== undefined || v.roll !== undefined) {
+                throw new InvalidValueError('Orientation.fromEuler takes either { yaw, pitch, roll } or { x, y, z }, not both');
+            }
+            return new Orientation().setFromEuler(new Euler(c(e.x), c(e.y), c(e.z), e.order ?? order ?? 'XYZ'));
+        }
+        return new Orientation().setFromEuler(new Euler(c(v.roll), c(v.pitch), c(v.yaw), 'ZYX'));
     }
 
     /** An orientation from a quaternion. */

@@ -7,3 +7,6 @@ export * from './Accuracy1D';
 export * from './Accuracy2D';
 export * from './Accuracy3D';
 export * from './Acceleration';
+export * from './SensorValue';
+export * from './Magnetism';
+export * from './scalars';

@@ -128,13 +128,7 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
         } catch (e) {
             throw new InvalidValueError(`The merge key function threw: ${(e as Error).message}`, e);
         }
-        const filter = this.options.objectFilter;
-        const keys = filter
-            ? frame
-                  .getObjects()
-                  .filter((o) => filter(o, frame))
-                  .map((o) => `o:${o.uid}`)
-            : [`f:${frame.uid}`];
+        const keys = this.groupKeys(frame);
         if (keys.length === 0) {
             this.forward(frame, options);
             return;
@@ -158,6 +152,20 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
                 );
             }
         }
+    }
+
+    /**
+     * The groups a frame contributes to: one per object the `objectFilter` selects (`o:uid`), else
+     * the frame's own uid (`f:uid`). No key: the frame passes on unchanged.
+     */
+    protected groupKeys(frame: In): string[] {
+        const filter = this.options.objectFilter;
+        return filter
+            ? frame
+                  .getObjects()
+                  .filter((o) => filter(o, frame))
+                  .map((o) => `o:${o.uid}`)
+            : [`f:${frame.uid}`];
     }
 
     protected onTimeout(key: string): void {

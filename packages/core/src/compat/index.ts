@@ -1,0 +1,199 @@
+/**
+ * Upstream OpenHPS 1.x names, kept so that code written for upstream runs unchanged. Every export
+ * here is deprecated: its doc comment names what to use instead. Where a name kept its spelling but
+ * changed its meaning, the new form is accepted too or the old one is rejected with a typed error.
+ *
+ * @module compat
+ */
+import { MergeNode, MergeOptions } from '../nodes/shapes/MergeNode';
+import { CloneNode } from '../nodes/shapes/CloneNode';
+import { DelayNode } from '../nodes/shapes/DelayNode';
+import { PropertyFilterNode } from '../nodes/processing/filters/PropertyFilterNode';
+import { DataFrame } from '../data/DataFrame';
+import { PushOptions } from '../graph/options';
+import { TimeUnit } from '../units/TimeUnit';
+import { TemperatureUnit } from '../units/TemperatureUnit';
+import { SerializableMember, SerializableObject } from '../serialization/decorators';
+import { RelativePosition } from '../data/position/RelativePosition';
+import { AngularVelocity } from '../data/values/AngularVelocity';
+import { LinearVelocity } from '../data/values/LinearVelocity';
+import { matchesQuery, FilterQuery } from '../services/Query';
+import { deepClone } from '../utils/deepClone';
+import { generateUUID } from '../utils/uuid';
+import { InvalidValueError } from '../utils/errors';
+
+/** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
+export interface MergeShapeOptions extends MergeOptions {
+    /** Contributors that complete a group (upstream's name of {@link MergeOptions.expected}). */
+    maxCount?: number;
+}
+
+/**
+ * Upstream's frame merge: `mergeFn` says which frames belong together (frames with the same
+ * key are merged), `groupFn` names the contributor slot.
+ *
+ * @deprecated use {@link MergeNode} (`.merge(keyFn, { objectFilter })` in a GraphBuilder); this keeps
+ * upstream's `(mergeFn, groupFn, { timeout, timeoutUnit, minCount, maxCount })` signature.
+ * @example
+ * ```ts
+ * new FrameMergeNode((frame) => frame.source.uid, (frame, options) => options.sourceNode, { timeout: 100, minCount: 1 });
+ * ```
+ */
+export class FrameMergeNode<In extends DataFrame = DataFrame> extends MergeNode<In> {
+    constructor(
+        protected mergeFn: (frame: In) => unknown,
+        groupFn: (frame: In, options: PushOptions) => unknown = (_f, o) => o.sourceNode,
+        options: MergeShapeOptions = {},
+    ) {
+        if (typeof mergeFn !== 'function') {
+            throw new InvalidValueError('FrameMergeNode needs a merge key function (frame) => key as its first argument');
+        }
+        const { maxCount, ...rest } = options;
+        super(groupFn, { timeoutUnit: TimeUnit.MILLISECOND, ...rest, expected: rest.expected ?? maxCount });
+    }
+
+    /** One group per merge key; a frame whose key is `undefined` or `null` passes on unchanged. */
+    protected groupKeys(frame: In): string[] {
+        const key = this.mergeFn(frame);
+        return key === undefined || key === null ? [] : [`g:${String(key)}`];
+    }
+}
+
+/** @deprecated use {@link FrameMergeNode} (upstream's name of the merge shape's base class). */
+export const MergeShape = FrameMergeNode;
+/** @deprecated use {@link FrameMergeNode} (upstream's name of the merge shape's base class). */
+export type MergeShape<In extends DataFrame = DataFrame> = FrameMergeNode<In>;
+
+/**
+ * Merges the frames whose source objects have the same uid; `groupFn` names the contributor slot.
+ *
+ * @deprecated use {@link MergeNode} with `objectFilter: (o, frame) => o === frame.source`.
+ */
+export class ObjectMergeNode<In extends DataFrame = DataFrame> extends FrameMergeNode<In> {
+    constructor(groupFn: (frame: In, options: PushOptions) => unknown = (_f, o) => o.sourceNode, options: MergeShapeOptions = {}) {
+        super((frame) => frame.source?.uid, groupFn, options);
+    }
+}
+
+/**
+ * Merges the frames whose source objects have the same uid, one slot per pushing node.
+ *
+ * @deprecated use {@link MergeNode} with `objectFilter: (o, frame) => o === frame.source`.
+ */
+export class SourceMergeNode<In extends DataFrame = DataFrame> extends FrameMergeNode<In> {
+    constructor(timeout = 100, timeoutUnit: TimeUnit = TimeUnit.MILLISECOND, options: MergeShapeOptions = {}) {
+        super(
+            (frame) => frame.source?.uid,
+            (_f, o) => o.sourceNode,
+            { timeout, timeoutUnit, ...options },
+        );
+    }
+}
+
+/** @deprecated use {@link CloneNode}. */
+export const FrameCloneNode = CloneNode;
+/** @deprecated use {@link CloneNode}. */
+export type FrameCloneNode<In extends DataFrame = DataFrame> = CloneNode<In>;
+
+/** @deprecated use {@link DelayNode}. */
+export const FrameDelayNode = DelayNode;
+/** @deprecated use {@link DelayNode}. */
+export type FrameDelayNode<In extends DataFrame = DataFrame> = DelayNode<In>;
+
+/** @deprecated use {@link PropertyFilterNode} (a selector and a modifier instead of upstream's abstract `processValue`). */
+export const PropertyFilterProcessingNode = PropertyFilterNode;
+/** @deprecated use {@link PropertyFilterNode}. */
+export type PropertyFilterProcessingNode<S = any, In extends DataFrame = DataFrame> = PropertyFilterNode<S, In>;
+
+/**
+ * The angular velocity of an object relative to a reference object.
+ *
+ * @deprecated use {@link RelativeVelocity} (a {@link Velocity} holds both linear and angular parts).
+ */
+@SerializableObject({ name: 'RelativeAngularVelocity' })
+export class RelativeAngularVelocity extends RelativePosition<AngularVelocity> {
+    @SerializableMember({ type: AngularVelocity })
+    public referenceValue: AngularVelocity;
+
+    constructor(referenceObjectUID = '', value: AngularVelocity = new AngularVelocity()) {
+        super(referenceObjectUID);
+        this.referenceValue = value;
+    }
+}
+
+/**
+ * The linear velocity of an object relative to a reference object.
+ *
+ * @deprecated use {@link RelativeVelocity} (a {@link Velocity} holds both linear and angular parts).
+ */
+@SerializableObject({ name: 'RelativeLinearVelocity' })
+export class RelativeLinearVelocity extends RelativePosition<LinearVelocity> {
+    @SerializableMember({ type: LinearVelocity })
+    public referenceValue: LinearVelocity;
+
+    constructor(referenceObjectUID = '', value: LinearVelocity = new LinearVelocity()) {
+        super(referenceObjectUID);
+        this.referenceValue = value;
+    }
+}
+
+/**
+ * Upstream's in-memory query evaluator.
+ *
+ * @deprecated use {@link matchesQuery}.
+ */
+export const MemoryQueryEvaluator = {
+    /** @deprecated use {@link matchesQuery}. */
+    evaluate<T>(object: T, query: FilterQuery<T> | FilterQuery): boolean {
+        return matchesQuery(object, query as FilterQuery);
+    },
+};
+
+const UUID_PATTERN = /^[0-9a-f]{8}-[0-9a-f]{4}-[1-8][0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}$/i;
+
+/**
+ * A UUID value (upstream's class).
+ *
+ * @deprecated use {@link generateUUID}; uids are plain strings here.
+ * @example
+ * ```ts
+ * UUID.fromString('not a uuid'); // undefined
+ * UUID.generate().toString();    // a random version 4 UUID
+ * ```
+ */
+export class UUID {
+    private constructor(private readonly value: string) {}
+
+    /** A new random (version 4) UUID. */
+    public static generate(): UUID {
+        return new UUID(generateUUID());
+    }
+
+    /** The UUID a string spells (RFC 4122 form), or `undefined` when it is not one. */
+    public static fromString(text: string): UUID | undefined {
+        return typeof text === 'string' && UUID_PATTERN.test(text) ? new UUID(text.toLowerCase()) : undefined;
+    }
+
+    /** The canonical lower-case form. */
+    public toString(): string {
+        return this.value;
+    }
+}
+
+/** @deprecated use {@link deepClone}. */
+export const cloneDeep = deepClone;
+
+/** Upstream's misspelling of {@link TemperatureUnit.CELSIUS}, as a read-only alias (no unit is registered under it). */
+Object.defineProperty(TemperatureUnit, 'CELCIUS', {
+    get: () => TemperatureUnit.CELSIUS,
+    enumerable: false,
+    configurable: true,
+});
+
+declare module '../units/TemperatureUnit' {
+    // eslint-disable-next-line @typescript-eslint/no-namespace
+    namespace TemperatureUnit {
+        /** @deprecated use {@link TemperatureUnit.CELSIUS}. */
+        const CELCIUS: TemperatureUnit;
+    }
+}
