@@ -6,6 +6,7 @@ import { NodeOptions, OverflowPolicy, PullOptions, PushOptions } from './options
 import { BackpressureError, InvalidFrameError, NodeError, DestroyedError } from '../utils/errors';
 import { OpenHPSError } from '../utils/OpenHPSError';
 import type { Model } from '../model/Model';
+import { whenCompleted } from './completion';
 
 const noop = () => undefined;
 
@@ -221,6 +222,21 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     /** Called when a push into one of this node's outlets failed. Default: emit it upstream. */
     protected onDownstreamError(error: unknown): void {
         this.emitUpstream('error', error);
+    }
+
+    /**
+     * Resolves when the `completed` event of a frame (by uid) reaches this node, i.e. a sink after
+     * it handled the frame; rejects with a DestroyedError when the node is destroyed first.
+     *
+     * @example
+     * ```ts
+     * const done = model.findNodeByName('input')!.onceCompleted(frame.uid);
+     * model.findNodeByName('input')!.push(frame);
+     * await done;
+     * ```
+     */
+    public onceCompleted(frameUID: string): Promise<void> {
+        return whenCompleted(this, [frameUID], `node "${this.name}"`);
     }
 
     /**

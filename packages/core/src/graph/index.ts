@@ -1,2 +1,3 @@
 export * from './Node';
 export * from './options';
+export * from './completion';

@@ -153,6 +153,11 @@ export class GraphShapeBuilder<Builder extends GraphBuilder<any, any> = GraphBui
         return this.via(new UnitConversionNode(unit));
     }
 
+    /** End the flow at the model's outlet, which stores the objects and emits `completed` (the same as `to()`). */
+    public store(): Builder {
+        return this.to();
+    }
+
     /** End the flow at one or more nodes (instances or names); without arguments at the model's outlet. */
     public to(...nodes: Array<Node<any, any> | string>): Builder {
         if (nodes.length === 0) {

@@ -1,4 +1,5 @@
 import { Node } from '../graph/Node';
+import { PushPromise, whenCompleted } from '../graph/completion';
 import { PullOptions, PushOptions } from '../graph/options';
 import { DataFrame } from '../data/DataFrame';
 import { DataObject } from '../data/object/DataObject';
@@ -127,6 +128,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     /**
      * The data service that stores a kind of object: by class, by instance, or by class name.
      * The service of the nearest registered superclass is used when a class has none of its own.
+     * Given a data service class (`findDataService(DataObjectService)`), the first service of that class.
      * @returns the service, or undefined when none stores that kind of object
      *
      * @example
@@ -146,6 +148,8 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
             ctor = DataSerializer.findTypeByName(type);
             if (!ctor) return undefined;
         } else if (typeof type === 'function') {
+            // a data service class (upstream's form): the first service of that class
+            if (type.prototype instanceof DataService || type === DataService) return this.findService(type as any) as S | undefined;
             ctor = type;
         } else if (type !== null && typeof type === 'object') {
             ctor = (type as object).constructor;
@@ -174,6 +178,42 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     public _addService(service: Service): void {
         this._services.push(service);
         this._serviceCache.clear();
+    }
+
+    /**
+     * Push a frame (or frames) into the model's inlet. The result resolves when the inlet has
+     * handled it; its `completed()` resolves when a sink has (see {@link PushPromise}).
+     *
+     * @example
+     * ```ts
+     * await model.push(new DataFrame(object)).completed();
+     * ```
+     */
+    public push(frame: In | In[], options: PushOptions = {}): PushPromise<void> {
+        const uids = (Array.isArray(frame) ? frame : [frame]).map((f) => f?.uid);
+        return PushPromise._of(super.push(frame, options), () => whenCompleted(this, uids, 'model'));
+    }
+
+    /**
+     * The data services whose type is `dataType` or one of its superclasses, the most specific
+     * type first and, for the same type, the highest priority first.
+     *
+     * @example
+     * ```ts
+     * model.findAllDataServices(Sensor); // [the Sensor services by priority, ..., the DataObject service]
+     * ```
+     */
+    public findAllDataServices<S extends DataService<any, any> = DataService<any, any>>(dataType: Function): S[] {
+        const depth = (t: Function): number => {
+            let d = 0;
+            for (let p = dataType; p && p !== Function.prototype; p = Object.getPrototypeOf(p), d++) if (p === t) return d;
+            return -1;
+        };
+        return this._services
+            .filter((s): s is S => s instanceof DataService && depth(s.dataType) >= 0)
+            .map((s, i) => ({ s, i, d: depth(s.dataType) }))
+            .sort((a, b) => a.d - b.d || b.s.priority - a.s.priority || a.i - b.i)
+            .map((e) => e.s);
     }
 
     protected async handlePush(frame: In | In[], options: PushOptions): Promise<void> {

@@ -12,7 +12,8 @@ import { TimeService } from '../services/TimeService';
 import { VirtualTimeService } from '../services/VirtualTimeService';
 import { PlaceholderNode } from '../nodes/PlaceholderNode';
 import { OutletNode } from '../nodes/sinks/OutletNode';
-import { GraphValidationError } from '../utils/errors';
+import { GraphValidationError, InvalidValueError } from '../utils/errors';
+import { EventEmitter } from '../utils/EventEmitter';
 import { GraphBuilder } from './GraphBuilder';
 import { INLET, OUTLET, NodeRef } from './refs';
 import { Logger, Model } from './Model';
@@ -44,9 +45,35 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         return new this<In, Out>();
     }
 
+    protected _events = new EventEmitter();
+
     /** Add a service (data services, a time service, ...). Called without a service it does nothing. */
     public addService(...services: Service[]): this {
         for (const s of services) if (s !== undefined) this._services.push(s);
+        return this;
+    }
+
+    /** Add several services (the same as `addService(a, b, ...)`). */
+    public addServices(...services: Service[]): this {
+        return this.addService(...services);
+    }
+
+    /**
+     * Listen to the build: `prebuild` (this builder) before anything is built, `postbuild` (the
+     * model) once it is built and ready. Async listeners are awaited; one that throws fails the build.
+     *
+     * @example
+     * ```ts
+     * ModelBuilder.create().on('postbuild', (model) => model.findNodeByName('input')!.push(frame)).from('input').to();
+     * ```
+     */
+    public on(event: 'prebuild', listener: (builder: this) => unknown): this;
+    public on(event: 'postbuild', listener: (model: Model<In, Out>) => unknown): this;
+    public on(event: 'prebuild' | 'postbuild', listener: (arg: any) => unknown): this {
+        if (event !== 'prebuild' && event !== 'postbuild') {
+            throw new InvalidValueError(`ModelBuilder has the events 'prebuild' and 'postbuild', not '${String(event)}'`);
+        }
+        this._events.on(event, listener);
         return this;
     }
 
@@ -74,6 +101,7 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
      * @throws GraphValidationError for a graph that cannot run
      */
     public async build(): Promise<Model<In, Out>> {
+        await this._events.emitAsync('prebuild', this);
         const model = new Model<In, Out>({ name: this._name });
         if (this._logger) model.logger = this._logger;
         if (this._referenceSpace) model.referenceSpace = this._referenceSpace;
@@ -169,6 +197,7 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         for (const n of all) n.emit('ready');
         model._markBuilt();
         model.emit('ready');
+        await this._events.emitAsync('postbuild', model);
         return model;
     }
 

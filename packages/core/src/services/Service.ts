@@ -29,4 +29,22 @@ export abstract class Service extends EventEmitter {
     public set name(value: string) {
         this._name = value;
     }
+
+    /**
+     * Priority among services of the same kind (higher first, default 0): `findAllDataServices`
+     * lists the services of one data type by it.
+     */
+    public priority = 0;
+
+    /** Set the {@link priority}; returns this for chaining. */
+    public setPriority(priority: number): this {
+        this.priority = priority;
+        return this;
+    }
+
+    /** Set the uid; returns this for chaining. */
+    public setUID(uid: string): this {
+        this.uid = uid;
+        return this;
+    }
 }

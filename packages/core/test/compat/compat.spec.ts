@@ -57,7 +57,11 @@ describe('compat (upstream 1.x names)', () => {
 
     it('FrameMergeNode merges the frames with the same merge key: (0,0) and (4,0) at accuracy 1 give (2,0)', async () => {
         const { model, time, out } = await mergeModel(
-            new FrameMergeNode((f: DataFrame) => f.source!.uid, (_f, o) => o.sourceNode, { timeout: 50, maxCount: 2 }),
+            new FrameMergeNode(
+                (f: DataFrame) => f.source!.uid,
+                (_f, o) => o.sourceNode,
+                { timeout: 50, maxCount: 2 },
+            ),
         );
         await model.findNodeByName('a')!.push(positioned('obj', 0, 0, 1, 0));
         await model.findNodeByName('b')!.push(positioned('other', 9, 9, 1, 0));

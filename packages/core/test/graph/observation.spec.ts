@@ -27,10 +27,16 @@ describe('node observation events (handled, output)', () => {
             undefined,
             { name: 'failing' },
         );
-        const model = await ModelBuilder.create().from().via(slow).via(failing).to(new CallbackSinkNode(() => undefined)).build();
+        const model = await ModelBuilder.create()
+            .from()
+            .via(slow)
+            .via(failing)
+            .to(new CallbackSinkNode(() => undefined))
+            .build();
         model.on('error', () => undefined);
         const handled: { node: string; ms: number; error?: unknown }[] = [];
-        for (const n of [slow, failing]) n.on('handled', (_f: DataFrame, ms: number, error?: unknown) => handled.push({ node: n.name, ms, error }));
+        for (const n of [slow, failing])
+            n.on('handled', (_f: DataFrame, ms: number, error?: unknown) => handled.push({ node: n.name, ms, error }));
         await model.push(new DataFrame(new DataObject('good')));
         await model.push(new DataFrame(new DataObject('bad')));
         await model.whenIdle();
@@ -50,7 +56,8 @@ describe('node observation events (handled, output)', () => {
         const drop = new CallbackNode<DataFrame>((f) => (f.source!.uid === 'keep' ? f : null), undefined, { name: 'drop' });
         const model = await ModelBuilder.create().from().via(drop).via(split).to(a, b).build();
         const out: string[] = [];
-        const listen = (n: Node<any, any>) => n.on('output', (f: DataFrame, to: Node<any, any>) => out.push(`${n.name}>${to.name}:${f.source!.uid}`));
+        const listen = (n: Node<any, any>) =>
+            n.on('output', (f: DataFrame, to: Node<any, any>) => out.push(`${n.name}>${to.name}:${f.source!.uid}`));
         listen(drop);
         listen(split);
         await model.push(new DataFrame(new DataObject('keep')));
@@ -62,7 +69,11 @@ describe('node observation events (handled, output)', () => {
 
     it('costs no clock read and no emit while nobody listens', async () => {
         const nodes = [new CallbackNode<DataFrame>((f) => f), new CallbackNode<DataFrame>((f) => f)];
-        const model = await ModelBuilder.create().from().via(...nodes).to(new CallbackSinkNode(() => undefined)).build();
+        const model = await ModelBuilder.create()
+            .from()
+            .via(...nodes)
+            .to(new CallbackSinkNode(() => undefined))
+            .build();
         const emitted: string[] = [];
         for (const n of nodes) {
             const emit = n.emit.bind(n);

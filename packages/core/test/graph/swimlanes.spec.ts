@@ -1,7 +1,21 @@
 import { expect } from 'chai';
 import {
-    ModelBuilder, GraphBuilder, DataFrame, DataObject, ProcessingNode, SinkNode, CallbackSinkNode, CallbackNode,
-    SourceNode, NodeError, InvalidFrameError, Model, CompletedEvent, ListSourceNode, Absolute2DPosition, PushOptions,
+    ModelBuilder,
+    GraphBuilder,
+    DataFrame,
+    DataObject,
+    ProcessingNode,
+    SinkNode,
+    CallbackSinkNode,
+    CallbackNode,
+    SourceNode,
+    NodeError,
+    InvalidFrameError,
+    Model,
+    CompletedEvent,
+    ListSourceNode,
+    Absolute2DPosition,
+    PushOptions,
     OverflowPolicy,
 } from '../../src';
 
@@ -26,9 +40,22 @@ describe('process network: swim lanes', () => {
         const gate = new Promise<void>((r) => (release = r));
         const model = await ModelBuilder.create()
             .from()
-            .via(new CallbackNode(() => { order.push('first'); }))
-            .via(new CallbackNode(async () => { await gate; order.push('second'); }))
-            .to(new CallbackSinkNode(() => { order.push('sink'); }))
+            .via(
+                new CallbackNode(() => {
+                    order.push('first');
+                }),
+            )
+            .via(
+                new CallbackNode(async () => {
+                    await gate;
+                    order.push('second');
+                }),
+            )
+            .to(
+                new CallbackSinkNode(() => {
+                    order.push('sink');
+                }),
+            )
             .build();
         await model.push(new DataFrame(new DataObject('a')));
         order.push('push resolved');
@@ -42,7 +69,9 @@ describe('process network: swim lanes', () => {
     it('a pull travels upstream to the source, which answers with a push', async () => {
         const frames = [new DataFrame(new DataObject('x')), new DataFrame(new DataObject('y'))];
         const received: string[] = [];
-        const sink = new CallbackSinkNode((f) => { received.push((f as DataFrame).source!.uid); });
+        const sink = new CallbackSinkNode((f) => {
+            received.push((f as DataFrame).source!.uid);
+        });
         const model = await ModelBuilder.create()
             .from(new ListSourceNode(frames))
             .via(new RecordingNode(), new RecordingNode())
@@ -106,8 +135,17 @@ describe('process network: swim lanes', () => {
         const stored: string[] = [];
         const model = await ModelBuilder.create()
             .from()
-            .via(new CallbackNode((f) => { if (n++ === 0) throw new Error('bad frame'); return f; }))
-            .to(new CallbackSinkNode((f) => { stored.push((f as DataFrame).source!.uid); }))
+            .via(
+                new CallbackNode((f) => {
+                    if (n++ === 0) throw new Error('bad frame');
+                    return f;
+                }),
+            )
+            .to(
+                new CallbackSinkNode((f) => {
+                    stored.push((f as DataFrame).source!.uid);
+                }),
+            )
             .build();
         const first = model.push(new DataFrame(new DataObject('one')));
         await expect(first).to.be.rejectedWith(NodeError, /bad frame/);
@@ -125,7 +163,11 @@ describe('process network: swim lanes', () => {
     });
 
     it('a source rejects a frame that has neither a source nor objects', async () => {
-        class Empty extends SourceNode { public async onPull() { return new DataFrame(); } }
+        class Empty extends SourceNode {
+            public async onPull() {
+                return new DataFrame();
+            }
+        }
         const source = new Empty();
         const model = await ModelBuilder.create().from(source).to().build();
         await expect(source.push(new DataFrame())).to.be.rejectedWith(InvalidFrameError, /without a source/);
@@ -157,15 +199,30 @@ describe('process network: swim lanes', () => {
             const handled: string[] = [];
             let release!: () => void;
             const gate = new Promise<void>((r) => (release = r));
-            const slow = new CallbackNode(async (f) => { await gate; handled.push(f.source!.uid); return f; }, undefined, {
-                concurrency: 1, queueSize: 2, ...(policy ? { overflow: policy } : {}),
-            });
+            const slow = new CallbackNode(
+                async (f) => {
+                    await gate;
+                    handled.push(f.source!.uid);
+                    return f;
+                },
+                undefined,
+                {
+                    concurrency: 1,
+                    queueSize: 2,
+                    ...(policy ? { overflow: policy } : {}),
+                },
+            );
             const dropped: DataFrame[] = [];
             slow.on('drop', (f: DataFrame) => dropped.push(f));
             const model = await ModelBuilder.create().from().via(slow).to().build();
             const frames = ['f1', 'f2', 'f3', 'f4', 'f5'].map((uid) => new DataFrame(new DataObject(uid)));
             const outcomes: string[] = [];
-            const pushes = frames.map((f) => slow.push(f).then(() => outcomes.push(`${f.source!.uid} ok`), (e) => outcomes.push(`${f.source!.uid} ${e.constructor.name}: ${e.message}`)));
+            const pushes = frames.map((f) =>
+                slow.push(f).then(
+                    () => outcomes.push(`${f.source!.uid} ok`),
+                    (e) => outcomes.push(`${f.source!.uid} ${e.constructor.name}: ${e.message}`),
+                ),
+            );
             const waiting = slow.queuedPushes;
             release();
             await Promise.all(pushes);
@@ -214,7 +271,13 @@ describe('process network: swim lanes', () => {
         const a = new CallbackNode(undefined, undefined, { name: 'a' });
         const seen: PushOptions[] = [];
         const model = await ModelBuilder.create()
-            .from().via(a).to(new CallbackSinkNode((_f, o) => { seen.push(o!); }))
+            .from()
+            .via(a)
+            .to(
+                new CallbackSinkNode((_f, o) => {
+                    seen.push(o!);
+                }),
+            )
             .build();
         await model.push(new DataFrame(new DataObject()));
         await model.whenIdle();
@@ -228,7 +291,11 @@ describe('process network: swim lanes', () => {
         const outer = await ModelBuilder.create()
             .from()
             .via(inner as Model)
-            .to(new CallbackSinkNode((f) => { got.push((f as DataFrame).source!.uid); }))
+            .to(
+                new CallbackSinkNode((f) => {
+                    got.push((f as DataFrame).source!.uid);
+                }),
+            )
             .build();
         await outer.push(new DataFrame(new DataObject('nested')));
         await outer.whenIdle();
@@ -242,7 +309,15 @@ describe('process network: swim lanes', () => {
         const got: string[] = [];
         const model = await ModelBuilder.create()
             .addShape(GraphBuilder.create().from().via(new RecordingNode()).to('middle'))
-            .addShape(GraphBuilder.create().from('middle').to(new CallbackSinkNode((f) => { got.push((f as DataFrame).source!.uid); })))
+            .addShape(
+                GraphBuilder.create()
+                    .from('middle')
+                    .to(
+                        new CallbackSinkNode((f) => {
+                            got.push((f as DataFrame).source!.uid);
+                        }),
+                    ),
+            )
             .build();
         await model.push(new DataFrame(new DataObject('joined')));
         await model.whenIdle();
