@@ -11,18 +11,21 @@ export interface FieldQuery {
     $in?: unknown[];
     $nin?: unknown[];
     $exists?: boolean;
+    /** An element of the array (or Map/Set values) matches: a query on the element's fields, or operators on the element. */
+    $elemMatch?: FilterQuery | FieldQuery;
 }
 
 /**
  * A MongoDB-like filter: `{ "position.x": { $gt: 1 } }`, `{ uid: "a" }` (equality),
- * `{ $or: [{...}, {...}] }`, `{ $and: [...] }`. Dotted paths read nested properties
- * (getters included).
+ * `{ uid: /^beacon-/ }` (a string matching a regular expression), `{ $or: [{...}, {...}] }`,
+ * `{ $and: [...] }`, `{ _objects: { $elemMatch: { uid: "a" } } }` (some element of an array, Map
+ * or Set matches). Dotted paths read nested properties (getters included).
  */
 export type FilterQuery<T = any> = {
     [path: string]: unknown | FieldQuery;
 } & { $and?: FilterQuery<T>[]; $or?: FilterQuery<T>[] };
 
-const FIELD_OPS = new Set(['$eq', '$ne', '$lt', '$lte', '$gt', '$gte', '$in', '$nin', '$exists']);
+const FIELD_OPS = new Set(['$eq', '$ne', '$lt', '$lte', '$gt', '$gte', '$in', '$nin', '$exists', '$elemMatch']);
 
 /** Read a dotted path from an object (undefined when a step is missing). */
 export function getPath(obj: any, path: string): unknown {
@@ -69,6 +72,11 @@ export function validateQuery(query: FilterQuery): void {
             for (const [op, arg] of Object.entries(value)) {
                 if (!FIELD_OPS.has(op)) throw new QueryError(`Unknown query operator "${op}" on "${key}"`);
                 if ((op === '$in' || op === '$nin') && !Array.isArray(arg)) throw new QueryError(`${op} on "${key}" needs an array`);
+                if (op === '$elemMatch') {
+                    if (arg === null || typeof arg !== 'object' || Array.isArray(arg))
+                        throw new QueryError(`$elemMatch on "${key}" needs a query object`);
+                    validateQuery(isOperatorObject(arg) ? { element: arg } : (arg as FilterQuery));
+                }
             }
         }
     }
@@ -118,13 +126,36 @@ export function matchesQuery(obj: unknown, query: FilterQuery): boolean {
                     case '$exists':
                         if ((value !== undefined) !== Boolean(arg)) return false;
                         break;
+                    case '$elemMatch':
+                        if (!elementMatches(value, arg)) return false;
+                        break;
                     default:
                         throw new QueryError(`Unknown query operator "${op}" on "${key}"`);
                 }
             }
+        } else if (cond instanceof RegExp) {
+            if (typeof value !== 'string') return false;
+            cond.lastIndex = 0; // a /g or /y expression must not carry state from one object to the next
+            const hit = cond.test(value);
+            cond.lastIndex = 0;
+            if (!hit) return false;
         } else if (!equal(value, cond)) {
             return false;
         }
     }
     return true;
+}
+
+/** Whether some element of an array, Map (its values) or Set matches `query`. */
+function elementMatches(value: unknown, query: unknown): boolean {
+    let elements: Iterable<unknown>;
+    if (Array.isArray(value)) elements = value;
+    else if (value instanceof Map) elements = value.values();
+    else if (value instanceof Set) elements = value;
+    else return false;
+    const onElement = isOperatorObject(query);
+    for (const e of elements) {
+        if (onElement ? matchesQuery({ element: e }, { element: query }) : matchesQuery(e, query as FilterQuery)) return true;
+    }
+    return false;
 }
