@@ -13,6 +13,7 @@ import { DataFrame } from '../data/DataFrame';
 import { PushOptions } from '../graph/options';
 import { TimeUnit } from '../units/TimeUnit';
 import { TemperatureUnit } from '../units/TemperatureUnit';
+import { Unit } from '../units/Unit';
 import { SerializableMember, SerializableObject } from '../serialization/decorators';
 import { RelativePosition } from '../data/position/RelativePosition';
 import { AngularVelocity } from '../data/values/AngularVelocity';
@@ -195,5 +196,21 @@ declare module '../units/TemperatureUnit' {
     namespace TemperatureUnit {
         /** @deprecated use {@link TemperatureUnit.CELSIUS}. */
         const CELCIUS: TemperatureUnit;
+    }
+}
+
+/** Upstream's name of {@link Unit.prefixes}. */
+Object.defineProperty(Unit.prototype, 'prefixType', {
+    get(this: Unit) {
+        return this.prefixes;
+    },
+    enumerable: false,
+    configurable: true,
+});
+
+declare module '../units/Unit' {
+    interface Unit {
+        /** @deprecated use {@link Unit.prefixes}. */
+        readonly prefixType: string;
     }
 }

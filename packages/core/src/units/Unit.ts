@@ -359,6 +359,23 @@ export class Unit {
     }
 
     /**
+     * Convert a value between two units given as units or by name (the target is looked up in
+     * the source's base name first, so `'m'` after `'cm'` is the metre).
+     *
+     * @example
+     * ```typescript
+     * Unit.convert(125, 'cm', 'm'); // 1.25
+     * Unit.convert(90, AngleUnit.DEGREE, 'rad'); // pi / 2
+     * ```
+     * @throws {UnitError} When a unit is unknown or the two have different base names
+     */
+    static convert(value: number, from: Unit | string, to: Unit | string): number {
+        const source = typeof from === 'string' ? Unit.findByName(from) : from;
+        if (!(source instanceof Unit)) throw new UnitError(`Cannot convert from unknown unit '${String(from)}'`);
+        return source.convert(value, to);
+    }
+
+    /**
      * Register a unit in the process-wide table. Constructors do this for every named unit; call it
      * to get the registered unit for a unit object.
      *

@@ -67,6 +67,25 @@ export abstract class AbsolutePosition {
         }
     }
 
+    /**
+     * Set the accuracy (a number takes the position's unit); returns this for chaining.
+     *
+     * @example
+     * ```ts
+     * object.setPosition(new Absolute2DPosition(1, 1).setAccuracy(0.5));
+     * ```
+     */
+    public setAccuracy(accuracy: Accuracy | number): this {
+        this.accuracy = accuracy;
+        return this;
+    }
+
+    /** Set the orientation; returns this for chaining. */
+    public setOrientation(orientation: Orientation | undefined): this {
+        this.orientation = orientation;
+        return this;
+    }
+
     /** The unit of the accuracy (serialised as `accuracyUnit`). */
     @SerializableMember({ type: LengthUnit })
     public get accuracyUnit(): LengthUnit {

@@ -3,6 +3,7 @@ import { Vector3 } from '../../math/Vector3';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
 import { AbsolutePosition } from './AbsolutePosition';
 import { InvalidValueError } from '../../utils/errors';
+import { GCS } from './GCS';
 
 /** WGS84 semi-major axis in metres. */
 export const WGS84_A = 6378137;
@@ -43,8 +44,16 @@ export class GeographicalPosition extends AbsolutePosition {
     @SerializableMember({ type: Number })
     public altitude: number;
 
-    constructor(latitude = 0, longitude = 0, altitude = 0, unit: LengthUnit = LengthUnit.METER) {
-        super(unit);
+    /**
+     * @param unit The altitude's length unit; `GCS.WGS84` (upstream's form) means metres, as any
+     *  geographical position is WGS84
+     * @throws {InvalidValueError} For another coordinate system (convert with `fromVector(v, gcs)`)
+     */
+    constructor(latitude = 0, longitude = 0, altitude = 0, unit: LengthUnit | GCS = LengthUnit.METER) {
+        if (unit instanceof GCS && unit !== GCS.WGS84) {
+            throw new InvalidValueError(`A GeographicalPosition is WGS84; read ${unit.name} coordinates with fromVector(vector, GCS)`);
+        }
+        super(unit instanceof GCS ? LengthUnit.METER : unit);
         this.latitude = latitude;
         this.longitude = longitude;
         this.altitude = altitude;
@@ -64,15 +73,58 @@ export class GeographicalPosition extends AbsolutePosition {
         return this;
     }
 
-    /** ECEF coordinates in `unit` (default the position's unit). */
-    public toVector3(unit?: LengthUnit): Vector3 {
+    /** Longitude in degrees (x east, as in `GCS.WGS84` vectors). */
+    public get x(): number {
+        return this.longitude;
+    }
+
+    public set x(value: number) {
+        this.longitude = value;
+    }
+
+    /** Latitude in degrees (y north, as in `GCS.WGS84` vectors). */
+    public get y(): number {
+        return this.latitude;
+    }
+
+    public set y(value: number) {
+        this.latitude = value;
+    }
+
+    /** Altitude, in {@link unit}. */
+    public get z(): number {
+        return this.altitude;
+    }
+
+    public set z(value: number) {
+        this.altitude = value;
+    }
+
+    /**
+     * ECEF coordinates in `unit` (default the position's unit), or the coordinates in a geographic
+     * coordinate system (`GCS.EPSG3857`, `GCS.WGS84`, `GCS.ECEF`; altitudes in metres).
+     */
+    public toVector3(unit?: LengthUnit | GCS): Vector3 {
+        if (unit instanceof GCS) {
+            return GCS.WGS84.convert(new Vector3(this.longitude, this.latitude, this.unit.convert(this.altitude, LengthUnit.METER)), unit);
+        }
         const target = unit ?? this.unit;
         const ecef = this.toECEF();
         return target === LengthUnit.METER ? ecef : ecef.multiplyScalar(LengthUnit.METER.convert(1, target));
     }
 
-    /** Set latitude, longitude and altitude from ECEF coordinates given in `unit` (default the position's unit). */
-    public fromVector(v: { x: number; y: number; z?: number }, unit?: LengthUnit): this {
+    /**
+     * Set latitude, longitude and altitude from ECEF coordinates given in `unit` (default the
+     * position's unit), or from coordinates in a geographic coordinate system.
+     */
+    public fromVector(v: { x: number; y: number; z?: number }, unit?: LengthUnit | GCS): this {
+        if (unit instanceof GCS) {
+            const w = unit.convert(v, GCS.WGS84);
+            this.longitude = w.x;
+            this.latitude = w.y;
+            this.altitude = LengthUnit.METER.convert(w.z, this.unit);
+            return this;
+        }
         const f = (unit ?? this.unit).convert(1, LengthUnit.METER);
         return this.fromECEF(new Vector3(v.x * f, v.y * f, (v.z ?? 0) * f));
     }

@@ -11,3 +11,4 @@ export * from './Relative2DPosition';
 export * from './Relative3DPosition';
 export * from './RelativeOrientation';
 export * from './Pose';
+export * from './GCS';

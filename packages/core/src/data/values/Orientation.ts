@@ -64,6 +64,21 @@ export class Orientation extends Quaternion {
         return new Orientation().setFromEuler(new Euler(c(v.roll), c(v.pitch), c(v.yaw), 'ZYX'));
     }
 
+    /**
+     * The orientation of an object heading along a compass bearing (clockwise from north) in an
+     * east-north-up frame (x east, y north): a bearing of 0 is a yaw of 90 degrees, 90 (east) a yaw of 0.
+     *
+     * @example
+     * ```ts
+     * Orientation.fromBearing(180); // facing south: (1, 0, 0) rotates to (0, -1, 0)
+     * ```
+     */
+    public static fromBearing(bearing: number, unit: AngleUnit = AngleUnit.DEGREE): Orientation {
+        if (!Number.isFinite(bearing)) throw new InvalidValueError(`Orientation.fromBearing needs a finite bearing, got ${bearing}`);
+        const yaw = Math.PI / 2 - unit.convert(bearing, AngleUnit.RADIAN);
+        return Orientation.fromEuler({ yaw });
+    }
+
     /** An orientation from a quaternion. */
     public static fromQuaternion(q: THREE.Quaternion): Orientation {
         return new Orientation(q.x, q.y, q.z, q.w);

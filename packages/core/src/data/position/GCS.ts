@@ -1,0 +1,99 @@
+import { Vector3 } from '../../math/Vector3';
+import { InvalidValueError } from '../../utils/errors';
+
+const WGS84_A = 6378137;
+const WGS84_F = 1 / 298.257223563;
+const WGS84_E2 = WGS84_F * (2 - WGS84_F);
+const WGS84_B = WGS84_A * (1 - WGS84_F);
+
+/** WGS84 (longitude°, latitude°, altitude m) to ECEF metres. */
+function wgs84ToEcef(v: Vector3): Vector3 {
+    const lat = (v.y * Math.PI) / 180;
+    const lng = (v.x * Math.PI) / 180;
+    const h = v.z;
+    const sinLat = Math.sin(lat);
+    const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
+    return new Vector3((n + h) * Math.cos(lat) * Math.cos(lng), (n + h) * Math.cos(lat) * Math.sin(lng), (n * (1 - WGS84_E2) + h) * sinLat);
+}
+
+/** ECEF metres to WGS84 (longitude°, latitude°, altitude m), iterating to below a micrometre. */
+function ecefToWgs84(v: Vector3): Vector3 {
+    const { x, y, z } = v;
+    const p = Math.sqrt(x * x + y * y);
+    const lng = Math.atan2(y, x);
+    let lat = Math.atan2(z, p * (1 - WGS84_E2));
+    let h = 0;
+    for (let i = 0; i < 10; i++) {
+        const sinLat = Math.sin(lat);
+        const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
+        h = Math.abs(Math.cos(lat)) > 1e-12 ? p / Math.cos(lat) - n : Math.abs(z) - WGS84_B;
+        const next = Math.atan2(z, p * (1 - (WGS84_E2 * n) / (n + h)));
+        const done = Math.abs(next - lat) < 1e-15;
+        lat = next;
+        if (done) break;
+    }
+    return new Vector3((lng * 180) / Math.PI, (lat * 180) / Math.PI, h);
+}
+
+/** Spherical (web) Mercator, EPSG:3857: metres on the WGS84 semi-major axis sphere. */
+function wgs84ToMercator(v: Vector3): Vector3 {
+    if (Math.abs(v.y) > 85.06) throw new InvalidValueError(`EPSG:3857 covers latitudes within ±85.06°, got ${v.y}`);
+    const lat = (v.y * Math.PI) / 180;
+    return new Vector3((WGS84_A * v.x * Math.PI) / 180, WGS84_A * Math.log(Math.tan(Math.PI / 4 + lat / 2)), v.z);
+}
+
+function mercatorToWgs84(v: Vector3): Vector3 {
+    const lat = 2 * Math.atan(Math.exp(v.y / WGS84_A)) - Math.PI / 2;
+    return new Vector3(((v.x / WGS84_A) * 180) / Math.PI, (lat * 180) / Math.PI, v.z);
+}
+
+/**
+ * A geographic coordinate system: how a point on the Earth is written as three numbers.
+ * - `GCS.WGS84` (also `EPSG4326`): (longitude°, latitude°, altitude m), x east and y north as a
+ *   GeographicalPosition's `x`/`y`/`z`;
+ * - `GCS.ECEF`: Earth-centred, Earth-fixed metres (what `GeographicalPosition.toVector3()` gives);
+ * - `GCS.EPSG3857`: spherical (web) Mercator metres, altitude kept as z.
+ *
+ * Conversions go through WGS84.
+ *
+ * @example
+ * ```ts
+ * GCS.WGS84.convert(new Vector3(4.392123, 50.820548, 0), GCS.EPSG3857); // (488929.., 6589612.., 0)
+ * new GeographicalPosition(50.820548, 4.392123).toVector3(GCS.EPSG3857);  // the same
+ * ```
+ */
+export class GCS {
+    /** WGS84 longitude, latitude (degrees) and altitude (metres). */
+    static readonly WGS84 = new GCS(
+        'EPSG:4326',
+        (v) => v.clone(),
+        (v) => v.clone(),
+    );
+    /** The same as {@link GCS.WGS84}. */
+    static readonly EPSG4326 = GCS.WGS84;
+    /** Earth-centred, Earth-fixed metres (EPSG:4978). */
+    static readonly ECEF = new GCS('EPSG:4978', ecefToWgs84, wgs84ToEcef);
+    /** Spherical (web) Mercator metres. */
+    static readonly EPSG3857 = new GCS('EPSG:3857', mercatorToWgs84, wgs84ToMercator);
+
+    private constructor(
+        /** The EPSG code, e.g. `'EPSG:3857'`. */
+        public readonly name: string,
+        private readonly toWGS84: (v: Vector3) => Vector3,
+        private readonly fromWGS84: (v: Vector3) => Vector3,
+    ) {}
+
+    /** A point written in this system, written in `target`. */
+    public convert(point: { x: number; y: number; z?: number }, target: GCS): Vector3 {
+        if (!(target instanceof GCS)) throw new InvalidValueError(`GCS.convert needs a target GCS (GCS.WGS84, GCS.ECEF, GCS.EPSG3857)`);
+        const v = new Vector3(point.x, point.y, point.z ?? 0);
+        if (!v.isFinite()) throw new InvalidValueError(`GCS.convert needs finite coordinates, got (${point.x}, ${point.y}, ${point.z})`);
+        if (target === this) return v;
+        return target.fromWGS84(this.toWGS84(v));
+    }
+
+    /** The EPSG code. */
+    public toString(): string {
+        return this.name;
+    }
+}
