@@ -100,3 +100,24 @@ describe('completion: PushPromise.completed() and onceCompleted()', () => {
         await model.destroy();
     });
 });
+
+describe('LoggingSinkNode', () => {
+    it('without a function it logs each serialised frame to the model logger at debug level', async () => {
+        const { LoggingSinkNode, InvalidValueError } = await import('../../src');
+        const logged: Array<[string, string, any]> = [];
+        expect(() => new LoggingSinkNode({ name: 'log' } as any)).to.throw(InvalidValueError, /logger function/);
+        const sink = new LoggingSinkNode(undefined, { name: 'log' });
+        const m = await ModelBuilder.create()
+            .withLogger((level, message, data) => void logged.push([level, message, data]))
+            .from()
+            .to(sink)
+            .build();
+        const frame = new DataFrame(new DataObject('o'));
+        await m.push(frame).completed();
+        expect(logged).to.have.length(1);
+        expect(logged[0][0]).to.equal('debug');
+        expect(logged[0][1]).to.equal(`Frame ${frame.uid} reached log`);
+        expect(logged[0][2].__type).to.equal('DataFrame');
+        await m.destroy();
+    });
+});
