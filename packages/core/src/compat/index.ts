@@ -12,6 +12,7 @@ import { PropertyFilterNode } from '../nodes/processing/filters/PropertyFilterNo
 import { DataFrame } from '../data/DataFrame';
 import { PushOptions } from '../graph/options';
 import { TimeUnit } from '../units/TimeUnit';
+import { TimeService } from '../services/TimeService';
 import { TemperatureUnit } from '../units/TemperatureUnit';
 import { Unit } from '../units/Unit';
 import { SerializableMember, SerializableObject } from '../serialization/decorators';
@@ -212,5 +213,37 @@ declare module '../units/Unit' {
     interface Unit {
         /** @deprecated use {@link Unit.prefixes}. */
         readonly prefixType: string;
+    }
+}
+
+/**
+ * Upstream's global clock set-up: make the process default clock (what code outside any model
+ * reads through `TimeService.now()`) a wall clock in `unit`, default milliseconds. Microseconds
+ * use the optional `microtime` package, chosen explicitly here, never because it is installed.
+ * A model still reads its own TimeService.
+ *
+ * @deprecated give the model its clock: `ModelBuilder.addService(new TimeService({ unit }))` or
+ * `TimeService.microtime()`.
+ * @returns the new default clock
+ */
+function initializeTimeService(unit: TimeUnit = TimeUnit.MILLISECOND): TimeService {
+    if (!(unit instanceof TimeUnit)) throw new InvalidValueError(`TimeService.initialize takes a TimeUnit, got ${String(unit)}`);
+    const service =
+        unit === TimeUnit.MICROSECOND
+            ? TimeService.microtime()
+            : new TimeService({
+                  unit,
+                  clock: unit === TimeUnit.MILLISECOND ? () => Date.now() : () => TimeUnit.MILLISECOND.convert(Date.now(), unit),
+              });
+    TimeService.default = service;
+    return service;
+}
+Object.defineProperty(TimeService, 'initialize', { value: initializeTimeService, writable: true, configurable: true, enumerable: false });
+
+declare module '../services/TimeService' {
+    // eslint-disable-next-line @typescript-eslint/no-namespace
+    namespace TimeService {
+        /** @deprecated give the model its clock: `addService(new TimeService({ unit }))`. */
+        function initialize(unit?: TimeUnit): TimeService;
     }
 }

@@ -133,3 +133,21 @@ describe('compat (upstream 1.x names)', () => {
         expect(TemperatureUnit.FAHRENHEIT.convert(32, TemperatureUnit.RANKINE)).to.be.closeTo(491.67, 1e-9);
     });
 });
+
+describe('compat: TimeService.initialize', () => {
+    let saved: any;
+    beforeEach(() => (saved = (require('../../src') as any).TimeService.default));
+    afterEach(() => ((require('../../src') as any).TimeService.default = saved));
+
+    it('sets the process default clock to a wall clock in the unit, milliseconds by default', () => {
+        const { TimeService, TimeUnit, InvalidValueError } = require('../../src');
+        const ms = TimeService.initialize();
+        expect(TimeService.default).to.equal(ms);
+        expect(ms.unit).to.equal(TimeUnit.MILLISECOND);
+        expect(Math.abs(TimeService.now() - Date.now())).to.be.below(1000);
+        const s = TimeService.initialize(TimeUnit.SECOND);
+        expect(s.unit).to.equal(TimeUnit.SECOND);
+        expect(Math.abs(TimeService.now() - Date.now() / 1000)).to.be.below(1);
+        expect(() => TimeService.initialize('ms')).to.throw(InvalidValueError, /TimeUnit/);
+    });
+});
