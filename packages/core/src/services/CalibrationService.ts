@@ -3,6 +3,9 @@ import { DataServiceDriver } from './DataServiceDriver';
 import { MemoryDataService } from './MemoryDataService';
 import { SerializableMember, SerializableObject } from '../serialization/decorators';
 import { TimeService } from './TimeService';
+import type { DataObject } from '../data/object/DataObject';
+import type { DataFrame } from '../data/DataFrame';
+import { InvalidValueError } from '../utils/errors';
 
 /** A stored calibration: what the offline stage learnt, for the online stage to use. */
 @SerializableObject({ name: 'CalibrationData' })
@@ -51,5 +54,58 @@ export class CalibrationService extends DataService<string, CalibrationData> {
     /** The calibration stored under a key, if any. */
     public async load<T>(key: string): Promise<T | undefined> {
         return (await this.findByUID(key))?.data as T | undefined;
+    }
+
+    private _callback?: (object: DataObject, frame: DataFrame) => void;
+    private _suspended = false;
+
+    /**
+     * Start a calibration run: from now on the model's CalibrationNodes that use this service hold
+     * back every frame (it goes no further) and give each of its objects to `callback`, until
+     * {@link stop}. Use it for a procedure that needs the raw data for a while (hold the phone
+     * still, walk to the marks) before normal processing resumes.
+     *
+     * @example
+     * ```ts
+     * service.start((object) => samples.push(object.position));
+     * await walkTheCalibrationPath();
+     * service.stop();
+     * ```
+     * @throws {InvalidValueError} When `callback` is not a function
+     */
+    public start(callback: (object: DataObject, frame: DataFrame) => void): void {
+        if (typeof callback !== 'function')
+            throw new InvalidValueError('CalibrationService.start needs a callback (object, frame) => void');
+        this._callback = callback;
+        this._suspended = false;
+    }
+
+    /** Keep holding frames back but stop calling the callback, until {@link resume}. */
+    public suspend(): void {
+        this._suspended = true;
+    }
+
+    /** Call the callback again after {@link suspend}. */
+    public resume(): void {
+        this._suspended = false;
+    }
+
+    /** End the calibration run: frames pass through the CalibrationNodes again. */
+    public stop(): void {
+        this._callback = undefined;
+        this._suspended = false;
+    }
+
+    /** Whether a calibration run is going on (started and not stopped; suspended included). */
+    public get calibrating(): boolean {
+        return this._callback !== undefined;
+    }
+
+    /** @internal a CalibrationNode's frame: true when the running calibration holds it back. */
+    public intercept(frame: DataFrame): boolean {
+        const callback = this._callback;
+        if (!callback) return false;
+        if (!this._suspended) for (const object of frame.getObjects()) callback(object, frame);
+        return true;
     }
 }

@@ -2,12 +2,14 @@ import { ProcessingNode } from '../ProcessingNode';
 import { NodeOptions, PushOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { CalibrationService } from '../../services/CalibrationService';
-import { ServiceNotFoundError } from '../../utils/errors';
+import { InvalidValueError, ServiceNotFoundError } from '../../utils/errors';
 
 /** Options of a {@link CalibrationNode}. */
 export interface CalibrationNodeOptions<S, C, In extends DataFrame = DataFrame> extends NodeOptions {
-    /** Key of the calibration in the CalibrationService. */
-    key: string;
+    /** Key of the calibration in the CalibrationService (needed to fit or apply a stored calibration). */
+    key?: string;
+    /** The CalibrationService class to use (default: the model's first CalibrationService). */
+    service?: abstract new (...args: any[]) => CalibrationService;
     /**
      * `offline`: collect samples and fit the calibration; `online`: apply the stored calibration.
      * Default `online`.
@@ -44,15 +46,21 @@ export class CalibrationNode<S = any, C = any, In extends DataFrame = DataFrame>
     protected samples: S[] = [];
     protected calibration?: C;
 
+    protected service?: CalibrationService;
+
+    /** @throws {InvalidValueError} In offline mode without a `key` to store the calibration under */
     constructor(options: CalibrationNodeOptions<S, C, In>) {
         super(options);
+        if (options.mode === 'offline' && typeof options.key !== 'string') {
+            throw new InvalidValueError('An offline CalibrationNode needs the key to store its calibration under');
+        }
         this.on('build', async () => {
-            const service = this.model!.findService(CalibrationService);
+            const type = options.service ?? CalibrationService;
+            const service = this.model!.findService(type);
             if (!service)
-                throw new ServiceNotFoundError(
-                    'CalibrationNode needs a CalibrationService (ModelBuilder.addService(new CalibrationService()))',
-                );
-            if ((options.mode ?? 'online') === 'online') {
+                throw new ServiceNotFoundError(`CalibrationNode needs a ${type.name} (ModelBuilder.addService(new ${type.name}()))`);
+            this.service = service;
+            if ((options.mode ?? 'online') === 'online' && options.key !== undefined) {
                 this.calibration = await service.load<C>(options.key);
                 service.on('insert', (uid: string, data: any) => {
                     if (uid === options.key) this.calibration = data.data;
@@ -71,7 +79,9 @@ export class CalibrationNode<S = any, C = any, In extends DataFrame = DataFrame>
         return this.calibration;
     }
 
-    public async process(frame: In, _options?: PushOptions): Promise<In> {
+    public async process(frame: In, _options?: PushOptions): Promise<In | undefined> {
+        // a running calibration (CalibrationService.start) holds the frame back
+        if (this.service?.intercept(frame)) return undefined;
         const o = this.options;
         if ((o.mode ?? 'online') === 'offline') {
             const sample = o.collect?.(frame);
@@ -89,7 +99,7 @@ export class CalibrationNode<S = any, C = any, In extends DataFrame = DataFrame>
     public async fitNow(): Promise<C | undefined> {
         if (!this.options.fit || this.samples.length === 0) return undefined;
         this.calibration = this.options.fit(this.samples.slice());
-        await this.model!.findService(CalibrationService)!.store(this.options.key, this.calibration, this.samples.length);
+        await this.service!.store(this.options.key!, this.calibration, this.samples.length);
         return this.calibration;
     }
 }
