@@ -1,8 +1,22 @@
 import { expect } from 'chai';
 import {
-    DataFrame, DataObject, TimeUnit, ModelBuilder, GraphBuilder, CallbackSinkNode, CallbackNode, GraphValidationError,
-    ReferenceSpace, Absolute2DPosition, LengthUnit, VirtualTimeService, MemoryBufferNode, CallbackSourceNode, BalanceNode,
-    ThrottleNode, DebounceNode,
+    DataFrame,
+    DataObject,
+    TimeUnit,
+    ModelBuilder,
+    GraphBuilder,
+    CallbackSinkNode,
+    CallbackNode,
+    GraphValidationError,
+    ReferenceSpace,
+    Absolute2DPosition,
+    LengthUnit,
+    VirtualTimeService,
+    MemoryBufferNode,
+    CallbackSourceNode,
+    BalanceNode,
+    ThrottleNode,
+    DebounceNode,
 } from '../../src';
 import { virtualModel, positioned } from './helpers';
 
@@ -132,7 +146,11 @@ describe('flow shapes', () => {
         expect(uids(zero.out)).to.deep.equal(['z0', 'z1', 'z2']);
         await zero.model.destroy();
         const dflt = await virtualModel((s) => s.via(new DebounceNode()));
-        for (const [t, uid] of [[0, 'a'], [99, 'b'], [100, 'c']] as const) {
+        for (const [t, uid] of [
+            [0, 'a'],
+            [99, 'b'],
+            [100, 'c'],
+        ] as const) {
             await dflt.time.setTime(t);
             await dflt.model.push(new DataFrame(new DataObject(uid)));
             await dflt.model.whenIdle();
@@ -189,7 +207,11 @@ describe('flow shapes', () => {
             .addService(time)
             .from(new CallbackSourceNode(() => new DataFrame(new DataObject(`p${n++}`))))
             .timedPull(5, TimeUnit.MILLISECOND)
-            .to(new CallbackSinkNode((f) => { out.push(f as DataFrame); }))
+            .to(
+                new CallbackSinkNode((f) => {
+                    out.push(f as DataFrame);
+                }),
+            )
             .build();
         await time.advance(20);
         expect(uids(out)).to.deep.equal(['p0', 'p1', 'p2', 'p3']);
@@ -201,7 +223,11 @@ describe('flow shapes', () => {
     it('chunk and flatten: arrays of n frames (or fewer at the timeout), then single frames again', async () => {
         const arrays: number[] = [];
         const { model, time, out } = await virtualModel((s) =>
-            s.chunk(3, 10, TimeUnit.MILLISECOND).via(new CallbackNode((f) => f, undefined)).flatten());
+            s
+                .chunk(3, 10, TimeUnit.MILLISECOND)
+                .via(new CallbackNode((f) => f, undefined))
+                .flatten(),
+        );
         model.findAllNodes(CallbackNode)[0].on('push', (f: any) => arrays.push(Array.isArray(f) ? f.length : 1));
         for (let i = 0; i < 7; i++) await model.push(new DataFrame(new DataObject(`c${i}`)));
         await model.whenIdle();
@@ -215,7 +241,9 @@ describe('flow shapes', () => {
     it('buffer: holds pushed frames and hands out the oldest per pull', async () => {
         const buffer = new MemoryBufferNode();
         const out: DataFrame[] = [];
-        const sink = new CallbackSinkNode((f) => { out.push(f as DataFrame); });
+        const sink = new CallbackSinkNode((f) => {
+            out.push(f as DataFrame);
+        });
         const model = await ModelBuilder.create().from().via(buffer).to(sink).build();
         await model.push(new DataFrame(new DataObject('a')));
         await model.push(new DataFrame(new DataObject('b')));
@@ -231,9 +259,15 @@ describe('flow shapes', () => {
     });
 
     it('balance sends each frame to one branch; broadcast gives each branch its own copy', async () => {
-        const a: string[] = [], b: string[] = [];
-        const na = new CallbackNode((f) => { a.push(f.source!.uid); f.source!.displayName = 'a'; });
-        const nb = new CallbackNode((f) => { b.push(f.source!.uid); });
+        const a: string[] = [],
+            b: string[] = [];
+        const na = new CallbackNode((f) => {
+            a.push(f.source!.uid);
+            f.source!.displayName = 'a';
+        });
+        const nb = new CallbackNode((f) => {
+            b.push(f.source!.uid);
+        });
         const model = await ModelBuilder.create().from().balance(na, nb).to().build();
         for (const uid of ['1', '2', '3', '4']) await model.push(new DataFrame(new DataObject(uid)));
         await model.whenIdle();
@@ -243,8 +277,12 @@ describe('flow shapes', () => {
         await model.destroy();
 
         const names: (string | undefined)[] = [];
-        const x = new CallbackNode((f) => { f.source!.displayName = 'changed by x'; });
-        const y = new CallbackNode((f) => { names.push(f.source!.displayName); });
+        const x = new CallbackNode((f) => {
+            f.source!.displayName = 'changed by x';
+        });
+        const y = new CallbackNode((f) => {
+            names.push(f.source!.displayName);
+        });
         const m2 = await ModelBuilder.create().from().broadcast(x, y).to().build();
         await m2.push(new DataFrame(new DataObject('shared')));
         await m2.whenIdle();
@@ -280,8 +318,7 @@ describe('flow shapes', () => {
     });
 
     it('filter and filterObjects drop frames and objects', async () => {
-        const { model, out } = await virtualModel((s) =>
-            s.filter((f) => f.source!.uid !== 'drop').filterObjects((o) => o.uid !== 'noise'));
+        const { model, out } = await virtualModel((s) => s.filter((f) => f.source!.uid !== 'drop').filterObjects((o) => o.uid !== 'noise'));
         await model.push(new DataFrame(new DataObject('drop')));
         await model.push(new DataFrame(new DataObject('keep')).addObject(new DataObject('noise')));
         await model.whenIdle();
@@ -320,7 +357,16 @@ describe('flow shapes', () => {
         const model = await ModelBuilder.create()
             .addService(time)
             .addShape(GraphBuilder.create().from().to('loop'))
-            .addShape(GraphBuilder.create().from('loop').via(new CallbackNode(() => { passes++; })).to('back'))
+            .addShape(
+                GraphBuilder.create()
+                    .from('loop')
+                    .via(
+                        new CallbackNode(() => {
+                            passes++;
+                        }),
+                    )
+                    .to('back'),
+            )
             .addShape(GraphBuilder.create().from('back').debounce(10, TimeUnit.MILLISECOND).to('loop'))
             .build();
         await model.push(new DataFrame(new DataObject('x')));
@@ -343,6 +389,42 @@ describe('flow shapes', () => {
         await model.findNodeByName('entry')!.push(new DataFrame(new DataObject('in')));
         await model.whenIdle();
         expect(await model.findDataService(DataObject)!.findByUID('in')).to.be.instanceOf(DataObject);
+        await model.destroy();
+    });
+});
+
+describe('ThrottleNode without an interval (upstream 1.x form)', () => {
+    it('lets one frame at a time through: the next leaves when the sink handled the previous', async () => {
+        const { ThrottleNode, ModelBuilder, CallbackSinkNode, DataFrame, DataObject } = await import('../../src');
+        const log: string[] = [];
+        const gates: Array<() => void> = [];
+        const model = await ModelBuilder.create()
+            .from()
+            .via(new ThrottleNode())
+            .to(
+                new CallbackSinkNode(
+                    (f) =>
+                        new Promise<void>((resolve) => {
+                            log.push(`start ${(f as any).source.uid}`);
+                            gates.push(() => {
+                                log.push(`end ${(f as any).source.uid}`);
+                                resolve();
+                            });
+                        }),
+                ),
+            )
+            .build();
+        const pushes = ['a', 'b', 'c'].map((uid) => model.push(new DataFrame(new DataObject(uid))));
+        const settle = () => new Promise((r) => setImmediate(r));
+        await settle();
+        expect(log).to.eql(['start a']); // b and c wait
+        for (let i = 0; i < 3; i++) {
+            gates.shift()!();
+            await settle();
+            await settle();
+        }
+        await Promise.all(pushes);
+        expect(log).to.eql(['start a', 'end a', 'start b', 'end b', 'start c', 'end c']);
         await model.destroy();
     });
 });

@@ -17,6 +17,7 @@ export interface ThrottleOptions extends NodeOptions {
  * @example
  * ```ts
  * .throttle(50, TimeUnit.MILLISECOND) // at most 20 frames per second
+ * new ThrottleNode()                    // one frame at a time through the nodes after it
  * ```
  */
 export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In> {
@@ -25,17 +26,30 @@ export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In>
     protected next = -Infinity;
     protected timer?: unknown;
 
+    /**
+     * @param interval Least time between two frames. Without it (upstream 1.x's `new ThrottleNode()`)
+     *  the node lets one frame at a time through: the next leaves when the nodes after it have
+     *  handled the previous one (the others wait in order, as with `concurrency: 1, overflow: 'queue'`).
+     * @throws {RangeError} For an interval that is given but not > 0
+     */
     constructor(
-        protected interval: number,
+        protected interval?: number,
         protected unit: TimeUnit = TimeUnit.MILLISECOND,
         options: ThrottleOptions = {},
     ) {
-        super({ breaksCycles: true, ...options });
-        if (!(interval > 0)) throw new RangeError(`Throttle interval must be > 0 (got ${interval})`);
+        super(
+            interval === undefined
+                ? { breaksCycles: true, concurrency: 1, overflow: 'queue', queueSize: options.maxQueued ?? 1000, ...options }
+                : { breaksCycles: true, ...options },
+        );
+        if (interval !== undefined && !(interval > 0)) {
+            throw new RangeError(`Throttle interval must be > 0 (got ${interval})`);
+        }
         this.on('destroy', () => this.timer !== undefined && this.model?.timeService.clearTimeout(this.timer));
     }
 
-    protected handlePush(frame: In | In[], options: PushOptions): void {
+    protected handlePush(frame: In | In[], options: PushOptions): void | Promise<void> {
+        if (this.interval === undefined) return this.forwardAndWait(frame, options);
         this.waiting.push({ frame, options });
         if (this.waiting.length > (this.options.maxQueued ?? 100)) this.emit('drop', this.waiting.shift()!.frame);
         this.release();
@@ -46,7 +60,7 @@ export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In>
         const now = time.now();
         while (this.waiting.length > 0 && now >= this.next) {
             const item = this.waiting.shift()!;
-            this.next = now + time.toUnit(this.interval, this.unit);
+            this.next = now + time.toUnit(this.interval!, this.unit);
             this.forward(item.frame, item.options);
         }
         if (this.waiting.length > 0 && this.timer === undefined) {
