@@ -31,9 +31,9 @@ export class Euler extends THREE.Euler {
         return new this(0, 0, 0, order).setFromRotationMatrix(m, order) as Euler;
     }
 
-    /** The angles about X, Y and Z (radians) as a vector. */
-    public toVector(): Vector3 {
-        return new Vector3(this.x, this.y, this.z);
+    /** The angles about X, Y and Z as a vector, in `unit` (default radians). */
+    public toVector(unit: AngleUnit = AngleUnit.RADIAN): Vector3 {
+        return new Vector3(...this.toArrayIn(unit));
     }
 
     /** The rotation matrix of these angles. */

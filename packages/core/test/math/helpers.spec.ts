@@ -64,3 +64,21 @@ describe('rotation helpers', () => {
         expect(Matrix4.round(new Matrix4().makeRotationZ(Math.PI / 4), 3).elements.slice(0, 2)).to.eql([0.707, 0.707]);
     });
 });
+
+describe('Pose members', () => {
+    it('position and orientation of a pose, and a serialisation round trip', async () => {
+        const { Pose, Absolute3DPosition, Orientation, DataSerializer } = await import('../../src');
+        const p = new Absolute3DPosition(10, 20, 5);
+        p.orientation = Orientation.fromEuler({ yaw: 50, pitch: 20, roll: 10, unit: AngleUnit.DEGREE });
+        const pose = Pose.fromPosition(p);
+        expect(pose.position).to.be.instanceOf(Absolute3DPosition);
+        close(pose.position.toVector3().toArray(), [10, 20, 5]);
+        close(pose.orientation.toArray(), p.orientation.toArray());
+        close(pose.orientation.toEuler('ZYX').toVector(AngleUnit.DEGREE).toArray(), [10, 20, 50], 1e-9);
+        const json = DataSerializer.serialize(pose);
+        expect(json.__type).to.equal('Pose');
+        const back = DataSerializer.deserialize<InstanceType<typeof Pose>>(json);
+        expect(back).to.be.instanceOf(Pose);
+        close(back.elements, pose.elements);
+    });
+});

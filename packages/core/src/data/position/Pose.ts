@@ -3,6 +3,8 @@ import { Vector3 } from '../../math/Vector3';
 import { Quaternion } from '../../math/Quaternion';
 import { AbsolutePosition } from './AbsolutePosition';
 import { Orientation } from '../values/Orientation';
+import { Absolute3DPosition } from './Absolute3DPosition';
+import { DataSerializer } from '../../serialization/DataSerializer';
 
 /**
  * A pose: a position and an orientation as one rigid transformation matrix (the WebXR/ROS
@@ -23,6 +25,17 @@ export class Pose extends Matrix4 {
     }
 
     /** The translation and orientation of this pose. */
+    /** The translation of this pose as a 3D position (metres). */
+    public get position(): Absolute3DPosition {
+        const { position } = this.toPositionOrientation();
+        return new Absolute3DPosition(position.x, position.y, position.z);
+    }
+
+    /** The rotation of this pose. */
+    public get orientation(): Orientation {
+        return this.toPositionOrientation().orientation;
+    }
+
     public toPositionOrientation(): { position: Vector3; orientation: Orientation } {
         const position = new Vector3();
         const orientation = new Orientation();
@@ -30,3 +43,5 @@ export class Pose extends Matrix4 {
         return { position, orientation };
     }
 }
+
+DataSerializer.registerType(Pose, { name: 'Pose', members: { elements: { kind: 'array', type: Number } } });
