@@ -3,7 +3,7 @@ import { generateUUID } from '../utils/uuid';
 import { DataFrame } from '../data/DataFrame';
 import { Edge } from './Edge';
 import { NodeOptions, OverflowPolicy, PullOptions, PushOptions } from './options';
-import { BackpressureError, InvalidFrameError, NodeError, DestroyedError } from '../utils/errors';
+import { BackpressureError, InvalidFrameError, NodeError, DestroyedError, InvalidValueError } from '../utils/errors';
 import { OpenHPSError } from '../utils/OpenHPSError';
 import type { Model } from '../model/Model';
 import { whenCompleted } from './completion';
@@ -89,6 +89,37 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     /** Number of pushes being handled right now. */
     public get activePushes(): number {
         return this._active;
+    }
+
+    /** Whether a push now would be handled at once (fewer than `concurrency` pushes are running). */
+    public isAvailable(): boolean {
+        return !this._destroyed && this._active < this._concurrency;
+    }
+
+    /**
+     * Change options after creation (merged into the current ones). `name` renames the node;
+     * `concurrency`, `queueSize` and `overflow` apply to the next pushes. `uid` cannot change.
+     *
+     * @throws {InvalidValueError} For a different `uid`, or once the node belongs to a built model
+     */
+    public setOptions(options: Partial<NodeOptions>): this {
+        if (options.uid !== undefined && options.uid !== this.uid) {
+            throw new InvalidValueError(`Node "${this.name}": the uid cannot change (got "${options.uid}")`);
+        }
+        if (this.model?.isBuilt && options.name !== undefined && options.name !== this.name) {
+            throw new InvalidValueError(`Node "${this.name}" belongs to a built model: its name cannot change`);
+        }
+        this.options = { ...this.options, ...options };
+        if (options.name !== undefined) this._name = options.name;
+        if (options.concurrency !== undefined) this._concurrency = options.concurrency;
+        if (options.queueSize !== undefined) this._queueSize = options.queueSize;
+        if (options.overflow !== undefined) this._overflow = options.overflow;
+        return this;
+    }
+
+    /** The node's options. */
+    public getOptions(): NodeOptions {
+        return this.options;
     }
 
     /** Number of pushes waiting for a free slot. */

@@ -76,3 +76,27 @@ describe('ModelBuilder events and service lookups', () => {
         await model.destroy();
     });
 });
+
+describe('Node.isAvailable, setOptions, getOptions', () => {
+    it('isAvailable is false while concurrency is used up; setOptions renames and changes limits', async () => {
+        const { CallbackNode, DataFrame, ModelBuilder: MB } = await import('../../src');
+        let release!: () => void;
+        const node = new CallbackNode(() => new Promise<void>((r) => (release = r)), undefined, { concurrency: 1, uid: 'n' });
+        expect(node.isAvailable()).to.equal(true);
+        const model = await MB.create().from().via(node).to().build();
+        const push = node.push(new DataFrame());
+        expect(node.isAvailable()).to.equal(false);
+        release();
+        await push;
+        expect(node.isAvailable()).to.equal(true);
+        expect(() => node.setOptions({ uid: 'other' })).to.throw(InvalidValueError, /uid/);
+        expect(() => node.setOptions({ name: 'renamed' })).to.throw(InvalidValueError, /built model/);
+        node.setOptions({ concurrency: 2 });
+        expect(node.getOptions().concurrency).to.equal(2);
+        await model.destroy();
+        const free = new CallbackNode(() => undefined, undefined, { uid: 'test' });
+        free.setOptions({ name: 'abc' });
+        expect(free.name).to.equal('abc');
+        expect(free.getOptions()).to.include({ uid: 'test', name: 'abc' });
+    });
+});
