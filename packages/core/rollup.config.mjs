@@ -311,5 +311,6 @@ export default () => {
         },
         addOnBuild('rf', 'RF positioning add-on'),
         addOnBuild('worker', 'Web Worker add-on'),
+        addOnBuild('upstream', 'upstream 1.x add-on'),
     ];
 };

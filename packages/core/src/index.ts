@@ -9,4 +9,5 @@ export * from './graph';
 export * from './nodes';
 export * from './model';
 export * from './worker';
-export * from './compat';
+// upstream 1.x features that stand alone, and the deprecated names (in the browser: the upstream add-on)
+export * from './web/upstream';

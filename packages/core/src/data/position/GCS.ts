@@ -1,5 +1,6 @@
 import { Vector3 } from '../../math/Vector3';
 import { InvalidValueError } from '../../utils/errors';
+import type { CoordinateSystem } from './GeographicalPosition';
 
 const WGS84_A = 6378137;
 const WGS84_F = 1 / 298.257223563;
@@ -54,7 +55,8 @@ function mercatorToWgs84(v: Vector3): Vector3 {
  * - `GCS.ECEF`: Earth-centred, Earth-fixed metres (what `GeographicalPosition.toVector3()` gives);
  * - `GCS.EPSG3857`: spherical (web) Mercator metres, altitude kept as z.
  *
- * Conversions go through WGS84.
+ * Conversions go through WGS84. In the browser, GCS is in the upstream add-on bundle
+ * (`openhps-core-upstream.min.js`).
  *
  * @example
  * ```ts
@@ -62,7 +64,7 @@ function mercatorToWgs84(v: Vector3): Vector3 {
  * new GeographicalPosition(50.820548, 4.392123).toVector3(GCS.EPSG3857);  // the same
  * ```
  */
-export class GCS {
+export class GCS implements CoordinateSystem {
     /** WGS84 longitude, latitude (degrees) and altitude (metres). */
     static readonly WGS84 = new GCS(
         'EPSG:4326',
@@ -79,8 +81,10 @@ export class GCS {
     private constructor(
         /** The EPSG code, e.g. `'EPSG:3857'`. */
         public readonly name: string,
-        private readonly toWGS84: (v: Vector3) => Vector3,
-        private readonly fromWGS84: (v: Vector3) => Vector3,
+        /** A point in this system as WGS84 (longitude°, latitude°, altitude m). */
+        public readonly toWGS84: (point: Vector3) => Vector3,
+        /** A WGS84 point (longitude°, latitude°, altitude m) in this system. */
+        public readonly fromWGS84: (point: Vector3) => Vector3,
     ) {}
 
     /** A point written in this system, written in `target`. */

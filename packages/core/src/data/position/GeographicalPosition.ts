@@ -3,7 +3,6 @@ import { Vector3 } from '../../math/Vector3';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
 import { AbsolutePosition } from './AbsolutePosition';
 import { InvalidValueError } from '../../utils/errors';
-import { GCS } from './GCS';
 
 /** WGS84 semi-major axis in metres. */
 export const WGS84_A = 6378137;
@@ -17,6 +16,21 @@ export const WGS84_E2 = WGS84_F * (2 - WGS84_F);
 export const EARTH_MEAN_RADIUS = 6371008.8;
 
 const RAD = Math.PI / 180;
+
+/**
+ * A geographic coordinate system (see `GCS`): writes points as three numbers and converts them
+ * to and from WGS84 (longitude°, latitude°, altitude m).
+ */
+export interface CoordinateSystem {
+    /** The EPSG code, e.g. `'EPSG:3857'`. */
+    readonly name: string;
+    toWGS84(point: Vector3): Vector3;
+    fromWGS84(point: Vector3): Vector3;
+}
+
+function isCoordinateSystem(u: unknown): u is CoordinateSystem {
+    return typeof (u as any)?.toWGS84 === 'function' && typeof (u as any)?.fromWGS84 === 'function';
+}
 
 /**
  * A WGS84 geographical position: latitude and longitude in degrees, altitude above the
@@ -49,11 +63,12 @@ export class GeographicalPosition extends AbsolutePosition {
      *  geographical position is WGS84
      * @throws {InvalidValueError} For another coordinate system (convert with `fromVector(v, gcs)`)
      */
-    constructor(latitude = 0, longitude = 0, altitude = 0, unit: LengthUnit | GCS = LengthUnit.METER) {
-        if (unit instanceof GCS && unit !== GCS.WGS84) {
+    constructor(latitude = 0, longitude = 0, altitude = 0, unit: LengthUnit | CoordinateSystem = LengthUnit.METER) {
+        const gcs = isCoordinateSystem(unit);
+        if (gcs && unit.name !== 'EPSG:4326') {
             throw new InvalidValueError(`A GeographicalPosition is WGS84; read ${unit.name} coordinates with fromVector(vector, GCS)`);
         }
-        super(unit instanceof GCS ? LengthUnit.METER : unit);
+        super(gcs ? LengthUnit.METER : (unit as LengthUnit));
         this.latitude = latitude;
         this.longitude = longitude;
         this.altitude = altitude;
@@ -104,9 +119,9 @@ export class GeographicalPosition extends AbsolutePosition {
      * ECEF coordinates in `unit` (default the position's unit), or the coordinates in a geographic
      * coordinate system (`GCS.EPSG3857`, `GCS.WGS84`, `GCS.ECEF`; altitudes in metres).
      */
-    public toVector3(unit?: LengthUnit | GCS): Vector3 {
-        if (unit instanceof GCS) {
-            return GCS.WGS84.convert(new Vector3(this.longitude, this.latitude, this.unit.convert(this.altitude, LengthUnit.METER)), unit);
+    public toVector3(unit?: LengthUnit | CoordinateSystem): Vector3 {
+        if (isCoordinateSystem(unit)) {
+            return unit.fromWGS84(new Vector3(this.longitude, this.latitude, this.unit.convert(this.altitude, LengthUnit.METER)));
         }
         const target = unit ?? this.unit;
         const ecef = this.toECEF();
@@ -117,9 +132,9 @@ export class GeographicalPosition extends AbsolutePosition {
      * Set latitude, longitude and altitude from ECEF coordinates given in `unit` (default the
      * position's unit), or from coordinates in a geographic coordinate system.
      */
-    public fromVector(v: { x: number; y: number; z?: number }, unit?: LengthUnit | GCS): this {
-        if (unit instanceof GCS) {
-            const w = unit.convert(v, GCS.WGS84);
+    public fromVector(v: { x: number; y: number; z?: number }, unit?: LengthUnit | CoordinateSystem): this {
+        if (isCoordinateSystem(unit)) {
+            const w = unit.toWGS84(new Vector3(v.x, v.y, v.z ?? 0));
             this.longitude = w.x;
             this.latitude = w.y;
             this.altitude = LengthUnit.METER.convert(w.z, this.unit);

@@ -11,4 +11,3 @@ export * from './Relative2DPosition';
 export * from './Relative3DPosition';
 export * from './RelativeOrientation';
 export * from './Pose';
-export * from './GCS';

@@ -9,4 +9,3 @@ export * from './Accuracy3D';
 export * from './Acceleration';
 export * from './SensorValue';
 export * from './Magnetism';
-export * from './scalars';

@@ -1,0 +1,19 @@
+/**
+ * Entry of the browser add-on bundle `dist/web/openhps-core-upstream.min.js`: the upstream 1.x
+ * features that stand on their own (change logs, geographic coordinate systems, scalar sensor
+ * readings) and the deprecated upstream names (the compat module). Loaded after
+ * `openhps-core.min.js`, it adds its classes to the same `OpenHPS` global. Node.js and bundlers
+ * use the package index, which has everything.
+ *
+ * @example
+ * ```html
+ * <script src="openhps-core.min.js"></script>
+ * <script src="openhps-core-upstream.min.js"></script>
+ * <script>OpenHPS.GCS.WGS84.convert({ x: 4.39, y: 50.82 }, OpenHPS.GCS.EPSG3857);</script>
+ * ```
+ * @module
+ */
+export * from '../data/object/ChangeLog';
+export * from '../data/position/GCS';
+export * from '../data/values/scalars';
+export * from '../compat';
