@@ -34,14 +34,11 @@ describe('geographic coordinate systems (GCS)', () => {
         expect(() => new GeographicalPosition(0, 0, 0, GCS.EPSG3857)).to.throw(InvalidValueError, /fromVector/);
     });
 
-    it('x, y and z of a geographical position are longitude, latitude and altitude', () => {
+    it('GCS.WGS84 as the unit argument means metres', () => {
         const pos = new GeographicalPosition(5, 6, 1, GCS.WGS84);
         expect(pos.unit).to.equal(LengthUnit.METER);
-        expect([pos.x, pos.y, pos.z]).to.eql([6, 5, 1]);
-        const copy = pos.clone();
-        pos.x = 3;
-        expect(pos.longitude).to.equal(3);
-        expect([copy.x, copy.y, copy.z]).to.eql([6, 5, 1]);
+        expect([pos.latitude, pos.longitude, pos.altitude]).to.eql([5, 6, 1]);
+        expect(pos.toVector3(GCS.WGS84).toArray()).to.eql([6, 5, 1]);
     });
 
     it('setAccuracy and setOrientation chain; fromBearing(180) faces south', () => {

@@ -88,33 +88,6 @@ export class GeographicalPosition extends AbsolutePosition {
         return this;
     }
 
-    /** Longitude in degrees (x east, as in `GCS.WGS84` vectors). */
-    public get x(): number {
-        return this.longitude;
-    }
-
-    public set x(value: number) {
-        this.longitude = value;
-    }
-
-    /** Latitude in degrees (y north, as in `GCS.WGS84` vectors). */
-    public get y(): number {
-        return this.latitude;
-    }
-
-    public set y(value: number) {
-        this.latitude = value;
-    }
-
-    /** Altitude, in {@link unit}. */
-    public get z(): number {
-        return this.altitude;
-    }
-
-    public set z(value: number) {
-        this.altitude = value;
-    }
-
     /**
      * ECEF coordinates in `unit` (default the position's unit), or the coordinates in a geographic
      * coordinate system (`GCS.EPSG3857`, `GCS.WGS84`, `GCS.ECEF`; altitudes in metres).
