@@ -1,3 +1,4 @@
 export * from './DataObject';
 export * from './SensorObject';
 export * from './sensors';
+export * from './DataObjectBinding';

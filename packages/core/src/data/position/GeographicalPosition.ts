@@ -18,6 +18,21 @@ export const EARTH_MEAN_RADIUS = 6371008.8;
 const RAD = Math.PI / 180;
 
 /**
+ * A geographic coordinate system (see `GCS`): writes points as three numbers and converts them
+ * to and from WGS84 (longitude°, latitude°, altitude m).
+ */
+export interface CoordinateSystem {
+    /** The EPSG code, e.g. `'EPSG:3857'`. */
+    readonly name: string;
+    toWGS84(point: Vector3): Vector3;
+    fromWGS84(point: Vector3): Vector3;
+}
+
+function isCoordinateSystem(u: unknown): u is CoordinateSystem {
+    return typeof (u as any)?.toWGS84 === 'function' && typeof (u as any)?.fromWGS84 === 'function';
+}
+
+/**
  * A WGS84 geographical position: latitude and longitude in degrees, altitude above the
  * ellipsoid in the position's length unit (default metres). As a vector it is its ECEF
  * (Earth-centred, Earth-fixed) coordinate.
@@ -43,8 +58,17 @@ export class GeographicalPosition extends AbsolutePosition {
     @SerializableMember({ type: Number })
     public altitude: number;
 
-    constructor(latitude = 0, longitude = 0, altitude = 0, unit: LengthUnit = LengthUnit.METER) {
-        super(unit);
+    /**
+     * @param unit The altitude's length unit; `GCS.WGS84` (upstream's form) means metres, as any
+     *  geographical position is WGS84
+     * @throws {InvalidValueError} For another coordinate system (convert with `fromVector(v, gcs)`)
+     */
+    constructor(latitude = 0, longitude = 0, altitude = 0, unit: LengthUnit | CoordinateSystem = LengthUnit.METER) {
+        const gcs = isCoordinateSystem(unit);
+        if (gcs && unit.name !== 'EPSG:4326') {
+            throw new InvalidValueError(`A GeographicalPosition is WGS84; read ${unit.name} coordinates with fromVector(vector, GCS)`);
+        }
+        super(gcs ? LengthUnit.METER : (unit as LengthUnit));
         this.latitude = latitude;
         this.longitude = longitude;
         this.altitude = altitude;
@@ -64,15 +88,31 @@ export class GeographicalPosition extends AbsolutePosition {
         return this;
     }
 
-    /** ECEF coordinates in `unit` (default the position's unit). */
-    public toVector3(unit?: LengthUnit): Vector3 {
+    /**
+     * ECEF coordinates in `unit` (default the position's unit), or the coordinates in a geographic
+     * coordinate system (`GCS.EPSG3857`, `GCS.WGS84`, `GCS.ECEF`; altitudes in metres).
+     */
+    public toVector3(unit?: LengthUnit | CoordinateSystem): Vector3 {
+        if (isCoordinateSystem(unit)) {
+            return unit.fromWGS84(new Vector3(this.longitude, this.latitude, this.unit.convert(this.altitude, LengthUnit.METER)));
+        }
         const target = unit ?? this.unit;
         const ecef = this.toECEF();
         return target === LengthUnit.METER ? ecef : ecef.multiplyScalar(LengthUnit.METER.convert(1, target));
     }
 
-    /** Set latitude, longitude and altitude from ECEF coordinates given in `unit` (default the position's unit). */
-    public fromVector(v: { x: number; y: number; z?: number }, unit?: LengthUnit): this {
+    /**
+     * Set latitude, longitude and altitude from ECEF coordinates given in `unit` (default the
+     * position's unit), or from coordinates in a geographic coordinate system.
+     */
+    public fromVector(v: { x: number; y: number; z?: number }, unit?: LengthUnit | CoordinateSystem): this {
+        if (isCoordinateSystem(unit)) {
+            const w = unit.toWGS84(new Vector3(v.x, v.y, v.z ?? 0));
+            this.longitude = w.x;
+            this.latitude = w.y;
+            this.altitude = LengthUnit.METER.convert(w.z, this.unit);
+            return this;
+        }
         const f = (unit ?? this.unit).convert(1, LengthUnit.METER);
         return this.fromECEF(new Vector3(v.x * f, v.y * f, (v.z ?? 0) * f));
     }
