@@ -11,7 +11,7 @@ export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
 export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
 export const WORKER_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
 /** The state estimator add-on (issue 18): the filter, its motion models and the linear algebra it uses. */
-export const FUSION_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
+export const FUSION_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);

@@ -1,7 +1,10 @@
 /**
  * Entry of the browser add-on bundle `dist/web/openhps-core-fusion.min.js`: the state estimator
  * (StateEstimationNode, its motion models and the `.estimate()` builder method) and the linear
- * algebra it uses. Loaded after `openhps-core.min.js`, it adds its classes to the same `OpenHPS`
+ * algebra it uses, the signal filters but the SMA (EMA, low- and high-pass, Kalman),
+ * AccuracyModifierNode, the velocity and acceleration processing of IMU data and the IMU sensor
+ * objects (Accelerometer, Gyroscope, Magnetometer, orientation and velocity sensors): what fuses
+ * and filters measurements, kept out of the core bundle to hold its size budget. Loaded after `openhps-core.min.js`, it adds its classes to the same `OpenHPS`
  * global and uses that bundle's classes, registry and units.
  *
  * @example
@@ -13,3 +16,12 @@
  * @module
  */
 export * from '../nodes/processing/estimation';
+export * from '../nodes/processing/filters/EMAFilterNode';
+export * from '../nodes/processing/filters/LPFilterNode';
+export * from '../nodes/processing/filters/HPFilterNode';
+export * from '../nodes/processing/filters/KalmanFilterNode';
+export * from '../nodes/processing/filters/PositionKalmanFilterNode';
+export * from '../nodes/processing/VelocityCalculationNode';
+export * from '../nodes/processing/AccuracyModifierNode';
+export * from '../nodes/processing/AccelerationProcessingNode';
+export * from '../data/object/sensors';

@@ -1,7 +1,8 @@
 /**
  * Entry of the browser add-on bundle `dist/web/openhps-core-upstream.min.js`: the upstream 1.x
  * features that stand on their own (change logs, geographic coordinate systems, scalar sensor
- * readings) and the deprecated upstream names (the compat module). Loaded after
+ * readings), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), the
+ * LocationBasedService and the deprecated upstream names (the compat module). Loaded after
  * `openhps-core.min.js`, it adds its classes to the same `OpenHPS` global. Node.js and bundlers
  * use the package index, which has everything.
  *
@@ -17,3 +18,7 @@ export * from '../data/object/ChangeLog';
 export * from '../data/position/GCS';
 export * from '../data/values/scalars';
 export * from '../compat';
+export * from '../services/CalibrationService';
+export * from '../services/LocationBasedService';
+export * from '../nodes/processing/CalibrationNode';
+export * from '../math/fitSimilarity2D';
