@@ -10,7 +10,7 @@ import { formatReport, sizeReport } from './sizeReport';
 export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
 export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
 export const WORKER_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
-/** The state estimator add-on (issue 18): the filter, its motion models and the linear algebra it uses. */
+/** The fusion add-on (issue 18): the state estimator with its motion models and linear algebra, the filters and IMU processing that the core bundle leaves out. */
 export const FUSION_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
@@ -74,10 +74,13 @@ describe('@openhps/core browser bundle size', function () {
         expect(worker.gzip, `${(worker.gzip / 1024).toFixed(1)} KB`).to.be.at.most(WORKER_BUDGET.gzip);
     });
 
-    it(`keeps the state estimator in the fusion add-on (at most ${FUSION_BUDGET.minified / 1024} KB minified and ${FUSION_BUDGET.gzip / 1024} KB gzipped)`, function () {
-        expect(report.sources.filter((s) => /processing\/estimation\//.test(s))).to.deep.equal([]);
+    it(`keeps the state estimator and the filters in the fusion add-on (at most ${FUSION_BUDGET.minified / 1024} KB minified and ${FUSION_BUDGET.gzip / 1024} KB gzipped)`, function () {
+        // what src/web/fusion.ts moves out of the core bundle, besides the estimator and its linear algebra
+        const moved =
+            /processing\/filters\/(EMA|LP|HP|Kalman|PositionKalman)FilterNode\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts/;
+        expect(report.sources.filter((s) => /processing\/estimation\//.test(s) || moved.test(s))).to.deep.equal([]);
         expect(
-            fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s)),
+            fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s) && !moved.test(s)),
         ).to.deep.equal([]);
         expect(fusion.bytes, `${(fusion.bytes / 1024).toFixed(1)} KB`).to.be.at.most(FUSION_BUDGET.minified);
         expect(fusion.gzip, `${(fusion.gzip / 1024).toFixed(1)} KB`).to.be.at.most(FUSION_BUDGET.gzip);

@@ -6,6 +6,7 @@
  */
 import { expect } from 'chai';
 import * as fs from 'fs';
+import * as path from 'path';
 import * as vm from 'vm';
 import { webcrypto } from 'crypto';
 import { ensureWebBundle, RF_MIN_BUNDLE, TRILATERATION_SCRIPT } from './bundle';
@@ -31,11 +32,21 @@ describe('@openhps/core browser bundles (core + RF add-on)', function () {
         O = context.OpenHPS;
     });
 
-    it('the core bundle alone has no RF algorithms; with the add-on the global has every export of the package', function () {
+    it('the core bundle alone has no RF algorithms; with the add-ons the global has every export of the package', function () {
         expect(typeof O.ModelBuilder).to.equal('function');
         expect(O.MultilaterationNode).to.equal(undefined);
+        expect(O.StateEstimationNode).to.equal(undefined);
+        expect(O.CalibrationService).to.equal(undefined);
         vm.runInContext(fs.readFileSync(RF_MIN_BUNDLE, 'utf8'), context, { filename: 'openhps-core-rf.min.js' });
         expect(context.OpenHPS).to.equal(O); // the add-on extends the same global
+        for (const addOn of ['fusion', 'upstream']) {
+            const file = path.join(path.dirname(RF_MIN_BUNDLE), `openhps-core-${addOn}.min.js`);
+            vm.runInContext(fs.readFileSync(file, 'utf8'), context, { filename: path.basename(file) });
+        }
+        expect(context.OpenHPS).to.equal(O);
+        expect(O.KalmanFilterNode.prototype).to.be.instanceOf(O.ProcessingNode);
+        expect(O.Accelerometer.prototype).to.be.instanceOf(O.SensorObject);
+        expect(O.CalibrationService.prototype).to.be.instanceOf(O.DataService);
         const index = Object.keys(require('../../packages/core/dist/cjs/index.js')).filter((n) => n !== '__esModule');
         expect(index.filter((n) => !(n in O))).to.deep.equal([]);
         expect(O.MultilaterationNode.prototype).to.be.instanceOf(O.ObjectProcessingNode);
