@@ -1,39 +1,17 @@
 import { Vector3 } from '../../math/Vector3';
 import { InvalidValueError } from '../../utils/errors';
+import { ecefToGeodetic, geodeticToECEF, WGS84_A } from './GeographicalPosition';
 import type { CoordinateSystem } from './GeographicalPosition';
-
-const WGS84_A = 6378137;
-const WGS84_F = 1 / 298.257223563;
-const WGS84_E2 = WGS84_F * (2 - WGS84_F);
-const WGS84_B = WGS84_A * (1 - WGS84_F);
 
 /** WGS84 (longitude°, latitude°, altitude m) to ECEF metres. */
 function wgs84ToEcef(v: Vector3): Vector3 {
-    const lat = (v.y * Math.PI) / 180;
-    const lng = (v.x * Math.PI) / 180;
-    const h = v.z;
-    const sinLat = Math.sin(lat);
-    const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
-    return new Vector3((n + h) * Math.cos(lat) * Math.cos(lng), (n + h) * Math.cos(lat) * Math.sin(lng), (n * (1 - WGS84_E2) + h) * sinLat);
+    return geodeticToECEF(v.y, v.x, v.z);
 }
 
 /** ECEF metres to WGS84 (longitude°, latitude°, altitude m), iterating to below a micrometre. */
 function ecefToWgs84(v: Vector3): Vector3 {
-    const { x, y, z } = v;
-    const p = Math.sqrt(x * x + y * y);
-    const lng = Math.atan2(y, x);
-    let lat = Math.atan2(z, p * (1 - WGS84_E2));
-    let h = 0;
-    for (let i = 0; i < 10; i++) {
-        const sinLat = Math.sin(lat);
-        const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
-        h = Math.abs(Math.cos(lat)) > 1e-12 ? p / Math.cos(lat) - n : Math.abs(z) - WGS84_B;
-        const next = Math.atan2(z, p * (1 - (WGS84_E2 * n) / (n + h)));
-        const done = Math.abs(next - lat) < 1e-15;
-        lat = next;
-        if (done) break;
-    }
-    return new Vector3((lng * 180) / Math.PI, (lat * 180) / Math.PI, h);
+    const g = ecefToGeodetic(v.x, v.y, v.z);
+    return new Vector3(g.longitude, g.latitude, g.altitude);
 }
 
 /** Spherical (web) Mercator, EPSG:3857: metres on the WGS84 semi-major axis sphere. */

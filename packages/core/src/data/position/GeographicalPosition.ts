@@ -15,6 +15,44 @@ export const WGS84_E2 = WGS84_F * (2 - WGS84_F);
 /** Mean Earth radius (IUGG) in metres, used by the haversine distance. */
 export const EARTH_MEAN_RADIUS = 6371008.8;
 
+/**
+ * WGS84 geodetic coordinates (latitude and longitude in degrees, altitude in metres) to
+ * Earth-centred, Earth-fixed metres.
+ * @example geodeticToECEF(0, 0, 0) // Vector3(6378137, 0, 0)
+ */
+export function geodeticToECEF(latitude: number, longitude: number, altitude: number): Vector3 {
+    const lat = (latitude * Math.PI) / 180;
+    const lng = (longitude * Math.PI) / 180;
+    const sinLat = Math.sin(lat);
+    const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
+    return new Vector3(
+        (n + altitude) * Math.cos(lat) * Math.cos(lng),
+        (n + altitude) * Math.cos(lat) * Math.sin(lng),
+        (n * (1 - WGS84_E2) + altitude) * sinLat,
+    );
+}
+
+/**
+ * Earth-centred, Earth-fixed metres to WGS84 geodetic coordinates (degrees, altitude in metres),
+ * iterating until the latitude changes by less than 1e-15 rad (below a micrometre).
+ */
+export function ecefToGeodetic(x: number, y: number, z: number): { latitude: number; longitude: number; altitude: number } {
+    const p = Math.sqrt(x * x + y * y);
+    const lng = Math.atan2(y, x);
+    let lat = Math.atan2(z, p * (1 - WGS84_E2));
+    let h = 0;
+    for (let i = 0; i < 10; i++) {
+        const sinLat = Math.sin(lat);
+        const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
+        h = Math.abs(Math.cos(lat)) > 1e-12 ? p / Math.cos(lat) - n : Math.abs(z) - WGS84_B;
+        const next = Math.atan2(z, p * (1 - (WGS84_E2 * n) / (n + h)));
+        const done = Math.abs(next - lat) < 1e-15;
+        lat = next;
+        if (done) break;
+    }
+    return { latitude: (lat * 180) / Math.PI, longitude: (lng * 180) / Math.PI, altitude: h };
+}
+
 const RAD = Math.PI / 180;
 
 /**
@@ -119,39 +157,15 @@ export class GeographicalPosition extends AbsolutePosition {
 
     /** Earth-centred, Earth-fixed coordinates in metres. */
     public toECEF(): Vector3 {
-        const lat = this.latitude * RAD;
-        const lng = this.longitude * RAD;
-        const h = this.unit.convert(this.altitude, LengthUnit.METER);
-        const sinLat = Math.sin(lat);
-        const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
-        return new Vector3(
-            (n + h) * Math.cos(lat) * Math.cos(lng),
-            (n + h) * Math.cos(lat) * Math.sin(lng),
-            (n * (1 - WGS84_E2) + h) * sinLat,
-        );
+        return geodeticToECEF(this.latitude, this.longitude, this.unit.convert(this.altitude, LengthUnit.METER));
     }
 
     /** Set this position from ECEF coordinates in metres (iterative, converges to below a micrometre). */
     public fromECEF(ecef: { x: number; y: number; z: number }): this {
-        const { x, y, z } = ecef;
-        const p = Math.sqrt(x * x + y * y);
-        const lng = Math.atan2(y, x);
-        let lat = Math.atan2(z, p * (1 - WGS84_E2));
-        let h = 0;
-        for (let i = 0; i < 10; i++) {
-            const sinLat = Math.sin(lat);
-            const n = WGS84_A / Math.sqrt(1 - WGS84_E2 * sinLat * sinLat);
-            h = Math.abs(Math.cos(lat)) > 1e-12 ? p / Math.cos(lat) - n : Math.abs(z) - WGS84_B;
-            const next = Math.atan2(z, p * (1 - (WGS84_E2 * n) / (n + h)));
-            if (Math.abs(next - lat) < 1e-15) {
-                lat = next;
-                break;
-            }
-            lat = next;
-        }
-        this.latitude = lat / RAD;
-        this.longitude = lng / RAD;
-        this.altitude = LengthUnit.METER.convert(h, this.unit);
+        const g = ecefToGeodetic(ecef.x, ecef.y, ecef.z);
+        this.latitude = g.latitude;
+        this.longitude = g.longitude;
+        this.altitude = LengthUnit.METER.convert(g.altitude, this.unit);
         return this;
     }
 
