@@ -311,9 +311,15 @@ export async function reapStale(kind: string): Promise<string[]> {
         try {
             owner = JSON.parse(fs.readFileSync(path.join(dir, 'owner.json'), 'utf8')) as Owner;
         } catch {
-            // no owner file: being created right now, or not ours to judge; old ones only
-            const age = Date.now() - fs.statSync(dir).mtimeMs;
-            if (age < 10 * 60 * 1000) continue;
+            // no owner file: being created right now, or not ours to judge; old ones only. A
+            // directory that is gone by now was removed by its own run or another reaper.
+            let mtime: number;
+            try {
+                mtime = fs.statSync(dir).mtimeMs;
+            } catch {
+                continue;
+            }
+            if (Date.now() - mtime < 10 * 60 * 1000) continue;
         }
         if (owner && isAlive(owner.pid, owner.start)) continue;
         let stopped = '';

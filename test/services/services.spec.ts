@@ -9,7 +9,7 @@ import * as mqtt from 'mqtt';
 import { Client } from 'pg';
 import { findMosquitto, serviceMode, ServiceError, startMosquitto, startMqttBroker, startPostgres } from '.';
 import { findFfmpeg } from './ffmpeg';
-import { isAlive } from './processes';
+import { isAlive, reapStale } from './processes';
 
 const ROOT = path.resolve(__dirname, '../..');
 const FIXTURES = path.join(__dirname, 'fixtures');
@@ -126,6 +126,18 @@ describe('test services (test/services)', function () {
                 expect(fs.existsSync(stale.dir)).to.equal(false);
             } finally {
                 await pg.stop();
+            }
+        });
+
+        it('a stale directory that another run removes while this one looks is skipped, not an error', async () => {
+            // a name that is listed but gone when looked at (as when two test runs reap at once): a
+            // dangling link with the directory prefix of the kind
+            const gone = path.join(os.tmpdir(), `openhps-svc-reaptest-${process.pid}`);
+            fs.symlinkSync(path.join(os.tmpdir(), `openhps-nothing-${process.pid}`), gone);
+            try {
+                expect(await reapStale('reaptest')).to.deep.equal([]);
+            } finally {
+                fs.rmSync(gone, { force: true });
             }
         });
 
