@@ -26,7 +26,7 @@ import { portAnswers } from './processes';
 export { ServiceError } from './ServiceError';
 export { startPostgres } from './postgres';
 export type { PostgresOptions, PostgresServer } from './postgres';
-export { startMosquitto, findMosquitto } from './mosquitto';
+export { startMosquitto, findMosquitto, needMosquitto } from './mosquitto';
 export type { MosquittoOptions, MosquittoBroker, MosquittoContext } from './mosquitto';
 export { startMqttBroker } from './mqtt';
 export type { MqttBroker, MqttBrokerOptions } from './mqtt';

@@ -219,3 +219,26 @@ export async function startMosquitto(options: MosquittoOptions = {}): Promise<Mo
         throw e instanceof ServiceError ? e : new ServiceError(SERVICE, `could not start: ${(e as Error).message}`, { cause: e });
     }
 }
+
+/** `OPENHPS_REQUIRE_MOSQUITTO=1` (`.ci/run`): tests of Mosquitto's own features fail when its binary is missing. */
+export const MOSQUITTO_REQUIRED = process.env.OPENHPS_REQUIRE_MOSQUITTO === '1';
+
+let reportedMissing = false;
+
+/**
+ * For a test of Mosquitto's own features (password and ACL files, TLS listeners): the embedded
+ * aedes broker cannot stand in for them, so without a Mosquitto binary the test is pending, with
+ * one line that says why and how to enable it; under `OPENHPS_REQUIRE_MOSQUITTO=1` it fails.
+ * Call it first in the test or `before` hook: `needMosquitto(this)`.
+ */
+export function needMosquitto(ctx: Mocha.Context): void {
+    if (findMosquitto()) return;
+    const why =
+        'Mosquitto is not installed: its password, ACL and TLS tests need the broker itself (apt-get install mosquitto, or MOSQUITTO_PATH)';
+    if (MOSQUITTO_REQUIRED) throw new Error(`${why}; OPENHPS_REQUIRE_MOSQUITTO=1 requires it`);
+    if (!reportedMissing) {
+        reportedMissing = true;
+        console.log(`      [test services] ${why}; those tests are pending`);
+    }
+    ctx.skip();
+}

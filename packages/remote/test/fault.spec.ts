@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import { CallbackSinkNode, DataFrame, DataObject, Model, ModelBuilder } from '@openhps/core';
 import { EmbeddedBroker, MQTTClient, RemoteSinkNode, RemoteSourceNode } from '../src';
-import { startMosquitto, startMqttBroker } from '../../../test/services';
+import { needMosquitto, startMosquitto, startMqttBroker } from '../../../test/services';
 import { makeCertificates, passwordFile } from './tls';
 
 const FRAMES = 10000;
@@ -97,7 +97,8 @@ describe('a broker restart in the middle of 10 000 frames (QoS 1)', function () 
         );
     });
 
-    it('private Mosquitto with TLS, passwords and the ACL of docs/remote.md: every frame arrives once', async () => {
+    it('private Mosquitto with TLS, passwords and the ACL of docs/remote.md: every frame arrives once', async function () {
+        needMosquitto(this);
         const certs = makeCertificates();
         const prefix = `fault-${process.pid}`;
         const acl = [

@@ -4,7 +4,7 @@ import { AddressInfo } from 'net';
 import * as mqtt from 'mqtt';
 import { DataObject, DataObjectService, MemoryDataService } from '@openhps/core';
 import { MQTTClient, PROTOCOL_VERSION, RemoteContext, RemoteError, RemoteService, SocketClient, SocketServer } from '../src';
-import { startMosquitto, MosquittoBroker } from '../../../test/services';
+import { startMosquitto, MosquittoBroker, needMosquitto } from '../../../test/services';
 import { makeCertificates, passwordFile } from './tls';
 
 const quiet = () => undefined;
@@ -50,6 +50,7 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
     };
 
     before(async function () {
+        needMosquitto(this);
         this.timeout(120000);
         certs = makeCertificates(['phone', 'mallory']);
         broker = await startMosquitto({
