@@ -30,13 +30,7 @@ export class MotionModel2D extends MotionModel {
 
     public transition(s: readonly number[], dt: number): number[] {
         const [x, y, yaw, vx, vy, vyaw] = s;
-        const ax = this.acceleration ? s[6] : 0;
-        const ay = this.acceleration ? s[7] : 0;
-        const c = Math.cos(yaw);
-        const sn = Math.sin(yaw);
-        const h = 0.5 * dt * dt;
-        const dx = vx * dt + ax * h;
-        const dy = vy * dt + ay * h;
+        const { ax, ay, c, sn, dx, dy } = this.step(s, dt);
         const out = [x + c * dx - sn * dy, y + sn * dx + c * dy, yaw + vyaw * dt, vx + ax * dt, vy + ay * dt, vyaw];
         if (this.acceleration) out.push(ax, ay);
         return out;
@@ -45,14 +39,7 @@ export class MotionModel2D extends MotionModel {
     public jacobian(s: readonly number[], dt: number): DenseMatrix {
         const n = this.size;
         const J = DenseMatrix.identity(n);
-        const [, , yaw, vx, vy] = s;
-        const ax = this.acceleration ? s[6] : 0;
-        const ay = this.acceleration ? s[7] : 0;
-        const c = Math.cos(yaw);
-        const sn = Math.sin(yaw);
-        const h = 0.5 * dt * dt;
-        const dx = vx * dt + ax * h;
-        const dy = vy * dt + ay * h;
+        const { c, sn, h, dx, dy } = this.step(s, dt);
         const d = J.data;
         // rows: 0 x, 1 y, 2 yaw, 3 vx, 4 vy, 5 vyaw, 6 ax, 7 ay
         d[0 * n + 2] = -sn * dx - c * dy;
@@ -71,5 +58,13 @@ export class MotionModel2D extends MotionModel {
             d[4 * n + 7] = dt;
         }
         return J;
+    }
+
+    /** The body-frame displacement over dt (dx, dy) with the yaw's cosine and sine, shared by the transition and its Jacobian. */
+    private step(s: readonly number[], dt: number): { ax: number; ay: number; c: number; sn: number; h: number; dx: number; dy: number } {
+        const ax = this.acceleration ? s[6] : 0;
+        const ay = this.acceleration ? s[7] : 0;
+        const h = 0.5 * dt * dt;
+        return { ax, ay, c: Math.cos(s[2]), sn: Math.sin(s[2]), h, dx: s[3] * dt + ax * h, dy: s[4] * dt + ay * h };
     }
 }

@@ -44,10 +44,10 @@ export class MotionModel3D extends MotionModel {
         const bx = vx * dt + ax * h;
         const by = vy * dt + ay * h;
         const bz = vz * dt + az * h;
-        // R = Rz(yaw) Ry(pitch) Rx(roll)
-        const px = cy * cp * bx + (cy * sp * sr - sy * cr) * by + (cy * sp * cr + sy * sr) * bz;
-        const py = sy * cp * bx + (sy * sp * sr + cy * cr) * by + (sy * sp * cr - cy * sr) * bz;
-        const pz = -sp * bx + cp * sr * by + cp * cr * bz;
+        const R = rotationFromTrig(cr, sr, cp, sp, cy, sy);
+        const px = R[0][0] * bx + R[0][1] * by + R[0][2] * bz;
+        const py = R[1][0] * bx + R[1][1] * by + R[1][2] * bz;
+        const pz = R[2][0] * bx + R[2][1] * by + R[2][2] * bz;
         // Euler rates from body rates (singular at pitch = +-90 degrees; cos(pitch) kept away from 0)
         const cpSafe = Math.abs(cp) < 1e-9 ? (cp < 0 ? -1e-9 : 1e-9) : cp;
         const tp = sp / cpSafe;
@@ -71,4 +71,18 @@ export class MotionModel3D extends MotionModel {
         if (this.acceleration) out.push(ax, ay, az);
         return out;
     }
+}
+
+/** The rotation matrix Rz(yaw) Ry(pitch) Rx(roll) (the ZYX convention of {@link MotionModel3D}), rows. */
+export function rotationZYX(roll: number, pitch: number, yaw: number): number[][] {
+    return rotationFromTrig(Math.cos(roll), Math.sin(roll), Math.cos(pitch), Math.sin(pitch), Math.cos(yaw), Math.sin(yaw));
+}
+
+/** {@link rotationZYX} from the cosines and sines of roll, pitch and yaw. */
+function rotationFromTrig(cr: number, sr: number, cp: number, sp: number, cy: number, sy: number): number[][] {
+    return [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ];
 }

@@ -18,6 +18,7 @@ import { InvalidValueError, ServiceNotFoundError, UnknownSourceError } from '../
 import { PushOptions } from '../../../graph/options';
 import { MotionModel } from './MotionModel';
 import { MotionModel2D } from './MotionModel2D';
+import { rotationZYX } from './MotionModel3D';
 import { EstimatorInput } from './EstimatorInput';
 import { STATE_VARIABLES, StateVariable, wrapAngle } from './StateVariable';
 
@@ -541,7 +542,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         if (m.w > 0) {
             // world velocities into the body frame of the initial orientation: v = R' z
             const ang = (v: StateVariable) => (this.motionModel.has(v) ? s.x[this.motionModel.indexOf(v)] : 0);
-            const R = rotation(ang('roll'), ang('pitch'), ang('yaw'));
+            const R = rotationZYX(ang('roll'), ang('pitch'), ang('yaw'));
             for (let i = 0; i < m.w; i++) {
                 let v = 0;
                 for (let j = 0; j < m.w; j++) v += R[j][i] * m.z[j];
@@ -682,10 +683,10 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             const v = [0, 0, 0];
             for (let i = 0; i < w; i++) v[i] = x[m.idx[i]];
             const rotate = (r: number, p: number, y: number) => {
-                const R = rotation(r, p, y);
+                const R = rotationZYX(r, p, y);
                 return [0, 1, 2].map((i) => R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2]);
             };
-            const R = rotation(a[0], a[1], a[2]);
+            const R = rotationZYX(a[0], a[1], a[2]);
             const hw = rotate(a[0], a[1], a[2]);
             for (let i = 0; i < w; i++) {
                 h[i] = hw[i];
@@ -931,19 +932,4 @@ function symmetric(data: ArrayLike<number>, n: number): number[] {
             P[j * n + i] = v;
         }
     return P;
-}
-
-/** The rotation matrix Rz(yaw) Ry(pitch) Rx(roll), rows. */
-function rotation(roll: number, pitch: number, yaw: number): number[][] {
-    const cr = Math.cos(roll),
-        sr = Math.sin(roll);
-    const cp = Math.cos(pitch),
-        sp = Math.sin(pitch);
-    const cy = Math.cos(yaw),
-        sy = Math.sin(yaw);
-    return [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ];
 }
