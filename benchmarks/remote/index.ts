@@ -9,7 +9,7 @@ import * as os from 'os';
 import { spawn } from 'child_process';
 import { CallbackSinkNode, DataFrame, DataObject, Absolute3DPosition, ModelBuilder, Model } from '@openhps/core';
 import { EmbeddedBroker, MQTTClient, RemoteEndpoint, RemoteSinkNode, RemoteSourceNode, SocketClient, SocketServer } from '@openhps/remote';
-import { makeCertificates, passwordFile } from '../../packages/remote/test/tls';
+import { makeCertificates, passwordFile, producerConsumerAcl } from '../../packages/remote/test/tls';
 
 const DEFAULT_FRAMES = Number(process.argv[2] ?? 2000);
 const WINDOW = 100;
@@ -91,17 +91,7 @@ async function main(): Promise<void> {
         fs.writeFileSync(path.join(dir, name), text, { mode: 0o600 });
         return path.join(dir, name);
     };
-    const acl = [
-        `pattern write ${prefix}/+/push/%u`,
-        `pattern write ${prefix}/+/event/%u`,
-        `pattern write ${prefix}/+/response/+/%u`,
-        `pattern read ${prefix}/+/response/%u/+`,
-        'user consumer',
-        `topic read ${prefix}/bench/push/+`,
-        `topic read ${prefix}/bench/event/+`,
-        'user producer',
-        `topic read ${prefix}/bench/event/+`,
-    ].join('\n');
+    const acl = producerConsumerAcl(prefix, 'bench');
     fs.writeFileSync(
         conf,
         [

@@ -2,7 +2,7 @@ import { expect } from 'chai';
 import { CallbackSinkNode, DataFrame, DataObject, Model, ModelBuilder } from '@openhps/core';
 import { EmbeddedBroker, MQTTClient, RemoteSinkNode, RemoteSourceNode } from '../src';
 import { needMosquitto, startMosquitto, startMqttBroker } from '../../../test/services';
-import { makeCertificates, passwordFile } from './tls';
+import { makeCertificates, passwordFile, producerConsumerAcl } from './tls';
 
 const FRAMES = 10000;
 
@@ -101,17 +101,7 @@ describe('a broker restart in the middle of 10 000 frames (QoS 1)', function () 
         needMosquitto(this);
         const certs = makeCertificates();
         const prefix = `fault-${process.pid}`;
-        const acl = [
-            `pattern write ${prefix}/+/push/%u`,
-            `pattern write ${prefix}/+/event/%u`,
-            `pattern write ${prefix}/+/response/+/%u`,
-            `pattern read ${prefix}/+/response/%u/+`,
-            'user consumer',
-            `topic read ${prefix}/stream/push/+`,
-            `topic read ${prefix}/stream/event/+`,
-            'user producer',
-            `topic read ${prefix}/stream/event/+`,
-        ].join('\n');
+        const acl = producerConsumerAcl(prefix, 'stream');
         const broker = await startMosquitto({
             allowAnonymous: false,
             files: {

@@ -89,3 +89,22 @@ export function passwordFile(users: Record<string, string>): string {
         fs.rmSync(dir, { recursive: true, force: true });
     }
 }
+
+/**
+ * The Mosquitto ACL of docs/remote.md for one remote node `uid` under `prefix`: every user
+ * publishes only under its own name and reads the responses addressed to it; `consumer` reads the
+ * node's pushes and events, `producer` its events.
+ */
+export function producerConsumerAcl(prefix: string, uid: string): string {
+    return [
+        `pattern write ${prefix}/+/push/%u`,
+        `pattern write ${prefix}/+/event/%u`,
+        `pattern write ${prefix}/+/response/+/%u`,
+        `pattern read ${prefix}/+/response/%u/+`,
+        'user consumer',
+        `topic read ${prefix}/${uid}/push/+`,
+        `topic read ${prefix}/${uid}/event/+`,
+        'user producer',
+        `topic read ${prefix}/${uid}/event/+`,
+    ].join('\n');
+}
