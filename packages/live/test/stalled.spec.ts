@@ -15,62 +15,13 @@ function buffered(live: LiveServer): number {
 
 /**
  * A page that never reads (its tab hangs: no acknowledgements, its TCP connection not read):
- * the model runs as fast as with a page that reads, and the server's memory stays bounded.
- * Frames/s are printed side by side (best of three alternating rounds, on a shared machine); the
- * assertion is loose, the bounds are exact.
+ * the server's memory stays bounded and the page is dropped after its stall timeout. How fast the
+ * model runs beside such a page is a performance claim and lives in `benchmarks/live` (frames/s with
+ * no page, a reading page and a stalled page, side by side in one run), not in a timed test.
  */
 describe('LiveServer: a page that never reads', function () {
     this.timeout(180_000);
     const STEPS = 10_000; // two frames each
-
-    type Kind = 'no server' | 'server, no page' | 'stalled page' | 'reading page';
-    async function run(kind: Kind): Promise<{ fps: number; live?: LiveServer; page?: TestPage; f: FusionModel }> {
-        const f = await FusionModel.build(new VirtualTimeService(), undefined, false);
-        let live: LiveServer | undefined;
-        let page: TestPage | undefined;
-        if (kind !== 'no server') {
-            live = new LiveServer({ port: 0, logger: () => undefined });
-            await live.start();
-            live.attach(f.model);
-        }
-        if (live && kind !== 'server, no page') {
-            page = new TestPage(live.url, { ack: kind === 'reading page' });
-            await page.connected();
-            await until(() => page!.models.length === 1, 'the model message');
-            if (kind === 'stalled page') page.stopReading();
-        }
-        const started = process.hrtime.bigint();
-        for (let i = 0; i < STEPS; i++) {
-            await f.step(i % 500);
-            // let the server's timer run as it would beside a real source
-            if (i % 200 === 0) await new Promise((r) => setImmediate(r));
-        }
-        const seconds = Number(process.hrtime.bigint() - started) / 1e9;
-        expect(f.sunk).to.equal(2 * STEPS);
-        return { fps: (2 * STEPS) / seconds, live, page, f };
-    }
-
-    async function close(r: { live?: LiveServer; page?: TestPage; f: FusionModel }) {
-        r.page?.close();
-        await r.live?.stop();
-        await r.f.model.destroy();
-    }
-
-    it('frames/s with and without a stalled page, side by side (and with no server, and a page that reads in this process)', async () => {
-        const best: Record<Kind, number> = { 'no server': 0, 'server, no page': 0, 'stalled page': 0, 'reading page': 0 };
-        const kinds = Object.keys(best) as Kind[];
-        for (let round = 0; round < 3; round++) {
-            // a different order each round, so no condition always runs first
-            for (const kind of kinds.map((_, j) => kinds[(j + round) % kinds.length])) {
-                const r = await run(kind);
-                best[kind] = Math.max(best[kind], r.fps);
-                await close(r);
-            }
-        }
-        const ratio = best['stalled page'] / best['server, no page'];
-        console.log(`      frames/s (best of 3): ${Object.entries(best).map(([k, v]) => `${k} ${Math.round(v)}`).join(', ')}; stalled page / no page ${ratio.toFixed(2)}`);
-        expect(ratio).to.be.at.least(0.8);
-    });
 
     it('keeps at most its window of updates for the stalled page, and its heap flat', async () => {
         const f = await FusionModel.build(new VirtualTimeService(), undefined, false);
