@@ -1,18 +1,19 @@
 import {
-    GraphBuilder, ReferenceSpace, Euler, AngleUnit, CallbackNode, LengthUnit, TimeService, DataFrame,
+    GraphBuilder, ReferenceSpace, Euler, AngleUnit, CallbackNode, LengthUnit, TimeService, DataFrame, PerspectivePlaneSpace, Absolute2DPosition,
+    Accuracy1D,
 } from '@openhps/core';
 import {
     OpenCV, VideoSource, CameraObject, ImageTransformNode, ColorMaskProcessing, BlobDetectionNode, FloorScene, CvImage, OpenCVBackend,
     RegionTracker,
 } from '@openhps/opencv';
 import type { SpheroMiniSimulator } from '@openhps/sphero';
-import type { VideoSetup, LiveVideo } from './video';
+import type { VideoSetup, LiveVideo, VideoMapping } from './video';
 import type { Detection } from './replay';
 import { SPHERO } from './model';
 import { START } from './floor';
 
-/** Radius of the Sphero Mini (42 mm diameter), cm. */
-const BALL_RADIUS_CM = 2.1;
+/** Radius of the Sphero Mini (42 mm diameter), cm: the height of the ball's centre above the floor. */
+export const BALL_RADIUS_CM = 2.1;
 
 /**
  * The resolution of the simulated video. `paper`: the listing's numbers (a 1920x1080 camera scaled
@@ -33,7 +34,7 @@ export const RESOLUTIONS: Record<'paper' | 'fast', VideoResolution> = {
     fast: { cameraScale: 1 / 2, pxPerCm: 2 },
 };
 /** Where the camera hangs, in floor cm: 1.2 m in front of the near (y = 0) edge, 2 m up (a tripod on a table). */
-const CAMERA_POSITION = { x: 130, y: -120, z: 200 };
+export const CAMERA_POSITION = { x: 130, y: -120, z: 200 };
 /** Standard deviation of the blob centre's jitter (sensor noise, lighting), cm. */
 const JITTER_CM = 0.8;
 
@@ -63,6 +64,21 @@ export function videoSpace(defaultSpace?: ReferenceSpace, pxPerCm = 4): Referenc
         .translation(260 * pxPerCm, 200 * pxPerCm)
         .rotation(new Euler(180, 180, 0, 'ZXY', AngleUnit.DEGREE))
         .scale(pxPerCm, pxPerCm);
+}
+
+/**
+ * The video space of a calibrated camera: the paper's video space nested in a
+ * {@link PerspectivePlaneSpace} with the camera's centre and the height of the ball's centre, so
+ * that a blob is mapped onto the plane of the ball's centre instead of onto the floor.
+ */
+export function calibratedVideoSpace(pxPerCm = 4, camera = CAMERA_POSITION, height = BALL_RADIUS_CM): ReferenceSpace {
+    const plane = new PerspectivePlaneSpace(undefined, { camera, height }).unit(LengthUnit.CENTIMETER);
+    return videoSpace(plane, pxPerCm);
+}
+
+/** The video space of a mapping: `calibrated` ({@link calibratedVideoSpace}) or `floor-plane` (the paper's). */
+export function videoSpaceFor(mapping: VideoMapping, pxPerCm = 4): ReferenceSpace {
+    return mapping === 'calibrated' ? calibratedVideoSpace(pxPerCm) : videoSpace(undefined, pxPerCm);
 }
 
 /**
@@ -131,7 +147,14 @@ export class SimulatedCamera {
  * warping and masking only the 25 x 25 cm around the last detection (a RegionTracker) once the
  * ball was found: the same detections for about 1% of the pixels.
  */
-function videoShape(source: VideoSource, markers: { x: number; y: number }[], record: (d: Detection) => void, pxPerCm = 4): GraphBuilder<any, any> {
+function videoShape(
+    source: VideoSource,
+    markers: { x: number; y: number }[],
+    record: (d: Detection) => void,
+    pxPerCm: number,
+    space: ReferenceSpace,
+    other?: ReferenceSpace,
+): GraphBuilder<any, any> {
     // the ball moves 2 cm per frame at 30 fps: 12 cm around it leaves it in the region
     const tracker = new RegionTracker({ radius: 12 * pxPerCm });
     return GraphBuilder.create()
@@ -147,22 +170,45 @@ function videoShape(source: VideoSource, markers: { x: number; y: number }[], re
             maxRange: [140, 255, 255],
         }))
         .via(new BlobDetectionNode({ target: SPHERO, minArea: 5 * pxPerCm, tracker }))
-        .convertFromSpace(videoSpace(undefined, pxPerCm))
+        .convertFromSpace(space)
         .via(new CallbackNode((frame: DataFrame) => {
             const p = frame.getObjectByUID(SPHERO)?.position;
             (frame as any).release?.(); // the mask is not needed after the detection
             if (!p) return null;
             const v = p.toVector3(LengthUnit.CENTIMETER);
-            record({ t: frame.createdTimestamp, x: v.x, y: v.y, accuracy: p.accuracy.valueIn(LengthUnit.CENTIMETER) });
+            const d: Detection = { t: frame.createdTimestamp, x: v.x, y: v.y, accuracy: p.accuracy.valueIn(LengthUnit.CENTIMETER) };
+            if (other) {
+                // the same blob through the other mapping (for the report's second mapping)
+                const global = new Absolute2DPosition(v.x, v.y, LengthUnit.CENTIMETER);
+                global.accuracy = new Accuracy1D(d.accuracy, LengthUnit.CENTIMETER);
+                const o = other.transform(space.transform(global), { inverse: true });
+                const w = o.toVector3(LengthUnit.CENTIMETER);
+                d.other = { x: w.x, y: w.y, accuracy: o.accuracy.valueIn(LengthUnit.CENTIMETER) };
+            }
+            record(d);
             return frame;
         }))
         .to('video');
 }
 
-/** The video part of the demonstrator: `sim` renders the simulated floor; else a file or device. */
-export async function videoSetup(camera: string, seed: number, resolution: keyof typeof RESOLUTIONS = 'fast'): Promise<VideoSetup> {
+/**
+ * The video part of the demonstrator: `sim` renders the simulated floor; else a file or device.
+ * `mapping`: `calibrated` (default; the simulated camera's pose and the ball's height are known)
+ * maps the blob onto the plane of the ball's centre, `floor-plane` is the paper's video space.
+ * A real camera's pose is not known here: it always uses the paper's floor-plane mapping.
+ */
+export async function videoSetup(
+    camera: string,
+    seed: number,
+    resolution: keyof typeof RESOLUTIONS = 'fast',
+    mapping: VideoMapping = 'calibrated',
+): Promise<VideoSetup> {
     await OpenCV.load();
+    const used: VideoMapping = camera === 'sim' ? mapping : 'floor-plane';
+    const otherMapping: VideoMapping | undefined = camera === 'sim' ? (used === 'calibrated' ? 'floor-plane' : 'calibrated') : undefined;
     return {
+        mapping: used,
+        otherMapping,
         async live(_time: TimeService, sim: SpheroMiniSimulator | undefined, record: (d: Detection) => void): Promise<LiveVideo> {
             const cameraObject = new CameraObject('sphero_video');
             let markers: { x: number; y: number }[];
@@ -179,7 +225,8 @@ export async function videoSetup(camera: string, seed: number, resolution: keyof
                     .load(/^\d+$/.test(camera) ? Number(camera) : camera);
             }
             const px = camera === 'sim' ? RESOLUTIONS[resolution].pxPerCm : 4;
-            return { shape: videoShape(source, markers, record, px), close: async () => undefined };
+            const other = otherMapping ? videoSpaceFor(otherMapping, px) : undefined;
+            return { shape: videoShape(source, markers, record, px, videoSpaceFor(used, px), other), close: async () => undefined };
         },
     };
 }

@@ -1,6 +1,6 @@
 import * as fs from 'fs';
 import { runDemo, DemoOptions } from './demo';
-import { formatTable } from './report';
+import { formatTable, MAPPINGS } from './report';
 import { Progress } from './progress';
 
 const USAGE = `Usage: openhps-sphero-demo [options]
@@ -20,6 +20,8 @@ Options:
                        the camera: simulated (default), none, a video file or a V4L2 device
   --backend native|wasm
                        force an OpenCV backend
+  --floor-plane        map the blob onto the floor (the paper's video space) instead of onto the plane
+                       of the ball's centre (the calibrated camera, the default of the simulated camera)
   --full-resolution    simulate the listing's video resolution (1040x800 warp) instead of 520x400
   --no-plots           skip the plots
   --no-variants        only the live run with all sources, no evaluation variants
@@ -36,7 +38,7 @@ Options:
 export class UsageError extends Error {}
 
 /** What the command line asks for. */
-export type CliOptions = DemoOptions & { help?: boolean; backend?: string; fullResolution?: boolean; live?: boolean; port?: number };
+export type CliOptions = DemoOptions & { help?: boolean; backend?: string; fullResolution?: boolean; floorPlane?: boolean; live?: boolean; port?: number };
 
 /** Parse the command line. */
 export function parseArgs(argv: string[]): CliOptions {
@@ -80,6 +82,7 @@ export function parseArgs(argv: string[]): CliOptions {
             }
             case '--no-plots': o.plots = false; break;
             case '--full-resolution': o.fullResolution = true; break;
+            case '--floor-plane': o.floorPlane = true; break;
             case '--no-variants': o.variants = false; break;
             case '--no-estimator': o.estimator = false; break;
             case '--live': o.live = true; break;
@@ -140,10 +143,11 @@ async function main(argv: string[]): Promise<number> {
         }
         if (camera !== 'none') {
             const { videoSetup } = await import('./camera');
-            options.video = await videoSetup(camera, options.seed ?? 42, options.fullResolution ? 'paper' : 'fast');
+            options.video = await videoSetup(camera, options.seed ?? 42, options.fullResolution ? 'paper' : 'fast', options.floorPlane ? 'floor-plane' : 'calibrated');
         }
         const result = await runDemo({ ...options, onProgress: (d, t, f, p) => progress.update(d, t, f, p) });
         progress.done();
+        if (result.mapping) console.log(MAPPINGS + '\n');
         console.log(formatTable(result.rows));
         console.log('');
         for (const r of result.rows) if (r.recovery) console.log(`${r.name}: recovered within ${(r.recovery.worst / 1000).toFixed(2)} s after the blind spot`);
@@ -153,6 +157,11 @@ async function main(argv: string[]): Promise<number> {
             console.log(formatTable(result.estimatorRows));
             console.log('');
             for (const r of result.estimatorRows) if (r.recovery) console.log(`estimator, ${r.name}: recovered within ${(r.recovery.worst / 1000).toFixed(2)} s after the blind spot`);
+        }
+        if (result.otherMapping) {
+            console.log('');
+            console.log(`The same blobs through the other video mapping (${result.otherMapping.mapping}):`);
+            console.log(formatTable(result.otherMapping.rows));
         }
         console.log(`wall time: ${Object.entries(result.phases).map(([k, v]) => `${k} ${(v / 1000).toFixed(1)} s`).join(', ')}`);
         console.log(`seed ${result.seed}, ${(result.duration / 1000).toFixed(1)} s simulated in ${(result.wallMs / 1000).toFixed(1)} s; wrote ${result.files.join(', ')}`);

@@ -12,9 +12,9 @@ import { buildDemoModel, spheroSpace, SourceName, ALL_SOURCES, SPHERO } from './
 import { spiralCommands, totalDuration, RollCommand } from './trajectory';
 import { ReplayDriver, DetectionReplaySource, Detection } from './replay';
 import { Track, BlindSpot, inBlindSpot, keyPoints, trackError, recoveryTime, median } from './evaluation';
-import { VideoSetup } from './video';
+import { VideoSetup, VideoMapping } from './video';
 import { AREA, START, BLIND_SPOTS } from './floor';
-import { buildEstimatorModel, estimatorTrackSink } from './estimator';
+import { buildEstimatorModel, estimatorTrackSink, EstimatorConfig, DEFAULT_CONFIG } from './estimator';
 export { AREA, START, BLIND_SPOTS };
 
 /** Options of a demonstrator run. */
@@ -56,6 +56,8 @@ export interface ResultRow {
     vsFused: { avg: number; max: number };
     vsTruth?: { avg: number; max: number };
     recovery?: { worst: number; exits: number };
+    /** The video mapping of the row's detections, for rows that use video. */
+    mapping?: VideoMapping;
 }
 
 /** What a run produced. */
@@ -67,6 +69,13 @@ export interface DemoResult {
     rows: ResultRow[];
     /** The state estimator's rows (the second table), if run. */
     estimatorRows: ResultRow[];
+    /** The video mapping of the run (undefined without a camera). */
+    mapping?: VideoMapping;
+    /**
+     * The same detections through the other video mapping (when the camera's pose is known): the
+     * video source alone and the estimator with all sources.
+     */
+    otherMapping?: { mapping: VideoMapping; rows: ResultRow[] };
     files: string[];
     detections: number;
     sensorSamples: number;
@@ -76,7 +85,7 @@ export interface DemoResult {
 }
 
 /** What the live run records for the replays. */
-interface Recording {
+export interface Recording {
     sensor: SpheroSensorEvent[];
     detections: Detection[];
     commands: { t: number; command: RollCommand }[];
@@ -135,7 +144,7 @@ async function connectSphero(spec: string, clock: SpheroClock, seed: number): Pr
  * the driver, the camera renders what it sees and the video shape detects the ball. Everything
  * the sources received is recorded for the evaluation variants.
  */
-async function runLive(options: Required<Pick<DemoOptions, 'seed' | 'sphero' | 'out'>> & DemoOptions, commands: RollCommand[], total: number) {
+export async function runLive(options: Required<Pick<DemoOptions, 'seed' | 'sphero' | 'out'>> & DemoOptions, commands: RollCommand[], total: number) {
     const time: TimeService = options.realtime ? new TimeService() : new VirtualTimeService();
     // the model's TimeService (milliseconds) is the toy's clock as well
     const { driver, sim } = await connectSphero(options.sphero, time, options.seed);
@@ -191,9 +200,17 @@ async function runLive(options: Required<Pick<DemoOptions, 'seed' | 'sphero' | '
 
 /**
  * A variant: the recorded data replayed through a model with some of the sources, fused by the
- * paper's merge (default) or by the state estimator.
+ * paper's merge (default) or by the state estimator (with `config`, default the demo's own);
+ * `detections` replaces the recorded video detections (e.g. the other mapping's).
  */
-async function runReplay(recording: Recording, sources: SourceName[], blind?: BlindSpot, fusion: 'merge' | 'estimator' = 'merge'): Promise<Track> {
+export async function runReplay(
+    recording: Recording,
+    sources: SourceName[],
+    blind?: BlindSpot,
+    fusion: 'merge' | 'estimator' = 'merge',
+    detections: Detection[] = recording.detections,
+    config?: EstimatorConfig,
+): Promise<Track> {
     const time = new VirtualTimeService({ start: recording.start });
     const global = new ReferenceSpace(undefined, 'global');
     const space = spheroSpace(global, START);
@@ -202,12 +219,12 @@ async function runReplay(recording: Recording, sources: SourceName[], blind?: Bl
     const sensor = new SpheroSensorSource({ driver: new ReplayDriver(time, recording.sensor), intervalMs: 100, referenceSpace: space });
     const input = new SpheroInputSource({ referenceSpace: space, updateInterval: 50 });
     const video = GraphBuilder.create()
-        .from(new DetectionReplaySource(recording.detections, blind ? (d) => inBlindSpot(blind, d) : undefined))
+        .from(new DetectionReplaySource(detections, blind ? (d) => inBlindSpot(blind, d) : undefined))
         .to('video');
-    const build = fusion === 'merge' ? buildDemoModel : buildEstimatorModel;
-    const model: Model = await build({ time, referenceSpace: global, video, sensor, input, sink, sources });
+    const parts = { time, referenceSpace: global, video, sensor, input, sink, sources };
+    const model: Model = fusion === 'merge' ? await buildDemoModel(parts) : await buildEstimatorModel(parts, config);
     const driving = (async () => {
-        if (!sources.includes('input') || fusion === 'estimator') return; // the estimator does not use the input control
+        if (!sources.includes('input') || (fusion === 'estimator' && !(config ?? DEFAULT_CONFIG).input)) return; // the input control is not an input of the estimator
         for (const { t, command } of recording.commands) {
             if (t > time.now()) await new Promise<void>((r) => time.setTimeout(r, t - time.now(), TimeUnit.MILLISECOND));
             await input.roll(command.speed, command.heading, command.duration);
@@ -257,8 +274,10 @@ export async function runDemo(opts: DemoOptions = {}): Promise<DemoResult> {
     const start = recording.commands[0]?.t ?? recording.start;
     const points = keyPoints(start, start + total, 100);
     const rows: ResultRow[] = [];
-    const row = (name: string, sources: SourceName[], track: Track, blind?: BlindSpot): ResultRow => {
+    const mapping = options.video && recording.detections.length > 0 ? options.video.mapping : undefined;
+    const row = (name: string, sources: SourceName[], track: Track, blind?: BlindSpot, rowMapping = mapping): ResultRow => {
         const r: ResultRow = { name, sources, blind, track, vsFused: trackError(track, live.fused, points) };
+        if (sources.includes('video') && rowMapping) r.mapping = rowMapping;
         if (truth) r.vsTruth = trackError(track, truth, points);
         if (truth && blind) {
             const base = median(points.map((t) => trackError(live.fused, truth, [t]).avg));
@@ -286,8 +305,21 @@ export async function runDemo(opts: DemoOptions = {}): Promise<DemoResult> {
         }
         lap('estimator');
     }
+    // the same blobs through the other mapping: the video source alone (its track is its detections) and the estimator
+    let otherMapping: DemoResult['otherMapping'];
+    const otherName = options.video?.otherMapping;
+    if (otherName && options.variants !== false && recording.detections.length > 0 && recording.detections.every((d) => d.other)) {
+        const other: Detection[] = recording.detections.map((d) => ({ t: d.t, ...d.other! }));
+        const otherRows = [row('video source only', ['video'], other.map((d) => ({ t: d.t, x: d.x, y: d.y })), undefined, otherName)];
+        if (options.estimator !== false) {
+            options.onProgress?.(0, 1, 0, `estimator: all sources, ${otherName}`);
+            otherRows.push(row('all sources (estimator)', ALL_SOURCES, await runReplay(recording, ALL_SOURCES, undefined, 'estimator', other), undefined, otherName));
+        }
+        otherMapping = { mapping: otherName, rows: otherRows };
+        lap('other mapping');
+    }
     const { writeOutputs } = await import('./report');
-    const files = await writeOutputs(options.out, { options, rows, estimatorRows, truth, commands, total, recording }, options.plots !== false);
+    const files = await writeOutputs(options.out, { options, rows, estimatorRows, otherMapping, truth, commands, total, recording }, options.plots !== false);
     lap('report and plots');
     return {
         seed: options.seed,
@@ -296,6 +328,8 @@ export async function runDemo(opts: DemoOptions = {}): Promise<DemoResult> {
         truth,
         rows,
         estimatorRows,
+        mapping,
+        otherMapping,
         files: [path.join(options.out, 'position.csv'), ...files],
         detections: recording.detections.length,
         sensorSamples: recording.sensor.length,

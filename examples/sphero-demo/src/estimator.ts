@@ -4,34 +4,72 @@ import type { Track } from './evaluation';
 import { START } from './floor';
 
 /**
- * The inputs of the demonstrator's state estimator, per source:
- * - video: the detected position (absolute x, y; accuracy from the detection; 5 sigma rejection);
- * - internal position: the Sphero's locator used differentially (its drift cancels; 5 mm of
- *   short-term noise per sample, not the 5 cm absolute accuracy the sensor source reports).
- *
- * Not used, measured on seed 42 over 20 s: adding the IMU's yaw (0.02 rad) raised the mean
- * error without video from 3.6 to 4.6 cm (the locator's 1 degree heading bias and the IMU
- * disagree); the gyroscope's yaw rate has spikes of about 2 pi rad/s in the streamed samples
- * (129 of some 960 beyond 5 sigma over the full run); the input control as a loose velocity
- * and yaw measurement (0.05 m/s, 0.2 rad) doubled the error without video (the commanded heading
- * and speed lead the toy's motion), and a control input of the prediction (robot_localization's
- * `use_control`) is not implemented. So dead reckoning and the input control are not estimator
- * inputs here.
+ * The demonstrator's estimator configuration (noise as standard deviations in SI units: m, m/s,
+ * rad, rad/s; `false` leaves a measurement out).
  */
-export function estimatorInputs(sources: SourceName[]): EstimatorInput[] {
+export interface EstimatorConfig {
+    /** Video detections (absolute x, y): noise override in m (undefined: the detection's accuracy) and a Mahalanobis threshold. */
+    video: { noise?: number; rejectionThreshold: number };
+    /** The Sphero's internal locator, used differentially: noise per sample, m. */
+    internal: { noise: number } | false;
+    /** The streamed body-frame forward speed (the Sphero's fused motor/IMU velocity), m/s. */
+    velocity: { noise: number } | false;
+    /** The streamed yaw (attitude), rad; differential: its changes only (a heading offset cancels). */
+    yaw: { noise: number; differential?: boolean } | false;
+    /** The gyroscope's yaw rate, rad/s. */
+    yawRate: { noise: number } | false;
+    /**
+     * The input control's commanded speed as a measurement of the forward speed, m/s (at the
+     * frame's time: the source re-sends the stored position with the command in force).
+     */
+    input: { noise: number; rejectionThreshold?: number } | false;
+    /** Process noise of the 2D motion model (MotionModel2D's units: variance per second). */
+    processNoise: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
+}
+
+/**
+ * The configuration before tuning (issue 18's first estimator): video with its accuracy, the
+ * locator differentially, no dead reckoning or IMU inputs.
+ */
+export const UNTUNED_CONFIG: EstimatorConfig = {
+    video: { rejectionThreshold: 5 },
+    internal: { noise: 0.005 },
+    velocity: false,
+    yaw: false,
+    yawRate: false,
+    input: false,
+    processNoise: { x: 1e-5, y: 1e-5, yaw: 1e-3, vx: 0.05, vy: 0.05, vyaw: 1 },
+};
+
+/** The demonstrator's configuration (see DEFAULT_CONFIG's notes in docs/fusion.md: tuned on training seeds 100-109 only). */
+export const DEFAULT_CONFIG: EstimatorConfig = UNTUNED_CONFIG;
+
+/** The inputs of the demonstrator's state estimator for the given sources and configuration. */
+export function estimatorInputs(sources: SourceName[], config: EstimatorConfig = DEFAULT_CONFIG): EstimatorInput[] {
     const inputs: EstimatorInput[] = [];
-    if (sources.includes('video')) inputs.push({ source: 'video', measure: ['x', 'y'], rejectionThreshold: 5 });
-    if (sources.includes('internal')) inputs.push({ source: 'sensor', measure: ['x', 'y'], differential: true, noise: { x: 0.005, y: 0.005 } });
+    if (sources.includes('video')) {
+        const v = config.video;
+        inputs.push({ source: 'video', measure: ['x', 'y'], rejectionThreshold: v.rejectionThreshold, ...(v.noise !== undefined ? { noise: { x: v.noise, y: v.noise } } : {}) });
+    }
+    if (sources.includes('internal') && config.internal) {
+        inputs.push({ source: 'sensor', measure: ['x', 'y'], differential: true, noise: { x: config.internal.noise, y: config.internal.noise } });
+    }
+    if (sources.includes('deadreckoning')) {
+        if (config.velocity) inputs.push({ source: 'sensor', measure: ['vx'], noise: { vx: config.velocity.noise } });
+        if (config.yaw) inputs.push({ source: 'sensor', measure: ['yaw'], differential: !!config.yaw.differential, noise: { yaw: config.yaw.noise } });
+        if (config.yawRate) inputs.push({ source: 'sensor', measure: ['vyaw'], noise: { vyaw: config.yawRate.noise } });
+    }
+    if (sources.includes('input') && config.input) inputs.push({ source: 'input', measure: ['vx'], time: 'frame', noise: { vx: config.input.noise }, rejectionThreshold: config.input.rejectionThreshold });
     return inputs;
 }
 
 /** The motion model of the ball: smooth position, velocities that change with the rolls. */
-export function estimatorMotionModel(): MotionModel2D {
-    return new MotionModel2D({ processNoise: { x: 1e-5, y: 1e-5, yaw: 1e-3, vx: 0.05, vy: 0.05, vyaw: 1 } });
+export function estimatorMotionModel(config: EstimatorConfig = DEFAULT_CONFIG): MotionModel2D {
+    return new MotionModel2D({ processNoise: config.processNoise });
 }
 
 /** Build the demonstrator's model with the state estimator as its fusion. */
-export async function buildEstimatorModel(parts: DemoModelParts): Promise<Model> {
+export async function buildEstimatorModel(parts: DemoModelParts, config: EstimatorConfig = DEFAULT_CONFIG): Promise<Model> {
     const sources = parts.sources ?? ALL_SOURCES;
     const builder = ModelBuilder.create().withName('sphero-demo-estimator').addService(parts.time, ...(parts.services ?? []));
     if (parts.referenceSpace) builder.withReferenceSpace(parts.referenceSpace);
@@ -44,14 +82,18 @@ export async function buildEstimatorModel(parts: DemoModelParts): Promise<Model>
         builder.addShape(GraphBuilder.create().from(parts.sensor).to('sensor'));
         inlets.push('sensor');
     }
+    if (parts.input && sources.includes('input') && config.input) {
+        builder.addShape(GraphBuilder.create().from(parts.input).to('input'));
+        inlets.push('input');
+    }
     builder.addShape(
         GraphBuilder.create()
             .from(...inlets)
             .via(
                 new StateEstimationNode({
                     name: 'estimator',
-                    model: estimatorMotionModel(),
-                    inputs: estimatorInputs(sources),
+                    model: estimatorMotionModel(config),
+                    inputs: estimatorInputs(sources, config),
                     objectFilter: (o) => o.uid === SPHERO,
                     // the toy starts at START, aimed along +X, to within a centimetre
                     initialState: { x: LengthUnit.CENTIMETER.convert(START.x, LengthUnit.METER), y: LengthUnit.CENTIMETER.convert(START.y, LengthUnit.METER), yaw: 0 },

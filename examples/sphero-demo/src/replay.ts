@@ -12,6 +12,8 @@ export interface Detection {
     x: number;
     y: number;
     accuracy: number;
+    /** The same blob through the other video mapping (see `VideoSetup.otherMapping`), cm. */
+    other?: { x: number; y: number; accuracy: number };
 }
 
 /**

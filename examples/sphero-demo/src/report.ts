@@ -12,6 +12,8 @@ export interface ReportData {
     rows: ResultRow[];
     /** The state estimator's rows (the second table). */
     estimatorRows?: ResultRow[];
+    /** The rows of the other video mapping. */
+    otherMapping?: { mapping: string; rows: ResultRow[] };
     truth?: Track;
     commands: RollCommand[];
     total: number;
@@ -20,10 +22,15 @@ export interface ReportData {
 
 const cm = (v: number | undefined) => (v === undefined || !Number.isFinite(v) ? 'n/a' : `${v.toFixed(2)} cm`);
 
+/** What the mapping tags of the rows mean. */
+export const MAPPINGS =
+    'Rows with video say how the video space maps a blob: [calibrated] onto the plane of the ball\'s centre (a PerspectivePlaneSpace with the camera\'s ' +
+    'centre and the ball\'s 2.1 cm height; the default of the simulated camera), [floor-plane] onto the floor (the paper\'s video space; `--floor-plane`).';
+
 /** The evaluation table as text (the paper's Table 3, plus the error against the ground truth). */
 export function formatTable(rows: ResultRow[]): string {
     const header = ['Source(s)', 'Avg error', 'Max error', 'Avg vs truth', 'Max vs truth'];
-    const body = rows.map((r) => [r.name, cm(r.vsFused.avg), cm(r.vsFused.max), cm(r.vsTruth?.avg), cm(r.vsTruth?.max)]);
+    const body = rows.map((r) => [r.mapping ? `${r.name} [${r.mapping}]` : r.name, cm(r.vsFused.avg), cm(r.vsFused.max), cm(r.vsTruth?.avg), cm(r.vsTruth?.max)]);
     const widths = header.map((h, i) => Math.max(h.length, ...body.map((b) => b[i].length)));
     const line = (cells: string[]) => `| ${cells.map((c, i) => c.padEnd(widths[i])).join(' | ')} |`;
     return [line(header), `|${widths.map((w) => '-'.repeat(w + 2)).join('|')}|`, ...body.map(line)].join('\n');
@@ -59,6 +66,7 @@ export async function writeOutputs(out: string, data: ReportData, plots: boolean
     md.push(`Trajectory: ${data.commands.length} rolls at speed ${data.commands[0]?.speed ?? 0} (${(((data.commands[0]?.speed ?? 0) / 255)).toFixed(3)} m/s), ${(data.total / 1000).toFixed(1)} s; ` +
         `${data.recording.sensor.length} sensor samples, ${data.recording.detections.length} video detections.`, '');
     md.push('Errors at 100 key points evenly spaced over the whole run: against the fused position of all sources (the paper\'s method) and against the simulator\'s ground truth.', '');
+    md.push(MAPPINGS, '');
     md.push(formatTable(rows), '');
     for (const r of rows) if (r.recovery) md.push(`- ${r.name}: back within tolerance at most ${(r.recovery.worst / 1000).toFixed(2)} s after leaving the blind spot (${r.recovery.exits} exits).`);
     md.push('');
@@ -69,6 +77,11 @@ export async function writeOutputs(out: string, data: ReportData, plots: boolean
         md.push(formatTable(est), '');
         for (const r of est) if (r.recovery) md.push(`- estimator, ${r.name}: back within tolerance at most ${(r.recovery.worst / 1000).toFixed(2)} s after leaving the blind spot (${r.recovery.exits} exits).`);
         md.push('');
+        if (data.otherMapping) {
+            md.push(`### The other video mapping (${data.otherMapping.mapping})`, '');
+            md.push('The same blobs through the other mapping of the video space: the video source alone, and the estimator with all sources.', '');
+            md.push(formatTable(data.otherMapping.rows), '');
+        }
         for (const [file, n] of [['estimator', 'all sources'], ['estimator-novideo', 'all sources excl. video']] as const) {
             const r = est.find((x) => x.name === n);
             if (r) figures.push({ file, title: `State estimator: ${n}`, series: [...truthSeries, { name: `estimator, ${n}`, track: r.track }] });

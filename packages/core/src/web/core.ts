@@ -39,7 +39,8 @@ export * from '../data/position';
 export * from '../data/object/DataObject';
 export * from '../data/object/SensorObject';
 export * from '../data/object/DataObjectBinding';
-export * from '../data/space';
+// the spaces, without PerspectivePlaneSpace (the fusion add-on)
+export * from '../data/space/ReferenceSpace';
 export * from '../data/DataFrame';
 export * from '../graph';
 // the nodes, without the EMA, low-/high-pass and Kalman filters, AccuracyModifierNode,

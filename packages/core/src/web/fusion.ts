@@ -3,7 +3,8 @@
  * (StateEstimationNode, its motion models and the `.estimate()` builder method) and the linear
  * algebra it uses, the signal filters but the SMA (EMA, low- and high-pass, Kalman),
  * AccuracyModifierNode, the velocity and acceleration processing of IMU data and the IMU sensor
- * objects (Accelerometer, Gyroscope, Magnetometer, orientation and velocity sensors): what fuses
+ * objects (Accelerometer, Gyroscope, Magnetometer, orientation and velocity sensors), the calibrated
+ * camera's PerspectivePlaneSpace: what fuses
  * and filters measurements, kept out of the core bundle to hold its size budget. Loaded after `openhps-core.min.js`, it adds its classes to the same `OpenHPS`
  * global and uses that bundle's classes, registry and units.
  *
@@ -25,3 +26,4 @@ export * from '../nodes/processing/VelocityCalculationNode';
 export * from '../nodes/processing/AccuracyModifierNode';
 export * from '../nodes/processing/AccelerationProcessingNode';
 export * from '../data/object/sensors';
+export * from '../data/space/PerspectivePlaneSpace';

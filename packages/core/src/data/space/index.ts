@@ -1,1 +1,2 @@
 export * from './ReferenceSpace';
+export * from './PerspectivePlaneSpace';

@@ -1,0 +1,121 @@
+/**
+ * Tuning and evaluation harness of the demonstrator's estimator configuration.
+ *
+ *   node --conditions=openhps-src -r examples/ts-node-swc.js examples/sphero-demo/src/tune.ts record 100-109
+ *   node ... tune.ts eval 100-109 [configName]
+ *
+ * `record` runs the live run of each seed (simulated Sphero and camera, calibrated mapping, the
+ * detections through both mappings) and caches the recording and ground truth in
+ * `$TUNE_DIR` (default /tmp/openhps-tune). `eval` replays the cached recordings through the
+ * estimator with the named configurations of CANDIDATES and prints the errors against ground
+ * truth per seed and their mean. The demo's DEFAULT_CONFIG was chosen with `eval` on the
+ * training seeds 100-109 only; seeds 1-5 and 42 are the test seeds that the README reports.
+ */
+import * as fs from 'fs';
+import * as path from 'path';
+import { runLive, runReplay, Recording } from './demo';
+import { videoSetup } from './camera';
+import { spiralCommands, totalDuration } from './trajectory';
+import { Track, keyPoints, trackError, recoveryTime, median } from './evaluation';
+import { BLIND_SPOTS } from './floor';
+import { ALL_SOURCES, SourceName } from './model';
+import { EstimatorConfig, UNTUNED_CONFIG, DEFAULT_CONFIG } from './estimator';
+import type { Detection } from './replay';
+
+const DIR = process.env.TUNE_DIR ?? '/tmp/openhps-tune';
+
+/** Named candidate configurations. */
+export const CANDIDATES: Record<string, EstimatorConfig> = {
+    untuned: UNTUNED_CONFIG,
+    default: DEFAULT_CONFIG,
+};
+
+interface Cached {
+    recording: Recording;
+    truth: Track;
+    fused: Track;
+    start: number;
+    total: number;
+}
+
+function seeds(spec: string): number[] {
+    const [a, b] = spec.split('-').map(Number);
+    return b === undefined ? [a] : Array.from({ length: b - a + 1 }, (_, i) => a + i);
+}
+
+async function record(seed: number): Promise<void> {
+    const file = path.join(DIR, `seed-${seed}.json`);
+    if (fs.existsSync(file)) return;
+    const commands = spiralCommands({});
+    const total = totalDuration(commands);
+    const video = await videoSetup('sim', seed, 'fast', 'calibrated');
+    const out = path.join(DIR, `out-${seed}`);
+    const live = await runLive({ seed, sphero: 'sim', out, video }, commands, total);
+    const start = live.recording.commands[0]?.t ?? live.recording.start;
+    fs.writeFileSync(file, JSON.stringify({ recording: live.recording, truth: live.truth, fused: live.fused, start, total }));
+    fs.rmSync(out, { recursive: true, force: true });
+}
+
+/** The estimator's four rows and the single sources' reference numbers for one cached seed. */
+export async function evaluate(c: Cached, config: EstimatorConfig, mapping: 'calibrated' | 'floor-plane' = 'calibrated') {
+    const points = keyPoints(c.start, c.start + c.total, 100);
+    const detections: Detection[] = mapping === 'calibrated' ? c.recording.detections : c.recording.detections.map((d) => ({ t: d.t, ...d.other! }));
+    const base = median(points.map((t) => trackError(c.fused, c.truth, [t]).avg));
+    const tolerance = Math.max(5, 2 * base);
+    const run = async (sources: SourceName[], blind?: keyof typeof BLIND_SPOTS) => {
+        const b = blind ? BLIND_SPOTS[blind] : undefined;
+        const track = await runReplay(c.recording, sources, b, 'estimator', detections, config);
+        const err = trackError(track, c.truth, points);
+        return { ...err, recovery: b ? recoveryTime(track, c.truth, b, tolerance).worst : undefined };
+    };
+    const video = trackError(detections.map((d) => ({ t: d.t, x: d.x, y: d.y })), c.truth, points);
+    return {
+        video: video.avg,
+        all: (await run(ALL_SOURCES)).avg,
+        noVideo: (await run(['input', 'internal', 'deadreckoning'])).avg,
+        left: await run(ALL_SOURCES, 'left'),
+        right: await run(ALL_SOURCES, 'right'),
+    };
+}
+
+async function main(): Promise<void> {
+    const [cmd, spec, ...names] = process.argv.slice(2);
+    fs.mkdirSync(DIR, { recursive: true });
+    if (cmd === 'record') {
+        for (const s of seeds(spec)) await record(s);
+        return;
+    }
+    const list = names.length ? names : Object.keys(CANDIDATES);
+    for (const name of list) {
+        // a name of CANDIDATES, or a JSON object merged over the untuned configuration
+        const config: EstimatorConfig | undefined = name.startsWith('{') ? { ...UNTUNED_CONFIG, ...JSON.parse(name) } : CANDIDATES[name];
+        if (!config) throw new Error(`no candidate "${name}"`);
+        const rows: string[] = [];
+        const sums = { all: 0, video: 0, noVideo: 0, left: 0, right: 0, rec: 0 };
+        let n = 0;
+        for (const s of seeds(spec)) {
+            const c: Cached = JSON.parse(fs.readFileSync(path.join(DIR, `seed-${s}.json`), 'utf8'));
+            const r = await evaluate(c, config);
+            n++;
+            sums.all += r.all / r.video;
+            sums.video += r.video;
+            sums.noVideo += r.noVideo;
+            sums.left += r.left.max;
+            sums.right += r.right.max;
+            sums.rec = Math.max(sums.rec, r.left.recovery!, r.right.recovery!);
+            rows.push(
+                `  seed ${s}: video ${r.video.toFixed(2)} all ${r.all.toFixed(2)} (${(r.all / r.video).toFixed(2)}x) noVideo ${r.noVideo.toFixed(2)} ` +
+                    `left max ${r.left.max.toFixed(2)} (rec ${r.left.recovery}) right max ${r.right.max.toFixed(2)} (rec ${r.right.recovery})`,
+            );
+        }
+        console.log(`${name}: mean ratio all/video ${(sums.all / n).toFixed(3)}, video ${(sums.video / n).toFixed(2)}, noVideo ${(sums.noVideo / n).toFixed(2)}, left max ${(sums.left / n).toFixed(2)}, right max ${(sums.right / n).toFixed(2)}, worst recovery ${sums.rec} ms`);
+        if (process.env.TUNE_VERBOSE) console.log(rows.join('\n'));
+    }
+}
+
+if (require.main === module) {
+    main().then(() => process.exit(0), (e) => {
+        console.error(e);
+        process.exit(1);
+    });
+}
