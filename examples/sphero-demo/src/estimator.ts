@@ -23,6 +23,15 @@ export interface EstimatorConfig {
      * frame's time: the source re-sends the stored position with the command in force).
      */
     input: { noise: number; rejectionThreshold?: number } | false;
+    /**
+     * The rolling ball does not slide sideways: a body-frame lateral speed of 0 (the input
+     * control's frames, whose velocity is (speed, 0, 0)), m/s.
+     */
+    lateral: { noise: number } | false;
+    /** Initial variances (m^2, rad^2, (m/s)^2, ...): the toy starts at START, aimed along +X, at rest. */
+    initialCovariance: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
+    /** Rotate each prediction step by its midpoint yaw (MotionModel2D's `midpoint`). */
+    midpoint?: boolean;
     /** Process noise of the 2D motion model (MotionModel2D's units: variance per second). */
     processNoise: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
 }
@@ -38,11 +47,43 @@ export const UNTUNED_CONFIG: EstimatorConfig = {
     yaw: false,
     yawRate: false,
     input: false,
+    lateral: false,
+    initialCovariance: { x: 1e-4, y: 1e-4, yaw: 1e-3 },
     processNoise: { x: 1e-5, y: 1e-5, yaw: 1e-3, vx: 0.05, vy: 0.05, vyaw: 1 },
 };
 
-/** The demonstrator's configuration (see DEFAULT_CONFIG's notes in docs/fusion.md: tuned on training seeds 100-109 only). */
-export const DEFAULT_CONFIG: EstimatorConfig = UNTUNED_CONFIG;
+/**
+ * The demonstrator's configuration, chosen with `src/tune.ts eval` on the training seeds 100 to
+ * 109 only (never on the reported seeds 1 to 5 and 42). What each step brought on training seeds
+ * (the whole run, calibrated mapping; estimator mean / video mean, mean without video, max in
+ * the left / right blind spot):
+ * - untuned (the video's own 5 cm accuracy, the locator differentially): 0.77x, 5.8 cm, 6.1 / 7.1 cm;
+ * - the video's noise set to its real 1 cm: 0.70x;
+ * - the IMU's yaw (absolute, 0.003 rad: the attitude has no heading bias, the locator 1 degree)
+ *   and the gyroscope's yaw rate (0.05 rad/s; its 2 pi rad/s samples are the toy's real
+ *   360 deg/s turns, which the attitude confirms), a yaw rate process noise of 10: 0.52x;
+ * - the commanded speed as a forward-speed measurement (5 mm/s) gated at 3 sigma (the 0.3 s in
+ *   which the toy accelerates to the commanded speed are rejected), no lateral slip (a body vy
+ *   of 0, 1 cm/s) and the toy known at rest at the start: 0.48x, 2.1 cm, 4.0 / 4.0 cm;
+ * - each prediction step rotated by its midpoint yaw (MotionModel2D `midpoint`: the toy turns
+ *   at 360 deg/s, 36 degrees between two IMU samples): 0.32x, blind spots 1.5 / 2.7 cm;
+ * - without the streamed forward speed (2 % too fast, like the locator: with it the track drifts
+ *   without video, 3.2 cm): 0.31x, 1.9 cm without video, 1.4 / 2.1 cm.
+ * Not better: the locator's noise at 1 or 2 cm instead of 5 mm (no change), no locator (17 cm
+ * without video: it carries the turns), a tighter lateral constraint or yaw rate.
+ */
+export const DEFAULT_CONFIG: EstimatorConfig = {
+    video: { noise: 0.01, rejectionThreshold: 5 },
+    internal: { noise: 0.005 },
+    velocity: false,
+    yaw: { noise: 0.003 },
+    yawRate: { noise: 0.05 },
+    input: { noise: 0.005, rejectionThreshold: 3 },
+    lateral: { noise: 0.01 },
+    initialCovariance: { x: 1e-4, y: 1e-4, yaw: 1e-3, vx: 1e-6, vy: 1e-6, vyaw: 1e-6 },
+    midpoint: true,
+    processNoise: { x: 1e-6, y: 1e-6, yaw: 1e-4, vx: 0.05, vy: 0.001, vyaw: 10 },
+};
 
 /** The inputs of the demonstrator's state estimator for the given sources and configuration. */
 export function estimatorInputs(sources: SourceName[], config: EstimatorConfig = DEFAULT_CONFIG): EstimatorInput[] {
@@ -60,12 +101,13 @@ export function estimatorInputs(sources: SourceName[], config: EstimatorConfig =
         if (config.yawRate) inputs.push({ source: 'sensor', measure: ['vyaw'], noise: { vyaw: config.yawRate.noise } });
     }
     if (sources.includes('input') && config.input) inputs.push({ source: 'input', measure: ['vx'], time: 'frame', noise: { vx: config.input.noise }, rejectionThreshold: config.input.rejectionThreshold });
+    if (sources.includes('input') && config.lateral) inputs.push({ source: 'input', measure: ['vy'], time: 'frame', noise: { vy: config.lateral.noise } });
     return inputs;
 }
 
 /** The motion model of the ball: smooth position, velocities that change with the rolls. */
 export function estimatorMotionModel(config: EstimatorConfig = DEFAULT_CONFIG): MotionModel2D {
-    return new MotionModel2D({ processNoise: config.processNoise });
+    return new MotionModel2D({ processNoise: config.processNoise, midpoint: config.midpoint });
 }
 
 /** Build the demonstrator's model with the state estimator as its fusion. */
@@ -82,7 +124,7 @@ export async function buildEstimatorModel(parts: DemoModelParts, config: Estimat
         builder.addShape(GraphBuilder.create().from(parts.sensor).to('sensor'));
         inlets.push('sensor');
     }
-    if (parts.input && sources.includes('input') && config.input) {
+    if (parts.input && sources.includes('input') && (config.input || config.lateral)) {
         builder.addShape(GraphBuilder.create().from(parts.input).to('input'));
         inlets.push('input');
     }
@@ -97,7 +139,7 @@ export async function buildEstimatorModel(parts: DemoModelParts, config: Estimat
                     objectFilter: (o) => o.uid === SPHERO,
                     // the toy starts at START, aimed along +X, to within a centimetre
                     initialState: { x: LengthUnit.CENTIMETER.convert(START.x, LengthUnit.METER), y: LengthUnit.CENTIMETER.convert(START.y, LengthUnit.METER), yaw: 0 },
-                    initialCovariance: { x: 1e-4, y: 1e-4, yaw: 1e-3 },
+                    initialCovariance: config.initialCovariance,
                 }),
             )
             .to(parts.sink),

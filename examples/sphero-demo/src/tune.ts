@@ -78,11 +78,44 @@ export async function evaluate(c: Cached, config: EstimatorConfig, mapping: 'cal
     };
 }
 
+/** The demo's rows for one cached seed: the merge's and the estimator's (DEFAULT_CONFIG), against the targets of issue 18. */
+async function report(seed: number): Promise<void> {
+    const c: Cached = JSON.parse(fs.readFileSync(path.join(DIR, `seed-${seed}.json`), 'utf8'));
+    const points = keyPoints(c.start, c.start + c.total, 100);
+    const merge = async (sources: SourceName[], blind?: keyof typeof BLIND_SPOTS) =>
+        trackError(await runReplay(c.recording, sources, blind ? BLIND_SPOTS[blind] : undefined), c.truth, points);
+    const singles = {
+        input: (await merge(['input'])).avg,
+        internal: (await merge(['internal'])).avg,
+        deadreckoning: (await merge(['deadreckoning'])).avg,
+    };
+    const e = await evaluate(c, DEFAULT_CONFIG);
+    const bestNonVideo = Math.min(singles.input, singles.internal, singles.deadreckoning);
+    const best = Math.min(bestNonVideo, e.video);
+    const m = {
+        all: trackError(c.fused, c.truth, points),
+        noVideo: await merge(['input', 'internal', 'deadreckoning']),
+        left: await merge(ALL_SOURCES, 'left'),
+        right: await merge(ALL_SOURCES, 'right'),
+    };
+    const f = (v: number) => v.toFixed(2);
+    console.log(
+        `| ${seed} | ${f(best)} | ${f(m.all.avg)} | ${f(e.all)} (${f(e.all / best)}x) | ${f(bestNonVideo)} | ${f(m.noVideo.avg)} | ${f(e.noVideo)} (${f(e.noVideo / bestNonVideo)}x) | ` +
+            `${f(m.left.max)} | ${f(e.left.max)} | ${f(m.right.max)} | ${f(e.right.max)} | ${e.left.recovery} / ${e.right.recovery} ms |`,
+    );
+}
+
 async function main(): Promise<void> {
     const [cmd, spec, ...names] = process.argv.slice(2);
     fs.mkdirSync(DIR, { recursive: true });
     if (cmd === 'record') {
         for (const s of seeds(spec)) await record(s);
+        return;
+    }
+    if (cmd === 'report') {
+        console.log('| seed | best single (video) | merge all | estimator all | best non-video | merge excl. video | estimator excl. video | merge left max | estimator left max | merge right max | estimator right max | estimator recovery left / right |');
+        console.log('|---|---|---|---|---|---|---|---|---|---|---|---|');
+        for (const s of seeds(spec)) await report(s);
         return;
     }
     const list = names.length ? names : Object.keys(CANDIDATES);

@@ -609,6 +609,21 @@ describe('StateEstimationNode', () => {
             for (let i = 0; i < analytic.data.length; i++) expect(analytic.data[i]).to.be.closeTo(numeric.data[i], 1e-8);
         });
 
+        it('MotionModel2D with midpoint: a constant turn steps along the exact chord direction; the analytic Jacobian matches central differences', () => {
+            const m = new MotionModel2D({ midpoint: true, acceleration: true });
+            // 1 m/s with a turn of pi/2 rad/s for 1 s: the arc from (0, 0) ends at (2/pi, 2/pi); its chord points at 45 degrees
+            const next = m.transition([0, 0, 0, 1, 0, Math.PI / 2, 0, 0], 1);
+            expect(Math.atan2(next[1], next[0])).to.be.closeTo(Math.PI / 4, 1e-12);
+            expect(next[0]).to.be.closeTo(Math.SQRT1_2, 1e-12); // the length is v dt = 1 (the chord: 2 sqrt(2) / pi = 0.9003)
+            expect(next[2]).to.be.closeTo(Math.PI / 2, 1e-12);
+            // without midpoint the step goes along the start yaw
+            expect(new MotionModel2D().transition([0, 0, 0, 1, 0, Math.PI / 2], 1).slice(0, 2)).to.deep.equal([1, 0]);
+            const x = [1, 2, 0.7, 1, 0.5, 0.3, 0.2, -0.1];
+            const analytic = m.jacobian(x, 0.3);
+            const numeric = MotionModel.prototype.jacobian.call(m, x, 0.3);
+            for (let i = 0; i < analytic.data.length; i++) expect(analytic.data[i]).to.be.closeTo(numeric.data[i], 1e-8);
+        });
+
         it('MotionModel3D: yaw 90 degrees and vx 1 m/s moves +y; pitch up moves +z; a yaw rate turns the yaw', () => {
             const m = new MotionModel3D();
             const s = (o: Record<string, number>) => m.variables.map((v) => o[v] ?? 0);

@@ -5,13 +5,22 @@ import { MotionModel, MotionModelOptions } from './MotionModel';
 export interface MotionModel2DOptions extends MotionModelOptions {
     /** Also hold the body-frame linear acceleration (ax, ay) as state (constant acceleration). Default false (constant velocity). */
     acceleration?: boolean;
+    /**
+     * Rotate each step's displacement by the yaw at the step's midpoint, `yaw + vyaw dt / 2`,
+     * instead of the yaw at its start: for a turning object (constant turn rate) the direction of
+     * the step is then exact and only its length is off by O(dt³) (the chord of the arc), where
+     * the start yaw is off by half the turn of the step. Default false (robot_localization's
+     * first-order step).
+     */
+    midpoint?: boolean;
 }
 
 /**
  * Planar motion (robot_localization's `two_d_mode`): state x, y (m), yaw (rad), body-frame
  * vx, vy (m/s), yaw rate vyaw (rad/s), and optionally body-frame ax, ay (m/s^2). Over dt the
  * position moves by the body velocity rotated by the yaw, `p += R(yaw) (v dt + a dt^2 / 2)`,
- * `yaw += vyaw dt`, `v += a dt`. The Jacobian is analytic.
+ * `yaw += vyaw dt`, `v += a dt`, with `midpoint: true` the yaw of the step's midpoint in R. The
+ * Jacobian is analytic.
  *
  * @example
  * ```ts
@@ -22,10 +31,13 @@ export interface MotionModel2DOptions extends MotionModelOptions {
 export class MotionModel2D extends MotionModel {
     /** Whether ax, ay are part of the state. */
     public readonly acceleration: boolean;
+    /** Whether a step is rotated by its midpoint yaw. */
+    public readonly midpoint: boolean;
 
     constructor(options: MotionModel2DOptions = {}) {
         super(options.acceleration ? ['x', 'y', 'yaw', 'vx', 'vy', 'vyaw', 'ax', 'ay'] : ['x', 'y', 'yaw', 'vx', 'vy', 'vyaw'], options);
         this.acceleration = options.acceleration ?? false;
+        this.midpoint = options.midpoint ?? false;
     }
 
     public transition(s: readonly number[], dt: number): number[] {
@@ -49,6 +61,11 @@ export class MotionModel2D extends MotionModel {
         d[1 * n + 3] = sn * dt;
         d[1 * n + 4] = c * dt;
         d[2 * n + 5] = dt;
+        if (this.midpoint) {
+            // R depends on yaw + vyaw dt / 2
+            d[0 * n + 5] = d[0 * n + 2] * dt * 0.5;
+            d[1 * n + 5] = d[1 * n + 2] * dt * 0.5;
+        }
         if (this.acceleration) {
             d[0 * n + 6] = c * h;
             d[0 * n + 7] = -sn * h;
@@ -65,6 +82,7 @@ export class MotionModel2D extends MotionModel {
         const ax = this.acceleration ? s[6] : 0;
         const ay = this.acceleration ? s[7] : 0;
         const h = 0.5 * dt * dt;
-        return { ax, ay, c: Math.cos(s[2]), sn: Math.sin(s[2]), h, dx: s[3] * dt + ax * h, dy: s[4] * dt + ay * h };
+        const yaw = this.midpoint ? s[2] + s[5] * dt * 0.5 : s[2];
+        return { ax, ay, c: Math.cos(yaw), sn: Math.sin(yaw), h, dx: s[3] * dt + ax * h, dy: s[4] * dt + ay * h };
     }
 }
