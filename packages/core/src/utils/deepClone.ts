@@ -20,9 +20,18 @@ export function deepClone<T>(value: T, seen?: Map<any, any>): T {
         if (s !== undefined) return s;
     }
     if (Array.isArray(v)) {
-        const out = new Array(v.length);
+        // an array of numbers and other primitives (state vectors, histories): one native copy
+        let flat = true;
+        for (let i = 0; i < v.length; i++) {
+            const x = v[i];
+            if (x !== null && typeof x === 'object') {
+                flat = false;
+                break;
+            }
+        }
+        const out = flat ? v.slice() : new Array(v.length);
         (seen ??= new Map()).set(v, out);
-        for (let i = 0; i < v.length; i++) out[i] = deepClone(v[i], seen);
+        if (!flat) for (let i = 0; i < v.length; i++) out[i] = deepClone(v[i], seen);
         return out as any;
     }
     if (ArrayBuffer.isView(v)) return (v as any).slice();

@@ -98,4 +98,16 @@ describe('deepClone', () => {
         expect(Object.keys(copy)).to.deep.equal(['own']);
         expect(copy.inherited).to.equal(proto.inherited); // reached through the shared prototype
     });
+    it('copies arrays of primitives natively, keeping their sharing', () => {
+        const history = [1, 2.5, NaN, -0, 'a', null, undefined, true];
+        const state = { x: history, y: history, nested: [[1, 2], [3]] };
+        const copy = deepClone(state);
+        expect(copy.x).to.deep.equal(history);
+        expect(copy.x).to.not.equal(history);
+        expect(copy.y).to.equal(copy.x); // one array referenced twice stays one array
+        expect(copy.nested).to.deep.equal([[1, 2], [3]]);
+        expect(copy.nested[0]).to.not.equal(state.nested[0]);
+        copy.x[0] = 9;
+        expect(history[0]).to.equal(1);
+    });
 });
