@@ -20,6 +20,7 @@ describe('the Sphero demonstrator (20 s on virtual time)', function () {
 
     after(() => fs.rmSync(out, { recursive: true, force: true }));
 
+    const est0 = () => result.estimatorRows[0];
     const row = (name: string) => {
         const r = result.rows.find((x) => x.name === name);
         expect(r, name).to.not.equal(undefined);
@@ -40,12 +41,15 @@ describe('the Sphero demonstrator (20 s on virtual time)', function () {
         for (const n of ['input control only', 'internal position only', 'dead reckoning only']) {
             expect(video, n).to.be.lessThan(row(n).vsTruth!.avg);
         }
-        expect(video).to.be.lessThan(3); // the camera sees the ball's centre 2.1 cm up: a systematic error of 1-3 cm
+        expect(video).to.be.lessThan(1.5); // the calibrated mapping: the blob's jitter (0.8 cm per axis) and the pixels
     });
 
-    it('the fusion of all sources is at least as close to the ground truth as the best single source', () => {
-        const best = Math.min(...['input control only', 'internal position only', 'dead reckoning only', 'video source only'].map((n) => row(n).vsTruth!.avg));
-        expect(row('all sources').vsTruth!.avg).to.be.at.most(best);
+    it('the paper\'s merge of all sources stays near the best single source (a weighted average passes the other sources\' errors through) and far below the non-video ones', () => {
+        const nonVideo = Math.min(...['input control only', 'internal position only', 'dead reckoning only'].map((n) => row(n).vsTruth!.avg));
+        const video = row('video source only').vsTruth!.avg;
+        // with the calibrated camera the video alone (1.08 cm on this seed) is a little better than the merge (1.11 cm)
+        expect(row('all sources').vsTruth!.avg).to.be.within(0.8 * video, 1.2 * video);
+        expect(row('all sources').vsTruth!.avg).to.be.lessThan(0.5 * nonVideo);
     });
 
     it('without video the error grows to the dead-reckoning range', () => {
@@ -74,24 +78,45 @@ describe('the Sphero demonstrator (20 s on virtual time)', function () {
         }
     });
 
-    it('the state estimator (second table): closer to the truth than the best single source, and far better in the blind spots', () => {
+    it('the state estimator (second table) meets issue 18\'s relations: all sources <= 0.6 x the best single source, without video <= 0.6 x the best non-video source, blind spots <= 5 cm and back within 0.5 s', () => {
         const est = (name: string) => {
             const r = result.estimatorRows.find((x) => x.name === name);
             expect(r, `estimator: ${name}`).to.not.equal(undefined);
             return r!;
         };
         expect(result.estimatorRows.map((r) => r.name)).to.deep.equal(['all sources', 'all sources excl. video', 'blind spot left', 'blind spot right']);
-        const singles = ['input control only', 'internal position only', 'dead reckoning only', 'video source only'];
-        const best = Math.min(...singles.map((n) => row(n).vsTruth!.avg));
-        expect(est('all sources').vsTruth!.avg).to.be.lessThan(best);
+        const nonVideo = ['input control only', 'internal position only', 'dead reckoning only'];
+        const bestNonVideo = Math.min(...nonVideo.map((n) => row(n).vsTruth!.avg));
+        const best = Math.min(bestNonVideo, row('video source only').vsTruth!.avg);
+        expect(est('all sources').vsTruth!.avg, 'all sources').to.be.at.most(0.6 * best);
+        expect(est('all sources excl. video').vsTruth!.avg, 'without video').to.be.at.most(0.6 * bestNonVideo);
         for (const side of ['left', 'right'] as const) {
             const e = est(`blind spot ${side}`);
-            // the merge's worst error in a blind spot is about 10 cm; the estimator's stays under 0.8 of it
-            expect(e.vsTruth!.max, `${side}: max error`).to.be.lessThan(0.8 * row(`blind spot ${side}`).vsTruth!.max);
+            expect(e.vsTruth!.max, `${side}: max error`).to.be.at.most(5);
+            expect(e.vsTruth!.max, `${side}: max error against the merge's`).to.be.lessThan(row(`blind spot ${side}`).vsTruth!.max);
             expect(e.recovery!.exits, side).to.be.at.least(1);
             expect(e.recovery!.worst, `${side}: recovery ms`).to.be.at.most(500);
         }
         expect(fs.readFileSync(path.join(out, 'report.md'), 'utf8')).to.contain('## The state estimator');
+    });
+
+    it('maps the blobs onto the plane of the ball\'s centre (calibrated camera) and reports the paper\'s floor-plane mapping beside it', () => {
+        expect(result.mapping).to.equal('calibrated');
+        expect(row('video source only').mapping).to.equal('calibrated');
+        expect(result.estimatorRows[0].mapping).to.equal('calibrated');
+        const other = result.otherMapping!;
+        expect(other.mapping).to.equal('floor-plane');
+        expect(other.rows.map((r) => r.name)).to.deep.equal(['video source only', 'all sources (estimator)']);
+        // the floor mapping's parallax: 1-3.7 cm further from the camera than the ball's centre
+        const floorVideo = other.rows[0].vsTruth!.avg;
+        expect(floorVideo).to.be.within(1.5, 3);
+        expect(row('video source only').vsTruth!.avg).to.be.lessThan(0.6 * floorVideo);
+        // the estimator cannot remove the floor mapping's bias: it stays near that video's
+        expect(other.rows[1].vsTruth!.avg).to.be.greaterThan(est0().vsTruth!.avg);
+        const report = fs.readFileSync(path.join(out, 'report.md'), 'utf8');
+        expect(report).to.contain('video source only [calibrated]');
+        expect(report).to.contain('### The other video mapping (floor-plane)');
+        expect(report).to.contain('video source only [floor-plane]');
     });
 
     it('the same seed gives the same CSV byte for byte', async () => {
@@ -110,5 +135,6 @@ describe('the Sphero demonstrator (20 s on virtual time)', function () {
         expect(() => parseArgs(['--duration', '-3'])).to.throw(UsageError, /positive number of seconds/);
         expect(parseArgs(['--seed', '3', '--no-plots', '--sphero', 'serial:/dev/ttyS9'])).to.include({ seed: 3, plots: false, sphero: 'serial:/dev/ttyS9' });
         expect(parseArgs(['--no-estimator'])).to.include({ estimator: false });
+        expect(parseArgs(['--floor-plane'])).to.include({ floorPlane: true });
     });
 });

@@ -31,7 +31,7 @@ describe('PerspectivePlaneSpace', () => {
             const v = o.getPosition()!.toVector3(LengthUnit.CENTIMETER);
             expect(v.x, `x of ${JSON.stringify(truth)}`).to.be.closeTo(truth.x, 1e-9);
             expect(v.y, `y of ${JSON.stringify(truth)}`).to.be.closeTo(truth.y, 1e-9);
-            // the floor mapping alone is off by (p - N) h / (H - h): 1.1 cm at the far corner
+            // the floor mapping alone is off by (p - N) h / (H - h): 3.7 cm at the far corner (0, 200)
             o.setPosition(pixel, floorOnly);
             const w = o.getPosition()!.toVector3(LengthUnit.CENTIMETER);
             expect(w.x).to.be.closeTo(f.x, 1e-9);
