@@ -2,13 +2,16 @@
  * Tuning and evaluation harness of the demonstrator's estimator configuration.
  *
  *   node --conditions=openhps-src -r examples/ts-node-swc.js examples/sphero-demo/src/tune.ts record 100-109
- *   node ... tune.ts eval 100-109 [configName]
+ *   node ... tune.ts eval 100-109 [configName | JSON]
+ *   node ... tune.ts report 1-5
  *
  * `record` runs the live run of each seed (simulated Sphero and camera, calibrated mapping, the
  * detections through both mappings) and caches the recording and ground truth in
  * `$TUNE_DIR` (default /tmp/openhps-tune). `eval` replays the cached recordings through the
  * estimator with the named configurations of CANDIDATES and prints the errors against ground
- * truth per seed and their mean. The demo's DEFAULT_CONFIG was chosen with `eval` on the
+ * truth per seed and their mean (a JSON object is merged over UNTUNED_CONFIG). `report` prints
+ * the issue's seed table: the merge's and the estimator's rows against the best single and the
+ * best non-video source. The demo's DEFAULT_CONFIG was chosen with `eval` on the
  * training seeds 100-109 only; seeds 1-5 and 42 are the test seeds that the README reports.
  */
 import * as fs from 'fs';

@@ -96,7 +96,8 @@ export class PerspectivePlaneSpace extends ReferenceSpace {
             throw new InvalidValueError(`Invalid camera centre ${JSON.stringify(c)}`);
         }
         if (typeof h !== 'number' || !Number.isFinite(h)) throw new InvalidValueError(`Invalid object height ${h}`);
-        if (c.z <= 0 || h >= c.z) throw new InvalidValueError(`The camera (z = ${c.z}) must be above the floor and the object's plane (${h})`);
+        if (c.z <= 0 || h >= c.z)
+            throw new InvalidValueError(`The camera (z = ${c.z}) must be above the floor and the object's plane (${h})`);
         this._camera = new Vector3(c.x, c.y, c.z);
         this._height = h;
         const s = c.z / (c.z - h);
@@ -138,6 +139,8 @@ export class PerspectivePlaneSpace extends ReferenceSpace {
     }
 
     private fixed(_args: unknown[]): never {
-        throw new InvalidValueError('A PerspectivePlaneSpace follows from its camera and height: use calibrate(), or nest a ReferenceSpace');
+        throw new InvalidValueError(
+            'A PerspectivePlaneSpace follows from its camera and height: use calibrate(), or nest a ReferenceSpace',
+        );
     }
 }
