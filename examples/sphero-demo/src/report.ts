@@ -77,15 +77,15 @@ export async function writeOutputs(out: string, data: ReportData, plots: boolean
         md.push(formatTable(est), '');
         for (const r of est) if (r.recovery) md.push(`- estimator, ${r.name}: back within tolerance at most ${(r.recovery.worst / 1000).toFixed(2)} s after leaving the blind spot (${r.recovery.exits} exits).`);
         md.push('');
-        if (data.otherMapping) {
-            md.push(`### The other video mapping (${data.otherMapping.mapping})`, '');
-            md.push('The same blobs through the other mapping of the video space: the video source alone, and the estimator with all sources.', '');
-            md.push(formatTable(data.otherMapping.rows), '');
-        }
         for (const [file, n] of [['estimator', 'all sources'], ['estimator-novideo', 'all sources excl. video']] as const) {
             const r = est.find((x) => x.name === n);
             if (r) figures.push({ file, title: `State estimator: ${n}`, series: [...truthSeries, { name: `estimator, ${n}`, track: r.track }] });
         }
+    }
+    if (data.otherMapping) {
+        md.push(`### The other video mapping (${data.otherMapping.mapping})`, '');
+        md.push('The same blobs through the other mapping of the video space: the video source alone, and (unless `--no-estimator`) the estimator with all sources.', '');
+        md.push(formatTable(data.otherMapping.rows), '');
     }
     if (plots) {
         for (const f of figures) {
