@@ -1,7 +1,7 @@
 import * as fs from 'fs';
 import * as path from 'path';
 import {
-    VirtualTimeService, TimeService, CallbackSinkNode, DataFrame, LengthUnit, ReferenceSpace, GraphBuilder, Model, SinkNode, TimeUnit, Service,
+    VirtualTimeService, TimeService, Logger, CallbackSinkNode, DataFrame, LengthUnit, ReferenceSpace, GraphBuilder, Model, SinkNode, TimeUnit, Service,
 } from '@openhps/core';
 import {
     InProcessTransport, SpheroDriver, SpheroMiniSimulator, SpheroClock, SpheroSensorSource, SpheroInputSource, SpheroSensorEvent,
@@ -115,7 +115,9 @@ async function drive(time: TimeService, promise: Promise<unknown>, step: number,
 }
 
 async function connectSphero(spec: string, clock: SpheroClock, seed: number): Promise<{ driver: SpheroDriver; sim?: SpheroMiniSimulator }> {
-    const quiet = { warn: () => undefined, error: (m: string) => console.error(m) } as any;
+    const quiet: Logger = (level, message) => {
+        if (level === 'error') console.error(message);
+    };
     if (spec === 'sim') {
         const [host, toy] = InProcessTransport.pair({ delivery: 'microtask' });
         const sim = new SpheroMiniSimulator({ clock, seed, logger: quiet });

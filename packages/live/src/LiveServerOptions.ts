@@ -1,4 +1,4 @@
-import type { ReferenceSpace } from '@openhps/core';
+import type { Logger, ReferenceSpace } from '@openhps/core';
 import type { ModelMonitorOptions } from './ModelMonitor';
 
 /** A floor plan for the page. */
@@ -55,7 +55,7 @@ export interface LiveServerOptions extends ModelMonitorOptions {
     /** Trail length the page draws, in samples per track. Default 300. */
     trailPoints?: number;
     /** Where warnings go (a missing core bundle, a refused page). Default `console.warn`. */
-    logger?: (level: 'info' | 'warn' | 'error', message: string) => void;
+    logger?: Logger;
     /** Path of the core's UMD bundle. Default: `@openhps/core/web` (build it with `npm run build:web`). */
     coreBundle?: string;
 }

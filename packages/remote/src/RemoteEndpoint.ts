@@ -1,11 +1,9 @@
 import { EventEmitter } from 'events';
 import { DataFrame, DataSerializer, DeserializationError, generateUUID, Service } from '@openhps/core';
+import type { Logger } from '@openhps/core';
 import { identifierProblem, MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
 import { RemoteBusyError, RemoteClosedError, RemoteError, RemoteIdentifierError, RemoteTimeoutError } from './errors';
 import { decodeValue, encodeValue, fromWireError, toWireError } from './values';
-
-/** A logger, as a model's: `(level, message, data?)`. */
-export type RemoteLogger = (level: 'debug' | 'info' | 'warn' | 'error', message: string, data?: unknown) => void;
 
 /** Why an incoming message was dropped. */
 export type DropReason =
@@ -123,7 +121,7 @@ export interface RemoteEndpointOptions {
      */
     maxInFlight?: number;
     /** Where warnings (dropped messages) go. Default: warnings and errors to the console. */
-    logger?: RemoteLogger;
+    logger?: Logger;
     /**
      * Decides every push, pull and service request this endpoint receives (after the service's
      * own `authorize`, if any). Default: every request that reaches an exposed method or a
@@ -200,7 +198,7 @@ export function assertIdentifier(what: string, value: unknown): asserts value is
     if (problem) throw new RemoteIdentifierError(`The ${what} ${JSON.stringify(value)} ${problem}`);
 }
 
-const defaultLogger: RemoteLogger = (level, message) => {
+const defaultLogger: Logger = (level, message) => {
     if (level === 'warn' || level === 'error') console.warn(message);
 };
 
@@ -243,7 +241,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
     };
     /** The options the endpoint was created with. */
     public readonly endpointOptions: Required<Omit<RemoteEndpointOptions, 'id' | 'logger' | 'authorize' | 'peer'>> & {
-        logger: RemoteLogger;
+        logger: Logger;
         authorize?: RemoteAuthorizer;
         peer?: string;
     };

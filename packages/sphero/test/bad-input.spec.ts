@@ -11,7 +11,7 @@ import {
     SpheroTimeoutError,
     SpheroTransportClosedError,
 } from '../src';
-import { CollectingLogger, inProcessRig, rigs, runFor, settle } from './helpers';
+import { collectingLogger, inProcessRig, rigs, runFor, settle } from './helpers';
 
 /** Fails the test if any promise rejection goes unhandled while `fn` runs. */
 async function noUnhandledRejections(fn: () => Promise<void>): Promise<void> {
@@ -197,7 +197,7 @@ describe('bad input', () => {
         noUnhandledRejections(async () => {
             const [host] = InProcessTransport.pair();
             await host.close();
-            const driver = new SpheroDriver(host, { clock: new VirtualTimeService(), logger: new CollectingLogger() });
+            const driver = new SpheroDriver(host, { clock: new VirtualTimeService(), logger: collectingLogger() });
             expect(driver.closed).to.equal(true);
             const e = await driver.send(SpheroCommands.wake()).catch((x: unknown) => x);
             expect(e).to.be.instanceOf(SpheroTransportClosedError);

@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import { TimeService, VirtualTimeService } from '@openhps/core';
 import { InProcessTransport, RealSpheroClock, SpheroClock, SpheroDriver, SpheroMiniSimulator } from '../src';
-import { CollectingLogger } from './helpers';
+import { collectingLogger } from './helpers';
 
 describe('SpheroClock', () => {
     it("core's TimeService and VirtualTimeService are SpheroClocks: a roll on virtual time takes its virtual duration", async () => {
@@ -9,9 +9,9 @@ describe('SpheroClock', () => {
         expect(clocks[0].now()).to.be.closeTo(Date.now(), 50);
         const time = new VirtualTimeService({ start: 1000 });
         const [host, toy] = InProcessTransport.pair();
-        const sim = new SpheroMiniSimulator({ clock: time, logger: new CollectingLogger() });
+        const sim = new SpheroMiniSimulator({ clock: time, logger: collectingLogger() });
         sim.attach(toy);
-        const driver = new SpheroDriver(host, { clock: time, logger: new CollectingLogger() });
+        const driver = new SpheroDriver(host, { clock: time, logger: collectingLogger() });
         const wake = driver.wake();
         await time.advance(0);
         await wake;

@@ -164,7 +164,7 @@ describe('SpheroDriver wire bytes', () => {
         const [host, toy] = InProcessTransport.pair({ delivery: 'sync' });
         const seen: number[] = [];
         toy.on('data', (b) => seen.push(...b));
-        const driver = new SpheroDriver(host, { clock, timeoutMs: 10, logger: { warn: () => undefined }, useTargetIds: true });
+        const driver = new SpheroDriver(host, { clock, timeoutMs: 10, logger: () => undefined, useTargetIds: true });
         const p = driver.drive(100, 90).catch((e: Error) => e.name);
         await clock.advance(20);
         expect(await p).to.equal('SpheroTimeoutError');

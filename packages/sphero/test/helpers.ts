@@ -1,4 +1,4 @@
-import { VirtualTimeService } from '@openhps/core';
+import { Logger, VirtualTimeService } from '@openhps/core';
 import {
     InProcessTransport,
     SerialTransport,
@@ -7,16 +7,16 @@ import {
     SpheroDriverOptions,
     SpheroMiniSimulator,
     SpheroMiniSimulatorOptions,
-    SpheroLogger,
     SpheroTransport,
 } from '../src';
 
 /** A logger that keeps its messages (and keeps test output quiet). */
-export class CollectingLogger implements SpheroLogger {
-    readonly messages: string[] = [];
-    warn(message: string): void {
-        this.messages.push(message);
-    }
+export type CollectingLogger = Logger & { readonly messages: string[] };
+
+/** A new {@link CollectingLogger}. */
+export function collectingLogger(): CollectingLogger {
+    const messages: string[] = [];
+    return Object.assign((_level: string, message: string) => void messages.push(message), { messages });
 }
 
 export interface Rig {
@@ -38,8 +38,8 @@ export interface RigOptions {
 
 export async function inProcessRig(options: RigOptions = {}): Promise<Rig> {
     const clock = new VirtualTimeService();
-    const simLog = new CollectingLogger();
-    const driverLog = new CollectingLogger();
+    const simLog = collectingLogger();
+    const driverLog = collectingLogger();
     const [host, toy] = InProcessTransport.pair();
     const sim = new SpheroMiniSimulator({ clock, logger: simLog, ...options.sim });
     sim.attach(toy);
@@ -49,8 +49,8 @@ export async function inProcessRig(options: RigOptions = {}): Promise<Rig> {
 
 export async function serialRig(options: RigOptions = {}): Promise<Rig> {
     const clock = new VirtualTimeService();
-    const simLog = new CollectingLogger();
-    const driverLog = new CollectingLogger();
+    const simLog = collectingLogger();
+    const driverLog = collectingLogger();
     const link = new SimulatedSerialBinding();
     const sim = new SpheroMiniSimulator({ clock, logger: simLog, ...options.sim });
     sim.attach(link.device);

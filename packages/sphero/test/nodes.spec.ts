@@ -8,9 +8,9 @@ import { InProcessTransport, SpheroDriver, SpheroMiniSimulator, SpheroSensorSour
 async function setup(time: VirtualTimeService) {
     const clock = time; // core's TimeService is a SpheroClock
     const [host, toy] = InProcessTransport.pair({ delivery: 'microtask' });
-    const sim = new SpheroMiniSimulator({ clock, seed: 7, logger: { warn: () => undefined, error: () => undefined } as any });
+    const sim = new SpheroMiniSimulator({ clock, seed: 7, logger: () => undefined });
     sim.attach(toy);
-    const driver = new SpheroDriver(host, { clock, logger: { warn: () => undefined, error: () => undefined } as any });
+    const driver = new SpheroDriver(host, { clock, logger: () => undefined });
     return { sim, driver };
 }
 

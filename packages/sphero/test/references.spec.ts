@@ -11,7 +11,7 @@ import {
     SpheroPacketDecoder,
     SpheroResponseError,
 } from '../src';
-import { CollectingLogger, runFor } from './helpers';
+import { collectingLogger, runFor } from './helpers';
 
 const hex = (s: string): number[] => s.split(' ').map((b) => parseInt(b, 16));
 const toHex = (bytes: ArrayLike<number>): string => Array.from(bytes, (b) => b.toString(16).toUpperCase().padStart(2, '0')).join(' ');
@@ -20,7 +20,7 @@ const toHex = (bytes: ArrayLike<number>): string => Array.from(bytes, (b) => b.t
 function rig(driverOptions: { useTargetIds?: boolean } = {}) {
     const clock = new VirtualTimeService();
     const [host, toy] = InProcessTransport.pair();
-    const sim = new SpheroMiniSimulator({ clock, logger: new CollectingLogger() });
+    const sim = new SpheroMiniSimulator({ clock, logger: collectingLogger() });
     sim.attach(toy);
     const written: string[] = [];
     let pending: number[] = [];
@@ -33,7 +33,7 @@ function rig(driverOptions: { useTargetIds?: boolean } = {}) {
             }
         }
     });
-    const driver = new SpheroDriver(host, { clock, logger: new CollectingLogger(), ...driverOptions });
+    const driver = new SpheroDriver(host, { clock, logger: collectingLogger(), ...driverOptions });
     return { clock, sim, driver, written, host };
 }
 

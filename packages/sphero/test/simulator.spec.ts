@@ -9,7 +9,7 @@ import {
     SpheroSensorEvent,
     SpheroHeading,
 } from '../src';
-import { CollectingLogger, inProcessRig, rigs, runFor } from './helpers';
+import { collectingLogger, inProcessRig, rigs, runFor } from './helpers';
 
 describe('SpheroMiniSimulator', () => {
     it('after a 1 m straight roll, the locator reads 1 m within the configured drift and the truth is 1 m', async () => {
@@ -235,9 +235,9 @@ describe('SpheroMiniSimulator', () => {
     it('keeps streaming on its own clock with nobody reading, and stops when the link closes', async () => {
         const clock = new VirtualTimeService();
         const [host, toy] = InProcessTransport.pair();
-        const sim = new SpheroMiniSimulator({ clock, logger: new CollectingLogger(), startAwake: true });
+        const sim = new SpheroMiniSimulator({ clock, logger: collectingLogger(), startAwake: true });
         sim.attach(toy);
-        const driver = new SpheroDriver(host, { clock, logger: new CollectingLogger() });
+        const driver = new SpheroDriver(host, { clock, logger: collectingLogger() });
         await driver.startSensorStreaming({ intervalMs: 100 });
         await clock.advance(1000);
         expect(sim.stats.notificationsSent).to.equal(10);

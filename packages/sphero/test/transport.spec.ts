@@ -14,7 +14,7 @@ import {
     SpheroMiniSimulator,
     TransportUnavailableError,
 } from '../src';
-import { CollectingLogger, settle } from './helpers';
+import { collectingLogger, settle } from './helpers';
 
 describe('InProcessTransport', () => {
     it('delivers bytes to the other end, in chunks if asked, and closes both ends', async () => {
@@ -34,9 +34,9 @@ describe('InProcessTransport', () => {
     it('works with a driver and a simulator when bytes arrive one at a time', async () => {
         const clock = new VirtualTimeService();
         const [host, toy] = InProcessTransport.pair({ chunkSize: 1, delivery: 'immediate' });
-        const sim = new SpheroMiniSimulator({ clock, logger: new CollectingLogger() });
+        const sim = new SpheroMiniSimulator({ clock, logger: collectingLogger() });
         sim.attach(toy);
-        const driver = new SpheroDriver(host, { clock, logger: new CollectingLogger() });
+        const driver = new SpheroDriver(host, { clock, logger: collectingLogger() });
         const done = driver.wake().then(() => driver.getBatteryVoltage());
         await clock.advance(0);
         for (let i = 0; i < 20; i++) await settle();
@@ -49,11 +49,11 @@ describe('SerialTransport', () => {
     it('connects to the simulator through @serialport/binding-mock', async () => {
         const link = new SimulatedSerialBinding();
         const clock = new VirtualTimeService();
-        const sim = new SpheroMiniSimulator({ clock, logger: new CollectingLogger() });
+        const sim = new SpheroMiniSimulator({ clock, logger: collectingLogger() });
         sim.attach(link.device);
         const transport = await SerialTransport.open({ path: link.path, binding: link.binding });
         expect(transport.port.isOpen).to.equal(true);
-        const driver = new SpheroDriver(transport, { clock, logger: new CollectingLogger() });
+        const driver = new SpheroDriver(transport, { clock, logger: collectingLogger() });
         await driver.wake();
         expect(sim.awake).to.equal(true);
         await driver.close();
@@ -163,7 +163,7 @@ describe('BleTransport', () => {
         const log: string[] = [];
         const clock = new VirtualTimeService();
         const [toyHost, toy] = InProcessTransport.pair();
-        const sim = new SpheroMiniSimulator({ clock, logger: new CollectingLogger() });
+        const sim = new SpheroMiniSimulator({ clock, logger: collectingLogger() });
         sim.attach(toy);
         const api = new FakeCharacteristic(SPHERO_BLE_UUIDS.apiCharacteristic, log, (data) => void toyHost.write(Uint8Array.from(data)));
         toyHost.on('data', (bytes) => api.emit('data', Buffer.from(bytes), true));
@@ -181,7 +181,7 @@ describe('BleTransport', () => {
             `subscribe ${SPHERO_BLE_UUIDS.apiCharacteristic}`,
         ]);
         expect(antiDos.writes[0].toString('ascii')).to.equal('usetheforce...band');
-        const driver = new SpheroDriver(transport, { clock, logger: new CollectingLogger() });
+        const driver = new SpheroDriver(transport, { clock, logger: collectingLogger() });
         await driver.wake();
         expect(sim.awake).to.equal(true);
         expect(await driver.getBatteryVoltage()).to.be.closeTo(4.1, 1e-9);

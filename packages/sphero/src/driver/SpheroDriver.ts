@@ -1,4 +1,5 @@
 import { EventEmitter } from 'events';
+import { defaultLogger, Logger } from '@openhps/core';
 import { SpheroCommand } from '../protocol/SpheroCommand';
 import { SpheroCommands, SpheroCollisionOptions } from '../protocol/SpheroCommands';
 import { SensorCommandId } from '../protocol/SpheroCommandIds';
@@ -17,7 +18,6 @@ import { SpheroTransportClosedError } from '../transport/SpheroTransportClosedEr
 import { RealSpheroClock } from './RealSpheroClock';
 import { SpheroClock } from './SpheroClock';
 import { SpheroHeading } from './SpheroHeading';
-import { SpheroLogger } from './SpheroLogger';
 import { SpheroResponseError } from './SpheroResponseError';
 import type { SpheroSensorStream } from './SpheroSensorStream';
 import { SpheroTimeoutError } from './SpheroTimeoutError';
@@ -31,8 +31,8 @@ export interface SpheroDriverOptions {
     clock?: SpheroClock;
     /** Response timeout per command, ms. Default 2000. */
     timeoutMs?: number;
-    /** Where problems are logged (once per kind). Default `console`. */
-    logger?: SpheroLogger;
+    /** Where problems are logged (once per kind), at level `warn`. Default: core's `defaultLogger` (warnings to the console). */
+    logger?: Logger;
     /**
      * Send target ids (0x11 power and API, 0x12 drive, sensor and IO; the split of the
      * protocol's worked examples). Default false: no target ids, as spherov2 (Python) 0.12.1
@@ -168,7 +168,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
     /** The driver's clock. */
     readonly clock: SpheroClock;
     private readonly transport: SpheroTransport;
-    private readonly logger: SpheroLogger;
+    private readonly logger: Logger;
     private readonly timeoutMs: number;
     private readonly useTargetIds: boolean;
     private readonly sourceId?: number;
@@ -205,7 +205,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
         super();
         this.transport = transport;
         this.clock = options.clock ?? RealSpheroClock.INSTANCE;
-        this.logger = options.logger ?? console;
+        this.logger = options.logger ?? defaultLogger;
         this.timeoutMs = options.timeoutMs ?? 2000;
         this.useTargetIds = options.useTargetIds ?? false;
         this.sourceId = options.sourceId;
@@ -657,7 +657,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
         if (!this.warned.has(kind)) {
             this.warned.add(kind);
             try {
-                this.logger.warn(`[SpheroDriver] ${message} (logged once; further ${kind} problems are only counted)`);
+                this.logger('warn', `[SpheroDriver] ${message} (logged once; further ${kind} problems are only counted)`);
             } catch {
                 // a failing logger must not break the driver
             }

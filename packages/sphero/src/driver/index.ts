@@ -1,6 +1,5 @@
 export * from './SpheroClock';
 export * from './RealSpheroClock';
-export * from './SpheroLogger';
 export * from './SpheroTimeoutError';
 export * from './SpheroResponseError';
 export * from './SpheroHeading';

@@ -1,3 +1,4 @@
+import { defaultLogger, Logger } from '@openhps/core';
 import { SpheroCollision } from '../protocol/SpheroCollision';
 import { SpheroCollisionMethod } from '../protocol/SpheroCommands';
 import { ApiCommandId, DriveCommandId, IOCommandId, PowerCommandId, SensorCommandId } from '../protocol/SpheroCommandIds';
@@ -15,7 +16,6 @@ import { SpheroTransport } from '../transport/SpheroTransport';
 import { RealSpheroClock } from '../driver/RealSpheroClock';
 import { SpheroClock } from '../driver/SpheroClock';
 import { SpheroHeading } from '../driver/SpheroHeading';
-import { SpheroLogger } from '../driver/SpheroLogger';
 import { SeededRandom } from './SeededRandom';
 import { SpheroMotionModel, SpheroMotionOptions } from './SpheroMotionModel';
 import { SpheroDriftOptions, SpheroOdometry } from './SpheroOdometry';
@@ -62,8 +62,8 @@ export interface SpheroMiniSimulatorOptions {
     arena?: SpheroArena;
     /** Record the ground truth at every step (default true). */
     recordTruth?: boolean;
-    /** Where problems are logged (once per kind). Default `console`. */
-    logger?: SpheroLogger;
+    /** Where problems are logged (once per kind), at level `warn`. Default: core's `defaultLogger` (warnings to the console). */
+    logger?: Logger;
 }
 
 /** One ground-truth sample. */
@@ -167,7 +167,7 @@ export class SpheroMiniSimulator {
      */
     shouldRespond: (request: SpheroPacket) => boolean = () => true;
 
-    private readonly logger: SpheroLogger;
+    private readonly logger: Logger;
     private readonly imuRandom: SeededRandom;
     private readonly imuNoise: Required<SpheroImuNoiseOptions>;
     private readonly stepMs: number;
@@ -213,7 +213,7 @@ export class SpheroMiniSimulator {
      */
     constructor(options: SpheroMiniSimulatorOptions = {}) {
         this.clock = options.clock ?? RealSpheroClock.INSTANCE;
-        this.logger = options.logger ?? console;
+        this.logger = options.logger ?? defaultLogger;
         const seed = options.seed ?? 1;
         this.motion = new SpheroMotionModel(options.motion);
         this.odometry = new SpheroOdometry(options.drift ?? {}, new SeededRandom(SeededRandom.hash(seed) ^ 0x1)); // locator stream
@@ -706,7 +706,7 @@ export class SpheroMiniSimulator {
         if (this.warned.has(kind)) return;
         this.warned.add(kind);
         try {
-            this.logger.warn(`[SpheroMiniSimulator] ${message} (logged once; further ${kind} problems are only counted)`);
+            this.logger('warn', `[SpheroMiniSimulator] ${message} (logged once; further ${kind} problems are only counted)`);
         } catch {
             // a failing logger must not break the simulator
         }
