@@ -4,7 +4,7 @@ import {
     VirtualTimeService, TimeService, Logger, CallbackSinkNode, DataFrame, LengthUnit, ReferenceSpace, GraphBuilder, Model, SinkNode, TimeUnit, Service,
 } from '@openhps/core';
 import {
-    InProcessTransport, SpheroDriver, SpheroMiniSimulator, SpheroClock, SpheroSensorSource, SpheroInputSource, SpheroSensorEvent,
+    InProcessTransport, SpheroDriver, SpheroMiniSimulator, SpheroSensorSource, SpheroInputSource, SpheroSensorEvent,
     SpheroTransport, SerialTransport, BleTransport,
 } from '@openhps/sphero';
 import { CSVDataSink } from '@openhps/csv';
@@ -114,7 +114,7 @@ async function drive(time: TimeService, promise: Promise<unknown>, step: number,
     if (failure) throw failure;
 }
 
-async function connectSphero(spec: string, clock: SpheroClock, seed: number): Promise<{ driver: SpheroDriver; sim?: SpheroMiniSimulator }> {
+async function connectSphero(spec: string, clock: TimeService, seed: number): Promise<{ driver: SpheroDriver; sim?: SpheroMiniSimulator }> {
     const quiet: Logger = (level, message) => {
         if (level === 'error') console.error(message);
     };

@@ -1,12 +1,10 @@
 import { expect } from 'chai';
-import { TimeService, VirtualTimeService } from '@openhps/core';
-import { InProcessTransport, RealSpheroClock, SpheroClock, SpheroDriver, SpheroMiniSimulator } from '../src';
+import { TimeService, TimeUnit, VirtualTimeService } from '@openhps/core';
+import { InProcessTransport, SpheroDriver, SpheroMiniSimulator } from '../src';
 import { collectingLogger } from './helpers';
 
-describe('SpheroClock', () => {
-    it("core's TimeService and VirtualTimeService are SpheroClocks: a roll on virtual time takes its virtual duration", async () => {
-        const clocks: SpheroClock[] = [new TimeService(), new VirtualTimeService()]; // compiles: the interface is a subset
-        expect(clocks[0].now()).to.be.closeTo(Date.now(), 50);
+describe('Sphero clock (a core TimeService)', () => {
+    it('a roll on virtual time takes its virtual duration', async () => {
         const time = new VirtualTimeService({ start: 1000 });
         const [host, toy] = InProcessTransport.pair();
         const sim = new SpheroMiniSimulator({ clock: time, logger: collectingLogger() });
@@ -28,16 +26,36 @@ describe('SpheroClock', () => {
     });
 });
 
-describe('RealSpheroClock', () => {
-    it('uses wall-clock time and Node timers', async () => {
-        const clock = new RealSpheroClock();
-        const t0 = clock.now();
-        expect(Math.abs(t0 - Date.now())).to.be.lessThan(50);
-        await new Promise<void>((resolve) => clock.setTimeout(resolve, 1));
-        const h = clock.setTimeout(() => {
-            throw new Error('should have been cancelled');
-        }, 1);
-        clock.clearTimeout(h);
-        await new Promise((r) => setTimeout(r, 5));
+describe('Sphero clock in another unit', () => {
+    it('a microsecond VirtualTimeService is read and scheduled in milliseconds', async () => {
+        const time = new VirtualTimeService({ unit: TimeUnit.MICROSECOND, start: 1_000_000 });
+        const [host, toy] = InProcessTransport.pair();
+        const sim = new SpheroMiniSimulator({ clock: time, logger: collectingLogger() });
+        sim.attach(toy);
+        const driver = new SpheroDriver(host, { clock: time, logger: collectingLogger() });
+        const wake = driver.wake();
+        await time.advance(0);
+        await wake;
+        let done = false;
+        const roll = driver.roll(255, 0, 1000).then(() => (done = true));
+        await time.advance(999, TimeUnit.MILLISECOND);
+        expect(done).to.equal(false);
+        await time.advance(1, TimeUnit.MILLISECOND);
+        await roll;
+        expect(time.now()).to.equal(2_000_000);
+        expect(sim.state().timestamp).to.equal(2000);
+        expect(sim.state().y).to.be.closeTo(0.75, 0.01);
+        await driver.close();
+    });
+});
+
+describe('Default Sphero clock', () => {
+    it('is a real-time TimeService in milliseconds', async () => {
+        const [host] = InProcessTransport.pair();
+        const driver = new SpheroDriver(host, { logger: collectingLogger() });
+        expect(driver.clock).to.be.instanceOf(TimeService);
+        expect(driver.clock.unit).to.equal(TimeUnit.MILLISECOND);
+        expect(Math.abs(driver.clock.now() - Date.now())).to.be.lessThan(50);
+        await driver.close();
     });
 });

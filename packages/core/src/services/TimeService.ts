@@ -171,9 +171,13 @@ export class TimeService extends Service {
         return new TimeService({ clock: () => microtime.now(), unit: TimeUnit.MICROSECOND });
     }
 
-    /** The current time in {@link unit}. */
-    public now(): number {
-        return this.clock();
+    /**
+     * The current time.
+     * @param unit the unit to return it in (default this service's {@link unit})
+     */
+    public now(unit?: TimeUnit): number {
+        const time = this.clock();
+        return unit === undefined || unit === this.unit ? time : this.unit.convert(time, unit);
     }
 
     /**

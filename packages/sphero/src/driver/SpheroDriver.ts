@@ -1,5 +1,5 @@
 import { EventEmitter } from 'events';
-import { defaultLogger, Logger } from '@openhps/core';
+import { defaultLogger, Logger, TimeService, TimeUnit } from '@openhps/core';
 import { SpheroCommand } from '../protocol/SpheroCommand';
 import { SpheroCommands, SpheroCollisionOptions } from '../protocol/SpheroCommands';
 import { SensorCommandId } from '../protocol/SpheroCommandIds';
@@ -15,8 +15,6 @@ import { SpheroSensorLayout } from '../protocol/SpheroSensorLayout';
 import { SpheroSensorGroup, SpheroSensorMasks, SpheroSensorSample } from '../protocol/SpheroSensorSample';
 import { SpheroTransport } from '../transport/SpheroTransport';
 import { SpheroTransportClosedError } from '../transport/SpheroTransportClosedError';
-import { RealSpheroClock } from './RealSpheroClock';
-import { SpheroClock } from './SpheroClock';
 import { SpheroHeading } from './SpheroHeading';
 import { SpheroResponseError } from './SpheroResponseError';
 import type { SpheroSensorStream } from './SpheroSensorStream';
@@ -25,10 +23,11 @@ import { SpheroTimeoutError } from './SpheroTimeoutError';
 /** Options of a `SpheroDriver`. Every field is optional. */
 export interface SpheroDriverOptions {
     /**
-     * Time source for timestamps, timeouts and roll durations, in ms: a model's TimeService (or
-     * core's `VirtualTimeService` in tests). Default: `RealSpheroClock`.
+     * Time source for timestamps, timeouts and roll durations: a model's TimeService (or core's
+     * `VirtualTimeService` in tests), in any unit; the driver reads and schedules it in ms.
+     * Default: a new real-time `TimeService`.
      */
-    clock?: SpheroClock;
+    clock?: TimeService;
     /** Response timeout per command, ms. Default 2000. */
     timeoutMs?: number;
     /** Where problems are logged (once per kind), at level `warn`. Default: core's `defaultLogger` (warnings to the console). */
@@ -166,7 +165,7 @@ const DEFAULT_SENSORS: readonly SpheroSensorGroup[] = ['attitude', 'acceleromete
  */
 export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
     /** The driver's clock. */
-    readonly clock: SpheroClock;
+    readonly clock: TimeService;
     private readonly transport: SpheroTransport;
     private readonly logger: Logger;
     private readonly timeoutMs: number;
@@ -204,7 +203,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
     constructor(transport: SpheroTransport, options: SpheroDriverOptions = {}) {
         super();
         this.transport = transport;
-        this.clock = options.clock ?? RealSpheroClock.INSTANCE;
+        this.clock = options.clock ?? new TimeService();
         this.logger = options.logger ?? defaultLogger;
         this.timeoutMs = options.timeoutMs ?? 2000;
         this.useTargetIds = options.useTargetIds ?? false;
@@ -269,7 +268,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
                     this.counters.timeouts++;
                     this.warn('timeout', `no response to ${cmd.name} (seq ${packet.sequence}) within ${timeoutMs} ms`);
                     reject(new SpheroTimeoutError(cmd.name, packet.deviceId, packet.commandId, packet.sequence, timeoutMs));
-                }, timeoutMs);
+                }, timeoutMs, TimeUnit.MILLISECOND);
                 this.pending.set(key, { command: cmd, packet, timer, resolve, reject });
             }
             this.counters.sentPackets++;
@@ -364,14 +363,14 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
         s = Math.min(255, s);
         await this.drive(s, h, flags);
         const keepAlive = options.keepAliveMs ?? this.keepAliveMs;
-        const end = this.clock.now() + durationMs;
+        const end = this.clock.now(TimeUnit.MILLISECOND) + durationMs;
         let timer: unknown;
         const tick = (): void => {
             timer = undefined;
-            if (this.clock.now() + keepAlive < end) timer = this.clock.setTimeout(tick, keepAlive);
+            if (this.clock.now(TimeUnit.MILLISECOND) + keepAlive < end) timer = this.clock.setTimeout(tick, keepAlive, TimeUnit.MILLISECOND);
             this.drive(s, h, flags).catch((e: Error) => this.warn('keep-alive', `keep-alive drive command failed: ${e.message}`));
         };
-        if (keepAlive > 0 && keepAlive < durationMs) timer = this.clock.setTimeout(tick, keepAlive);
+        if (keepAlive > 0 && keepAlive < durationMs) timer = this.clock.setTimeout(tick, keepAlive, TimeUnit.MILLISECOND);
         try {
             await this.delay(durationMs);
         } finally {
@@ -527,7 +526,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
             const timer = this.clock.setTimeout(() => {
                 this.closeWaiters.delete(onClose);
                 resolve();
-            }, ms);
+            }, ms, TimeUnit.MILLISECOND);
             this.closeWaiters.add(onClose);
         });
     }
@@ -605,7 +604,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
             return;
         }
         this.counters.notifications++;
-        const timestamp = this.clock.now();
+        const timestamp = this.clock.now(TimeUnit.MILLISECOND);
         this.safeEmit('notification', { timestamp, packet } as SpheroNotificationEvent);
         if (packet.deviceId === SpheroDeviceId.SENSOR && packet.commandId === SensorCommandId.SENSOR_STREAMING_DATA_NOTIFY) {
             let sample: SpheroSensorSample;

@@ -1,5 +1,3 @@
-export * from './SpheroClock';
-export * from './RealSpheroClock';
 export * from './SpheroTimeoutError';
 export * from './SpheroResponseError';
 export * from './SpheroHeading';

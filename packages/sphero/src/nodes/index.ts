@@ -1,4 +1,3 @@
-export * from './TimeServiceClock';
 export * from './SpheroDataObject';
 export * from './SpheroSensorSource';
 export * from './SpheroInputSource';

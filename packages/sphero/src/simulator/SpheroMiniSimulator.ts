@@ -1,4 +1,4 @@
-import { defaultLogger, Logger } from '@openhps/core';
+import { defaultLogger, Logger, TimeService, TimeUnit } from '@openhps/core';
 import { SpheroCollision } from '../protocol/SpheroCollision';
 import { SpheroCollisionMethod } from '../protocol/SpheroCommands';
 import { ApiCommandId, DriveCommandId, IOCommandId, PowerCommandId, SensorCommandId } from '../protocol/SpheroCommandIds';
@@ -13,8 +13,6 @@ import { SpheroSensorLayout } from '../protocol/SpheroSensorLayout';
 import { SpheroSensorMasks, SpheroSensorSample } from '../protocol/SpheroSensorSample';
 import { SpheroTargetId } from '../protocol/SpheroTargetId';
 import { SpheroTransport } from '../transport/SpheroTransport';
-import { RealSpheroClock } from '../driver/RealSpheroClock';
-import { SpheroClock } from '../driver/SpheroClock';
 import { SpheroHeading } from '../driver/SpheroHeading';
 import { SeededRandom } from './SeededRandom';
 import { SpheroMotionModel, SpheroMotionOptions } from './SpheroMotionModel';
@@ -40,8 +38,11 @@ export interface SpheroArena {
 
 /** Options of a `SpheroMiniSimulator`. Every field is optional. */
 export interface SpheroMiniSimulatorOptions {
-    /** Time source in ms; a model's TimeService, or core's `VirtualTimeService` to run faster than real time. Default: real clock. */
-    clock?: SpheroClock;
+    /**
+     * Time source: a model's TimeService, or core's `VirtualTimeService` to run faster than real
+     * time, in any unit (the simulator reads and schedules it in ms). Default: a new real-time `TimeService`.
+     */
+    clock?: TimeService;
     /** Seed of all noise. Default 1. */
     seed?: number;
     /** Kinematic limits (top speed 1 m/s, 2 m/s², 360 deg/s by default). */
@@ -156,7 +157,7 @@ function commandKey(deviceId: number, commandId: number): number {
  */
 export class SpheroMiniSimulator {
     /** The simulator's clock. */
-    readonly clock: SpheroClock;
+    readonly clock: TimeService;
     /** Ground-truth kinematics. */
     readonly motion: SpheroMotionModel;
     /** The drifting locator. */
@@ -212,7 +213,7 @@ export class SpheroMiniSimulator {
      * @param options clock, seed, model parameters
      */
     constructor(options: SpheroMiniSimulatorOptions = {}) {
-        this.clock = options.clock ?? RealSpheroClock.INSTANCE;
+        this.clock = options.clock ?? new TimeService();
         this.logger = options.logger ?? defaultLogger;
         const seed = options.seed ?? 1;
         this.motion = new SpheroMotionModel(options.motion);
@@ -230,7 +231,7 @@ export class SpheroMiniSimulator {
         this.arena = options.arena;
         this.recordTruth = options.recordTruth ?? true;
         this.isAwake = options.startAwake ?? false;
-        this.time = this.clock.now();
+        this.time = this.clock.now(TimeUnit.MILLISECOND);
         this.startTime = this.time;
         this.decoder = this.newDecoder();
         this.record();
@@ -309,7 +310,7 @@ export class SpheroMiniSimulator {
      * Advances the model to `clock.now()`.
      */
     update(): void {
-        const now = this.clock.now();
+        const now = this.clock.now(TimeUnit.MILLISECOND);
         while (this.time < now) {
             const gridNext = (Math.floor((this.time - this.startTime) / this.stepMs) + 1) * this.stepMs + this.startTime;
             const next = Math.min(gridNext, now);
@@ -554,7 +555,7 @@ export class SpheroMiniSimulator {
                 this.driveTimer = undefined;
                 this.update();
                 this.motion.setTarget(0, this.motion.targetHeading);
-            }, this.driveTimeoutMs);
+            }, this.driveTimeoutMs, TimeUnit.MILLISECOND);
         }
         this.schedulePhysics();
     }
@@ -573,7 +574,7 @@ export class SpheroMiniSimulator {
         this.streamInterval = intervalMs;
         this.streamCount = count;
         this.streamSent = 0;
-        this.streamStart = this.clock.now();
+        this.streamStart = this.clock.now(TimeUnit.MILLISECOND);
         if (intervalMs > 0 && SpheroSensorLayout.fields(this.masks).length > 0 && this.transport) this.scheduleStream(1);
     }
 
@@ -585,7 +586,7 @@ export class SpheroMiniSimulator {
 
     private scheduleStream(k: number): void {
         const due = this.streamStart + k * this.streamInterval;
-        this.streamTimer = this.clock.setTimeout(() => this.streamTick(k), due - this.clock.now());
+        this.streamTimer = this.clock.setTimeout(() => this.streamTick(k), due - this.clock.now(TimeUnit.MILLISECOND), TimeUnit.MILLISECOND);
     }
 
     private streamTick(k: number): void {
@@ -636,6 +637,7 @@ export class SpheroMiniSimulator {
                 this.schedulePhysics();
             },
             Math.max(this.stepMs, 20),
+            TimeUnit.MILLISECOND,
         );
     }
 
