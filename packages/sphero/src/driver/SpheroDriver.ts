@@ -20,6 +20,9 @@ import { SpheroResponseError } from './SpheroResponseError';
 import type { SpheroSensorStream } from './SpheroSensorStream';
 import { SpheroTimeoutError } from './SpheroTimeoutError';
 
+/** The unit this file reads and schedules its clock in. */
+const MS = TimeUnit.MILLISECOND;
+
 /** Options of a `SpheroDriver`. Every field is optional. */
 export interface SpheroDriverOptions {
     /**
@@ -262,13 +265,17 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
             const key = packet.key;
             if (expectResponse) {
                 const timeoutMs = options.timeoutMs ?? this.timeoutMs;
-                const timer = this.clock.setTimeout(() => {
-                    if (this.pending.get(key)?.packet !== packet) return;
-                    this.pending.delete(key);
-                    this.counters.timeouts++;
-                    this.warn('timeout', `no response to ${cmd.name} (seq ${packet.sequence}) within ${timeoutMs} ms`);
-                    reject(new SpheroTimeoutError(cmd.name, packet.deviceId, packet.commandId, packet.sequence, timeoutMs));
-                }, timeoutMs, TimeUnit.MILLISECOND);
+                const timer = this.clock.setTimeout(
+                    () => {
+                        if (this.pending.get(key)?.packet !== packet) return;
+                        this.pending.delete(key);
+                        this.counters.timeouts++;
+                        this.warn('timeout', `no response to ${cmd.name} (seq ${packet.sequence}) within ${timeoutMs} ms`);
+                        reject(new SpheroTimeoutError(cmd.name, packet.deviceId, packet.commandId, packet.sequence, timeoutMs));
+                    },
+                    timeoutMs,
+                    MS,
+                );
                 this.pending.set(key, { command: cmd, packet, timer, resolve, reject });
             }
             this.counters.sentPackets++;
@@ -363,14 +370,14 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
         s = Math.min(255, s);
         await this.drive(s, h, flags);
         const keepAlive = options.keepAliveMs ?? this.keepAliveMs;
-        const end = this.clock.now(TimeUnit.MILLISECOND) + durationMs;
+        const end = this.clock.now(MS) + durationMs;
         let timer: unknown;
         const tick = (): void => {
             timer = undefined;
-            if (this.clock.now(TimeUnit.MILLISECOND) + keepAlive < end) timer = this.clock.setTimeout(tick, keepAlive, TimeUnit.MILLISECOND);
+            if (this.clock.now(MS) + keepAlive < end) timer = this.clock.setTimeout(tick, keepAlive, MS);
             this.drive(s, h, flags).catch((e: Error) => this.warn('keep-alive', `keep-alive drive command failed: ${e.message}`));
         };
-        if (keepAlive > 0 && keepAlive < durationMs) timer = this.clock.setTimeout(tick, keepAlive, TimeUnit.MILLISECOND);
+        if (keepAlive > 0 && keepAlive < durationMs) timer = this.clock.setTimeout(tick, keepAlive, MS);
         try {
             await this.delay(durationMs);
         } finally {
@@ -523,10 +530,14 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
                 this.clock.clearTimeout(timer);
                 reject(e);
             };
-            const timer = this.clock.setTimeout(() => {
-                this.closeWaiters.delete(onClose);
-                resolve();
-            }, ms, TimeUnit.MILLISECOND);
+            const timer = this.clock.setTimeout(
+                () => {
+                    this.closeWaiters.delete(onClose);
+                    resolve();
+                },
+                ms,
+                MS,
+            );
             this.closeWaiters.add(onClose);
         });
     }
@@ -604,7 +615,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
             return;
         }
         this.counters.notifications++;
-        const timestamp = this.clock.now(TimeUnit.MILLISECOND);
+        const timestamp = this.clock.now(MS);
         this.safeEmit('notification', { timestamp, packet } as SpheroNotificationEvent);
         if (packet.deviceId === SpheroDeviceId.SENSOR && packet.commandId === SensorCommandId.SENSOR_STREAMING_DATA_NOTIFY) {
             let sample: SpheroSensorSample;

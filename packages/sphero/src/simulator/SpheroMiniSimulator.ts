@@ -18,6 +18,9 @@ import { SeededRandom } from './SeededRandom';
 import { SpheroMotionModel, SpheroMotionOptions } from './SpheroMotionModel';
 import { SpheroDriftOptions, SpheroOdometry } from './SpheroOdometry';
 
+/** The unit this file reads and schedules its clock in. */
+const MS = TimeUnit.MILLISECOND;
+
 /** Noise of the simulated IMU (standard deviations). Every field is optional. */
 export interface SpheroImuNoiseOptions {
     /** Accelerometer noise, g. Default 0.002. */
@@ -231,7 +234,7 @@ export class SpheroMiniSimulator {
         this.arena = options.arena;
         this.recordTruth = options.recordTruth ?? true;
         this.isAwake = options.startAwake ?? false;
-        this.time = this.clock.now(TimeUnit.MILLISECOND);
+        this.time = this.clock.now(MS);
         this.startTime = this.time;
         this.decoder = this.newDecoder();
         this.record();
@@ -310,7 +313,7 @@ export class SpheroMiniSimulator {
      * Advances the model to `clock.now()`.
      */
     update(): void {
-        const now = this.clock.now(TimeUnit.MILLISECOND);
+        const now = this.clock.now(MS);
         while (this.time < now) {
             const gridNext = (Math.floor((this.time - this.startTime) / this.stepMs) + 1) * this.stepMs + this.startTime;
             const next = Math.min(gridNext, now);
@@ -551,11 +554,15 @@ export class SpheroMiniSimulator {
         this.motion.setTarget(((reverse ? -speed : speed) / 255) * top, heading + this.aimOffset + (reverse ? 180 : 0));
         this.cancel('driveTimer');
         if (this.driveTimeoutMs > 0 && speed > 0) {
-            this.driveTimer = this.clock.setTimeout(() => {
-                this.driveTimer = undefined;
-                this.update();
-                this.motion.setTarget(0, this.motion.targetHeading);
-            }, this.driveTimeoutMs, TimeUnit.MILLISECOND);
+            this.driveTimer = this.clock.setTimeout(
+                () => {
+                    this.driveTimer = undefined;
+                    this.update();
+                    this.motion.setTarget(0, this.motion.targetHeading);
+                },
+                this.driveTimeoutMs,
+                MS,
+            );
         }
         this.schedulePhysics();
     }
@@ -574,7 +581,7 @@ export class SpheroMiniSimulator {
         this.streamInterval = intervalMs;
         this.streamCount = count;
         this.streamSent = 0;
-        this.streamStart = this.clock.now(TimeUnit.MILLISECOND);
+        this.streamStart = this.clock.now(MS);
         if (intervalMs > 0 && SpheroSensorLayout.fields(this.masks).length > 0 && this.transport) this.scheduleStream(1);
     }
 
@@ -586,7 +593,7 @@ export class SpheroMiniSimulator {
 
     private scheduleStream(k: number): void {
         const due = this.streamStart + k * this.streamInterval;
-        this.streamTimer = this.clock.setTimeout(() => this.streamTick(k), due - this.clock.now(TimeUnit.MILLISECOND), TimeUnit.MILLISECOND);
+        this.streamTimer = this.clock.setTimeout(() => this.streamTick(k), due - this.clock.now(MS), MS);
     }
 
     private streamTick(k: number): void {
@@ -637,7 +644,7 @@ export class SpheroMiniSimulator {
                 this.schedulePhysics();
             },
             Math.max(this.stepMs, 20),
-            TimeUnit.MILLISECOND,
+            MS,
         );
     }
 
