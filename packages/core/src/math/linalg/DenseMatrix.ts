@@ -1,3 +1,5 @@
+import { jacobiEigenInPlace } from './jacobiEigen';
+
 /**
  * A small dense matrix of doubles (row-major), with what positioning solvers need: products,
  * a linear solve (LU with partial pivoting), least squares (Householder QR with column
@@ -398,40 +400,7 @@ export class DenseMatrix {
         if (n !== this.cols) throw new RangeError('symmetricEigen() needs a square matrix');
         const a = new Float64Array(n * n);
         for (let i = 0; i < n; i++) for (let j = i; j < n; j++) a[i * n + j] = a[j * n + i] = this.data[i * n + j];
-        const v = DenseMatrix.identity(n).data;
-        for (let sweep = 0; sweep < 100; sweep++) {
-            let off = 0;
-            for (let i = 0; i < n; i++) for (let j = i + 1; j < n; j++) off += a[i * n + j] ** 2;
-            if (off < 1e-30) break;
-            for (let p = 0; p < n; p++) {
-                for (let q = p + 1; q < n; q++) {
-                    const apq = a[p * n + q];
-                    if (Math.abs(apq) < 1e-300) continue;
-                    const theta = (a[q * n + q] - a[p * n + p]) / (2 * apq);
-                    const t = Math.sign(theta || 1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
-                    const c = 1 / Math.sqrt(t * t + 1);
-                    const s = t * c;
-                    for (let k = 0; k < n; k++) {
-                        const akp = a[k * n + p],
-                            akq = a[k * n + q];
-                        a[k * n + p] = c * akp - s * akq;
-                        a[k * n + q] = s * akp + c * akq;
-                    }
-                    for (let k = 0; k < n; k++) {
-                        const apk = a[p * n + k],
-                            aqk = a[q * n + k];
-                        a[p * n + k] = c * apk - s * aqk;
-                        a[q * n + k] = s * apk + c * aqk;
-                    }
-                    for (let k = 0; k < n; k++) {
-                        const vkp = v[k * n + p],
-                            vkq = v[k * n + q];
-                        v[k * n + p] = c * vkp - s * vkq;
-                        v[k * n + q] = s * vkp + c * vkq;
-                    }
-                }
-            }
-        }
+        const v = jacobiEigenInPlace(a, n);
         const order = Array.from({ length: n }, (_, i) => i).sort((i, j) => a[i * n + i] - a[j * n + j]);
         const vectors = new DenseMatrix(n, n);
         order.forEach((src, dst) => {
