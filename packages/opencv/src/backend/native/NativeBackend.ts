@@ -2,13 +2,26 @@ import type { Mat } from '@u4/opencv4nodejs';
 import { COLOR_CODES, ColorConversion, ContourApproximation, ContourRetrievalMode } from '../../constants';
 import { ImageTypeError } from '../../errors/ImageTypeError';
 import { OpenCVError } from '../../errors/OpenCVError';
-import { DegenerateWarpError } from '../../errors/DegenerateWarpError';
-import { assertQuadrilateral } from '../../geometry/assertQuadrilateral';
 import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
 import type { VideoReader } from '../../video/VideoReader';
 import type { VideoWriter, VideoWriterOptions } from '../../video/VideoWriter';
-import { describeCvError, liveMat, requireChannels, requireColor, requireKernel, requireSize } from '../checks';
+import {
+    cachedKernel,
+    describeCvError,
+    finiteHomography,
+    imageType,
+    liveMat,
+    requireChannelCount,
+    requireChannels,
+    requireColor,
+    requireColorConversion,
+    requireHomography,
+    requireKernel,
+    requireQuadrilaterals,
+    requireSize,
+    rotationCode,
+} from '../checks';
 import type { Contour } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -97,7 +110,7 @@ export class NativeBackend implements OpenCVBackend {
     /** A new image filled with `fill` (default black). */
     create(width: number, height: number, channels: Channels, fill: Color = [0, 0, 0]): NativeImage {
         requireSize(width, height, 'create');
-        if (![1, 3, 4].includes(channels)) throw new ImageTypeError(`channels must be 1, 3 or 4, got ${channels}`, 'channels');
+        requireChannelCount(channels);
         const c = requireColor(fill, 1, 'fill');
         const cv = this.cv;
         // (a fill value in the constructor is set pixel by pixel, ~30x slower than setTo)
@@ -108,8 +121,7 @@ export class NativeBackend implements OpenCVBackend {
 
     /** The transformation mapping `src` onto `dst` (four points each); throws `DegenerateWarpError`. */
     getPerspectiveTransform(src: readonly PointLike[], dst: readonly PointLike[]): Homography {
-        assertQuadrilateral(src, 'src');
-        assertQuadrilateral(dst, 'dst');
+        requireQuadrilaterals(src, dst);
         const cv = this.cv;
         const m = this.call('getPerspectiveTransform', 'src', () =>
             cv.getPerspectiveTransform(
@@ -117,8 +129,7 @@ export class NativeBackend implements OpenCVBackend {
                 dst.map((p) => new cv.Point2(p.x, p.y)),
             ),
         );
-        const h = new Homography(m.getDataAsArray().flat());
-        if (!h.matrix.every(Number.isFinite)) throw new DegenerateWarpError('the perspective transform is singular', 'src');
+        const h = finiteHomography(m.getDataAsArray().flat());
         this.matrices.set(h, m);
         return h;
     }
@@ -127,7 +138,7 @@ export class NativeBackend implements OpenCVBackend {
     warpPerspective(image: CvImage, M: Homography, width: number, height: number): NativeImage {
         const mat = this.matOf(image);
         requireSize(width, height, 'warpPerspective');
-        if (!(M instanceof Homography)) throw new DegenerateWarpError('M is not a Homography', 'M');
+        requireHomography(M);
         let m = this.matrices.get(M);
         if (!m) {
             m = new this.cv.Mat(M.toRows(), this.cv.CV_64F);
@@ -143,8 +154,7 @@ export class NativeBackend implements OpenCVBackend {
     /** Colour conversion; throws `ImageTypeError` for the wrong number of channels. */
     cvtColor(image: CvImage, code: ColorConversion): NativeImage {
         const mat = this.matOf(image);
-        if (!(code in COLOR_CODES)) throw new ImageTypeError(`unsupported colour conversion ${String(code)}`, 'code');
-        requireChannels(image, code === 'GRAY2BGR' ? [1] : [3], `cvtColor(${code})`);
+        requireColorConversion(image, code);
         return new NativeImage(
             this,
             this.call('cvtColor', 'image', () => mat.cvtColor(COLOR_CODES[code])),
@@ -213,11 +223,10 @@ export class NativeBackend implements OpenCVBackend {
     rotate(image: CvImage, degrees: Rotation): NativeImage {
         const mat = this.matOf(image);
         const cv = this.cv;
-        const codes: Record<number, number> = { 90: cv.ROTATE_90_CLOCKWISE, 180: cv.ROTATE_180, 270: cv.ROTATE_90_COUNTERCLOCKWISE };
-        if (!(degrees in codes)) throw new ImageTypeError(`rotation must be 90, 180 or 270 degrees, got ${degrees}`, 'degrees');
+        const code = rotationCode(cv, degrees);
         return new NativeImage(
             this,
-            this.call('rotate', 'image', () => mat.rotate(codes[degrees])),
+            this.call('rotate', 'image', () => mat.rotate(code)),
         );
     }
 
@@ -288,8 +297,7 @@ export class NativeBackend implements OpenCVBackend {
 
     /** The OpenCV type for 8-bit images with `channels` channels. */
     type(channels: Channels): number {
-        const cv = this.cv;
-        return channels === 1 ? cv.CV_8UC1 : channels === 3 ? cv.CV_8UC3 : cv.CV_8UC4;
+        return imageType(this.cv, channels);
     }
 
     private vec(color: Color) {
@@ -298,13 +306,7 @@ export class NativeBackend implements OpenCVBackend {
     }
 
     private kernel(size: number, op: string): Mat {
-        requireKernel(size, op);
-        let k = this.kernels.get(size);
-        if (!k) {
-            k = this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(size, size));
-            this.kernels.set(size, k);
-        }
-        return k;
+        return cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
     }
 
     // Native OpenCV throws plain strings: turn what slips through the checks into a typed error.

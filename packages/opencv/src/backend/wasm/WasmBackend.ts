@@ -1,13 +1,24 @@
 import type { Mat } from '@techstark/opencv-js';
 import { COLOR_CODES, ColorConversion, ContourApproximation, ContourRetrievalMode } from '../../constants';
 import { PngCodec } from '../../codec/PngCodec';
-import { DegenerateWarpError } from '../../errors/DegenerateWarpError';
-import { ImageTypeError } from '../../errors/ImageTypeError';
 import { OpenCVError } from '../../errors/OpenCVError';
-import { assertQuadrilateral } from '../../geometry/assertQuadrilateral';
 import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
-import { liveMat, requireChannels, requireColor, requireKernel, requireSize } from '../checks';
+import {
+    cachedKernel,
+    finiteHomography,
+    imageType,
+    liveMat,
+    requireChannelCount,
+    requireChannels,
+    requireColor,
+    requireColorConversion,
+    requireHomography,
+    requireKernel,
+    requireQuadrilaterals,
+    requireSize,
+    rotationCode,
+} from '../checks';
 import type { Contour, Moments } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -79,15 +90,14 @@ export class WasmBackend implements OpenCVBackend {
     /** A new image filled with `fill` (default black). */
     create(width: number, height: number, channels: Channels, fill: Color = [0, 0, 0]): WasmImage {
         requireSize(width, height, 'create');
-        if (![1, 3, 4].includes(channels)) throw new ImageTypeError(`channels must be 1, 3 or 4, got ${channels}`, 'channels');
+        requireChannelCount(channels);
         const c = requireColor(fill, 1, 'fill');
         return new WasmImage(this, new this.cv.Mat(height, width, this.type(channels), this.scalar(c)));
     }
 
     /** The transformation mapping `src` onto `dst` (four points each); throws `DegenerateWarpError`. */
     getPerspectiveTransform(src: readonly PointLike[], dst: readonly PointLike[]): Homography {
-        assertQuadrilateral(src, 'src');
-        assertQuadrilateral(dst, 'dst');
+        requireQuadrilaterals(src, dst);
         const cv = this.cv;
         const s = cv.matFromArray(
             4,
@@ -104,9 +114,7 @@ export class WasmBackend implements OpenCVBackend {
         let m: Mat | undefined;
         try {
             m = this.call('getPerspectiveTransform', 'src', () => cv.getPerspectiveTransform(s, d));
-            const h = new Homography(m.data64F);
-            if (!h.matrix.every(Number.isFinite)) throw new DegenerateWarpError('the perspective transform is singular', 'src');
-            return h;
+            return finiteHomography(m.data64F);
         } finally {
             s.delete();
             d.delete();
@@ -118,7 +126,7 @@ export class WasmBackend implements OpenCVBackend {
     warpPerspective(image: CvImage, M: Homography, width: number, height: number): WasmImage {
         const mat = this.matOf(image);
         requireSize(width, height, 'warpPerspective');
-        if (!(M instanceof Homography)) throw new DegenerateWarpError('M is not a Homography', 'M');
+        requireHomography(M);
         const cv = this.cv;
         const m = cv.matFromArray(3, 3, cv.CV_64F, Array.from(M.matrix));
         try {
@@ -133,8 +141,7 @@ export class WasmBackend implements OpenCVBackend {
     /** Colour conversion; throws `ImageTypeError` for the wrong number of channels. */
     cvtColor(image: CvImage, code: ColorConversion): WasmImage {
         const mat = this.matOf(image);
-        if (!(code in COLOR_CODES)) throw new ImageTypeError(`unsupported colour conversion ${String(code)}`, 'code');
-        requireChannels(image, code === 'GRAY2BGR' ? [1] : [3], `cvtColor(${code})`);
+        requireColorConversion(image, code);
         return this.produce('cvtColor', (dst) => this.cv.cvtColor(mat, dst, COLOR_CODES[code]));
     }
 
@@ -195,9 +202,8 @@ export class WasmBackend implements OpenCVBackend {
     rotate(image: CvImage, degrees: Rotation): WasmImage {
         const mat = this.matOf(image);
         const cv = this.cv;
-        const codes: Record<number, number> = { 90: cv.ROTATE_90_CLOCKWISE, 180: cv.ROTATE_180, 270: cv.ROTATE_90_COUNTERCLOCKWISE };
-        if (!(degrees in codes)) throw new ImageTypeError(`rotation must be 90, 180 or 270 degrees, got ${degrees}`, 'degrees');
-        return this.produce('rotate', (dst) => cv.rotate(mat, dst, codes[degrees]));
+        const code = rotationCode(cv, degrees);
+        return this.produce('rotate', (dst) => cv.rotate(mat, dst, code));
     }
 
     /** Contours of a 1-channel image; throws `ImageTypeError` otherwise. */
@@ -295,8 +301,7 @@ export class WasmBackend implements OpenCVBackend {
 
     /** The OpenCV type for 8-bit images with `channels` channels. */
     type(channels: Channels): number {
-        const cv = this.cv;
-        return channels === 1 ? cv.CV_8UC1 : channels === 3 ? cv.CV_8UC3 : cv.CV_8UC4;
+        return imageType(this.cv, channels);
     }
 
     private scalar(c: readonly number[]) {
@@ -304,13 +309,7 @@ export class WasmBackend implements OpenCVBackend {
     }
 
     private kernel(size: number, op: string): Mat {
-        requireKernel(size, op);
-        let k = this.kernels.get(size);
-        if (!k) {
-            k = this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(size, size));
-            this.kernels.set(size, k);
-        }
-        return k;
+        return cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
     }
 
     // Runs an OpenCV.js function writing into a fresh Mat, which is freed if it throws.
