@@ -17,6 +17,7 @@ import {
     BalanceNode,
     ThrottleNode,
     DebounceNode,
+    InvalidValueError,
 } from '../../src';
 import { virtualModel, positioned } from './helpers';
 
@@ -131,12 +132,12 @@ describe('flow shapes', () => {
         }
     });
 
-    it('debounce and throttle reject intervals they cannot keep, with a RangeError naming the value', () => {
-        expect(() => new DebounceNode(-1)).to.throw(RangeError, 'Debounce interval must be >= 0 (got -1)');
-        expect(() => new DebounceNode(NaN)).to.throw(RangeError, /got NaN/);
-        expect(() => new ThrottleNode(0)).to.throw(RangeError, 'Throttle interval must be > 0 (got 0)');
-        expect(() => new ThrottleNode(-5)).to.throw(RangeError, /got -5/);
-        expect(() => new ThrottleNode(NaN)).to.throw(RangeError, /got NaN/);
+    it('debounce and throttle reject intervals they cannot keep, with an InvalidValueError naming the value', () => {
+        expect(() => new DebounceNode(-1)).to.throw(InvalidValueError, 'Debounce interval must be >= 0 (got -1)');
+        expect(() => new DebounceNode(NaN)).to.throw(InvalidValueError, /got NaN/);
+        expect(() => new ThrottleNode(0)).to.throw(InvalidValueError, 'Throttle interval must be > 0 (got 0)');
+        expect(() => new ThrottleNode(-5)).to.throw(InvalidValueError, /got -5/);
+        expect(() => new ThrottleNode(NaN)).to.throw(InvalidValueError, /got NaN/);
     });
 
     it('debounce(0) passes every frame; the default interval is 100 ms', async () => {

@@ -2,6 +2,7 @@ import { Node } from '../../graph/Node';
 import { NodeOptions, PushOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { TimeUnit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
 
 /** Options of a {@link DebounceNode}. */
 export interface DebounceOptions extends NodeOptions {
@@ -15,13 +16,28 @@ export interface DebounceOptions extends NodeOptions {
 
 /**
  * Limits a burst of frames to one per interval, on the model's TimeService (so it runs on
- * virtual time in tests). Leading-edge by default: a trailing debounce would starve a feedback
- * loop that keeps feeding it. Can break a feedback cycle.
+ * virtual time in tests). Can break a feedback cycle.
+ *
+ * In RxJS terms: the default `leading` mode passes the first frame and drops the ones that follow
+ * within `interval`, which RxJS calls `throttleTime(interval)` (not `debounceTime`). The
+ * `trailing` mode holds frames and passes the last one once `interval` went by without a new
+ * frame: RxJS's `debounceTime(interval)`. Leading is the default because a trailing debounce
+ * starves a feedback loop that keeps feeding it (nothing ever leaves).
+ *
+ * ```
+ * frames:              ab-c--------d-e-------
+ * debounce(5):         a-----------d---------   (leading; RxJS throttleTime(5))
+ * debounce(5) trailing --------c----------e--   (RxJS debounceTime(5))
+ * ```
+ * (one character is one unit of time)
  *
  * @example
  * ```ts
  * GraphBuilder.create().from("merged").debounce(10, TimeUnit.MILLISECOND).to("feedback");
+ * new DebounceNode(10, TimeUnit.MILLISECOND, { mode: 'trailing' }); // the last frame of each burst
  * ```
+ * @see {@link ThrottleNode} to keep every frame but space them out
+ * @see {@link SampleNode} for the latest frame at a fixed rate
  */
 export class DebounceNode<In extends DataFrame = DataFrame> extends Node<In, In> {
     declare public options: DebounceOptions;
@@ -40,7 +56,7 @@ export class DebounceNode<In extends DataFrame = DataFrame> extends Node<In, In>
         options: DebounceOptions = {},
     ) {
         super({ breaksCycles: true, ...options });
-        if (!(interval >= 0)) throw new RangeError(`Debounce interval must be >= 0 (got ${interval})`);
+        if (!(interval >= 0)) throw new InvalidValueError(`Debounce interval must be >= 0 (got ${interval})`);
         this.interval = interval;
         this.on('destroy', () => this.timer !== undefined && this.model?.timeService.clearTimeout(this.timer));
     }

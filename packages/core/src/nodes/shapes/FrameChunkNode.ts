@@ -2,10 +2,19 @@ import { Node } from '../../graph/Node';
 import { NodeOptions, PushOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { TimeUnit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
 
 /**
  * Groups frames into arrays of `size` frames, pushed on as one array. With a timeout, a
  * partial chunk is pushed when no chunk was completed for that long.
+ * RxJS calls it `bufferCount(size)`; with the timeout it is close to `bufferTime(timeout, null,
+ * size)`, except that the time counts from the first frame of a chunk, not in fixed windows.
+ *
+ * ```
+ * frames:          abc-d---------
+ * chunk(3, 4):     --x-----y-----   (x = [a,b,c] at 2; y = [d] at 8, 4 after d)
+ * ```
+ * (one character is one unit of time)
  *
  * @example
  * ```ts
@@ -23,7 +32,7 @@ export class FrameChunkNode<In extends DataFrame = DataFrame> extends Node<In, I
         options: NodeOptions = {},
     ) {
         super({ breaksCycles: true, ...options });
-        if (!(size >= 1)) throw new RangeError(`Chunk size must be at least 1 (got ${size})`);
+        if (!(size >= 1)) throw new InvalidValueError(`Chunk size must be at least 1 (got ${size})`);
         this.on('destroy', () => this.stopTimer());
     }
 

@@ -2,15 +2,24 @@ import { Node } from '../../graph/Node';
 import { NodeOptions, PushOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { TimeUnit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
 
 /**
  * Samples a stream: every `interval`, pushes the latest frame received since the previous
  * sample (nothing when none arrived). Intermediate frames are dropped. Uses the TimeService.
+ * RxJS calls it `sampleTime(interval)`.
+ *
+ * ```
+ * frames:     a-b---c--d----
+ * sample(4):  ----b---c---d-
+ * ```
+ * (one character is one unit of time)
  *
  * @example
  * ```ts
  * .sample(100, TimeUnit.MILLISECOND) // 10 Hz out of a faster sensor
  * ```
+ * @see {@link DebounceNode} for the first (or last) frame of each burst
  */
 export class SampleNode<In extends DataFrame = DataFrame> extends Node<In, In> {
     protected latest?: { frame: In | In[]; options: PushOptions };
@@ -22,7 +31,7 @@ export class SampleNode<In extends DataFrame = DataFrame> extends Node<In, In> {
         options: NodeOptions = {},
     ) {
         super({ breaksCycles: true, ...options });
-        if (!(interval > 0)) throw new RangeError(`Sample interval must be > 0 (got ${interval})`);
+        if (!(interval > 0)) throw new InvalidValueError(`Sample interval must be > 0 (got ${interval})`);
         this.on('ready', () => {
             this.stop = this.model!.timeService.setInterval(() => this.tick(), this.interval, this.unit);
         });

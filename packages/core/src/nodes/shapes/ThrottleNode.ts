@@ -2,6 +2,7 @@ import { Node } from '../../graph/Node';
 import { NodeOptions, PushOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { TimeUnit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
 
 /** Options of a {@link ThrottleNode}. */
 export interface ThrottleOptions extends NodeOptions {
@@ -14,11 +15,21 @@ export interface ThrottleOptions extends NodeOptions {
  * wait (up to `maxQueued`, then the oldest waiting frame is dropped). Unlike a debounce no frame
  * is dropped while the queue has room. Uses the model's TimeService. Can break a feedback cycle.
  *
+ * In RxJS terms this is not `throttleTime` (which drops; that is {@link DebounceNode} here) but a
+ * spacing queue, `concatMap((f) => concat(of(f), timer(interval).pipe(ignoreElements())))`.
+ *
+ * ```
+ * frames:       abc-------d-
+ * throttle(3):  a--b--c---d-
+ * ```
+ * (one character is one unit of time)
+ *
  * @example
  * ```ts
  * .throttle(50, TimeUnit.MILLISECOND) // at most 20 frames per second
  * new ThrottleNode()                    // one frame at a time through the nodes after it
  * ```
+ * @see {@link DebounceNode} to drop the frames of a burst instead
  */
 export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In> {
     declare public options: ThrottleOptions;
@@ -30,7 +41,7 @@ export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In>
      * @param interval Least time between two frames. Without it (upstream 1.x's `new ThrottleNode()`)
      *  the node lets one frame at a time through: the next leaves when the nodes after it have
      *  handled the previous one (the others wait in order, as with `concurrency: 1, overflow: 'queue'`).
-     * @throws {RangeError} For an interval that is given but not > 0
+     * @throws {InvalidValueError} For an interval that is given but not > 0
      */
     constructor(
         protected interval?: number,
@@ -43,7 +54,7 @@ export class ThrottleNode<In extends DataFrame = DataFrame> extends Node<In, In>
                 : { breaksCycles: true, ...options },
         );
         if (interval !== undefined && !(interval > 0)) {
-            throw new RangeError(`Throttle interval must be > 0 (got ${interval})`);
+            throw new InvalidValueError(`Throttle interval must be > 0 (got ${interval})`);
         }
         this.on('destroy', () => this.timer !== undefined && this.model?.timeService.clearTimeout(this.timer));
     }

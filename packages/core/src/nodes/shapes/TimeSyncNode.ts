@@ -17,6 +17,15 @@ export interface TimeSyncOptions extends NodeOptions {
  * Puts frames from several sources back in time order: each frame is held until `window` after
  * its `createdTimestamp`, then frames are released sorted by timestamp. Use it before nodes that
  * assume monotonic time (dead reckoning, filters) when sources have different latencies.
+ * RxJS has no such operator: it is a reorder buffer on the frames' own timestamps (a frame created
+ * at `t` leaves at `t + window` of the model's time, or at once if that has passed).
+ *
+ * ```
+ * frames (created at): a0 b1 c3
+ * arriving:            ---c-a-b--------  (c at 3, a at 5, b at 7)
+ * timeSync(window 6):  ------ab-c------  (a at 6, b at 7, c at 9)
+ * ```
+ * (one character is one unit of time)
  *
  * @example
  * ```ts

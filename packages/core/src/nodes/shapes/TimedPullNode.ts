@@ -2,6 +2,7 @@ import { Node } from '../../graph/Node';
 import { NodeOptions, PullOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { TimeUnit } from '../../units';
+import { InvalidValueError } from '../../utils/errors';
 
 /** Options of a {@link TimedPullNode}. */
 export interface TimedPullOptions extends NodeOptions {
@@ -12,6 +13,13 @@ export interface TimedPullOptions extends NodeOptions {
 /**
  * Pulls the nodes before it at a fixed interval (on the model's TimeService), so pull-based
  * sources produce at that rate; pushed frames pass through. Named `TimedPull` in the paper.
+ * In RxJS terms: `interval(period).pipe(exhaustMap(() => pull()))` (with `throttlePull: false`,
+ * `mergeMap`: a tick does not wait for the previous pull).
+ *
+ * ```
+ * ticks of TimedPull(3):  ---p--p--p--
+ * ```
+ * (one character is one unit of time; `p` is a pull of the nodes before it)
  *
  * @example
  * ```ts
@@ -33,7 +41,7 @@ export class TimedPullNode<In extends DataFrame = DataFrame> extends Node<In, In
         options: TimedPullOptions = {},
     ) {
         super(options);
-        if (!(interval > 0)) throw new RangeError(`Pull interval must be > 0 (got ${interval})`);
+        if (!(interval > 0)) throw new InvalidValueError(`Pull interval must be > 0 (got ${interval})`);
         this.on('ready', () => {
             this.stop = this.model!.timeService.setInterval(() => this.tick(), this.interval, this.unit);
         });
