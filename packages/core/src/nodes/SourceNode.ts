@@ -2,7 +2,6 @@ import { Node } from '../graph/Node';
 import { NodeOptions, PullOptions, PushOptions } from '../graph/options';
 import { DataFrame } from '../data/DataFrame';
 import { DataObject } from '../data/object/DataObject';
-import { InvalidFrameError } from '../utils/errors';
 import { deepClone } from '../utils/deepClone';
 
 /** Options of a {@link SourceNode}. */
@@ -116,9 +115,4 @@ export abstract class SourceNode<Out extends DataFrame = DataFrame> extends Node
         }
         return object;
     }
-}
-
-/** Check for a frame that is not a DataFrame at all (used by sources that build frames). */
-export function assertFrame(frame: unknown, where: string): asserts frame is DataFrame {
-    if (!(frame instanceof DataFrame)) throw new InvalidFrameError(`${where} produced ${frame} instead of a DataFrame`);
 }
