@@ -140,6 +140,31 @@ export abstract class AbsolutePosition {
         else this._accuracy = new Accuracy1D(1, unit);
     }
 
+    /** Whether an accuracy was set (reading {@link accuracy} creates the default one). */
+    public get hasAccuracy(): boolean {
+        return this._accuracy !== undefined;
+    }
+
+    /**
+     * Express this position in `unit`: its coordinates and a length accuracy are converted (an
+     * accuracy in another kind of unit is kept as it is). Changes this position and returns it,
+     * for chaining, as three.js's vector methods do.
+     *
+     * @example
+     * ```ts
+     * new Absolute2DPosition(150, 20, LengthUnit.CENTIMETER).convertTo(LengthUnit.METER); // (1.5, 0.2) m
+     * ```
+     */
+    public convertTo(unit: LengthUnit): this {
+        if (unit === this.unit) return this;
+        const v = this.toVector3(unit);
+        const accuracy = this._accuracy;
+        this.unit = unit;
+        this.fromVector(v);
+        if (accuracy && accuracy.unit instanceof LengthUnit) this.accuracy = accuracy.to(unit);
+        return this;
+    }
+
     /** The coordinates as a 3D vector in `unit` (default the position's unit). */
     public abstract toVector3(unit?: LengthUnit): Vector3;
 

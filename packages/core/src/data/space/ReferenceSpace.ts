@@ -253,17 +253,12 @@ export class ReferenceSpace extends DataObject {
                 scale.z *= s.z || 1;
             }
         }
-        if (unit !== out.unit) {
-            const acc = (out as any)._accuracy as AbsolutePosition['accuracy'] | undefined;
-            out.unit = unit;
-            if (acc && acc.unit instanceof LengthUnit) out.accuracy = acc.to(unit);
-        }
-        out.fromVector(v);
+        out.convertTo(unit).fromVector(v); // v is in `unit` already
         if (out.orientation) out.orientation = Orientation.fromQuaternion(rot.clone().multiply(out.orientation));
         const m = meanScale(scale);
         out.velocity.linear.multiplyScalar(m);
         out.velocity.angular.applyQuaternion(rot);
-        if ((out as any)._accuracy) out.accuracy = out.accuracy.scale(scale);
+        if (out.hasAccuracy) out.accuracy = out.accuracy.scale(scale);
         out.referenceSpaceUID = options.inverse ? (chain[0] === this ? undefined : chain[0].uid) : this.uid;
         return out;
     }

@@ -20,13 +20,7 @@ export class UnitConversionNode<In extends DataFrame = DataFrame> extends Object
     }
 
     public processObject(object: DataObject): DataObject {
-        const p = object.position;
-        if (!p || p.unit === this.unit) return object;
-        const v = p.toVector3(this.unit);
-        const accuracy = (p as any)._accuracy;
-        p.unit = this.unit;
-        p.fromVector(v);
-        if (accuracy && accuracy.unit instanceof LengthUnit) p.accuracy = accuracy.to(this.unit);
+        object.position?.convertTo(this.unit);
         return object;
     }
 }
