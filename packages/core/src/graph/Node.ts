@@ -145,6 +145,25 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     }
 
     /**
+     * Connect this node's output to `to` (a new edge; by the builder).
+     * @internal
+     */
+    public _link(to: Node<any, any>): void {
+        const edge = new Edge(this, to);
+        this.outlets.push(edge);
+        to.inlets.push(edge);
+    }
+
+    /**
+     * Undo the builder's links of a failed build: this node's outlets and `to`'s inlets go.
+     * @internal
+     */
+    public _unlink(to: Node<any, any>): void {
+        this.outlets = [];
+        to.inlets = [];
+    }
+
+    /**
      * Give this node a frame (or an array of frames) to handle.
      * @returns a promise that resolves when this node has handled it
      */
@@ -200,10 +219,14 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         });
     }
 
-    private async _run(frame: In | In[], options: PushOptions): Promise<void> {
-        this._active++;
+    private _run(frame: In | In[], options: PushOptions): Promise<void> {
         const model = this.model;
-        if (model) model._pending++;
+        const run = this._handle(frame, options, model);
+        return model ? model.track(run) : run; // counted as work of the model until it settles
+    }
+
+    private async _handle(frame: In | In[], options: PushOptions, model: Model<any, any> | undefined): Promise<void> {
+        this._active++;
         const started = this.listenerCount('handled') !== 0 ? performance.now() : -1;
         let failure: NodeError | undefined;
         try {
@@ -222,7 +245,6 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
             throw failure;
         } finally {
             this._active--;
-            if (model) model._pending--;
             if (started >= 0) this.emit('handled', frame, performance.now() - started, failure);
             if (this._queue.length > 0 && this._active < this._concurrency) {
                 const next = this._queue.shift()!;
@@ -346,12 +368,16 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         return p;
     }
 
-    private async _pull(options: PullOptions): Promise<void> {
+    private _pull(options: PullOptions): Promise<void> {
         const visited: Set<string> = options._visited ?? new Set();
-        if (visited.has(this.uid)) return;
+        if (visited.has(this.uid)) return Promise.resolve();
         visited.add(this.uid);
         const model = this.model;
-        if (model) model._pending++;
+        const pulled = this._handlePull(options, visited, model);
+        return model ? model.track(pulled) : pulled; // counted as work of the model until it settles
+    }
+
+    private async _handlePull(options: PullOptions, visited: Set<string>, model: Model<any, any> | undefined): Promise<void> {
         try {
             const previous = TimeService.enter(model?.timeService);
             let handled: Promise<void>;
@@ -363,8 +389,6 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
             await handled;
         } catch (e) {
             throw e instanceof OpenHPSError ? e : this.wrapError(e);
-        } finally {
-            if (model) model._pending--;
         }
     }
 

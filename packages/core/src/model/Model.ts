@@ -47,12 +47,11 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     public referenceSpace: ReferenceSpace = new ReferenceSpace(undefined, 'global');
     /** The logger of the model. */
     public logger: Logger = defaultLogger;
-    /** @internal */
-    public _nodes: Node<any, any>[] = [];
+    private _nodes: Node<any, any>[] = [];
     /** @internal */
     public _services: Service[] = [];
-    /** @internal the node `from()` pushes into */
-    public _inlet?: Node<any, any>;
+    /** the node `from()` pushes into */
+    private _inlet?: Node<any, any>;
     private _serviceCache = new Map<Function, DataService<any, any> | null>();
     private _built = false;
 
@@ -285,6 +284,15 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     /** Whether build() finished. */
     public get isBuilt(): boolean {
         return this._built;
+    }
+
+    /**
+     * Set the model's nodes and the node `from()` pushes into (by the builder, before the nodes build).
+     * @internal
+     */
+    public _setGraph(nodes: Node<any, any>[], inlet: Node<any, any> | undefined): void {
+        this._nodes = nodes;
+        this._inlet = inlet;
     }
 
     /** @internal */

@@ -1,5 +1,4 @@
 import { Node } from '../graph/Node';
-import { Edge } from '../graph/Edge';
 import { DataFrame } from '../data/DataFrame';
 import { DataObject } from '../data/object/DataObject';
 import { ReferenceSpace } from '../data/space/ReferenceSpace';
@@ -152,18 +151,11 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
             all.add(from);
             all.add(to);
         }
-        for (const [from, to] of wired) {
-            const edge = new Edge(from, to);
-            from.outlets.push(edge);
-            to.inlets.push(edge);
-        }
+        for (const [from, to] of wired) from._link(to);
         try {
             this.validate(all, placeholders);
         } catch (e) {
-            for (const [from, to] of wired) {
-                from.outlets = [];
-                to.inlets = [];
-            }
+            for (const [from, to] of wired) from._unlink(to);
             throw e;
         }
 
@@ -193,8 +185,7 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         for (const s of services) if (s !== time) await s.emitAsync('build', model);
         await model.findDataService(ReferenceSpace)!.insert(model.referenceSpace.uid, model.referenceSpace);
 
-        model._nodes = Array.from(all);
-        model._inlet = inlet;
+        model._setGraph(Array.from(all), inlet);
         for (const n of all) n.model = model;
         for (const n of all) {
             try {

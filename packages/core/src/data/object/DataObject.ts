@@ -63,18 +63,18 @@ export class DataObject {
     public _unstamped(): boolean {
         if (this._createdTimestamp === undefined) return true;
         const p = this._position;
-        if (p !== undefined && p._timestamp === undefined) return true;
+        if (p !== undefined && !p.hasTimestamp) return true;
         const relative = this._relativePositions;
-        for (let i = 0; i < relative.length; i++) if (relative[i]._timestamp === undefined) return true;
+        for (let i = 0; i < relative.length; i++) if (!relative[i].hasTimestamp) return true;
         return false;
     }
 
     /** @internal Give the unset timestamps of this object and its positions the time `now`. */
     public _stamp(now: number): void {
         if (this._createdTimestamp === undefined) this._createdTimestamp = now;
-        if (this._position !== undefined && this._position._timestamp === undefined) this._position._timestamp = now;
+        if (this._position !== undefined) this._position._stamp(now);
         const relative = this._relativePositions;
-        for (let i = 0; i < relative.length; i++) if (relative[i]._timestamp === undefined) relative[i]._timestamp = now;
+        for (let i = 0; i < relative.length; i++) relative[i]._stamp(now);
     }
 
     /** The last known absolute position, in the global reference space. */

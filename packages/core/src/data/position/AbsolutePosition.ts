@@ -26,8 +26,18 @@ import { InvalidValueError } from '../../utils/errors';
  */
 @SerializableObject({ name: 'AbsolutePosition' })
 export abstract class AbsolutePosition {
-    /** @internal the timestamp, undefined until it is given, stamped or read */
-    public _timestamp?: number;
+    /** the timestamp, undefined until it is given, stamped or read */
+    protected _timestamp?: number;
+
+    /** Whether the position has a timestamp (given, stamped, or read: reading {@link timestamp} sets one). */
+    public get hasTimestamp(): boolean {
+        return this._timestamp !== undefined;
+    }
+
+    /** @internal Give the position the time `now` unless it has a timestamp. */
+    public _stamp(now: number): void {
+        if (this._timestamp === undefined) this._timestamp = now;
+    }
 
     /**
      * When the position was recorded or last modified, in the TimeService unit. Unless set, it is stamped

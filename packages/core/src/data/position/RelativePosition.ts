@@ -17,8 +17,18 @@ export interface ReferenceObject {
  */
 @SerializableObject({ name: 'RelativePosition' })
 export abstract class RelativePosition<V = any, U extends Unit = Unit> {
-    /** @internal the timestamp, undefined until it is given, stamped or read */
-    public _timestamp?: number;
+    /** the timestamp, undefined until it is given, stamped or read */
+    protected _timestamp?: number;
+
+    /** Whether the position has a timestamp (given, stamped, or read: reading {@link timestamp} sets one). */
+    public get hasTimestamp(): boolean {
+        return this._timestamp !== undefined;
+    }
+
+    /** @internal Give the position the time `now` unless it has a timestamp. */
+    public _stamp(now: number): void {
+        if (this._timestamp === undefined) this._timestamp = now;
+    }
 
     /**
      * When the relative position was measured, in the TimeService unit. Unless set, it is stamped

@@ -175,14 +175,24 @@ export class ReferenceSpace extends DataObject {
 
     /** This space's own matrix (parent to space). */
     public get localMatrix(): Matrix4 {
-        if (!this._matrix) {
+        return this.computeMatrices()._matrix!;
+    }
+
+    /** The inverse of {@link localMatrix} (space to parent). */
+    private get localInverse(): Matrix4 {
+        return this.computeMatrices()._inverse!;
+    }
+
+    /** Compute this space's own matrix and its inverse, once after every change. */
+    private computeMatrices(): this {
+        if (!this._matrix || !this._inverse) {
             const s = this._scale;
             const m = new Matrix4().compose(this._translation, this._rotation, new Vector3(s.x || 1, s.y || 1, s.z || 1));
             if (this._perspective) m.premultiply(this._perspective);
             this._matrix = m;
             this._inverse = new Matrix4().copy(m).invert();
         }
-        return this._matrix;
+        return this;
     }
 
     /** The full matrix from the global space to this space (through the parent chain). */
@@ -231,7 +241,6 @@ export class ReferenceSpace extends DataObject {
         for (let k = 0; k < n; k++) {
             const i = options.inverse ? n - 1 - k : k;
             const space = chain[i];
-            void space.localMatrix; // the getter computes and caches the matrices used below
             const q = space._rotation;
             const s = space._scale;
             const target = options.inverse ? effective![i] : space._unit;
@@ -240,13 +249,13 @@ export class ReferenceSpace extends DataObject {
                 unit = target;
             }
             if (options.inverse) {
-                v.applyMatrix4(space._inverse!);
+                v.applyMatrix4(space.localInverse);
                 rot.premultiply(q.clone().invert());
                 scale.x /= s.x || 1;
                 scale.y /= s.y || 1;
                 scale.z /= s.z || 1;
             } else {
-                v.applyMatrix4(space._matrix!);
+                v.applyMatrix4(space.localMatrix);
                 rot.premultiply(q);
                 scale.x *= s.x || 1;
                 scale.y *= s.y || 1;
