@@ -1,88 +1,19 @@
 import { UnitError } from './UnitError';
 import { UnitPrefix, UnitPrefixType } from './UnitPrefix';
-import type { ResolvedUnitDefinition, UnitDefinition } from './UnitDefinition';
+import type { ResolvedUnitDefinition } from './UnitDefinition';
 import type { UnitOptions } from './UnitOptions';
 import type { DerivedUnitComponent } from './DerivedUnit';
-
-/**
- * The process-wide unit table. It lives on `globalThis` under a `Symbol.for` key so that two
- * loaded copies of this module (a CommonJS and an ESM build, or two installs) share one table:
- * the second copy's `LengthUnit.METER` is then the first copy's instance.
- */
-interface UnitRegistry {
-    readonly version: 1;
-    /** Units by name (names are unique in the process). */
-    readonly units: Map<string, Unit>;
-    /** Units by alias, in registration order; at most one unit per base name and alias. */
-    readonly aliases: Map<string, Unit[]>;
-    /** Conversion family (base name and dimensions) to a small integer id. */
-    readonly families: Map<string, number>;
-}
-
-const REGISTRY_KEY = Symbol.for('@openhps/core/units');
-let registryCache: UnitRegistry | undefined;
-
-function registry(): UnitRegistry {
-    if (registryCache === undefined) {
-        const holder = globalThis as unknown as Record<symbol, UnitRegistry | undefined>;
-        let reg = holder[REGISTRY_KEY];
-        if (reg === undefined) {
-            reg = { version: 1, units: new Map(), aliases: new Map(), families: new Map() };
-            Object.defineProperty(globalThis, REGISTRY_KEY, { value: reg, enumerable: false });
-        }
-        registryCache = reg;
-    }
-    return registryCache;
-}
-
-/** How a unit relates to the base of its conversion family: base = (value + pre) × num / den. */
-interface Conversion {
-    num: number;
-    den: number;
-    pre: number;
-    /** Base units and their powers, e.g. { radian: 1, second: -1 } */
-    dims: ReadonlyMap<string, number>;
-}
-
-interface PrefixSymbol {
-    symbol: string;
-    prefix: UnitPrefix;
-}
-
-let prefixSymbols: PrefixSymbol[] | undefined;
-let anonymousCount = 0;
-
-function allPrefixSymbols(): PrefixSymbol[] {
-    if (prefixSymbols === undefined) {
-        const list: PrefixSymbol[] = [];
-        for (const prefix of [...UnitPrefix.DECIMAL, ...UnitPrefix.BINARY]) {
-            list.push({ symbol: prefix.name, prefix });
-            for (const symbol of prefix.symbols) list.push({ symbol, prefix });
-        }
-        // Longest first, so that 'da' (deca) is tried before 'd' (deci) and 'Mi' before 'M'
-        prefixSymbols = list.sort((a, b) => b.symbol.length - a.symbol.length);
-    }
-    return prefixSymbols;
-}
-
-function dimsKey(dims: ReadonlyMap<string, number>): string {
-    return [...dims.entries()]
-        .sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0))
-        .map(([name, power]) => (power === 1 ? name : `${name}^${power}`))
-        .join('·');
-}
-
-function sameFactor(a: number, b: number): boolean {
-    return Math.abs(a - b) <= 1e-9 * Math.max(Math.abs(a), Math.abs(b));
-}
-
-function sameOffset(a: number, b: number): boolean {
-    return Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(a), Math.abs(b));
-}
-
-function sameConversion(a: Conversion, b: Conversion): boolean {
-    return dimsKey(a.dims) === dimsKey(b.dims) && sameFactor(a.num * b.den, b.num * a.den) && sameOffset(a.pre, b.pre);
-}
+import { addAlias, familyId, findConversionTarget, findUnit, unitRegistry } from './unitRegistry';
+import { acceptsPrefix } from './unitPrefixParser';
+import {
+    Conversion,
+    describeConversion,
+    dimsKey,
+    incompatibleUnits,
+    normalizeDefinition,
+    sameConversion,
+    solveConversion,
+} from './unitConversion';
 
 const PREFIX_TYPES: readonly UnitPrefixType[] = ['decimal', 'binary', 'none'];
 
@@ -169,7 +100,7 @@ export class Unit {
         this._pre = 0;
         this._family = -1;
         this._dims = new Map();
-        this._definitions = (options.definitions ?? []).map((definition) => this._normalize(definition));
+        this._definitions = (options.definitions ?? []).map((definition) => normalizeDefinition(this._name, this._baseName, definition));
         if (this._name === '') return;
         const registered = Unit.registerUnit(this);
         if (registered !== this) return registered as this;
@@ -227,11 +158,11 @@ export class Unit {
      *  conversion defined to this unit
      */
     convert(value: number, target: Unit | string): number {
-        const to = typeof target === 'string' ? this._findTarget(target) : target;
+        const to = typeof target === 'string' ? findConversionTarget(this, target) : target;
         if (to === this) return value;
         if (!this._resolved) this._resolve();
         if (!to._resolved) to._resolve();
-        if (this._family !== to._family) throw this._incompatible(to);
+        if (this._family !== to._family) throw incompatibleUnits(this, to);
         const fromOffset = this._pre;
         const toOffset = to._pre;
         if (fromOffset === 0 && toOffset === 0) {
@@ -257,11 +188,11 @@ export class Unit {
      * @throws {UnitError} When this unit does not accept the prefix
      */
     specifier(prefix: UnitPrefix): this {
-        if (!this._allowsPrefix(prefix)) {
+        if (!acceptsPrefix(this, prefix)) {
             throw new UnitError(`Unit '${this._name}' does not accept the prefix '${prefix.name}' (its prefixes: '${this._prefixType}')`);
         }
         const name = `${prefix.name}${this._name}`;
-        const existing = registry().units.get(name);
+        const existing = unitRegistry().units.get(name);
         if (existing !== undefined && existing._isPrefixed(this, prefix)) return existing as this;
         const aliases: string[] = [];
         for (const alias of this._aliases) {
@@ -285,7 +216,7 @@ export class Unit {
      * @returns This unit if it is registered, else a new anonymous unit with the same definition
      */
     clone(): this {
-        if (this._name !== '' && registry().units.get(this._name) === this) return this;
+        if (this._name !== '' && unitRegistry().units.get(this._name) === this) return this;
         const UnitClass = this.constructor as new () => this;
         const copy = new UnitClass();
         copy._name = this._name;
@@ -345,17 +276,7 @@ export class Unit {
      * @returns The unit, or `undefined` when no such unit is registered
      */
     static findByName(name: string, baseName?: string): Unit | undefined {
-        if (typeof name !== 'string' || name === '') return undefined;
-        const reg = registry();
-        const named = reg.units.get(name);
-        if (named !== undefined && (baseName === undefined || named._baseName === baseName)) return named;
-        const aliased = reg.aliases.get(name);
-        if (aliased !== undefined) {
-            for (const unit of aliased) {
-                if (baseName === undefined || unit._baseName === baseName) return unit;
-            }
-        }
-        return Unit._findPrefixed(reg, name, baseName);
+        return findUnit(name, baseName);
     }
 
     /**
@@ -387,11 +308,11 @@ export class Unit {
      */
     static registerUnit(unit: Unit): Unit {
         if (unit._name === '') throw new UnitError('Cannot register a unit without a name');
-        const reg = registry();
+        const reg = unitRegistry();
         const existing = reg.units.get(unit._name);
         if (existing === undefined) {
             reg.units.set(unit._name, unit);
-            for (const alias of unit._aliases) Unit._addAlias(reg, unit, alias);
+            for (const alias of unit._aliases) addAlias(reg, unit, alias);
             return unit;
         }
         if (existing === unit) return unit;
@@ -422,7 +343,7 @@ export class Unit {
         for (const alias of unit._aliases) {
             if (alias !== existing._name && !existing._aliases.includes(alias)) {
                 existing._aliases.push(alias);
-                Unit._addAlias(reg, existing, alias);
+                addAlias(reg, existing, alias);
             }
         }
         return existing;
@@ -437,33 +358,12 @@ export class Unit {
         if (this._resolving) throw new UnitError(`Unit '${this._name}' is defined in terms of itself`);
         this._resolving = true;
         try {
-            const candidates: Array<[Conversion, string]> = [];
-            if (this._components !== undefined && this._components.length > 0) {
-                candidates.push([this._fromComponents(this._components), 'its components']);
-            }
-            for (const definition of this._definitions) {
-                candidates.push([Unit._fromDefinition(definition), `its definition in '${definition.unit.name}'`]);
-            }
-            let conversion: Conversion;
-            if (candidates.length === 0) {
-                // A base unit: the base of its own family
-                const key = this._name !== '' ? this._name : `\u0000anonymous${++anonymousCount}`;
-                conversion = { num: 1, den: 1, pre: 0, dims: new Map([[key, 1]]) };
-            } else {
-                conversion = candidates[0][0];
-                for (let i = 1; i < candidates.length; i++) {
-                    if (!sameConversion(conversion, candidates[i][0])) {
-                        throw new UnitError(
-                            `Inconsistent definitions of unit '${this._name}': ${candidates[0][1]} and ` + `${candidates[i][1]} disagree`,
-                        );
-                    }
-                }
-            }
+            const conversion = solveConversion(this._name, this._components, this._definitions);
             this._num = conversion.num;
             this._den = conversion.den;
             this._pre = conversion.pre;
             this._dims = conversion.dims;
-            this._family = Unit._familyId(this._baseName, dimsKey(conversion.dims));
+            this._family = familyId(this._baseName, dimsKey(conversion.dims));
             this._resolved = true;
         } finally {
             this._resolving = false;
@@ -473,102 +373,16 @@ export class Unit {
     /** A description of the definition for error messages, e.g. `60 × second`. */
     protected _describe(): string {
         this._resolve();
-        const key = dimsKey(this._dims);
-        if (this._num === this._den && this._pre === 0 && this._dims.size === 1 && this._dims.get(this._name) === 1) {
-            return `a base unit of '${this._baseName}'`;
-        }
-        const offset = this._pre === 0 ? '' : ` with offset ${this._pre}`;
-        return `${this._num / this._den} × ${key}${offset}`;
+        return describeConversion(this._conversion(), this._name, this._baseName);
     }
 
-    private _conversion(): Conversion {
+    /**
+     * The (resolved) conversion of this unit to the base of its family.
+     * @internal
+     */
+    public _conversion(): Conversion {
+        this._resolve();
         return { num: this._num, den: this._den, pre: this._pre, dims: this._dims };
-    }
-
-    private _fromComponents(components: readonly DerivedUnitComponent[]): Conversion {
-        let num = 1;
-        let den = 1;
-        const dims = new Map<string, number>();
-        for (const { unit, power } of components) {
-            unit._resolve();
-            // Offsets of components are ignored: in a derived unit they are differences
-            if (power > 0) {
-                num *= unit._num ** power;
-                den *= unit._den ** power;
-            } else {
-                num *= unit._den ** -power;
-                den *= unit._num ** -power;
-            }
-            for (const [name, p] of unit._dims) {
-                const sum = (dims.get(name) ?? 0) + p * power;
-                if (sum === 0) dims.delete(name);
-                else dims.set(name, sum);
-            }
-        }
-        return { num, den, pre: 0, dims };
-    }
-
-    private static _fromDefinition(definition: ResolvedUnitDefinition): Conversion {
-        const target = definition.unit;
-        target._resolve();
-        const [prefixNum, prefixDen] =
-            definition.prefix === undefined ? [1, 1] : (definition.prefix._ratio ?? [definition.prefix.magnitude, 1]);
-        const num = definition.magnitude * prefixNum;
-        const den = prefixDen;
-        return {
-            num: num * target._num,
-            den: den * target._den,
-            pre: definition.offset + (target._pre * den) / num,
-            dims: target._dims,
-        };
-    }
-
-    private _normalize(definition: UnitDefinition): ResolvedUnitDefinition {
-        if (definition === null || typeof definition !== 'object') {
-            throw new UnitError(`Unit '${this._name}' has a definition that is not an object`);
-        }
-        const magnitude = definition.magnitude ?? 1;
-        const offset = definition.offset ?? 0;
-        if (!Number.isFinite(magnitude) || magnitude === 0 || !Number.isFinite(offset)) {
-            throw new UnitError(`Unit '${this._name}' has an invalid definition (magnitude ${magnitude}, offset ${offset})`);
-        }
-        const unit =
-            typeof definition.unit === 'string'
-                ? (Unit.findByName(definition.unit, this._baseName) ?? Unit.findByName(definition.unit))
-                : definition.unit;
-        if (unit === undefined || unit === null) {
-            throw new UnitError(`Unknown unit '${String(definition.unit)}' in the definition of unit '${this._name}'`);
-        }
-        let prefix: UnitPrefix | undefined;
-        if (definition.prefix !== undefined) {
-            prefix = typeof definition.prefix === 'string' ? UnitPrefix.findByName(definition.prefix) : definition.prefix;
-            if (prefix === undefined) {
-                throw new UnitError(`Unknown prefix '${definition.prefix}' in the definition of unit '${this._name}'`);
-            }
-        }
-        return Object.freeze(prefix === undefined ? { unit, magnitude, offset } : { unit, magnitude, offset, prefix });
-    }
-
-    private _findTarget(name: string): Unit {
-        const unit = Unit.findByName(name, this._baseName) ?? Unit.findByName(name);
-        if (unit === undefined) throw new UnitError(`Cannot convert '${this._name}' to unknown unit '${name}'`);
-        return unit;
-    }
-
-    private _incompatible(to: Unit): UnitError {
-        if (this._baseName !== to._baseName) {
-            return new UnitError(
-                `Cannot convert '${this._name}' (${this._baseName}) to '${to._name}' (${to._baseName}): ` + `different base names`,
-            );
-        }
-        return new UnitError(
-            `Cannot convert '${this._name}' to '${to._name}': no definition relates them ` +
-                `(${dimsKey(this._dims)} and ${dimsKey(to._dims)})`,
-        );
-    }
-
-    private _allowsPrefix(prefix: UnitPrefix): boolean {
-        return UnitPrefix.ofType(this._prefixType).some((p) => p.name === prefix.name);
     }
 
     /** Whether this unit is `unit` with `prefix` (its single definition says so). */
@@ -582,49 +396,5 @@ export class Unit {
             definition.prefix !== undefined &&
             definition.prefix.name === prefix.name
         );
-    }
-
-    private static _findPrefixed(reg: UnitRegistry, name: string, baseName?: string): Unit | undefined {
-        for (const { symbol, prefix } of allPrefixSymbols()) {
-            if (name.length <= symbol.length || !name.startsWith(symbol)) continue;
-            const rest = name.slice(symbol.length);
-            const candidates: Unit[] = [];
-            const named = reg.units.get(rest);
-            if (named !== undefined) candidates.push(named);
-            const aliased = reg.aliases.get(rest);
-            if (aliased !== undefined) candidates.push(...aliased);
-            for (const unit of candidates) {
-                if ((baseName === undefined || unit._baseName === baseName) && unit._allowsPrefix(prefix)) {
-                    try {
-                        return unit.specifier(prefix);
-                    } catch (e) {
-                        // The prefixed name is taken by an unrelated unit: not this reading of the name
-                        if (!(e instanceof Error && e.name === 'UnitError')) throw e;
-                    }
-                }
-            }
-        }
-        return undefined;
-    }
-
-    private static _addAlias(reg: UnitRegistry, unit: Unit, alias: string): void {
-        const list = reg.aliases.get(alias);
-        if (list === undefined) {
-            reg.aliases.set(alias, [unit]);
-        } else if (!list.includes(unit) && !list.some((other) => other._baseName === unit._baseName)) {
-            // Within one base name the first registered unit keeps the alias
-            list.push(unit);
-        }
-    }
-
-    private static _familyId(baseName: string, key: string): number {
-        const families = registry().families;
-        const family = `${baseName}\u0000${key}`;
-        let id = families.get(family);
-        if (id === undefined) {
-            id = families.size + 1;
-            families.set(family, id);
-        }
-        return id;
     }
 }
