@@ -1,5 +1,6 @@
 import { LengthUnit } from '../../units';
 import { Vector3 } from '../../math/Vector3';
+import { Quaternion } from '../../math/Quaternion';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
 import { TimeService } from '../../services/TimeService';
 import { Orientation } from '../values/Orientation';
@@ -173,6 +174,43 @@ export abstract class AbsolutePosition {
         this.fromVector(v);
         if (accuracy && accuracy.unit instanceof LengthUnit) this.accuracy = accuracy.to(unit);
         return this;
+    }
+
+    /**
+     * Dead-reckon this position `dt` seconds ahead: move it by its linear velocity (body frame,
+     * rotated by the midpoint orientation) and turn it by its angular velocity. The accuracy grows
+     * by `accuracyGrowth` times the distance travelled. Returns a new position (the timestamp is
+     * left to the caller); this one is not changed.
+     *
+     * @example
+     * ```ts
+     * const ahead = position.extrapolate(0.5); // where it is half a second later
+     * ahead.timestamp = position.timestamp + 500;
+     * ```
+     */
+    public extrapolate(dt: number, accuracyGrowth = 0.1): this {
+        const p = this.clone();
+        if (!(dt > 0)) return p;
+        const linear = p.velocity.linear;
+        const angular = p.velocity.angular;
+        const q = p.orientation ? new Quaternion().copy(p.orientation) : new Quaternion();
+        const w = angular.length();
+        const half = w > 0 ? q.clone().multiply(new Quaternion().setFromAxisAngle(angular.clone().divideScalar(w), (w * dt) / 2)) : q;
+        const displacement = new Vector3().copy(linear).applyQuaternion(half).multiplyScalar(dt); // metres
+        const distance = displacement.length();
+        if (distance > 0) p.fromVector(p.toVector3(LengthUnit.METER).add(displacement), LengthUnit.METER);
+        if (w > 0) {
+            const next = q.clone().multiply(new Quaternion().setFromAxisAngle(angular.clone().divideScalar(w), w * dt));
+            p.orientation = Orientation.fromQuaternion(next.normalize());
+        }
+        if (accuracyGrowth > 0 && distance > 0) {
+            const acc = p.accuracy;
+            p.accuracy = new Accuracy1D(
+                acc.valueOf() + accuracyGrowth * LengthUnit.METER.convert(distance, acc.unit as LengthUnit),
+                acc.unit,
+            );
+        }
+        return p;
     }
 
     /** The coordinates as a 3D vector in `unit` (default the position's unit). */

@@ -2,11 +2,7 @@ import { ObjectProcessingNode, ObjectProcessingNodeOptions } from '../ObjectProc
 import { DataFrame } from '../../data/DataFrame';
 import { DataObject } from '../../data/object/DataObject';
 import { AbsolutePosition } from '../../data/position/AbsolutePosition';
-import { Orientation } from '../../data/values/Orientation';
-import { Accuracy1D } from '../../data/values/Accuracy1D';
-import { Quaternion } from '../../math/Quaternion';
-import { Vector3 } from '../../math/Vector3';
-import { LengthUnit, TimeUnit } from '../../units';
+import { TimeUnit } from '../../units';
 
 /** Options of a {@link VelocityProcessingNode}. */
 export interface VelocityProcessingOptions extends ObjectProcessingNodeOptions {
@@ -46,44 +42,14 @@ export class VelocityProcessingNode<In extends DataFrame = DataFrame> extends Ob
         const time = this.model!.timeService;
         const dt = time.unit.convert(frame.createdTimestamp - position.timestamp, TimeUnit.SECOND);
         if (!(dt > 0)) return object;
-        const p = VelocityProcessingNode.extrapolate(
-            position,
-            Math.min(dt, this.options.maxTimeStep ?? Infinity),
-            this.options.accuracyGrowth ?? 0.1,
-        );
+        const p = position.extrapolate(Math.min(dt, this.options.maxTimeStep ?? Infinity), this.options.accuracyGrowth ?? 0.1);
         p.timestamp = frame.createdTimestamp;
         object.position = p;
         return object;
     }
 
-    /**
-     * Dead-reckon a position `dt` seconds ahead: move it by its linear velocity (body frame,
-     * rotated by the midpoint orientation) and turn it by its angular velocity. The accuracy grows
-     * by `accuracyGrowth` times the distance travelled. Returns a new position (the timestamp is
-     * left to the caller).
-     */
+    /** Dead-reckon a position `dt` seconds ahead: {@link AbsolutePosition.extrapolate}. */
     public static extrapolate<P extends AbsolutePosition>(position: P, dt: number, accuracyGrowth = 0.1): P {
-        const p = position.clone();
-        if (!(dt > 0)) return p;
-        const linear = p.velocity.linear;
-        const angular = p.velocity.angular;
-        const q = p.orientation ? new Quaternion().copy(p.orientation) : new Quaternion();
-        const w = angular.length();
-        const half = w > 0 ? q.clone().multiply(new Quaternion().setFromAxisAngle(angular.clone().divideScalar(w), (w * dt) / 2)) : q;
-        const displacement = new Vector3().copy(linear).applyQuaternion(half).multiplyScalar(dt); // metres
-        const distance = displacement.length();
-        if (distance > 0) p.fromVector(p.toVector3(LengthUnit.METER).add(displacement), LengthUnit.METER);
-        if (w > 0) {
-            const next = q.clone().multiply(new Quaternion().setFromAxisAngle(angular.clone().divideScalar(w), w * dt));
-            p.orientation = Orientation.fromQuaternion(next.normalize());
-        }
-        if (accuracyGrowth > 0 && distance > 0) {
-            const acc = p.accuracy;
-            p.accuracy = new Accuracy1D(
-                acc.valueOf() + accuracyGrowth * LengthUnit.METER.convert(distance, acc.unit as LengthUnit),
-                acc.unit,
-            );
-        }
-        return p;
+        return position.extrapolate(dt, accuracyGrowth);
     }
 }

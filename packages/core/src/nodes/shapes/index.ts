@@ -15,3 +15,4 @@ export * from './TimeSyncNode';
 export * from './ReferenceSpaceConversionNode';
 export * from './UnitConversionNode';
 export * from './MergeNode';
+export * from './MergeStrategy';
