@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { Absolute2DPosition, Absolute3DPosition, Accuracy2D, AngleUnit, LengthUnit } from '../../src';
+import { Absolute2DPosition, Absolute3DPosition, Accuracy2D, AngleUnit, LengthUnit, LinearVelocity } from '../../src';
 
 describe('AbsolutePosition.convertTo and hasAccuracy', () => {
     it('converts the coordinates and a length accuracy in place and returns the position', () => {
@@ -29,5 +29,18 @@ describe('AbsolutePosition.convertTo and hasAccuracy', () => {
         p.setAccuracy(2);
         expect(p.hasAccuracy).to.equal(true);
         expect(p.accuracy.valueOf()).to.equal(2);
+    });
+});
+
+describe('AbsolutePosition.extrapolate', () => {
+    it('dead-reckons a copy by its velocity and grows its accuracy with the distance; the position is unchanged', () => {
+        const p = new Absolute2DPosition(100, 0, LengthUnit.CENTIMETER).setAccuracy(10);
+        p.velocity.linear = new LinearVelocity(0.5, 0, 0); // m/s
+        const q = p.extrapolate(2, 0.1);
+        expect(q).to.not.equal(p);
+        expect([q.x, q.y, q.unit]).to.deep.equal([200, 0, LengthUnit.CENTIMETER]);
+        expect(q.accuracy.valueOf()).to.be.closeTo(10 + 0.1 * 100, 1e-9); // 1 m travelled = 100 cm
+        expect([p.x, p.accuracy.valueOf()]).to.deep.equal([100, 10]);
+        expect(p.extrapolate(0).x).to.equal(100);
     });
 });
