@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { Quaternion } from './Quaternion';
-import { jacobiEigenInPlace } from './linalg/jacobiEigen';
+import { jacobiEigenInPlace } from './jacobiEigen';
 
 /**
  * The weighted average of unit quaternions (Markley et al., 2007): the eigenvector of the

@@ -18,6 +18,8 @@ export * from '../math/Quaternion';
 export * from '../math/Euler';
 export * from '../math/AxisAngle';
 export * from '../math/averageQuaternions';
+// (internal) the one Jacobi eigen-solver, which the RF add-on's DenseMatrix shares with averageQuaternions
+export { jacobiEigenInPlace } from '../math/jacobiEigen';
 export * from '../serialization';
 // the services, without CalibrationService and LocationBasedService (the upstream add-on)
 export * from '../services/Service';

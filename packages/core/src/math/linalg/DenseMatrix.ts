@@ -1,4 +1,4 @@
-import { jacobiEigenInPlace } from './jacobiEigen';
+import { jacobiEigenInPlace } from '../jacobiEigen';
 
 /**
  * A small dense matrix of doubles (row-major), with what positioning solvers need: products,
