@@ -6,22 +6,7 @@ import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
 import type { VideoReader } from '../../video/VideoReader';
 import type { VideoWriter, VideoWriterOptions } from '../../video/VideoWriter';
-import {
-    cachedKernel,
-    describeCvError,
-    finiteHomography,
-    imageType,
-    liveMat,
-    requireChannelCount,
-    requireChannels,
-    requireColor,
-    requireColorConversion,
-    requireHomography,
-    requireKernel,
-    requireQuadrilaterals,
-    requireSize,
-    rotationCode,
-} from '../checks';
+import * as check from '../checks';
 import type { Contour } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -78,7 +63,7 @@ export class NativeBackend implements OpenCVBackend {
 
     /** The `cv.Mat` of `image`, after checking that it is a live image of this backend. */
     matOf(image: CvImage, input = 'image'): Mat {
-        return liveMat(this, NativeImage, image, input);
+        return check.liveMat(this, NativeImage, image, input);
     }
 
     /** Wraps a `cv.Mat` (8-bit, 1, 3 or 4 channels) as an image of this backend. */
@@ -109,9 +94,9 @@ export class NativeBackend implements OpenCVBackend {
 
     /** A new image filled with `fill` (default black). */
     create(width: number, height: number, channels: Channels, fill: Color = [0, 0, 0]): NativeImage {
-        requireSize(width, height, 'create');
-        requireChannelCount(channels);
-        const c = requireColor(fill, 1, 'fill');
+        check.requireSize(width, height, 'create');
+        check.requireChannelCount(channels);
+        const c = check.requireColor(fill, 1, 'fill');
         const cv = this.cv;
         // (a fill value in the constructor is set pixel by pixel, ~30x slower than setTo)
         const mat = new cv.Mat(height, width, this.type(channels));
@@ -121,7 +106,7 @@ export class NativeBackend implements OpenCVBackend {
 
     /** The transformation mapping `src` onto `dst` (four points each); throws `DegenerateWarpError`. */
     getPerspectiveTransform(src: readonly PointLike[], dst: readonly PointLike[]): Homography {
-        requireQuadrilaterals(src, dst);
+        check.requireQuadrilaterals(src, dst);
         const cv = this.cv;
         const m = this.call('getPerspectiveTransform', 'src', () =>
             cv.getPerspectiveTransform(
@@ -129,7 +114,7 @@ export class NativeBackend implements OpenCVBackend {
                 dst.map((p) => new cv.Point2(p.x, p.y)),
             ),
         );
-        const h = finiteHomography(m.getDataAsArray().flat());
+        const h = check.finiteHomography(m.getDataAsArray().flat());
         this.matrices.set(h, m);
         return h;
     }
@@ -137,8 +122,8 @@ export class NativeBackend implements OpenCVBackend {
     /** `image` warped through `M` into `width` x `height` (bilinear, black border). */
     warpPerspective(image: CvImage, M: Homography, width: number, height: number): NativeImage {
         const mat = this.matOf(image);
-        requireSize(width, height, 'warpPerspective');
-        requireHomography(M);
+        check.requireSize(width, height, 'warpPerspective');
+        check.requireHomography(M);
         let m = this.matrices.get(M);
         if (!m) {
             m = new this.cv.Mat(M.toRows(), this.cv.CV_64F);
@@ -154,7 +139,7 @@ export class NativeBackend implements OpenCVBackend {
     /** Colour conversion; throws `ImageTypeError` for the wrong number of channels. */
     cvtColor(image: CvImage, code: ColorConversion): NativeImage {
         const mat = this.matOf(image);
-        requireColorConversion(image, code);
+        check.requireColorConversion(image, code);
         return new NativeImage(
             this,
             this.call('cvtColor', 'image', () => mat.cvtColor(COLOR_CODES[code])),
@@ -164,10 +149,10 @@ export class NativeBackend implements OpenCVBackend {
     /** 1-channel mask of the pixels within `[min, max]` (inclusive). */
     inRange(image: CvImage, min: Color, max: Color): NativeImage {
         const mat = this.matOf(image);
-        requireChannels(image, [1, 3], 'inRange');
+        check.requireChannels(image, [1, 3], 'inRange');
         const n = image.channels;
-        const lo = requireColor(min, n, 'min');
-        const hi = requireColor(max, n, 'max');
+        const lo = check.requireColor(min, n, 'min');
+        const hi = check.requireColor(max, n, 'max');
         const cv = this.cv;
         const out = this.call('inRange', 'image', () =>
             n === 1 ? mat.inRange(lo[0], hi[0]) : mat.inRange(new cv.Vec3(lo[0], lo[1], lo[2]), new cv.Vec3(hi[0], hi[1], hi[2])),
@@ -200,7 +185,7 @@ export class NativeBackend implements OpenCVBackend {
     /** Box blur with a square kernel. */
     blur(image: CvImage, kernelSize: number): NativeImage {
         const mat = this.matOf(image);
-        requireKernel(kernelSize, 'blur');
+        check.requireKernel(kernelSize, 'blur');
         const cv = this.cv;
         return new NativeImage(
             this,
@@ -211,7 +196,7 @@ export class NativeBackend implements OpenCVBackend {
     /** Resized to `width` x `height` (bilinear). */
     resize(image: CvImage, width: number, height: number): NativeImage {
         const mat = this.matOf(image);
-        requireSize(width, height, 'resize');
+        check.requireSize(width, height, 'resize');
         const cv = this.cv;
         return new NativeImage(
             this,
@@ -223,7 +208,7 @@ export class NativeBackend implements OpenCVBackend {
     rotate(image: CvImage, degrees: Rotation): NativeImage {
         const mat = this.matOf(image);
         const cv = this.cv;
-        const code = rotationCode(cv, degrees);
+        const code = check.rotationCode(cv, degrees);
         return new NativeImage(
             this,
             this.call('rotate', 'image', () => mat.rotate(code)),
@@ -233,7 +218,7 @@ export class NativeBackend implements OpenCVBackend {
     /** Contours of a 1-channel image; throws `ImageTypeError` otherwise. */
     findContours(image: CvImage, mode: ContourRetrievalMode, method: ContourApproximation): Contour[] {
         const mat = this.matOf(image);
-        requireChannels(image, [1], 'findContours');
+        check.requireChannels(image, [1], 'findContours');
         return this.call('findContours', 'image', () => mat.findContours(mode, method)) as unknown as Contour[];
     }
 
@@ -276,7 +261,7 @@ export class NativeBackend implements OpenCVBackend {
         try {
             mat = this.cv.imdecode(buf, this.cv.IMREAD_UNCHANGED);
         } catch (e) {
-            throw new ImageTypeError(`the PNG could not be decoded: ${describeCvError(e)}`, 'png', { cause: e });
+            throw new ImageTypeError(`the PNG could not be decoded: ${check.describeCvError(e)}`, 'png', { cause: e });
         }
         if (!mat || mat.empty) throw new ImageTypeError('the PNG could not be decoded (corrupt or truncated)', 'png');
         if (mat.depth !== this.cv.CV_8U || ![1, 3, 4].includes(mat.channels)) {
@@ -297,16 +282,16 @@ export class NativeBackend implements OpenCVBackend {
 
     /** The OpenCV type for 8-bit images with `channels` channels. */
     type(channels: Channels): number {
-        return imageType(this.cv, channels);
+        return check.imageType(this.cv, channels);
     }
 
     private vec(color: Color) {
-        const c = requireColor(color, 1, 'color');
+        const c = check.requireColor(color, 1, 'color');
         return new this.cv.Vec3(c[0], c[1], c[2]);
     }
 
     private kernel(size: number, op: string): Mat {
-        return cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
+        return check.cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
     }
 
     // Native OpenCV throws plain strings: turn what slips through the checks into a typed error.
@@ -315,7 +300,7 @@ export class NativeBackend implements OpenCVBackend {
             return fn();
         } catch (e) {
             if (e instanceof OpenCVError) throw e;
-            throw new OpenCVError(`${op} failed: ${describeCvError(e)}`, input, { cause: e });
+            throw new OpenCVError(`${op} failed: ${check.describeCvError(e)}`, input, { cause: e });
         }
     }
 }

@@ -4,21 +4,7 @@ import { PngCodec } from '../../codec/PngCodec';
 import { OpenCVError } from '../../errors/OpenCVError';
 import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
-import {
-    cachedKernel,
-    finiteHomography,
-    imageType,
-    liveMat,
-    requireChannelCount,
-    requireChannels,
-    requireColor,
-    requireColorConversion,
-    requireHomography,
-    requireKernel,
-    requireQuadrilaterals,
-    requireSize,
-    rotationCode,
-} from '../checks';
+import * as check from '../checks';
 import type { Contour, Moments } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -70,7 +56,7 @@ export class WasmBackend implements OpenCVBackend {
 
     /** The `cv.Mat` of `image`, after checking that it is a live image of this backend. */
     matOf(image: CvImage, input = 'image'): Mat {
-        return liveMat(this, WasmImage, image, input);
+        return check.liveMat(this, WasmImage, image, input);
     }
 
     /** Copies raw pixels onto the WASM heap. */
@@ -89,15 +75,15 @@ export class WasmBackend implements OpenCVBackend {
 
     /** A new image filled with `fill` (default black). */
     create(width: number, height: number, channels: Channels, fill: Color = [0, 0, 0]): WasmImage {
-        requireSize(width, height, 'create');
-        requireChannelCount(channels);
-        const c = requireColor(fill, 1, 'fill');
+        check.requireSize(width, height, 'create');
+        check.requireChannelCount(channels);
+        const c = check.requireColor(fill, 1, 'fill');
         return new WasmImage(this, new this.cv.Mat(height, width, this.type(channels), this.scalar(c)));
     }
 
     /** The transformation mapping `src` onto `dst` (four points each); throws `DegenerateWarpError`. */
     getPerspectiveTransform(src: readonly PointLike[], dst: readonly PointLike[]): Homography {
-        requireQuadrilaterals(src, dst);
+        check.requireQuadrilaterals(src, dst);
         const cv = this.cv;
         const s = cv.matFromArray(
             4,
@@ -114,7 +100,7 @@ export class WasmBackend implements OpenCVBackend {
         let m: Mat | undefined;
         try {
             m = this.call('getPerspectiveTransform', 'src', () => cv.getPerspectiveTransform(s, d));
-            return finiteHomography(m.data64F);
+            return check.finiteHomography(m.data64F);
         } finally {
             s.delete();
             d.delete();
@@ -125,8 +111,8 @@ export class WasmBackend implements OpenCVBackend {
     /** `image` warped through `M` into `width` x `height` (bilinear, black border). */
     warpPerspective(image: CvImage, M: Homography, width: number, height: number): WasmImage {
         const mat = this.matOf(image);
-        requireSize(width, height, 'warpPerspective');
-        requireHomography(M);
+        check.requireSize(width, height, 'warpPerspective');
+        check.requireHomography(M);
         const cv = this.cv;
         const m = cv.matFromArray(3, 3, cv.CV_64F, Array.from(M.matrix));
         try {
@@ -141,19 +127,19 @@ export class WasmBackend implements OpenCVBackend {
     /** Colour conversion; throws `ImageTypeError` for the wrong number of channels. */
     cvtColor(image: CvImage, code: ColorConversion): WasmImage {
         const mat = this.matOf(image);
-        requireColorConversion(image, code);
+        check.requireColorConversion(image, code);
         return this.produce('cvtColor', (dst) => this.cv.cvtColor(mat, dst, COLOR_CODES[code]));
     }
 
     /** 1-channel mask of the pixels within `[min, max]` (inclusive). */
     inRange(image: CvImage, min: Color, max: Color): WasmImage {
         const mat = this.matOf(image);
-        requireChannels(image, [1, 3], 'inRange');
+        check.requireChannels(image, [1, 3], 'inRange');
         const n = image.channels;
         const cv = this.cv;
         // 4x1 CV_64F matrices are what OpenCV treats as a Scalar bound (no full-size bound images).
-        const lo = cv.matFromArray(4, 1, cv.CV_64F, requireColor(min, n, 'min'));
-        const hi = cv.matFromArray(4, 1, cv.CV_64F, requireColor(max, n, 'max'));
+        const lo = cv.matFromArray(4, 1, cv.CV_64F, check.requireColor(min, n, 'min'));
+        const hi = cv.matFromArray(4, 1, cv.CV_64F, check.requireColor(max, n, 'max'));
         try {
             return this.produce('inRange', (dst) => cv.inRange(mat, lo, hi, dst));
         } finally {
@@ -185,7 +171,7 @@ export class WasmBackend implements OpenCVBackend {
     /** Box blur with a square kernel. */
     blur(image: CvImage, kernelSize: number): WasmImage {
         const mat = this.matOf(image);
-        requireKernel(kernelSize, 'blur');
+        check.requireKernel(kernelSize, 'blur');
         const cv = this.cv;
         return this.produce('blur', (dst) => cv.blur(mat, dst, new cv.Size(kernelSize, kernelSize)));
     }
@@ -193,7 +179,7 @@ export class WasmBackend implements OpenCVBackend {
     /** Resized to `width` x `height` (bilinear). */
     resize(image: CvImage, width: number, height: number): WasmImage {
         const mat = this.matOf(image);
-        requireSize(width, height, 'resize');
+        check.requireSize(width, height, 'resize');
         const cv = this.cv;
         return this.produce('resize', (dst) => cv.resize(mat, dst, new cv.Size(width, height), 0, 0, cv.INTER_LINEAR));
     }
@@ -202,14 +188,14 @@ export class WasmBackend implements OpenCVBackend {
     rotate(image: CvImage, degrees: Rotation): WasmImage {
         const mat = this.matOf(image);
         const cv = this.cv;
-        const code = rotationCode(cv, degrees);
+        const code = check.rotationCode(cv, degrees);
         return this.produce('rotate', (dst) => cv.rotate(mat, dst, code));
     }
 
     /** Contours of a 1-channel image; throws `ImageTypeError` otherwise. */
     findContours(image: CvImage, mode: ContourRetrievalMode, method: ContourApproximation): Contour[] {
         const mat = this.matOf(image);
-        requireChannels(image, [1], 'findContours');
+        check.requireChannels(image, [1], 'findContours');
         const cv = this.cv;
         const contours = new cv.MatVector();
         const hierarchy = new cv.Mat();
@@ -262,7 +248,7 @@ export class WasmBackend implements OpenCVBackend {
                 mats.push(m);
                 vec.push_back(m);
             }
-            const c = this.scalar(requireColor(color, 1, 'color'));
+            const c = this.scalar(check.requireColor(color, 1, 'color'));
             this.call('fillPoly', 'image', () => cv.fillPoly(mat, vec, c, cv.LINE_8, SHIFT));
         } finally {
             mats.forEach((m) => m.delete());
@@ -275,7 +261,7 @@ export class WasmBackend implements OpenCVBackend {
         const mat = this.matOf(image);
         const cv = this.cv;
         const c = new cv.Point(Math.round(center.x * ONE), Math.round(center.y * ONE));
-        const s = this.scalar(requireColor(color, 1, 'color'));
+        const s = this.scalar(check.requireColor(color, 1, 'color'));
         this.call('circle', 'image', () => cv.circle(mat, c, Math.round(radius * ONE), s, thickness, cv.LINE_8, SHIFT));
     }
 
@@ -285,7 +271,7 @@ export class WasmBackend implements OpenCVBackend {
         const cv = this.cv;
         const a = new cv.Point(Math.round(p1.x * ONE), Math.round(p1.y * ONE));
         const b = new cv.Point(Math.round(p2.x * ONE), Math.round(p2.y * ONE));
-        const s = this.scalar(requireColor(color, 1, 'color'));
+        const s = this.scalar(check.requireColor(color, 1, 'color'));
         this.call('rectangle', 'image', () => cv.rectangle(mat, a, b, s, thickness, cv.LINE_8, SHIFT));
     }
 
@@ -301,7 +287,7 @@ export class WasmBackend implements OpenCVBackend {
 
     /** The OpenCV type for 8-bit images with `channels` channels. */
     type(channels: Channels): number {
-        return imageType(this.cv, channels);
+        return check.imageType(this.cv, channels);
     }
 
     private scalar(c: readonly number[]) {
@@ -309,7 +295,7 @@ export class WasmBackend implements OpenCVBackend {
     }
 
     private kernel(size: number, op: string): Mat {
-        return cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
+        return check.cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
     }
 
     // Runs an OpenCV.js function writing into a fresh Mat, which is freed if it throws.
