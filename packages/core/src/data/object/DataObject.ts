@@ -72,9 +72,9 @@ export class DataObject {
     /** @internal Give the unset timestamps of this object and its positions the time `now`. */
     public _stamp(now: number): void {
         if (this._createdTimestamp === undefined) this._createdTimestamp = now;
-        if (this._position !== undefined) this._position._stamp(now);
+        if (this._position !== undefined && !this._position.hasTimestamp) this._position.timestamp = now;
         const relative = this._relativePositions;
-        for (let i = 0; i < relative.length; i++) relative[i]._stamp(now);
+        for (let i = 0; i < relative.length; i++) if (!relative[i].hasTimestamp) relative[i].timestamp = now;
     }
 
     /** The last known absolute position, in the global reference space. */

@@ -35,11 +35,6 @@ export abstract class AbsolutePosition {
         return this._timestamp !== undefined;
     }
 
-    /** @internal Give the position the time `now` unless it has a timestamp. */
-    public _stamp(now: number): void {
-        if (this._timestamp === undefined) this._timestamp = now;
-    }
-
     /**
      * When the position was recorded or last modified, in the TimeService unit. Unless set, it is stamped
      * when a frame holding it enters a node, or when first read (see {@link TimeService.now}).

@@ -25,11 +25,6 @@ export abstract class RelativePosition<V = any, U extends Unit = Unit> {
         return this._timestamp !== undefined;
     }
 
-    /** @internal Give the position the time `now` unless it has a timestamp. */
-    public _stamp(now: number): void {
-        if (this._timestamp === undefined) this._timestamp = now;
-    }
-
     /**
      * When the relative position was measured, in the TimeService unit. Unless set, it is stamped
      * when a frame holding it enters a node, or when first read (see {@link TimeService.now}).
