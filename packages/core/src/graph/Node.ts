@@ -219,14 +219,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         });
     }
 
-    private _run(frame: In | In[], options: PushOptions): Promise<void> {
-        const model = this.model;
-        const run = this._handle(frame, options, model);
-        return model ? model.track(run) : run; // counted as work of the model until it settles
-    }
-
-    private async _handle(frame: In | In[], options: PushOptions, model: Model<any, any> | undefined): Promise<void> {
+    private async _run(frame: In | In[], options: PushOptions): Promise<void> {
         this._active++;
+        const model = this.model;
+        model?._workStarted(); // the push is work of the model until it settles (as model.track counts)
         const started = this.listenerCount('handled') !== 0 ? performance.now() : -1;
         let failure: NodeError | undefined;
         try {
@@ -245,6 +241,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
             throw failure;
         } finally {
             this._active--;
+            model?._workEnded();
             if (started >= 0) this.emit('handled', frame, performance.now() - started, failure);
             if (this._queue.length > 0 && this._active < this._concurrency) {
                 const next = this._queue.shift()!;
@@ -368,16 +365,12 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         return p;
     }
 
-    private _pull(options: PullOptions): Promise<void> {
+    private async _pull(options: PullOptions): Promise<void> {
         const visited: Set<string> = options._visited ?? new Set();
-        if (visited.has(this.uid)) return Promise.resolve();
+        if (visited.has(this.uid)) return;
         visited.add(this.uid);
         const model = this.model;
-        const pulled = this._handlePull(options, visited, model);
-        return model ? model.track(pulled) : pulled; // counted as work of the model until it settles
-    }
-
-    private async _handlePull(options: PullOptions, visited: Set<string>, model: Model<any, any> | undefined): Promise<void> {
+        model?._workStarted(); // the pull is work of the model until it settles (as model.track counts)
         try {
             const previous = TimeService.enter(model?.timeService);
             let handled: Promise<void>;
@@ -389,6 +382,8 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
             await handled;
         } catch (e) {
             throw e instanceof OpenHPSError ? e : this.wrapError(e);
+        } finally {
+            model?._workEnded();
         }
     }
 

@@ -89,12 +89,24 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
      * ```
      */
     public track<T>(work: Promise<T>): Promise<T> {
-        this._pending++;
-        const done = () => {
-            this._pending--;
-        };
+        this._workStarted();
+        const done = () => this._workEnded();
         work.then(done, done);
         return work;
+    }
+
+    /**
+     * Count one piece of work of the model as started (a push or pull a node handles; {@link track}
+     * for other work). Every call is matched by one {@link _workEnded}.
+     * @internal
+     */
+    public _workStarted(): void {
+        this._pending++;
+    }
+
+    /** Count one piece of work of the model as finished. @internal */
+    public _workEnded(): void {
+        this._pending--;
     }
 
     /** Resolve when no push or pull is in progress (after chained promises settled). */
