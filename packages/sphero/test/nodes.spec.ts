@@ -6,7 +6,7 @@ import {
 import { InProcessTransport, SpheroDriver, SpheroMiniSimulator, SpheroSensorSource, SpheroInputSource } from '../src';
 
 async function setup(time: VirtualTimeService) {
-    const clock = time; // core's TimeService is a SpheroClock
+    const clock = time; // the model's TimeService is the toy's clock
     const [host, toy] = InProcessTransport.pair({ delivery: 'microtask' });
     const sim = new SpheroMiniSimulator({ clock, seed: 7, logger: () => undefined });
     sim.attach(toy);
