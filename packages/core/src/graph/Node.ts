@@ -145,6 +145,25 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     }
 
     /**
+     * Connect this node's output to `to` (a new edge; by the builder).
+     * @internal
+     */
+    public _link(to: Node<any, any>): void {
+        const edge = new Edge(this, to);
+        this.outlets.push(edge);
+        to.inlets.push(edge);
+    }
+
+    /**
+     * Undo the builder's links of a failed build: this node's outlets and `to`'s inlets go.
+     * @internal
+     */
+    public _unlink(to: Node<any, any>): void {
+        this.outlets = [];
+        to.inlets = [];
+    }
+
+    /**
      * Give this node a frame (or an array of frames) to handle.
      * @returns a promise that resolves when this node has handled it
      */
@@ -203,7 +222,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     private async _run(frame: In | In[], options: PushOptions): Promise<void> {
         this._active++;
         const model = this.model;
-        if (model) model._pending++;
+        model?._workStarted(); // the push is work of the model until it settles (as model.track counts)
         const started = this.listenerCount('handled') !== 0 ? performance.now() : -1;
         let failure: NodeError | undefined;
         try {
@@ -222,7 +241,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
             throw failure;
         } finally {
             this._active--;
-            if (model) model._pending--;
+            model?._workEnded();
             if (started >= 0) this.emit('handled', frame, performance.now() - started, failure);
             if (this._queue.length > 0 && this._active < this._concurrency) {
                 const next = this._queue.shift()!;
@@ -351,7 +370,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (visited.has(this.uid)) return;
         visited.add(this.uid);
         const model = this.model;
-        if (model) model._pending++;
+        model?._workStarted(); // the pull is work of the model until it settles (as model.track counts)
         try {
             const previous = TimeService.enter(model?.timeService);
             let handled: Promise<void>;
@@ -364,7 +383,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         } catch (e) {
             throw e instanceof OpenHPSError ? e : this.wrapError(e);
         } finally {
-            if (model) model._pending--;
+            model?._workEnded();
         }
     }
 

@@ -47,12 +47,11 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     public referenceSpace: ReferenceSpace = new ReferenceSpace(undefined, 'global');
     /** The logger of the model. */
     public logger: Logger = defaultLogger;
-    /** @internal */
-    public _nodes: Node<any, any>[] = [];
+    private _nodes: Node<any, any>[] = [];
     /** @internal */
     public _services: Service[] = [];
-    /** @internal the node `from()` pushes into */
-    public _inlet?: Node<any, any>;
+    /** the node `from()` pushes into */
+    private _inlet?: Node<any, any>;
     private _serviceCache = new Map<Function, DataService<any, any> | null>();
     private _built = false;
 
@@ -90,12 +89,24 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
      * ```
      */
     public track<T>(work: Promise<T>): Promise<T> {
-        this._pending++;
-        const done = () => {
-            this._pending--;
-        };
+        this._workStarted();
+        const done = () => this._workEnded();
         work.then(done, done);
         return work;
+    }
+
+    /**
+     * Count one piece of work of the model as started (a push or pull a node handles; {@link track}
+     * for other work). Every call is matched by one {@link _workEnded}.
+     * @internal
+     */
+    public _workStarted(): void {
+        this._pending++;
+    }
+
+    /** Count one piece of work of the model as finished. @internal */
+    public _workEnded(): void {
+        this._pending--;
     }
 
     /** Resolve when no push or pull is in progress (after chained promises settled). */
@@ -285,6 +296,15 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     /** Whether build() finished. */
     public get isBuilt(): boolean {
         return this._built;
+    }
+
+    /**
+     * Set the model's nodes and the node `from()` pushes into (by the builder, before the nodes build).
+     * @internal
+     */
+    public _setGraph(nodes: Node<any, any>[], inlet: Node<any, any> | undefined): void {
+        this._nodes = nodes;
+        this._inlet = inlet;
     }
 
     /** @internal */

@@ -1,4 +1,5 @@
 import { EventEmitter } from 'events';
+import { defaultLogger, Logger, TimeService, TimeUnit } from '@openhps/core';
 import { SpheroCommand } from '../protocol/SpheroCommand';
 import { SpheroCommands, SpheroCollisionOptions } from '../protocol/SpheroCommands';
 import { SensorCommandId } from '../protocol/SpheroCommandIds';
@@ -14,25 +15,26 @@ import { SpheroSensorLayout } from '../protocol/SpheroSensorLayout';
 import { SpheroSensorGroup, SpheroSensorMasks, SpheroSensorSample } from '../protocol/SpheroSensorSample';
 import { SpheroTransport } from '../transport/SpheroTransport';
 import { SpheroTransportClosedError } from '../transport/SpheroTransportClosedError';
-import { RealSpheroClock } from './RealSpheroClock';
-import { SpheroClock } from './SpheroClock';
 import { SpheroHeading } from './SpheroHeading';
-import { SpheroLogger } from './SpheroLogger';
 import { SpheroResponseError } from './SpheroResponseError';
 import type { SpheroSensorStream } from './SpheroSensorStream';
 import { SpheroTimeoutError } from './SpheroTimeoutError';
 
+/** The unit this file reads and schedules its clock in. */
+const MS = TimeUnit.MILLISECOND;
+
 /** Options of a `SpheroDriver`. Every field is optional. */
 export interface SpheroDriverOptions {
     /**
-     * Time source for timestamps, timeouts and roll durations, in ms: a model's TimeService (or
-     * core's `VirtualTimeService` in tests). Default: `RealSpheroClock`.
+     * Time source for timestamps, timeouts and roll durations: a model's TimeService (or core's
+     * `VirtualTimeService` in tests), in any unit; the driver reads and schedules it in ms.
+     * Default: a new real-time `TimeService`.
      */
-    clock?: SpheroClock;
+    clock?: TimeService;
     /** Response timeout per command, ms. Default 2000. */
     timeoutMs?: number;
-    /** Where problems are logged (once per kind). Default `console`. */
-    logger?: SpheroLogger;
+    /** Where problems are logged (once per kind), at level `warn`. Default: core's `defaultLogger` (warnings to the console). */
+    logger?: Logger;
     /**
      * Send target ids (0x11 power and API, 0x12 drive, sensor and IO; the split of the
      * protocol's worked examples). Default false: no target ids, as spherov2 (Python) 0.12.1
@@ -166,9 +168,9 @@ const DEFAULT_SENSORS: readonly SpheroSensorGroup[] = ['attitude', 'acceleromete
  */
 export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
     /** The driver's clock. */
-    readonly clock: SpheroClock;
+    readonly clock: TimeService;
     private readonly transport: SpheroTransport;
-    private readonly logger: SpheroLogger;
+    private readonly logger: Logger;
     private readonly timeoutMs: number;
     private readonly useTargetIds: boolean;
     private readonly sourceId?: number;
@@ -204,8 +206,8 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
     constructor(transport: SpheroTransport, options: SpheroDriverOptions = {}) {
         super();
         this.transport = transport;
-        this.clock = options.clock ?? RealSpheroClock.INSTANCE;
-        this.logger = options.logger ?? console;
+        this.clock = options.clock ?? new TimeService();
+        this.logger = options.logger ?? defaultLogger;
         this.timeoutMs = options.timeoutMs ?? 2000;
         this.useTargetIds = options.useTargetIds ?? false;
         this.sourceId = options.sourceId;
@@ -263,13 +265,17 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
             const key = packet.key;
             if (expectResponse) {
                 const timeoutMs = options.timeoutMs ?? this.timeoutMs;
-                const timer = this.clock.setTimeout(() => {
-                    if (this.pending.get(key)?.packet !== packet) return;
-                    this.pending.delete(key);
-                    this.counters.timeouts++;
-                    this.warn('timeout', `no response to ${cmd.name} (seq ${packet.sequence}) within ${timeoutMs} ms`);
-                    reject(new SpheroTimeoutError(cmd.name, packet.deviceId, packet.commandId, packet.sequence, timeoutMs));
-                }, timeoutMs);
+                const timer = this.clock.setTimeout(
+                    () => {
+                        if (this.pending.get(key)?.packet !== packet) return;
+                        this.pending.delete(key);
+                        this.counters.timeouts++;
+                        this.warn('timeout', `no response to ${cmd.name} (seq ${packet.sequence}) within ${timeoutMs} ms`);
+                        reject(new SpheroTimeoutError(cmd.name, packet.deviceId, packet.commandId, packet.sequence, timeoutMs));
+                    },
+                    timeoutMs,
+                    MS,
+                );
                 this.pending.set(key, { command: cmd, packet, timer, resolve, reject });
             }
             this.counters.sentPackets++;
@@ -364,14 +370,14 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
         s = Math.min(255, s);
         await this.drive(s, h, flags);
         const keepAlive = options.keepAliveMs ?? this.keepAliveMs;
-        const end = this.clock.now() + durationMs;
+        const end = this.clock.now(MS) + durationMs;
         let timer: unknown;
         const tick = (): void => {
             timer = undefined;
-            if (this.clock.now() + keepAlive < end) timer = this.clock.setTimeout(tick, keepAlive);
+            if (this.clock.now(MS) + keepAlive < end) timer = this.clock.setTimeout(tick, keepAlive, MS);
             this.drive(s, h, flags).catch((e: Error) => this.warn('keep-alive', `keep-alive drive command failed: ${e.message}`));
         };
-        if (keepAlive > 0 && keepAlive < durationMs) timer = this.clock.setTimeout(tick, keepAlive);
+        if (keepAlive > 0 && keepAlive < durationMs) timer = this.clock.setTimeout(tick, keepAlive, MS);
         try {
             await this.delay(durationMs);
         } finally {
@@ -524,10 +530,14 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
                 this.clock.clearTimeout(timer);
                 reject(e);
             };
-            const timer = this.clock.setTimeout(() => {
-                this.closeWaiters.delete(onClose);
-                resolve();
-            }, ms);
+            const timer = this.clock.setTimeout(
+                () => {
+                    this.closeWaiters.delete(onClose);
+                    resolve();
+                },
+                ms,
+                MS,
+            );
             this.closeWaiters.add(onClose);
         });
     }
@@ -605,7 +615,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
             return;
         }
         this.counters.notifications++;
-        const timestamp = this.clock.now();
+        const timestamp = this.clock.now(MS);
         this.safeEmit('notification', { timestamp, packet } as SpheroNotificationEvent);
         if (packet.deviceId === SpheroDeviceId.SENSOR && packet.commandId === SensorCommandId.SENSOR_STREAMING_DATA_NOTIFY) {
             let sample: SpheroSensorSample;
@@ -657,7 +667,7 @@ export class SpheroDriver extends EventEmitter implements SpheroSensorStream {
         if (!this.warned.has(kind)) {
             this.warned.add(kind);
             try {
-                this.logger.warn(`[SpheroDriver] ${message} (logged once; further ${kind} problems are only counted)`);
+                this.logger('warn', `[SpheroDriver] ${message} (logged once; further ${kind} problems are only counted)`);
             } catch {
                 // a failing logger must not break the driver
             }

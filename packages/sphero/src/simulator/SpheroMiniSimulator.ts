@@ -1,3 +1,4 @@
+import { defaultLogger, Logger, TimeService, TimeUnit } from '@openhps/core';
 import { SpheroCollision } from '../protocol/SpheroCollision';
 import { SpheroCollisionMethod } from '../protocol/SpheroCommands';
 import { ApiCommandId, DriveCommandId, IOCommandId, PowerCommandId, SensorCommandId } from '../protocol/SpheroCommandIds';
@@ -12,13 +13,13 @@ import { SpheroSensorLayout } from '../protocol/SpheroSensorLayout';
 import { SpheroSensorMasks, SpheroSensorSample } from '../protocol/SpheroSensorSample';
 import { SpheroTargetId } from '../protocol/SpheroTargetId';
 import { SpheroTransport } from '../transport/SpheroTransport';
-import { RealSpheroClock } from '../driver/RealSpheroClock';
-import { SpheroClock } from '../driver/SpheroClock';
 import { SpheroHeading } from '../driver/SpheroHeading';
-import { SpheroLogger } from '../driver/SpheroLogger';
 import { SeededRandom } from './SeededRandom';
 import { SpheroMotionModel, SpheroMotionOptions } from './SpheroMotionModel';
 import { SpheroDriftOptions, SpheroOdometry } from './SpheroOdometry';
+
+/** The unit this file reads and schedules its clock in. */
+const MS = TimeUnit.MILLISECOND;
 
 /** Noise of the simulated IMU (standard deviations). Every field is optional. */
 export interface SpheroImuNoiseOptions {
@@ -40,8 +41,11 @@ export interface SpheroArena {
 
 /** Options of a `SpheroMiniSimulator`. Every field is optional. */
 export interface SpheroMiniSimulatorOptions {
-    /** Time source in ms; a model's TimeService, or core's `VirtualTimeService` to run faster than real time. Default: real clock. */
-    clock?: SpheroClock;
+    /**
+     * Time source: a model's TimeService, or core's `VirtualTimeService` to run faster than real
+     * time, in any unit (the simulator reads and schedules it in ms). Default: a new real-time `TimeService`.
+     */
+    clock?: TimeService;
     /** Seed of all noise. Default 1. */
     seed?: number;
     /** Kinematic limits (top speed 1 m/s, 2 m/s², 360 deg/s by default). */
@@ -62,8 +66,8 @@ export interface SpheroMiniSimulatorOptions {
     arena?: SpheroArena;
     /** Record the ground truth at every step (default true). */
     recordTruth?: boolean;
-    /** Where problems are logged (once per kind). Default `console`. */
-    logger?: SpheroLogger;
+    /** Where problems are logged (once per kind), at level `warn`. Default: core's `defaultLogger` (warnings to the console). */
+    logger?: Logger;
 }
 
 /** One ground-truth sample. */
@@ -156,7 +160,7 @@ function commandKey(deviceId: number, commandId: number): number {
  */
 export class SpheroMiniSimulator {
     /** The simulator's clock. */
-    readonly clock: SpheroClock;
+    readonly clock: TimeService;
     /** Ground-truth kinematics. */
     readonly motion: SpheroMotionModel;
     /** The drifting locator. */
@@ -167,7 +171,7 @@ export class SpheroMiniSimulator {
      */
     shouldRespond: (request: SpheroPacket) => boolean = () => true;
 
-    private readonly logger: SpheroLogger;
+    private readonly logger: Logger;
     private readonly imuRandom: SeededRandom;
     private readonly imuNoise: Required<SpheroImuNoiseOptions>;
     private readonly stepMs: number;
@@ -212,8 +216,8 @@ export class SpheroMiniSimulator {
      * @param options clock, seed, model parameters
      */
     constructor(options: SpheroMiniSimulatorOptions = {}) {
-        this.clock = options.clock ?? RealSpheroClock.INSTANCE;
-        this.logger = options.logger ?? console;
+        this.clock = options.clock ?? new TimeService();
+        this.logger = options.logger ?? defaultLogger;
         const seed = options.seed ?? 1;
         this.motion = new SpheroMotionModel(options.motion);
         this.odometry = new SpheroOdometry(options.drift ?? {}, new SeededRandom(SeededRandom.hash(seed) ^ 0x1)); // locator stream
@@ -230,7 +234,7 @@ export class SpheroMiniSimulator {
         this.arena = options.arena;
         this.recordTruth = options.recordTruth ?? true;
         this.isAwake = options.startAwake ?? false;
-        this.time = this.clock.now();
+        this.time = this.clock.now(MS);
         this.startTime = this.time;
         this.decoder = this.newDecoder();
         this.record();
@@ -309,7 +313,7 @@ export class SpheroMiniSimulator {
      * Advances the model to `clock.now()`.
      */
     update(): void {
-        const now = this.clock.now();
+        const now = this.clock.now(MS);
         while (this.time < now) {
             const gridNext = (Math.floor((this.time - this.startTime) / this.stepMs) + 1) * this.stepMs + this.startTime;
             const next = Math.min(gridNext, now);
@@ -550,11 +554,15 @@ export class SpheroMiniSimulator {
         this.motion.setTarget(((reverse ? -speed : speed) / 255) * top, heading + this.aimOffset + (reverse ? 180 : 0));
         this.cancel('driveTimer');
         if (this.driveTimeoutMs > 0 && speed > 0) {
-            this.driveTimer = this.clock.setTimeout(() => {
-                this.driveTimer = undefined;
-                this.update();
-                this.motion.setTarget(0, this.motion.targetHeading);
-            }, this.driveTimeoutMs);
+            this.driveTimer = this.clock.setTimeout(
+                () => {
+                    this.driveTimer = undefined;
+                    this.update();
+                    this.motion.setTarget(0, this.motion.targetHeading);
+                },
+                this.driveTimeoutMs,
+                MS,
+            );
         }
         this.schedulePhysics();
     }
@@ -573,7 +581,7 @@ export class SpheroMiniSimulator {
         this.streamInterval = intervalMs;
         this.streamCount = count;
         this.streamSent = 0;
-        this.streamStart = this.clock.now();
+        this.streamStart = this.clock.now(MS);
         if (intervalMs > 0 && SpheroSensorLayout.fields(this.masks).length > 0 && this.transport) this.scheduleStream(1);
     }
 
@@ -585,7 +593,7 @@ export class SpheroMiniSimulator {
 
     private scheduleStream(k: number): void {
         const due = this.streamStart + k * this.streamInterval;
-        this.streamTimer = this.clock.setTimeout(() => this.streamTick(k), due - this.clock.now());
+        this.streamTimer = this.clock.setTimeout(() => this.streamTick(k), due - this.clock.now(MS), MS);
     }
 
     private streamTick(k: number): void {
@@ -636,6 +644,7 @@ export class SpheroMiniSimulator {
                 this.schedulePhysics();
             },
             Math.max(this.stepMs, 20),
+            MS,
         );
     }
 
@@ -706,7 +715,7 @@ export class SpheroMiniSimulator {
         if (this.warned.has(kind)) return;
         this.warned.add(kind);
         try {
-            this.logger.warn(`[SpheroMiniSimulator] ${message} (logged once; further ${kind} problems are only counted)`);
+            this.logger('warn', `[SpheroMiniSimulator] ${message} (logged once; further ${kind} problems are only counted)`);
         } catch {
             // a failing logger must not break the simulator
         }

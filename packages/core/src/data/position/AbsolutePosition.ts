@@ -1,5 +1,6 @@
 import { LengthUnit } from '../../units';
 import { Vector3 } from '../../math/Vector3';
+import { Quaternion } from '../../math/Quaternion';
 import { SerializableMember, SerializableObject } from '../../serialization/decorators';
 import { TimeService } from '../../services/TimeService';
 import { Orientation } from '../values/Orientation';
@@ -26,8 +27,13 @@ import { InvalidValueError } from '../../utils/errors';
  */
 @SerializableObject({ name: 'AbsolutePosition' })
 export abstract class AbsolutePosition {
-    /** @internal the timestamp, undefined until it is given, stamped or read */
-    public _timestamp?: number;
+    /** the timestamp, undefined until it is given, stamped or read */
+    protected _timestamp?: number;
+
+    /** Whether the position has a timestamp (given, stamped, or read: reading {@link timestamp} sets one). */
+    public get hasTimestamp(): boolean {
+        return this._timestamp !== undefined;
+    }
 
     /**
      * When the position was recorded or last modified, in the TimeService unit. Unless set, it is stamped
@@ -138,6 +144,68 @@ export abstract class AbsolutePosition {
     public set accuracyUnit(unit: LengthUnit) {
         if (this._accuracy) this._accuracy.unit = unit;
         else this._accuracy = new Accuracy1D(1, unit);
+    }
+
+    /** Whether an accuracy was set (reading {@link accuracy} creates the default one). */
+    public get hasAccuracy(): boolean {
+        return this._accuracy !== undefined;
+    }
+
+    /**
+     * Express this position in `unit`: its coordinates and a length accuracy are converted (an
+     * accuracy in another kind of unit is kept as it is). Changes this position and returns it,
+     * for chaining, as three.js's vector methods do.
+     *
+     * @example
+     * ```ts
+     * new Absolute2DPosition(150, 20, LengthUnit.CENTIMETER).convertTo(LengthUnit.METER); // (1.5, 0.2) m
+     * ```
+     */
+    public convertTo(unit: LengthUnit): this {
+        if (unit === this.unit) return this;
+        const v = this.toVector3(unit);
+        const accuracy = this._accuracy;
+        this.unit = unit;
+        this.fromVector(v);
+        if (accuracy && accuracy.unit instanceof LengthUnit) this.accuracy = accuracy.to(unit);
+        return this;
+    }
+
+    /**
+     * Dead-reckon this position `dt` seconds ahead: move it by its linear velocity (body frame,
+     * rotated by the midpoint orientation) and turn it by its angular velocity. The accuracy grows
+     * by `accuracyGrowth` times the distance travelled. Returns a new position (the timestamp is
+     * left to the caller); this one is not changed.
+     *
+     * @example
+     * ```ts
+     * const ahead = position.extrapolate(0.5); // where it is half a second later
+     * ahead.timestamp = position.timestamp + 500;
+     * ```
+     */
+    public extrapolate(dt: number, accuracyGrowth = 0.1): this {
+        const p = this.clone();
+        if (!(dt > 0)) return p;
+        const linear = p.velocity.linear;
+        const angular = p.velocity.angular;
+        const q = p.orientation ? new Quaternion().copy(p.orientation) : new Quaternion();
+        const w = angular.length();
+        const half = w > 0 ? q.clone().multiply(new Quaternion().setFromAxisAngle(angular.clone().divideScalar(w), (w * dt) / 2)) : q;
+        const displacement = new Vector3().copy(linear).applyQuaternion(half).multiplyScalar(dt); // metres
+        const distance = displacement.length();
+        if (distance > 0) p.fromVector(p.toVector3(LengthUnit.METER).add(displacement), LengthUnit.METER);
+        if (w > 0) {
+            const next = q.clone().multiply(new Quaternion().setFromAxisAngle(angular.clone().divideScalar(w), w * dt));
+            p.orientation = Orientation.fromQuaternion(next.normalize());
+        }
+        if (accuracyGrowth > 0 && distance > 0) {
+            const acc = p.accuracy;
+            p.accuracy = new Accuracy1D(
+                acc.valueOf() + accuracyGrowth * LengthUnit.METER.convert(distance, acc.unit as LengthUnit),
+                acc.unit,
+            );
+        }
+        return p;
     }
 
     /** The coordinates as a 3D vector in `unit` (default the position's unit). */

@@ -17,8 +17,13 @@ export interface ReferenceObject {
  */
 @SerializableObject({ name: 'RelativePosition' })
 export abstract class RelativePosition<V = any, U extends Unit = Unit> {
-    /** @internal the timestamp, undefined until it is given, stamped or read */
-    public _timestamp?: number;
+    /** the timestamp, undefined until it is given, stamped or read */
+    protected _timestamp?: number;
+
+    /** Whether the position has a timestamp (given, stamped, or read: reading {@link timestamp} sets one). */
+    public get hasTimestamp(): boolean {
+        return this._timestamp !== undefined;
+    }
 
     /**
      * When the relative position was measured, in the TimeService unit. Unless set, it is stamped

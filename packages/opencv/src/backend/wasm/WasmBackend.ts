@@ -1,13 +1,10 @@
 import type { Mat } from '@techstark/opencv-js';
 import { COLOR_CODES, ColorConversion, ContourApproximation, ContourRetrievalMode } from '../../constants';
 import { PngCodec } from '../../codec/PngCodec';
-import { DegenerateWarpError } from '../../errors/DegenerateWarpError';
-import { ImageTypeError } from '../../errors/ImageTypeError';
 import { OpenCVError } from '../../errors/OpenCVError';
-import { assertQuadrilateral } from '../../geometry/assertQuadrilateral';
 import { Homography } from '../../geometry/Homography';
 import type { PointLike } from '../../geometry/Point2';
-import { liveMat, requireChannels, requireColor, requireKernel, requireSize } from '../checks';
+import * as check from '../checks';
 import type { Contour, Moments } from '../Contour';
 import type { CvImage } from '../CvImage';
 import type { BackendName, OpenCVBackend, Rotation } from '../OpenCVBackend';
@@ -59,7 +56,7 @@ export class WasmBackend implements OpenCVBackend {
 
     /** The `cv.Mat` of `image`, after checking that it is a live image of this backend. */
     matOf(image: CvImage, input = 'image'): Mat {
-        return liveMat(this, WasmImage, image, input);
+        return check.liveMat(this, WasmImage, image, input);
     }
 
     /** Copies raw pixels onto the WASM heap. */
@@ -78,16 +75,15 @@ export class WasmBackend implements OpenCVBackend {
 
     /** A new image filled with `fill` (default black). */
     create(width: number, height: number, channels: Channels, fill: Color = [0, 0, 0]): WasmImage {
-        requireSize(width, height, 'create');
-        if (![1, 3, 4].includes(channels)) throw new ImageTypeError(`channels must be 1, 3 or 4, got ${channels}`, 'channels');
-        const c = requireColor(fill, 1, 'fill');
+        check.requireSize(width, height, 'create');
+        check.requireChannelCount(channels);
+        const c = check.requireColor(fill, 1, 'fill');
         return new WasmImage(this, new this.cv.Mat(height, width, this.type(channels), this.scalar(c)));
     }
 
     /** The transformation mapping `src` onto `dst` (four points each); throws `DegenerateWarpError`. */
     getPerspectiveTransform(src: readonly PointLike[], dst: readonly PointLike[]): Homography {
-        assertQuadrilateral(src, 'src');
-        assertQuadrilateral(dst, 'dst');
+        check.requireQuadrilaterals(src, dst);
         const cv = this.cv;
         const s = cv.matFromArray(
             4,
@@ -104,9 +100,7 @@ export class WasmBackend implements OpenCVBackend {
         let m: Mat | undefined;
         try {
             m = this.call('getPerspectiveTransform', 'src', () => cv.getPerspectiveTransform(s, d));
-            const h = new Homography(m.data64F);
-            if (!h.matrix.every(Number.isFinite)) throw new DegenerateWarpError('the perspective transform is singular', 'src');
-            return h;
+            return check.finiteHomography(m.data64F);
         } finally {
             s.delete();
             d.delete();
@@ -117,8 +111,8 @@ export class WasmBackend implements OpenCVBackend {
     /** `image` warped through `M` into `width` x `height` (bilinear, black border). */
     warpPerspective(image: CvImage, M: Homography, width: number, height: number): WasmImage {
         const mat = this.matOf(image);
-        requireSize(width, height, 'warpPerspective');
-        if (!(M instanceof Homography)) throw new DegenerateWarpError('M is not a Homography', 'M');
+        check.requireSize(width, height, 'warpPerspective');
+        check.requireHomography(M);
         const cv = this.cv;
         const m = cv.matFromArray(3, 3, cv.CV_64F, Array.from(M.matrix));
         try {
@@ -133,20 +127,19 @@ export class WasmBackend implements OpenCVBackend {
     /** Colour conversion; throws `ImageTypeError` for the wrong number of channels. */
     cvtColor(image: CvImage, code: ColorConversion): WasmImage {
         const mat = this.matOf(image);
-        if (!(code in COLOR_CODES)) throw new ImageTypeError(`unsupported colour conversion ${String(code)}`, 'code');
-        requireChannels(image, code === 'GRAY2BGR' ? [1] : [3], `cvtColor(${code})`);
+        check.requireColorConversion(image, code);
         return this.produce('cvtColor', (dst) => this.cv.cvtColor(mat, dst, COLOR_CODES[code]));
     }
 
     /** 1-channel mask of the pixels within `[min, max]` (inclusive). */
     inRange(image: CvImage, min: Color, max: Color): WasmImage {
         const mat = this.matOf(image);
-        requireChannels(image, [1, 3], 'inRange');
+        check.requireChannels(image, [1, 3], 'inRange');
         const n = image.channels;
         const cv = this.cv;
         // 4x1 CV_64F matrices are what OpenCV treats as a Scalar bound (no full-size bound images).
-        const lo = cv.matFromArray(4, 1, cv.CV_64F, requireColor(min, n, 'min'));
-        const hi = cv.matFromArray(4, 1, cv.CV_64F, requireColor(max, n, 'max'));
+        const lo = cv.matFromArray(4, 1, cv.CV_64F, check.requireColor(min, n, 'min'));
+        const hi = cv.matFromArray(4, 1, cv.CV_64F, check.requireColor(max, n, 'max'));
         try {
             return this.produce('inRange', (dst) => cv.inRange(mat, lo, hi, dst));
         } finally {
@@ -178,7 +171,7 @@ export class WasmBackend implements OpenCVBackend {
     /** Box blur with a square kernel. */
     blur(image: CvImage, kernelSize: number): WasmImage {
         const mat = this.matOf(image);
-        requireKernel(kernelSize, 'blur');
+        check.requireKernel(kernelSize, 'blur');
         const cv = this.cv;
         return this.produce('blur', (dst) => cv.blur(mat, dst, new cv.Size(kernelSize, kernelSize)));
     }
@@ -186,7 +179,7 @@ export class WasmBackend implements OpenCVBackend {
     /** Resized to `width` x `height` (bilinear). */
     resize(image: CvImage, width: number, height: number): WasmImage {
         const mat = this.matOf(image);
-        requireSize(width, height, 'resize');
+        check.requireSize(width, height, 'resize');
         const cv = this.cv;
         return this.produce('resize', (dst) => cv.resize(mat, dst, new cv.Size(width, height), 0, 0, cv.INTER_LINEAR));
     }
@@ -195,15 +188,14 @@ export class WasmBackend implements OpenCVBackend {
     rotate(image: CvImage, degrees: Rotation): WasmImage {
         const mat = this.matOf(image);
         const cv = this.cv;
-        const codes: Record<number, number> = { 90: cv.ROTATE_90_CLOCKWISE, 180: cv.ROTATE_180, 270: cv.ROTATE_90_COUNTERCLOCKWISE };
-        if (!(degrees in codes)) throw new ImageTypeError(`rotation must be 90, 180 or 270 degrees, got ${degrees}`, 'degrees');
-        return this.produce('rotate', (dst) => cv.rotate(mat, dst, codes[degrees]));
+        const code = check.rotationCode(cv, degrees);
+        return this.produce('rotate', (dst) => cv.rotate(mat, dst, code));
     }
 
     /** Contours of a 1-channel image; throws `ImageTypeError` otherwise. */
     findContours(image: CvImage, mode: ContourRetrievalMode, method: ContourApproximation): Contour[] {
         const mat = this.matOf(image);
-        requireChannels(image, [1], 'findContours');
+        check.requireChannels(image, [1], 'findContours');
         const cv = this.cv;
         const contours = new cv.MatVector();
         const hierarchy = new cv.Mat();
@@ -256,7 +248,7 @@ export class WasmBackend implements OpenCVBackend {
                 mats.push(m);
                 vec.push_back(m);
             }
-            const c = this.scalar(requireColor(color, 1, 'color'));
+            const c = this.scalar(check.requireColor(color, 1, 'color'));
             this.call('fillPoly', 'image', () => cv.fillPoly(mat, vec, c, cv.LINE_8, SHIFT));
         } finally {
             mats.forEach((m) => m.delete());
@@ -269,7 +261,7 @@ export class WasmBackend implements OpenCVBackend {
         const mat = this.matOf(image);
         const cv = this.cv;
         const c = new cv.Point(Math.round(center.x * ONE), Math.round(center.y * ONE));
-        const s = this.scalar(requireColor(color, 1, 'color'));
+        const s = this.scalar(check.requireColor(color, 1, 'color'));
         this.call('circle', 'image', () => cv.circle(mat, c, Math.round(radius * ONE), s, thickness, cv.LINE_8, SHIFT));
     }
 
@@ -279,7 +271,7 @@ export class WasmBackend implements OpenCVBackend {
         const cv = this.cv;
         const a = new cv.Point(Math.round(p1.x * ONE), Math.round(p1.y * ONE));
         const b = new cv.Point(Math.round(p2.x * ONE), Math.round(p2.y * ONE));
-        const s = this.scalar(requireColor(color, 1, 'color'));
+        const s = this.scalar(check.requireColor(color, 1, 'color'));
         this.call('rectangle', 'image', () => cv.rectangle(mat, a, b, s, thickness, cv.LINE_8, SHIFT));
     }
 
@@ -295,8 +287,7 @@ export class WasmBackend implements OpenCVBackend {
 
     /** The OpenCV type for 8-bit images with `channels` channels. */
     type(channels: Channels): number {
-        const cv = this.cv;
-        return channels === 1 ? cv.CV_8UC1 : channels === 3 ? cv.CV_8UC3 : cv.CV_8UC4;
+        return check.imageType(this.cv, channels);
     }
 
     private scalar(c: readonly number[]) {
@@ -304,13 +295,7 @@ export class WasmBackend implements OpenCVBackend {
     }
 
     private kernel(size: number, op: string): Mat {
-        requireKernel(size, op);
-        let k = this.kernels.get(size);
-        if (!k) {
-            k = this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(size, size));
-            this.kernels.set(size, k);
-        }
-        return k;
+        return check.cachedKernel(this.kernels, size, op, (n) => this.cv.getStructuringElement(this.cv.MORPH_RECT, new this.cv.Size(n, n)));
     }
 
     // Runs an OpenCV.js function writing into a fresh Mat, which is freed if it throws.
