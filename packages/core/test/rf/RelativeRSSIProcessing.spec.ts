@@ -82,6 +82,74 @@ describe('RelativeRSSIProcessing', () => {
         expect(() => RelativeRSSIProcessing.fitPathLoss([{ distance: 1, rssi: -60 }])).to.throw(RangeError);
     });
 
+    describe('fitPathLossPerReference: a physical fit per reference', () => {
+        // 40 noise-free samples at 1..40 m of a reference with A = -60 dBm, n = 2.7
+        const exact = (A: number, n: number, count: number, from = 1) =>
+            Array.from({ length: count }, (_, i) => ({ distance: from + i, rssi: RelativeRSSIProcessing.rssi(from + i, A, n) }));
+
+        it('recovers a known exponent 2.7 from a reference with enough samples', () => {
+            const { global, references } = RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', exact(-60, 2.7, 40)]]));
+            const b1 = references.get('b1')!;
+            expect(b1.source).to.equal('reference');
+            expect(b1.environmentFactor).to.be.closeTo(2.7, 1e-9);
+            expect(b1.calibratedRSSI).to.be.closeTo(-60, 1e-9);
+            expect(b1.count).to.equal(40);
+            expect(global.clamped).to.equal(false);
+            expect(global.environmentFactor).to.be.closeTo(2.7, 1e-9);
+        });
+
+        it('a reference with fewer than minSamples samples gets the global fit', () => {
+            // b1 and b2 follow A = -60, n = 2.7 (80 samples); b3 has 5 samples of n = 4 and A = -50
+            const { global, references } = RelativeRSSIProcessing.fitPathLossPerReference(
+                new Map([
+                    ['b1', exact(-60, 2.7, 40)],
+                    ['b2', exact(-60, 2.7, 40, 2)],
+                    ['b3', exact(-50, 4, 5)],
+                ]),
+                { minSamples: 30 },
+            );
+            const b3 = references.get('b3')!;
+            expect(b3.source).to.equal('global');
+            expect(b3.reason).to.equal('too-few-samples');
+            expect(b3.environmentFactor).to.equal(global.environmentFactor);
+            expect(b3.calibratedRSSI).to.equal(global.calibratedRSSI);
+            expect(references.get('b1')!.environmentFactor).to.be.closeTo(2.7, 1e-9);
+            // the pooled fit of 85 samples (in range, pulled a little by b3): n = 2.8607, A = -57.849 dBm
+            expect(global.environmentFactor).to.be.closeTo(2.860654800087639, 1e-9);
+            expect(global.calibratedRSSI).to.be.closeTo(-57.8488626098538, 1e-9);
+            expect(global.count).to.equal(85);
+        });
+
+        it('a data set whose unconstrained fit is negative gets an exponent in range', () => {
+            // RSSI rising with distance: rssi = -70 + 10 log10(d), i.e. n = -1 (30 samples at 1, 10, 100 m)
+            const rising = [1, 10, 100].flatMap((d) => Array.from({ length: 10 }, () => ({ distance: d, rssi: -70 + 10 * Math.log10(d) })));
+            expect(RelativeRSSIProcessing.fitPathLoss(rising).environmentFactor).to.be.closeTo(-1, 1e-9);
+            const alone = RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', rising]]));
+            // the global fit is clamped to n = 1.5 and A refitted: mean(-70 + 15 log10 d + 10 log10 d) = mean(-70, -45, -20) = -45
+            expect(alone.global.clamped).to.equal(true);
+            expect(alone.global.environmentFactor).to.equal(1.5);
+            expect(alone.global.calibratedRSSI).to.be.closeTo(-45, 1e-9);
+            expect(alone.references.get('b1')!.environmentFactor).to.equal(1.5);
+            expect(alone.references.get('b1')!.reason).to.equal('out-of-range');
+            expect(alone.references.get('b1')!.unconstrained!.environmentFactor).to.be.closeTo(-1, 1e-9);
+            // beside a physical reference, the negative one is replaced by the (in-range) global fit
+            const mixed = RelativeRSSIProcessing.fitPathLossPerReference(
+                new Map([
+                    ['good', exact(-60, 2.7, 100)],
+                    ['bad', rising],
+                ]),
+            );
+            const bad = mixed.references.get('bad')!;
+            expect(bad.source).to.equal('global');
+            expect(bad.environmentFactor).to.equal(mixed.global.environmentFactor);
+            expect(bad.environmentFactor).to.be.within(1.5, 5);
+            expect(mixed.references.get('good')!.environmentFactor).to.be.closeTo(2.7, 1e-9);
+            expect(() => RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', rising]]), { exponentRange: [0, 5] })).to.throw(
+                RangeError,
+            );
+        });
+    });
+
     it('RSSI ranging followed by multilateration recovers the position with noise-free RSSI', async () => {
         const beacons = [
             [0, 0],

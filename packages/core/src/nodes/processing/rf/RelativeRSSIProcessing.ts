@@ -47,6 +47,35 @@ export interface PathLossModel {
     count: number;
 }
 
+/** Options of {@link RelativeRSSIProcessing.fitPathLossPerReference}. */
+export interface PathLossFitOptions {
+    /**
+     * The physical range of the environment factor n, [min, max], dimensionless. Default
+     * [1.5, 5]: from waveguiding corridors (about 1.6) to obstructed buildings (4 to 5). A fit
+     * outside it says the samples do not follow the log-distance model (for example a reference
+     * that is heard through a wall near by and in line of sight far away).
+     */
+    exponentRange?: [number, number];
+    /**
+     * The minimum number of samples a reference needs for its own fit. Default 30: with
+     * shadowing of 4 dB and distances over one decade, the standard error of n is then about
+     * 0.13. References with fewer samples get the global fit.
+     */
+    minSamples?: number;
+    /** Samples nearer than this (metres, default 0.1) are fitted at this distance. */
+    minDistance?: number;
+}
+
+/** One reference's model from {@link RelativeRSSIProcessing.fitPathLossPerReference}. */
+export interface ReferencePathLossModel extends PathLossModel {
+    /** `'reference'`: the reference's own fit; `'global'`: the global fit replaced it. */
+    source: 'reference' | 'global';
+    /** Why the global fit replaced it: too few samples, or an exponent outside the range. */
+    reason?: 'too-few-samples' | 'out-of-range';
+    /** The reference's own unconstrained fit, when it had enough samples at two distances. */
+    unconstrained?: PathLossModel;
+}
+
 /**
  * Ranging from received signal strength: turns every {@link RelativeRSSI} of an object (default
  * the frame's source) into a {@link RelativeDistance} to the same reference, with the
@@ -127,6 +156,93 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
         let ss = 0;
         for (const [x, y] of pts) ss += (y - (intercept + slope * x)) ** 2;
         return { calibratedRSSI: intercept, environmentFactor: slope, stdDev: Math.sqrt(ss / Math.max(1, n - 2)), count: n };
+    }
+
+    /**
+     * Fit A with n fixed (least squares: A is the mean of rssi + 10 n log10(d)); the constrained
+     * least-squares fit when the unconstrained n lies outside a range and n is its nearest bound.
+     * @throws RangeError without a finite sample
+     */
+    public static fitPathLossFixedExponent(
+        samples: { rssi: number; distance: number }[],
+        environmentFactor: number,
+        minDistance = 0.1,
+    ): PathLossModel {
+        const ys: number[] = [];
+        for (const s of samples) {
+            if (!Number.isFinite(s.rssi) || !Number.isFinite(s.distance)) continue;
+            ys.push(s.rssi + 10 * environmentFactor * Math.log10(Math.max(s.distance, minDistance)));
+        }
+        if (ys.length === 0) throw new RangeError('fitPathLossFixedExponent needs at least one finite sample');
+        const A = ys.reduce((a, b) => a + b, 0) / ys.length;
+        const ss = ys.reduce((a, y) => a + (y - A) ** 2, 0);
+        return { calibratedRSSI: A, environmentFactor, stdDev: Math.sqrt(ss / Math.max(1, ys.length - 1)), count: ys.length };
+    }
+
+    /**
+     * A physical path-loss fit per reference (the offline stage of RSSI ranging):
+     * - the global fit pools every reference's samples; if its n lies outside `exponentRange` it
+     *   is clamped to the nearest bound and A refitted ({@link fitPathLossFixedExponent}: the
+     *   constrained least-squares optimum), so it is always physical, never negative;
+     * - a reference with at least `minSamples` samples gets its own fit when that fit's n lies in
+     *   `exponentRange`; with fewer samples, or a fit outside the range, it gets the global fit
+     *   (A and n) instead: its own samples did not follow the model, and a clamped exponent with
+     *   their A would still be a fit to data that do not follow it.
+     *
+     * @example
+     * ```ts
+     * const { global, references } = RelativeRSSIProcessing.fitPathLossPerReference(
+     *     new Map([['b1', samplesOfB1], ['b2', samplesOfB2]]),
+     *     { exponentRange: [1.5, 5], minSamples: 30 },
+     * );
+     * references.get('b1'); // { calibratedRSSI, environmentFactor, source: 'reference' | 'global', ... }
+     * ```
+     * @throws RangeError when the pooled samples lack two distinct distances, or for an invalid range
+     */
+    public static fitPathLossPerReference(
+        samples: Map<string, { rssi: number; distance: number }[]>,
+        options: PathLossFitOptions = {},
+    ): { global: PathLossModel & { clamped: boolean }; references: Map<string, ReferencePathLossModel> } {
+        const [lo, hi] = options.exponentRange ?? [1.5, 5];
+        if (!(lo > 0 && hi >= lo && Number.isFinite(hi))) throw new RangeError(`invalid exponentRange [${lo}, ${hi}]: needs 0 < min <= max`);
+        const minSamples = options.minSamples ?? 30;
+        const minDistance = options.minDistance ?? 0.1;
+        const pooled = Array.from(samples.values()).flat();
+        const free = RelativeRSSIProcessing.fitPathLoss(pooled, minDistance);
+        const inRange = (n: number) => n >= lo && n <= hi;
+        const global = inRange(free.environmentFactor)
+            ? { ...free, clamped: false }
+            : {
+                  ...RelativeRSSIProcessing.fitPathLossFixedExponent(pooled, Math.min(Math.max(free.environmentFactor, lo), hi), minDistance),
+                  clamped: true,
+              };
+        const globalModel: PathLossModel = {
+            calibratedRSSI: global.calibratedRSSI,
+            environmentFactor: global.environmentFactor,
+            stdDev: global.stdDev,
+            count: global.count,
+        };
+        const references = new Map<string, ReferencePathLossModel>();
+        for (const [uid, list] of samples) {
+            const count = list.filter((s) => Number.isFinite(s.rssi) && Number.isFinite(s.distance)).length;
+            let own: PathLossModel | undefined;
+            if (count >= minSamples) {
+                try {
+                    own = RelativeRSSIProcessing.fitPathLoss(list, minDistance);
+                } catch {
+                    own = undefined; // one distance only: no slope to fit
+                }
+            }
+            if (own && inRange(own.environmentFactor)) references.set(uid, { ...own, source: 'reference' });
+            else
+                references.set(uid, {
+                    ...globalModel,
+                    source: 'global',
+                    reason: own ? 'out-of-range' : 'too-few-samples',
+                    ...(own ? { unconstrained: own } : {}),
+                });
+        }
+        return { global, references };
     }
 
     public async processObject(object: DataObject, frame: In): Promise<DataObject> {
