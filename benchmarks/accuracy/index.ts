@@ -184,6 +184,21 @@ async function liwste(root: string): Promise<Record<string, Stats>> {
             { taps: 10 },
         );
     const out: Record<string, Stats> = {};
+    // the state estimator on the per-scan LM fixes (each with its own accuracy), one tracked
+    // object per static point, the same pedestrian constant-velocity model as on the walk: every
+    // scan is estimated; the converged estimate is the last one at each point
+    const estimated = await run(frames(), [
+        new MultilaterationNode({ method: 'nonlinear', maxAge: 0 }),
+        ...tracker((o) => o.uid.startsWith('phone@')),
+    ]);
+    out['liwste2017 least squares (weighted LM) + state estimator (every scan)'] = errorsOf(estimated, truth);
+    const last = new Map<string, number>();
+    scans.forEach((s, i) => last.set(`${s.truth.x},${s.truth.y}`, i));
+    const converged = Array.from(last.values());
+    out['liwste2017 least squares (weighted LM) + state estimator (converged: last estimate per point)'] = errorsOf(
+        converged.map((i) => estimated[i]),
+        converged.map((i) => truth[i]),
+    );
     for (const method of ['linear', 'nonlinear'] as const) {
         const name = method === 'linear' ? 'trilateration (closed form)' : 'least squares (weighted LM)';
         // unfiltered: only this scan's ranges (a scan with a missing range gets the two-range fallback)
@@ -215,12 +230,75 @@ function walker(sigma?: number): Node<any, any>[] {
             frame.source = w;
             return frame;
         }),
+        ...tracker((o) => o.uid === 'walker', sigma),
+    ];
+}
+
+/** The pedestrian constant-velocity estimator of {@link walker} on the objects `filter` selects. */
+function tracker(filter: (o: DataObject) => boolean, sigma?: number): Node<any, any>[] {
+    return [
         new StateEstimationNode({
-            objectFilter: (o) => o.uid === 'walker',
+            objectFilter: filter,
             model: new MotionModel2D({ processNoise: { x: 0.01, y: 0.01, vx: 0.5, vy: 0.5 } }),
             inputs: [{ source: () => true, measure: ['x', 'y'], ...(sigma ? { noise: { x: sigma, y: sigma } } : {}) }],
         }),
     ];
+}
+
+/**
+ * Where multilateration gave no fresh position (colinear or degenerate references), a weighted
+ * centroid of the heard references (weights 1/d^2 of their ranges), with an accuracy that covers
+ * the spread: the weighted RMS distance from the centroid to the positions the ranges allow
+ * (|c - a|^2 + d^2 per reference: a circle of radius d around it), combined with their weighted
+ * mean range accuracy. Frames without any range pass on unchanged. `kinds` records per
+ * frame uid how it was positioned: 'full' (>= 3 ranges), 'fallback' (MultilaterationNode's
+ * fallback for 1 or 2 ranges), 'centroid' or 'none'.
+ */
+function rangingFallback(kinds: Map<string, string>, anchors: Map<string, Absolute2DPosition>): Node<any, any> {
+    return new CallbackNode((frame: DataFrame) => {
+        const o = frame.source!;
+        const ranges = o
+            .getRelativePositions()
+            .filter((r) => r instanceof RelativeDistance && anchors.has(r.referenceObjectUID)) as RelativeDistance[];
+        const p = o.getPosition();
+        if (p && p.timestamp === frame.createdTimestamp) {
+            kinds.set(frame.uid, ranges.length >= 3 ? 'full' : 'fallback');
+            return frame;
+        }
+        if (ranges.length === 0) {
+            kinds.set(frame.uid, 'none');
+            return frame;
+        }
+        let sw = 0,
+            x = 0,
+            y = 0,
+            sigma = 0;
+        const w = ranges.map((r) => 1 / Math.max(r.referenceValue as number, 0.1) ** 2);
+        ranges.forEach((r, i) => {
+            const a = anchors.get(r.referenceObjectUID)!;
+            sw += w[i];
+            x += w[i] * a.x;
+            y += w[i] * a.y;
+            sigma += w[i] * r.accuracy.valueOf();
+        });
+        x /= sw;
+        y /= sw;
+        sigma /= sw;
+        // the RMS distance from the centroid to the positions each range allows (uniformly around its anchor): |c - a|^2 + d^2
+        const c = new Absolute2DPosition(x, y);
+        const spread = Math.sqrt(
+            ranges.reduce(
+                (t, r, i) => t + w[i] * (anchors.get(r.referenceObjectUID)!.distanceTo(c) ** 2 + (r.referenceValue as number) ** 2),
+                0,
+            ) / sw,
+        );
+        const position = new Absolute2DPosition(x, y);
+        position.timestamp = frame.createdTimestamp;
+        position.accuracy = Math.hypot(spread, sigma);
+        o.setPosition(position);
+        kinds.set(frame.uid, 'centroid');
+        return frame;
+    });
 }
 
 // ---------------------------------------------------------------- baronti2018
@@ -313,7 +391,7 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
         });
     const point = (fp: Fingerprint) => (fp.metadata as { point: string }).point;
     const databases: Record<string, FingerprintService> = {};
-    for (const aggregation of ['point', 'point+orientation'] as const) {
+    for (const aggregation of ['point', 'point+orientation', 'window'] as const) {
         const service = new FingerprintService();
         await run(
             surveyFrames(),
@@ -323,8 +401,10 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
                     aggregationKey:
                         aggregation === 'point'
                             ? (p) => `${p.toVector3().x},${p.toVector3().y}`
-                            : (p) =>
-                                  `${p.toVector3().x},${p.toVector3().y}@${Math.round(p.orientation!.toYawPitchRoll(AngleUnit.DEGREE).yaw)}`,
+                            : aggregation === 'window'
+                              ? (p, o, f) => `${p.toVector3().x},${p.toVector3().y}#${f.createdTimestamp}` // one fingerprint per survey window
+                              : (p) =>
+                                    `${p.toVector3().x},${p.toVector3().y}@${Math.round(p.orientation!.toYawPitchRoll(AngleUnit.DEGREE).yaw)}`,
                     metadata: (o) => ({ point: o.displayName }), // the survey point id
                 }),
             ],
@@ -337,6 +417,7 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
     const cvFrames = () => survey.map((s, j) => rssiFrame(`cv:${j}`, s.features, s.end, undefined, s.point));
     const cvTruth = survey.map((s) => s.truth);
     let best: { aggregation: string; k: number; weighted: boolean; cv: Stats } | undefined;
+    let plain: Stats | undefined; // the plain per-window k=5 unweighted kNN, for the comparison
     const cvTable: (string | number)[][] = [['aggregation', 'k', 'weighted', 'CV mean', 'CV median', 'CV p90']];
     for (const aggregation of Object.keys(databases)) {
         for (const k of [1, 3, 5, 7, 10, 15, 20]) {
@@ -350,6 +431,7 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
                 const cv = errorsOf(await run(cvFrames(), [node], { services: [databases[aggregation]] }), cvTruth);
                 cvTable.push([aggregation, k, String(weighted), cv.mean, cv.median, cv.p90]);
                 if (!best || cv.mean < best.cv.mean) best = { aggregation, k, weighted, cv };
+                if (aggregation === 'window' && k === 5 && !weighted) plain = cv;
             }
         }
     }
@@ -359,6 +441,8 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
         weighted: best!.weighted,
         distance: 'euclidean',
         missingValue: -100,
+        cvMean: +best!.cv.mean.toFixed(3),
+        plainWindowK5CvMean: +plain!.mean.toFixed(3),
     };
     console.log('\nbaronti2018 fingerprinting, leave-one-point-out cross-validation on the survey (offline data only):');
     console.log(table(cvTable));
@@ -368,11 +452,14 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
     const walkTruth = online.map((w) => w.truth);
     const knn = (k: number, weighted: boolean, aggregation: string) =>
         run(walkFrames(), [new FingerprintingNode({ k, weighted, missingValue: -100 })], { services: [databases[aggregation]] });
-    results[`baronti2018 kNN (CV choice: ${best!.aggregation}, k=${best!.k}, ${best!.weighted ? 'weighted' : 'unweighted'})`] = errorsOf(
-        await knn(best!.k, best!.weighted, best!.aggregation),
+    results[
+        `baronti2018 kNN (CV choice: ${best!.aggregation}, k=${best!.k}, ${best!.weighted ? 'weighted' : 'unweighted'}; LOPO CV mean ${best!.cv.mean.toFixed(2)})`
+    ] = errorsOf(await knn(best!.k, best!.weighted, best!.aggregation), walkTruth);
+    results['baronti2018 kNN (node defaults: per point, k=3, weighted)'] = errorsOf(await knn(3, true, 'point'), walkTruth);
+    results[`baronti2018 kNN (plain: per window, k=5, unweighted; LOPO CV mean ${plain!.mean.toFixed(2)})`] = errorsOf(
+        await knn(5, false, 'window'),
         walkTruth,
     );
-    results['baronti2018 kNN (node defaults: per point, k=3, weighted)'] = errorsOf(await knn(3, true, 'point'), walkTruth);
     // the state estimator on the per-frame kNN fixes of the walk: one walker, a pedestrian
     // constant-velocity model; the fixes' noise is the kNN's cross-validated error on the survey
     // (per axis: mean 2D error / 1.25, the Rayleigh relation), nothing tuned on the walk
@@ -394,47 +481,183 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
         a.setPosition(new Absolute2DPosition(coords.get(id)!.x, coords.get(id)!.y));
         return a;
     });
-    let residualSquares = 0,
-        residualCount = 0;
-    const calibration: Record<string, { A: number; n: number }> = {};
-    for (const a of anchors) {
-        const pos = a.getPosition() as Absolute2DPosition;
-        const samples = survey
-            .filter((s) => s.features.has(a.uid))
-            .map((s) => ({ rssi: s.features.get(a.uid)!, distance: Math.hypot(s.truth.x - pos.x, s.truth.y - pos.y) }));
-        const fit = RelativeRSSIProcessing.fitPathLoss(samples, 0.5);
-        a.calibratedRSSI = fit.calibratedRSSI;
-        a.environmentFactor = fit.environmentFactor;
-        residualSquares += fit.stdDev ** 2 * (fit.count - 2);
-        residualCount += fit.count - 2;
-        calibration[a.uid] = { A: +fit.calibratedRSSI.toFixed(2), n: +fit.environmentFactor.toFixed(3) };
-    }
-    const rssiStdDev = Math.sqrt(residualSquares / residualCount);
+    // the path-loss fit per anchor on the survey. Before: unconstrained (n may be unphysical).
+    // After: physical (fitPathLossPerReference: n in [1.5, 5], an anchor's own fit only with >= 30
+    // samples); an out-of-range anchor gets the global fit or its own fit clamped to the range,
+    // whichever multilaterates the survey (training data) better.
+    const samples = new Map(
+        anchors.map((a) => {
+            const pos = a.getPosition() as Absolute2DPosition;
+            return [
+                a.uid,
+                survey
+                    .filter((s) => s.features.has(a.uid))
+                    .map((s) => ({ rssi: s.features.get(a.uid)!, distance: Math.hypot(s.truth.x - pos.x, s.truth.y - pos.y) })),
+            ];
+        }),
+    );
     const xs = Array.from(new Set(survey.map((s) => s.point))).map((p) => coords.get(p)!);
     const bounds: [Absolute2DPosition, Absolute2DPosition] = [
         new Absolute2DPosition(Math.min(...xs.map((p) => p.x)), Math.min(...xs.map((p) => p.y))),
         new Absolute2DPosition(Math.max(...xs.map((p) => p.x)), Math.max(...xs.map((p) => p.y))),
     ];
-    chosen.pathLoss = { perAnchor: calibration, rssiStdDev: +rssiStdDev.toFixed(3), bounds: bounds.map((b) => [b.x, b.y]) };
-    const storeAnchors = async (model: any) => {
-        for (const a of anchors) await model.findDataService(DataObject).insert(a.uid, a);
+    const anchorPositions = new Map(anchors.map((a) => [a.uid, a.getPosition() as Absolute2DPosition]));
+    const storeAnchors = (list: BLEAnchor[]) => async (model: any) => {
+        for (const a of list) await model.findDataService(DataObject).insert(a.uid, a);
     };
-    const ranging = () => [new RelativeRSSIProcessing({ rssiStdDev }), new MultilaterationNode({ bounds })];
-    results['baronti2018 RSSI ranging + multilateration (walk)'] = errorsOf(
-        await run(walkFrames(), ranging(), { setup: storeAnchors }),
+    /** Anchors carrying the given models, and the RSSI sigma: the pooled residual of those models on each anchor's own samples. */
+    const calibrated = (models: Map<string, { calibratedRSSI: number; environmentFactor: number }>) => {
+        let ss = 0,
+            count = 0;
+        const list = anchors.map((a) => {
+            const m = models.get(a.uid)!;
+            const b = new BLEAnchor(a.uid);
+            b.setPosition(a.getPosition()!.clone());
+            b.calibratedRSSI = m.calibratedRSSI;
+            b.environmentFactor = m.environmentFactor;
+            for (const s of samples.get(a.uid)!)
+                ss += (s.rssi - RelativeRSSIProcessing.rssi(Math.max(s.distance, 0.5), m.calibratedRSSI, m.environmentFactor)) ** 2;
+            count += samples.get(a.uid)!.length;
+            return b;
+        });
+        return { list, rssiStdDev: Math.sqrt(ss / (count - 2 * anchors.length)) };
+    };
+    const unconstrained = calibrated(new Map(anchors.map((a) => [a.uid, RelativeRSSIProcessing.fitPathLoss(samples.get(a.uid)!, 0.5)])));
+    const policies = (['global', 'clamp'] as const).map((outOfRange) => {
+        const fit = RelativeRSSIProcessing.fitPathLossPerReference(samples, {
+            exponentRange: [1.5, 5],
+            minSamples: 30,
+            minDistance: 0.5,
+            outOfRange,
+        });
+        return { outOfRange, fit, ...calibrated(fit.references) };
+    });
+    const policyTable: (string | number)[][] = [['out-of-range anchor gets', 'RSSI sigma', 'survey mean', 'survey median', 'survey p90']];
+    let physical = policies[0],
+        bestSurvey = Infinity;
+    for (const policy of policies) {
+        const e = errorsOf(
+            await run(
+                cvFrames(),
+                [
+                    new RelativeRSSIProcessing({ rssiStdDev: policy.rssiStdDev }),
+                    new MultilaterationNode({ bounds }),
+                    rangingFallback(new Map(), anchorPositions),
+                ],
+                { setup: storeAnchors(policy.list) },
+            ),
+            cvTruth,
+        );
+        policyTable.push([
+            policy.outOfRange === 'global' ? 'the global fit' : 'its own fit, n clamped',
+            +policy.rssiStdDev.toFixed(3),
+            e.mean,
+            e.median,
+            e.p90,
+        ]);
+        if (e.mean < bestSurvey) {
+            bestSurvey = e.mean;
+            physical = policy;
+        }
+    }
+    console.log('\nbaronti2018 path-loss policy, chosen by multilateration of the survey (training data; in-sample):');
+    console.log(table(policyTable));
+    const rssiStdDev = physical.rssiStdDev;
+    const calibration: Record<
+        string,
+        { before: { A: number; n: number }; after: { A: number; n: number; source: string }; samples: number }
+    > = {};
+    anchors.forEach((a, i) => {
+        const fit = physical.fit.references.get(a.uid)!;
+        a.calibratedRSSI = fit.calibratedRSSI;
+        a.environmentFactor = fit.environmentFactor;
+        const u = unconstrained.list[i];
+        calibration[a.uid] = {
+            before: { A: +u.calibratedRSSI!.toFixed(2), n: +u.environmentFactor!.toFixed(3) },
+            after: {
+                A: +fit.calibratedRSSI.toFixed(2),
+                n: +fit.environmentFactor.toFixed(3),
+                source: fit.source === 'reference' ? 'own' : `${fit.source} (${fit.reason})`,
+            },
+            samples: samples.get(a.uid)!.length,
+        };
+    });
+    const global = physical.fit.global;
+    console.log('\nbaronti2018 path-loss fit per anchor on the survey (before: unconstrained; after: physical, n in [1.5, 5]):');
+    console.log(
+        table([
+            ['anchor', 'samples', 'A before', 'n before', 'A after', 'n after', 'after from'],
+            ...Object.entries(calibration).map(([id, c]) => [id, c.samples, c.before.A, c.before.n, c.after.A, c.after.n, c.after.source]),
+            [
+                'global',
+                global.count,
+                '',
+                '',
+                +global.calibratedRSSI.toFixed(2),
+                +global.environmentFactor.toFixed(3),
+                global.clamped ? 'clamped' : 'in range',
+            ],
+        ]),
+    );
+    chosen.pathLoss = {
+        perAnchor: calibration,
+        global: {
+            A: +global.calibratedRSSI.toFixed(2),
+            n: +global.environmentFactor.toFixed(3),
+            clamped: global.clamped,
+        },
+        outOfRange: physical.outOfRange,
+        beforeRssiStdDev: +unconstrained.rssiStdDev.toFixed(3),
+        rssiStdDev: +rssiStdDev.toFixed(3),
+        bounds: bounds.map((b) => [b.x, b.y]),
+    };
+    const kinds = new Map<string, string>();
+    const ranging = () => [
+        new RelativeRSSIProcessing({ rssiStdDev }),
+        new MultilaterationNode({ bounds }),
+        rangingFallback(kinds, anchorPositions),
+    ];
+    results['baronti2018 RSSI ranging + multilateration (walk; before: unconstrained per-anchor fit, no centroid)'] = errorsOf(
+        await run(
+            walkFrames(),
+            [new RelativeRSSIProcessing({ rssiStdDev: unconstrained.rssiStdDev }), new MultilaterationNode({ bounds })],
+            {
+                setup: storeAnchors(unconstrained.list),
+            },
+        ),
         walkTruth,
     );
+    const wf = walkFrames();
+    const ranged = await run(wf, ranging(), { setup: storeAnchors(anchors) });
+    results['baronti2018 RSSI ranging + multilateration (walk)'] = errorsOf(ranged, walkTruth);
+    const coverage: Record<string, number> = { full: 0, fallback: 0, centroid: 0, none: 0 };
+    for (const kind of ['full', 'fallback', 'centroid'] as const) {
+        const idx = wf.map((f, i) => (kinds.get(f.uid) === kind ? i : -1)).filter((i) => i >= 0);
+        coverage[kind] = idx.length;
+        results[
+            `baronti2018 ranging walk frames: ${kind === 'full' ? 'full (>= 3 ranges)' : kind === 'fallback' ? 'fallback (1-2 ranges)' : 'centroid (colinear / no solution)'}`
+        ] = errorsOf(
+            idx.map((i) => ranged[i]),
+            idx.map((i) => walkTruth[i]),
+        );
+        // the honesty of the stated accuracy: its mean beside the errors
+        const acc = idx.map((i) => ranged[i]?.accuracy.valueOf()).filter((v): v is number => typeof v === 'number');
+        (coverage as any)[`${kind}MeanAccuracy`] = acc.length ? +(acc.reduce((a, b) => a + b, 0) / acc.length).toFixed(2) : NaN;
+    }
+    coverage.none = wf.length - coverage.full - coverage.fallback - coverage.centroid;
+    chosen.rangingCoverage = { ...coverage, percent: +((100 * ranged.filter(Boolean).length) / wf.length).toFixed(1) };
+    console.log(`\nbaronti2018 ranging coverage of the walk: ${JSON.stringify(chosen.rangingCoverage)}`);
     results['baronti2018 RSSI ranging + multilateration + state estimator (walk)'] = errorsOf(
-        await run(walkFrames(), [...ranging(), ...walker()], { setup: storeAnchors }),
+        await run(walkFrames(), [...ranging(), ...walker()], { setup: storeAnchors(anchors) }),
         walkTruth,
     );
     // the baseline: the strongest anchor's position
     results['baronti2018 cell identification (strongest anchor)'] = errorsOf(
-        await run(walkFrames(), [new CellIdentificationNode()], { setup: storeAnchors }),
+        await run(walkFrames(), [new CellIdentificationNode()], { setup: storeAnchors(anchors) }),
         walkTruth,
     );
     results['baronti2018 RSSI ranging + multilateration (survey, in-sample)'] = errorsOf(
-        await run(cvFrames(), ranging(), { setup: storeAnchors }),
+        await run(cvFrames(), ranging(), { setup: storeAnchors(anchors) }),
         cvTruth,
     );
     return { results, chosen };

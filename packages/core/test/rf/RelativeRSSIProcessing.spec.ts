@@ -144,6 +144,17 @@ describe('RelativeRSSIProcessing', () => {
             expect(bad.environmentFactor).to.equal(mixed.global.environmentFactor);
             expect(bad.environmentFactor).to.be.within(1.5, 5);
             expect(mixed.references.get('good')!.environmentFactor).to.be.closeTo(2.7, 1e-9);
+            // or, with outOfRange: 'clamp', its own fit at n = 1.5: A = -45 as above
+            const clamped = RelativeRSSIProcessing.fitPathLossPerReference(
+                new Map([
+                    ['good', exact(-60, 2.7, 100)],
+                    ['bad', rising],
+                ]),
+                { outOfRange: 'clamp' },
+            ).references.get('bad')!;
+            expect(clamped.source).to.equal('clamped');
+            expect(clamped.environmentFactor).to.equal(1.5);
+            expect(clamped.calibratedRSSI).to.be.closeTo(-45, 1e-9);
             expect(() => RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', rising]]), { exponentRange: [0, 5] })).to.throw(
                 RangeError,
             );

@@ -64,13 +64,20 @@ export interface PathLossFitOptions {
     minSamples?: number;
     /** Samples nearer than this (metres, default 0.1) are fitted at this distance. */
     minDistance?: number;
+    /**
+     * What a reference with enough samples gets when its own n lies outside `exponentRange`:
+     * `'global'` (default) the global fit (A and n); `'clamp'` its constrained least-squares fit,
+     * n at the nearest bound and its own A refitted ({@link RelativeRSSIProcessing.fitPathLossFixedExponent}),
+     * which keeps a reference-specific A (transmit power, antenna) when that matters more.
+     */
+    outOfRange?: 'global' | 'clamp';
 }
 
 /** One reference's model from {@link RelativeRSSIProcessing.fitPathLossPerReference}. */
 export interface ReferencePathLossModel extends PathLossModel {
-    /** `'reference'`: the reference's own fit; `'global'`: the global fit replaced it. */
-    source: 'reference' | 'global';
-    /** Why the global fit replaced it: too few samples, or an exponent outside the range. */
+    /** `'reference'`: the reference's own fit; `'clamped'`: its fit with n at a bound; `'global'`: the global fit replaced it. */
+    source: 'reference' | 'clamped' | 'global';
+    /** Why its own unconstrained fit is not used: too few samples (or one distance), or an exponent outside the range. */
     reason?: 'too-few-samples' | 'out-of-range';
     /** The reference's own unconstrained fit, when it had enough samples at two distances. */
     unconstrained?: PathLossModel;
@@ -185,9 +192,9 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
      *   is clamped to the nearest bound and A refitted ({@link fitPathLossFixedExponent}: the
      *   constrained least-squares optimum), so it is always physical, never negative;
      * - a reference with at least `minSamples` samples gets its own fit when that fit's n lies in
-     *   `exponentRange`; with fewer samples, or a fit outside the range, it gets the global fit
-     *   (A and n) instead: its own samples did not follow the model, and a clamped exponent with
-     *   their A would still be a fit to data that do not follow it.
+     *   `exponentRange`; with fewer samples it gets the global fit (A and n); with a fit outside
+     *   the range the global fit too (`outOfRange: 'global'`, the default: its samples did not
+     *   follow the model), or its own fit with n clamped to the range (`outOfRange: 'clamp'`).
      *
      * @example
      * ```ts
@@ -197,14 +204,17 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
      * );
      * references.get('b1'); // { calibratedRSSI, environmentFactor, source: 'reference' | 'global', ... }
      * ```
-     * @throws RangeError when the pooled samples lack two distinct distances, or for an invalid range
+     * @throws RangeError when the pooled samples lack two distinct distances, or for an invalid range or policy
      */
     public static fitPathLossPerReference(
         samples: Map<string, { rssi: number; distance: number }[]>,
         options: PathLossFitOptions = {},
     ): { global: PathLossModel & { clamped: boolean }; references: Map<string, ReferencePathLossModel> } {
         const [lo, hi] = options.exponentRange ?? [1.5, 5];
-        if (!(lo > 0 && hi >= lo && Number.isFinite(hi))) throw new RangeError(`invalid exponentRange [${lo}, ${hi}]: needs 0 < min <= max`);
+        if (!(lo > 0 && hi >= lo && Number.isFinite(hi)))
+            throw new RangeError(`invalid exponentRange [${lo}, ${hi}]: needs 0 < min <= max`);
+        if (options.outOfRange !== undefined && options.outOfRange !== 'global' && options.outOfRange !== 'clamp')
+            throw new RangeError(`invalid outOfRange "${options.outOfRange}": 'global' or 'clamp'`);
         const minSamples = options.minSamples ?? 30;
         const minDistance = options.minDistance ?? 0.1;
         const pooled = Array.from(samples.values()).flat();
@@ -213,7 +223,11 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
         const global = inRange(free.environmentFactor)
             ? { ...free, clamped: false }
             : {
-                  ...RelativeRSSIProcessing.fitPathLossFixedExponent(pooled, Math.min(Math.max(free.environmentFactor, lo), hi), minDistance),
+                  ...RelativeRSSIProcessing.fitPathLossFixedExponent(
+                      pooled,
+                      Math.min(Math.max(free.environmentFactor, lo), hi),
+                      minDistance,
+                  ),
                   clamped: true,
               };
         const globalModel: PathLossModel = {
@@ -234,6 +248,17 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
                 }
             }
             if (own && inRange(own.environmentFactor)) references.set(uid, { ...own, source: 'reference' });
+            else if (own && options.outOfRange === 'clamp')
+                references.set(uid, {
+                    ...RelativeRSSIProcessing.fitPathLossFixedExponent(
+                        list,
+                        Math.min(Math.max(own.environmentFactor, lo), hi),
+                        minDistance,
+                    ),
+                    source: 'clamped',
+                    reason: 'out-of-range',
+                    unconstrained: own,
+                });
             else
                 references.set(uid, {
                     ...globalModel,
