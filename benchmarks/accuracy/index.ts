@@ -19,8 +19,12 @@
  *     chosen by leave-one-point-out cross-validation on the survey alone; the localisation walk
  *     (mean RSSI per anchor within +-1 s of each ground-truth timestamp) is the online stage.
  *   - RSSI ranging + multilateration: the path-loss parameters A and n of every anchor are
- *     fitted to the survey (the offline calibration); the walk is then ranged and
- *     multilaterated, inside the surveyed area's bounding box.
+ *     fitted to the survey (the offline calibration), physically (n in [1.5, 5], an own fit only
+ *     with >= 30 samples; the policy for an out-of-range anchor is chosen on the survey); the walk
+ *     is then ranged and multilaterated, inside the surveyed area's bounding box, and a frame
+ *     with colinear ranges gets a weighted centroid, so every walk frame is positioned.
+ *   - the state estimator (pedestrian constant velocity) on the per-frame kNN and ranging fixes
+ *     of the walk, and on the per-scan fixes of each liwste2017 static point.
  *   The walk's ground truth is used only to score.
  */
 import * as fs from 'fs';
