@@ -44,6 +44,7 @@ import {
     FingerprintService,
     FingerprintingNode,
     ModelBuilder,
+    PathLossCalibration,
     MultilaterationNode,
     Node,
     Orientation,
@@ -486,7 +487,7 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
         return a;
     });
     // the path-loss fit per anchor on the survey. Before: unconstrained (n may be unphysical).
-    // After: physical (fitPathLossPerReference: n in [1.5, 5], an anchor's own fit only with >= 30
+    // After: physical (PathLossCalibration.fitPerReference: n in [1.5, 5], an anchor's own fit only with >= 30
     // samples); an out-of-range anchor gets the global fit or its own fit clamped to the range,
     // whichever multilaterates the survey (training data) better.
     const samples = new Map(
@@ -528,7 +529,7 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
     };
     const unconstrained = calibrated(new Map(anchors.map((a) => [a.uid, RelativeRSSIProcessing.fitPathLoss(samples.get(a.uid)!, 0.5)])));
     const policies = (['global', 'clamp'] as const).map((outOfRange) => {
-        const fit = RelativeRSSIProcessing.fitPathLossPerReference(samples, {
+        const fit = PathLossCalibration.fitPerReference(samples, {
             exponentRange: [1.5, 5],
             minSamples: 30,
             minDistance: 0.5,

@@ -22,3 +22,4 @@ export * from '../services/CalibrationService';
 export * from '../services/LocationBasedService';
 export * from '../nodes/processing/CalibrationNode';
 export * from '../math/fitSimilarity2D';
+export * from '../nodes/processing/rf/PathLossCalibration';

@@ -1,5 +1,6 @@
 import { expect } from 'chai';
 import {
+    PathLossCalibration,
     Absolute2DPosition,
     DataFrame,
     DataObject,
@@ -82,13 +83,13 @@ describe('RelativeRSSIProcessing', () => {
         expect(() => RelativeRSSIProcessing.fitPathLoss([{ distance: 1, rssi: -60 }])).to.throw(RangeError);
     });
 
-    describe('fitPathLossPerReference: a physical fit per reference', () => {
+    describe('PathLossCalibration.fitPerReference: a physical fit per reference', () => {
         // 40 noise-free samples at 1..40 m of a reference with A = -60 dBm, n = 2.7
         const exact = (A: number, n: number, count: number, from = 1) =>
             Array.from({ length: count }, (_, i) => ({ distance: from + i, rssi: RelativeRSSIProcessing.rssi(from + i, A, n) }));
 
         it('recovers a known exponent 2.7 from a reference with enough samples', () => {
-            const { global, references } = RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', exact(-60, 2.7, 40)]]));
+            const { global, references } = PathLossCalibration.fitPerReference(new Map([['b1', exact(-60, 2.7, 40)]]));
             const b1 = references.get('b1')!;
             expect(b1.source).to.equal('reference');
             expect(b1.environmentFactor).to.be.closeTo(2.7, 1e-9);
@@ -100,7 +101,7 @@ describe('RelativeRSSIProcessing', () => {
 
         it('a reference with fewer than minSamples samples gets the global fit', () => {
             // b1 and b2 follow A = -60, n = 2.7 (80 samples); b3 has 5 samples of n = 4 and A = -50
-            const { global, references } = RelativeRSSIProcessing.fitPathLossPerReference(
+            const { global, references } = PathLossCalibration.fitPerReference(
                 new Map([
                     ['b1', exact(-60, 2.7, 40)],
                     ['b2', exact(-60, 2.7, 40, 2)],
@@ -124,7 +125,8 @@ describe('RelativeRSSIProcessing', () => {
             // RSSI rising with distance: rssi = -70 + 10 log10(d), i.e. n = -1 (30 samples at 1, 10, 100 m)
             const rising = [1, 10, 100].flatMap((d) => Array.from({ length: 10 }, () => ({ distance: d, rssi: -70 + 10 * Math.log10(d) })));
             expect(RelativeRSSIProcessing.fitPathLoss(rising).environmentFactor).to.be.closeTo(-1, 1e-9);
-            const alone = RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', rising]]));
+            expect(PathLossCalibration.fit(rising).environmentFactor).to.be.closeTo(-1, 1e-9);
+            const alone = PathLossCalibration.fitPerReference(new Map([['b1', rising]]));
             // the global fit is clamped to n = 1.5 and A refitted: mean(-70 + 15 log10 d + 10 log10 d) = mean(-70, -45, -20) = -45
             expect(alone.global.clamped).to.equal(true);
             expect(alone.global.environmentFactor).to.equal(1.5);
@@ -133,7 +135,7 @@ describe('RelativeRSSIProcessing', () => {
             expect(alone.references.get('b1')!.reason).to.equal('out-of-range');
             expect(alone.references.get('b1')!.unconstrained!.environmentFactor).to.be.closeTo(-1, 1e-9);
             // beside a physical reference, the negative one is replaced by the (in-range) global fit
-            const mixed = RelativeRSSIProcessing.fitPathLossPerReference(
+            const mixed = PathLossCalibration.fitPerReference(
                 new Map([
                     ['good', exact(-60, 2.7, 100)],
                     ['bad', rising],
@@ -145,7 +147,7 @@ describe('RelativeRSSIProcessing', () => {
             expect(bad.environmentFactor).to.be.within(1.5, 5);
             expect(mixed.references.get('good')!.environmentFactor).to.be.closeTo(2.7, 1e-9);
             // or, with outOfRange: 'clamp', its own fit at n = 1.5: A = -45 as above
-            const clamped = RelativeRSSIProcessing.fitPathLossPerReference(
+            const clamped = PathLossCalibration.fitPerReference(
                 new Map([
                     ['good', exact(-60, 2.7, 100)],
                     ['bad', rising],
@@ -155,9 +157,7 @@ describe('RelativeRSSIProcessing', () => {
             expect(clamped.source).to.equal('clamped');
             expect(clamped.environmentFactor).to.equal(1.5);
             expect(clamped.calibratedRSSI).to.be.closeTo(-45, 1e-9);
-            expect(() => RelativeRSSIProcessing.fitPathLossPerReference(new Map([['b1', rising]]), { exponentRange: [0, 5] })).to.throw(
-                RangeError,
-            );
+            expect(() => PathLossCalibration.fitPerReference(new Map([['b1', rising]]), { exponentRange: [0, 5] })).to.throw(RangeError);
         });
     });
 
