@@ -537,35 +537,88 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
         });
         return { outOfRange, fit, ...calibrated(fit.references) };
     });
-    const policyTable: (string | number)[][] = [['out-of-range anchor gets', 'RSSI sigma', 'survey mean', 'survey median', 'survey p90']];
-    let physical = policies[0],
-        bestSurvey = Infinity;
-    for (const policy of policies) {
-        const e = errorsOf(
+    // leave-one-point-out on the survey: the models are fitted without the query's point and
+    // carried by the anchors in its frames (the nodes look references up in the frame first);
+    // the RSSI sigma is each policy's full-survey one (it only weights the ranges)
+    const points = Array.from(new Set(survey.map((w) => w.point)));
+    const foldModels = (
+        fitter: (
+            m: Map<string, { rssi: number; distance: number }[]>,
+        ) => Map<string, { calibratedRSSI: number; environmentFactor: number }>,
+    ) =>
+        new Map(
+            points.map((pt) => {
+                const without = new Map(
+                    anchors.map((a) => {
+                        const pos = a.getPosition() as Absolute2DPosition;
+                        return [
+                            a.uid,
+                            survey
+                                .filter((w) => w.point !== pt && w.features.has(a.uid))
+                                .map((w) => ({ rssi: w.features.get(a.uid)!, distance: Math.hypot(w.truth.x - pos.x, w.truth.y - pos.y) })),
+                        ];
+                    }),
+                );
+                return [pt, calibrated(fitter(without)).list];
+            }),
+        );
+    const surveyErrors = async (rssiSigma: number, list: BLEAnchor[], folds?: Map<string, BLEAnchor[]>) => {
+        const frames = cvFrames();
+        if (folds) frames.forEach((f, j) => folds.get(survey[j].point)!.forEach((a) => f.addObject(a)));
+        return errorsOf(
             await run(
-                cvFrames(),
+                frames,
                 [
-                    new RelativeRSSIProcessing({ rssiStdDev: policy.rssiStdDev }),
+                    new RelativeRSSIProcessing({ rssiStdDev: rssiSigma }),
                     new MultilaterationNode({ bounds }),
                     rangingFallback(new Map(), anchorPositions),
                 ],
-                { setup: storeAnchors(policy.list) },
+                folds ? {} : { setup: storeAnchors(list) },
             ),
             cvTruth,
         );
+    };
+    const policyTable: (string | number)[][] = [['path-loss fit', 'RSSI sigma', 'in-sample mean', 'LOPO mean', 'LOPO median', 'LOPO p90']];
+    const fitOptions = { exponentRange: [1.5, 5] as [number, number], minSamples: 30, minDistance: 0.5 };
+    {
+        const inSample = await surveyErrors(unconstrained.rssiStdDev, unconstrained.list);
+        const lopo = await surveyErrors(
+            unconstrained.rssiStdDev,
+            [],
+            foldModels((m) => new Map(Array.from(m, ([uid, list]) => [uid, PathLossCalibration.fit(list, 0.5)]))),
+        );
         policyTable.push([
-            policy.outOfRange === 'global' ? 'the global fit' : 'its own fit, n clamped',
-            +policy.rssiStdDev.toFixed(3),
-            e.mean,
-            e.median,
-            e.p90,
+            'unconstrained per anchor (before)',
+            +unconstrained.rssiStdDev.toFixed(3),
+            inSample.mean,
+            lopo.mean,
+            lopo.median,
+            lopo.p90,
         ]);
-        if (e.mean < bestSurvey) {
-            bestSurvey = e.mean;
+    }
+    let physical = policies[0],
+        bestSurvey = Infinity;
+    for (const policy of policies) {
+        const inSample = await surveyErrors(policy.rssiStdDev, policy.list);
+        const lopo = await surveyErrors(
+            policy.rssiStdDev,
+            [],
+            foldModels((m) => PathLossCalibration.fitPerReference(m, { ...fitOptions, outOfRange: policy.outOfRange }).references),
+        );
+        policyTable.push([
+            policy.outOfRange === 'global' ? 'physical, out of range: the global fit' : 'physical, out of range: own fit, n clamped',
+            +policy.rssiStdDev.toFixed(3),
+            inSample.mean,
+            lopo.mean,
+            lopo.median,
+            lopo.p90,
+        ]);
+        if (lopo.mean < bestSurvey) {
+            bestSurvey = lopo.mean;
             physical = policy;
         }
     }
-    console.log('\nbaronti2018 path-loss policy, chosen by multilateration of the survey (training data; in-sample):');
+    console.log('\nbaronti2018 path-loss policy, chosen by leave-one-point-out multilateration of the survey (training data only):');
     console.log(table(policyTable));
     const rssiStdDev = physical.rssiStdDev;
     const calibration: Record<
