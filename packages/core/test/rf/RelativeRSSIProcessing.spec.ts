@@ -12,6 +12,7 @@ import {
     ModelBuilder,
     CallbackSinkNode,
     DataSerializer,
+    InvalidValueError,
 } from '../../src';
 import { harness, Random } from './helpers';
 
@@ -80,7 +81,7 @@ describe('RelativeRSSIProcessing', () => {
         expect(f2.calibratedRSSI).to.be.closeTo(-62, 0.5);
         expect(f2.environmentFactor).to.be.closeTo(2.4, 0.1);
         expect(f2.stdDev).to.be.closeTo(4, 0.2);
-        expect(() => RelativeRSSIProcessing.fitPathLoss([{ distance: 1, rssi: -60 }])).to.throw(RangeError);
+        expect(() => RelativeRSSIProcessing.fitPathLoss([{ distance: 1, rssi: -60 }])).to.throw(InvalidValueError);
     });
 
     describe('PathLossCalibration.fitPerReference: a physical fit per reference', () => {
@@ -157,7 +158,7 @@ describe('RelativeRSSIProcessing', () => {
             expect(clamped.source).to.equal('clamped');
             expect(clamped.environmentFactor).to.equal(1.5);
             expect(clamped.calibratedRSSI).to.be.closeTo(-45, 1e-9);
-            expect(() => PathLossCalibration.fitPerReference(new Map([['b1', rising]]), { exponentRange: [0, 5] })).to.throw(RangeError);
+            expect(() => PathLossCalibration.fitPerReference(new Map([['b1', rising]]), { exponentRange: [0, 5] })).to.throw(InvalidValueError);
         });
     });
 

@@ -1,3 +1,4 @@
+import { InvalidValueError } from '../../../utils/errors';
 import type { PathLossModel } from './RelativeRSSIProcessing';
 
 /** Options of {@link PathLossCalibration.fitPerReference}. */
@@ -47,7 +48,7 @@ export class PathLossCalibration {
      * The unconstrained least-squares fit of A and n (the same fit as
      * `RelativeRSSIProcessing.fitPathLoss`, here so that this module needs no RF class): rssi on
      * -10 log10(d), samples nearer than `minDistance` (metres) fitted at that distance.
-     * @throws RangeError with fewer than two distinct distances
+     * @throws InvalidValueError with fewer than two distinct distances
      */
     public static fit(samples: { rssi: number; distance: number }[], minDistance = 0.1): PathLossModel {
         let n = 0,
@@ -68,7 +69,7 @@ export class PathLossCalibration {
         }
         const den = n * sxx - sx * sx;
         if (n < 2 || !(Math.abs(den) > 1e-12 * n * n))
-            throw new RangeError('the path-loss fit needs samples at two or more distinct distances');
+            throw new InvalidValueError('the path-loss fit needs samples at two or more distinct distances');
         const slope = (n * sxy - sx * sy) / den;
         const intercept = (sy - slope * sx) / n;
         let ss = 0;
@@ -79,7 +80,7 @@ export class PathLossCalibration {
     /**
      * Fit A with n fixed (least squares: A is the mean of rssi + 10 n log10(d)); the constrained
      * least-squares fit when the unconstrained n lies outside a range and n is its nearest bound.
-     * @throws RangeError without a finite sample
+     * @throws InvalidValueError without a finite sample
      */
     public static fitFixedExponent(
         samples: { rssi: number; distance: number }[],
@@ -91,7 +92,7 @@ export class PathLossCalibration {
             if (!Number.isFinite(s.rssi) || !Number.isFinite(s.distance)) continue;
             ys.push(s.rssi + 10 * environmentFactor * Math.log10(Math.max(s.distance, minDistance)));
         }
-        if (ys.length === 0) throw new RangeError('fitFixedExponent needs at least one finite sample');
+        if (ys.length === 0) throw new InvalidValueError('fitFixedExponent needs at least one finite sample');
         const A = ys.reduce((a, b) => a + b, 0) / ys.length;
         const ss = ys.reduce((a, y) => a + (y - A) ** 2, 0);
         return { calibratedRSSI: A, environmentFactor, stdDev: Math.sqrt(ss / Math.max(1, ys.length - 1)), count: ys.length };
@@ -115,7 +116,7 @@ export class PathLossCalibration {
      * );
      * references.get('b1'); // { calibratedRSSI, environmentFactor, source: 'reference' | 'global', ... }
      * ```
-     * @throws RangeError when the pooled samples lack two distinct distances, or for an invalid range or policy
+     * @throws InvalidValueError when the pooled samples lack two distinct distances, or for an invalid range or policy
      */
     public static fitPerReference(
         samples: Map<string, { rssi: number; distance: number }[]>,
@@ -123,9 +124,9 @@ export class PathLossCalibration {
     ): { global: PathLossModel & { clamped: boolean }; references: Map<string, ReferencePathLossModel> } {
         const [lo, hi] = options.exponentRange ?? [1.5, 5];
         if (!(lo > 0 && hi >= lo && Number.isFinite(hi)))
-            throw new RangeError(`invalid exponentRange [${lo}, ${hi}]: needs 0 < min <= max`);
+            throw new InvalidValueError(`invalid exponentRange [${lo}, ${hi}]: needs 0 < min <= max`);
         if (options.outOfRange !== undefined && options.outOfRange !== 'global' && options.outOfRange !== 'clamp')
-            throw new RangeError(`invalid outOfRange "${options.outOfRange}": 'global' or 'clamp'`);
+            throw new InvalidValueError(`invalid outOfRange "${options.outOfRange}": 'global' or 'clamp'`);
         const minSamples = options.minSamples ?? 30;
         const minDistance = options.minDistance ?? 0.1;
         const pooled = Array.from(samples.values()).flat();

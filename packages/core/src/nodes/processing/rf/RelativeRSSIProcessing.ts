@@ -1,3 +1,4 @@
+import { InvalidValueError } from '../../../utils/errors';
 import { LengthUnit } from '../../../units';
 import { DataFrame } from '../../../data/DataFrame';
 import { DataObject } from '../../../data/object/DataObject';
@@ -101,7 +102,7 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
      * Fit A and n of the path-loss model to calibration samples (the offline stage): ordinary
      * least squares of rssi on -10 log10(d). Samples with a distance below `minDistance`
      * (metres, default 0.1) are fitted at that distance.
-     * @throws RangeError with fewer than two distinct distances
+     * @throws InvalidValueError with fewer than two distinct distances
      */
     public static fitPathLoss(samples: { rssi: number; distance: number }[], minDistance = 0.1): PathLossModel {
         let n = 0,
@@ -121,7 +122,7 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
             sxy += x * s.rssi;
         }
         const den = n * sxx - sx * sx;
-        if (n < 2 || !(Math.abs(den) > 1e-12 * n * n)) throw new RangeError('fitPathLoss needs samples at two or more distinct distances');
+        if (n < 2 || !(Math.abs(den) > 1e-12 * n * n)) throw new InvalidValueError('fitPathLoss needs samples at two or more distinct distances');
         const slope = (n * sxy - sx * sy) / den;
         const intercept = (sy - slope * sx) / n;
         let ss = 0;
