@@ -15,7 +15,11 @@ import { TimeUnit } from '../units/TimeUnit';
 import { TimeService } from '../services/TimeService';
 import { TemperatureUnit } from '../units/TemperatureUnit';
 import { Unit } from '../units/Unit';
-import { SerializableMember, SerializableObject } from '../serialization/decorators';
+import { SerializableMember, SerializableMemberOptions, SerializableObject } from '../serialization/decorators';
+import { DataSerializer } from '../serialization/DataSerializer';
+import { SerializationError } from '../serialization/SerializationError';
+import type { Constructor } from '../serialization/metadata';
+import { DataSerializerUtils, ObjectMetadata } from '../serialization/DataSerializerUtils';
 import { RelativePosition } from '../data/position/RelativePosition';
 import { AngularVelocity } from '../data/values/AngularVelocity';
 import { LinearVelocity } from '../data/values/LinearVelocity';
@@ -245,5 +249,71 @@ declare module '../services/TimeService' {
     namespace TimeService {
         /** @deprecated give the model its clock: `addService(new TimeService({ unit }))`. */
         function initialize(unit?: TimeUnit): TimeService;
+    }
+}
+
+/**
+ * Upstream's function member: there, the function's source text was written into the document and
+ * evaluated when it was read. Documents never carry code here (a document could run anything), so
+ * a function member is not written, a document that has one is a DeserializationError, and a
+ * deserialised object keeps the function its class gives it (a class field or the initializer).
+ *
+ * @deprecated keep functions in the class (fields or methods); documents carry data only.
+ * @example
+ * ```ts
+ * @SerializableObject()
+ * class Rule { @SerializableMemberFunction() test = (x: number) => x > 2; }
+ * DataSerializer.deserialize(DataSerializer.serialize(new Rule())).test(3); // true: the class's own
+ * ```
+ */
+export function SerializableMemberFunction(options: SerializableMemberOptions = {}): PropertyDecorator {
+    return SerializableMember({ ...options, type: Function });
+}
+
+/** A deep copy through the serialised form, optionally as another registered type (upstream's `DataSerializer.clone`). */
+function cloneThroughJSON<T, D = T>(value: T, type?: Constructor<D>): D {
+    const json = DataSerializer.serialize(value);
+    if (type && json && typeof json === 'object' && !Array.isArray(json)) {
+        const name = DataSerializer.typeName(type);
+        if (!name) throw new SerializationError(`Type ${type.name} is not registered as serialisable`);
+        json.__type = name;
+    }
+    return DataSerializer.deserialize(json, type as any);
+}
+
+/** Upstream's static metadata look-ups on DataSerializer (kept here, outside the core bundle). */
+export interface DataSerializerMetadataStatics {
+    /** @deprecated use {@link DataSerializerUtils.getMetadata} */
+    getMetadata(target: any): ObjectMetadata | undefined;
+    /** @deprecated use {@link DataSerializerUtils.getRootMetadata} */
+    getRootMetadata(target: any): ObjectMetadata | undefined;
+    /** @deprecated use {@link DataSerializerUtils.getRootMetadata} */
+    findRootMetaInfo(target: any): ObjectMetadata | undefined;
+    /** A deep copy through the serialised form. */
+    clone<T, D = T>(value: T, type?: Constructor<D>): D;
+}
+
+Object.assign(DataSerializer, {
+    getMetadata: (target: any) => DataSerializerUtils.getMetadata(target),
+    getRootMetadata: (target: any) => DataSerializerUtils.getRootMetadata(target),
+    findRootMetaInfo: (target: any) => DataSerializerUtils.getRootMetadata(target),
+    clone: cloneThroughJSON,
+} as DataSerializerMetadataStatics);
+
+declare module '../serialization/DataSerializer' {
+    // eslint-disable-next-line @typescript-eslint/no-namespace
+    namespace DataSerializer {
+        /** @deprecated use {@link DataSerializerUtils.getMetadata} */
+        function getMetadata(target: any): ObjectMetadata | undefined;
+        /** @deprecated use {@link DataSerializerUtils.getRootMetadata} */
+        function getRootMetadata(target: any): ObjectMetadata | undefined;
+        /** @deprecated use {@link DataSerializerUtils.getRootMetadata} */
+        function findRootMetaInfo(target: any): ObjectMetadata | undefined;
+        /**
+         * A deep copy made through the serialised form, optionally as another registered type
+         * (a super or subclass: the members the two share are copied). In the browser, part of
+         * the upstream add-on.
+         */
+        function clone<T, D = T>(value: T, type?: Constructor<D>): D;
     }
 }

@@ -4,6 +4,7 @@ import {
     Constructor,
     MemberMetadata,
     metadataOf,
+    nearestMetadata,
     registry,
     TypeReference,
     addClass,
@@ -56,14 +57,31 @@ function fromBase64(s: string): Uint8Array {
 }
 
 /** Options of a registration made in code rather than with decorators. */
-export interface TypeRegistration {
-    /** The `__type` name (explicit: class names do not survive minification). */
-    name: string;
-    /** Members: property name to declared type, or full member metadata. */
-    members?: Record<string, TypeReference | Partial<MemberMetadata>>;
+export interface TypeRegistration<T = any> {
+    /**
+     * The `__type` name (give it explicitly: class names do not survive minification). Default:
+     * the name the class is registered under, else its class name.
+     */
+    name?: string;
+    /**
+     * Members: property name to declared type, or member metadata (`{ kind: 'array', type: Number }`);
+     * other keys of such an object are kept as the member's options (see SerializableMemberOptions).
+     */
+    members?: Record<string, TypeReference | (Partial<MemberMetadata> & Record<string, any>)>;
     /** Creates an empty instance. */
-    initializer?: () => any;
+    initializer?: () => T;
+    /**
+     * Writes an instance yourself (for classes whose state is not in members); the result must be
+     * JSON data. An object result gets the `__type` key like any registered object.
+     */
+    serializer?: (value: T, params: { fallback: (value: any, type?: Function) => any }) => any;
+    /**
+     * Creates an instance from the JSON `serializer` wrote (without `__type`). It must return an
+     * instance of the class (or null/undefined); anything else is a DeserializationError.
+     */
+    deserializer?: (json: any, params: { fallback: (json: any, type?: Function) => any }) => T | null | undefined;
 }
+
 
 /**
  * Serialises registered objects (frames, data objects, positions, units, your own classes) to
@@ -82,22 +100,39 @@ export interface TypeRegistration {
  * ```
  */
 export class DataSerializer {
-    /** Register a class in code (for classes you cannot decorate, such as subclasses of three.js types). */
-    public static registerType<T>(ctor: Constructor<T>, registration: TypeRegistration): void {
+    /**
+     * Register a class in code (for classes you cannot decorate, such as three.js types or a class
+     * of another library), or register again a class that {@link unregisterType} removed.
+     *
+     * @example
+     * ```ts
+     * DataSerializer.registerType(Color, {
+     *     name: 'Color',
+     *     serializer: (c) => ({ hex: c.hex }),
+     *     deserializer: (json) => new Color(json.hex),
+     * });
+     * ```
+     */
+    public static registerType<T>(ctor: Constructor<T>, registration: TypeRegistration<T> = {}): void {
         for (const [prop, spec] of Object.entries(registration.members ?? {})) {
-            const partial: Partial<MemberMetadata> = typeof spec === 'function' ? { type: spec as TypeReference } : spec;
-            addMember(ctor, {
-                prop,
-                key: partial.key ?? prop,
-                kind: partial.kind ?? 'value',
-                type: partial.type,
-                keyType: partial.keyType,
-            });
+            const { key, name, kind, type, keyType, serializer, deserializer, ...options }: Partial<MemberMetadata> & Record<string, any> =
+                typeof spec === 'function' ? { type: spec as TypeReference } : spec;
+            addMember(ctor, { prop, key: key ?? name ?? prop, kind: kind ?? 'value', type, keyType, options: [options], serializer, deserializer });
         }
-        addClass(ctor as Constructor, registration.name, registration.initializer);
+        addClass(ctor as Constructor, registration.name, registration);
     }
 
-    /** The registered class of a `__type` name, if any. */
+    /**
+     * Take a class out of the name lookup: documents naming it are rejected from now on (its
+     * members stay known, so its instances still serialise). `registerType(ctor)` undoes it.
+     * Unknown classes are ignored.
+     */
+    public static unregisterType(ctor: Function): void {
+        const meta = metadataOf(ctor);
+        if (meta && registry().byName.get(meta.name) === meta) registry().byName.delete(meta.name);
+    }
+
+    /** The registered class of a `__type` name, if any (the first one when two classes share it). */
     public static findTypeByName(name: string): Constructor | undefined {
         return registry().byName.get(name)?.ctor;
     }
@@ -157,6 +192,15 @@ export class DataSerializer {
 
 function serializeObject(value: any, meta: ClassMetadata, declared: Function | undefined, top: boolean, seen: Set<any>): any {
     if (seen.has(value)) throw new SerializationError(`Cycle detected while serialising ${meta.name}`);
+    if (meta.serializer) {
+        seen.add(value);
+        const custom = meta.serializer(value, { fallback: (v, t) => serializeValue(v, t, false, seen) });
+        seen.delete(value);
+        if (custom !== null && typeof custom === 'object' && !Array.isArray(custom) && (top || declared !== meta.ctor)) {
+            return { ...custom, __type: meta.name };
+        }
+        return custom;
+    }
     seen.add(value);
     const out: any = {};
     const members = allMembers(meta);
@@ -164,7 +208,8 @@ function serializeObject(value: any, meta: ClassMetadata, declared: Function | u
         const m = members[i];
         const v = value[m.prop];
         if (v === undefined) continue;
-        out[m.key] = serializeMember(v, m, seen);
+        const x = serializeMember(v, m, seen);
+        if (x !== undefined) out[m.key] = x;
     }
     if (top || declared !== meta.ctor) out.__type = meta.name;
     seen.delete(value);
@@ -172,6 +217,7 @@ function serializeObject(value: any, meta: ClassMetadata, declared: Function | u
 }
 
 function serializeMember(v: any, m: MemberMetadata, seen: Set<any>): any {
+    if (m.serializer) return m.serializer(v, { fallback: (x, t) => serializeValue(x, t, false, seen) });
     if (v === null) return null;
     switch (m.kind) {
         case 'array': {
@@ -190,8 +236,13 @@ function serializeMember(v: any, m: MemberMetadata, seen: Set<any>): any {
             for (const [k, x] of v as Map<any, any>) obj[String(k)] = serializeValue(x, t, false, seen);
             return obj;
         }
-        default:
-            return serializeValue(v, resolve(m.type), false, seen);
+        default: {
+            const t = resolve(m.type);
+            if (t === Number && typeof v !== 'number') {
+                throw new SerializationError(`${m.prop}: expected a number`);
+            }
+            return serializeValue(v, t, false, seen);
+        }
     }
 }
 
@@ -202,7 +253,7 @@ function serializeValue(v: any, declared: Function | undefined, top: boolean, se
     if (t === 'bigint') return v.toString();
     if (t === 'function' || t === 'symbol') return undefined;
     if (v instanceof Unit) return { name: v.name };
-    const meta = metadataOf(v.constructor);
+    const meta = nearestMetadata(v.constructor);
     if (meta) return serializeObject(v, meta, declared, top, seen);
     if (Array.isArray(v)) return v.map((x) => serializeValue(x, undefined, top, seen));
     if (ArrayBuffer.isView(v)) {
@@ -262,6 +313,9 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
         if (!(unit instanceof (declared as any))) throw new DeserializationError(`Unit "${json.name}" is not a ${declared.name}`, path);
         return unit;
     }
+    if (t !== 'object' && declared && metadataOf(declared)?.deserializer) {
+        return custom(metadataOf(declared)!, json, path);
+    }
     if (t !== 'object') {
         if (declared === undefined || declared === Object) return json;
         throw new DeserializationError(`Expected an object of type ${nameOf(declared)}, got ${typeLabel(json)}`, path);
@@ -297,6 +351,10 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
     for (let i = 0; i < keys.length; i++) {
         if (FORBIDDEN.has(keys[i])) throw new DeserializationError(`Forbidden key "${keys[i]}"`, `${path}.${keys[i]}`);
     }
+    if (meta.deserializer) {
+        const { __type: _type, ...rest } = json;
+        return custom(meta, rest, path);
+    }
     const instance = meta.initializer ? meta.initializer() : new meta.ctor();
     const members = allMembers(meta);
     for (let i = 0; i < members.length; i++) {
@@ -316,7 +374,16 @@ function bytesTo(ctor: any, bytes: Uint8Array, path: string): any {
     return new ctor(copy.buffer, 0, bytes.byteLength / size);
 }
 
+function custom(meta: ClassMetadata, json: any, path: string): any {
+    const out = meta.deserializer!(json, { fallback: (x, t) => deserializeValue(x, t, path) });
+    if (out !== null && out !== undefined && !(out instanceof meta.ctor)) {
+        throw new DeserializationError(`Deserializer of ${meta.name} returned another type`, path);
+    }
+    return out;
+}
+
 function deserializeMember(v: any, m: MemberMetadata, path: string): any {
+    if (m.deserializer) return m.deserializer(v, { fallback: (x, t) => deserializeValue(x, t, path) });
     if (v === null) {
         if (m.kind === 'value' && resolve(m.type) === Number) throw new DeserializationError('Expected a number, got null', path);
         return null;

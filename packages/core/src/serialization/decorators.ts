@@ -1,5 +1,5 @@
 import 'reflect-metadata';
-import { addClass, addMember, Constructor, TypeReference } from './metadata';
+import { addClass, addMember, Constructor, MemberMetadata, TypeReference } from './metadata';
 
 /** Options of {@link SerializableObject}. */
 export interface SerializableObjectOptions<T = any> {
@@ -10,6 +10,12 @@ export interface SerializableObjectOptions<T = any> {
     name?: string;
     /** Creates an empty instance when deserialising. Default: `new Class()`. */
     initializer?: () => T;
+    /**
+     * Other keys are kept as the class's options for modules that read them (upstream's
+     * extension point, e.g. an RDF type), deep-merged with earlier decorations of the class and
+     * inherited by subclasses (see `DataSerializerUtils.getMetadata`).
+     */
+    [key: string]: any;
 }
 
 /** Options of {@link SerializableMember} and its variants. */
@@ -18,6 +24,22 @@ export interface SerializableMemberOptions {
     type?: TypeReference;
     /** Key in the JSON document; default the property name. */
     name?: string;
+    /** Writes the value (your code; the result must be JSON data). */
+    serializer?: (value: any, params: { fallback: (value: any, type?: Function) => any }) => any;
+    /** Reads the value from its JSON (your code; documents never carry code). */
+    deserializer?: (json: any, params: { fallback: (json: any, type?: Function) => any }) => any;
+    /** Marks the member that identifies an object (read by storage modules). */
+    primaryKey?: boolean;
+    /**
+     * Other keys are kept as the member's options for modules that read them, deep-merged when the
+     * member is decorated again (also from a subclass, or after the class was declared).
+     */
+    [key: string]: any;
+}
+
+function memberOptions(options: SerializableMemberOptions): Record<string, any>[] {
+    const { type: _t, ...rest } = options;
+    return [rest];
 }
 
 /**
@@ -34,7 +56,7 @@ export interface SerializableMemberOptions {
  */
 export function SerializableObject<T>(options: SerializableObjectOptions<T> = {}): ClassDecorator {
     return (target: any) => {
-        addClass(target as Constructor, options.name ?? target.name, options.initializer);
+        addClass(target as Constructor, options.name, { initializer: options.initializer, options });
     };
 }
 
@@ -73,21 +95,29 @@ export function SerializableMember(
             key: options.name ?? name,
             kind: type === Array ? 'array' : type === Map ? 'map' : type === Set ? 'set' : 'value',
             type: type === Array || type === Map || type === Set ? Object : type,
+            inferredType: options.type === undefined,
+            options: memberOptions(options),
+            serializer: options.serializer,
+            deserializer: options.deserializer,
         });
     };
+}
+
+function extras(options: SerializableMemberOptions): Pick<MemberMetadata, 'options' | 'serializer' | 'deserializer'> {
+    return { options: memberOptions(options), serializer: options.serializer, deserializer: options.deserializer };
 }
 
 /** Mark an array property whose elements are of `type`. */
 export function SerializableArrayMember(type: TypeReference, options: Omit<SerializableMemberOptions, 'type'> = {}): PropertyDecorator {
     return (target: any, prop: string | symbol) => {
-        addMember(target.constructor, { prop: String(prop), key: options.name ?? String(prop), kind: 'array', type });
+        addMember(target.constructor, { ...extras(options), prop: String(prop), key: options.name ?? String(prop), kind: 'array', type });
     };
 }
 
 /** Mark a Set property whose elements are of `type`. */
 export function SerializableSetMember(type: TypeReference, options: Omit<SerializableMemberOptions, 'type'> = {}): PropertyDecorator {
     return (target: any, prop: string | symbol) => {
-        addMember(target.constructor, { prop: String(prop), key: options.name ?? String(prop), kind: 'set', type });
+        addMember(target.constructor, { ...extras(options), prop: String(prop), key: options.name ?? String(prop), kind: 'set', type });
     };
 }
 
@@ -98,6 +128,6 @@ export function SerializableMapMember(
     options: Omit<SerializableMemberOptions, 'type'> = {},
 ): PropertyDecorator {
     return (target: any, prop: string | symbol) => {
-        addMember(target.constructor, { prop: String(prop), key: options.name ?? String(prop), kind: 'map', type: valueType, keyType });
+        addMember(target.constructor, { ...extras(options), prop: String(prop), key: options.name ?? String(prop), kind: 'map', type: valueType, keyType });
     };
 }

@@ -35,10 +35,21 @@ export * from '../services/TrajectoryService';
 // the data model, without the IMU sensor objects of data/object/sensors (the fusion add-on)
 import '../data/registerMath';
 export * from '../data/values';
-export * from '../data/position';
+// the positions, without Pose (the upstream add-on)
+export * from '../data/position/AbsolutePosition';
+export * from '../data/position/Absolute2DPosition';
+export * from '../data/position/Absolute3DPosition';
+export * from '../data/position/GeographicalPosition';
+export * from '../data/position/RelativePosition';
+export * from '../data/position/RelativeDistance';
+export * from '../data/position/RelativeRSSI';
+export * from '../data/position/RelativeAngle';
+export * from '../data/position/RelativeVelocity';
+export * from '../data/position/Relative2DPosition';
+export * from '../data/position/Relative3DPosition';
+export * from '../data/position/RelativeOrientation';
 export * from '../data/object/DataObject';
 export * from '../data/object/SensorObject';
-export * from '../data/object/DataObjectBinding';
 export * from '../data/space';
 export * from '../data/DataFrame';
 export * from '../graph';

@@ -1,7 +1,7 @@
 /**
  * Entry of the browser add-on bundle `dist/web/openhps-core-upstream.min.js`: the upstream 1.x
- * features that stand on their own (change logs, geographic coordinate systems, scalar sensor
- * readings), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), the
+ * features that stand on their own (change logs, `object.bind(service)`, geographic coordinate systems, scalar sensor
+ * readings, Pose), the serialisation registry's introspection (DataSerializerUtils), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), the
  * LocationBasedService and the deprecated upstream names (the compat module). Loaded after
  * `openhps-core.min.js`, it adds its classes to the same `OpenHPS` global. Node.js and bundlers
  * use the package index, which has everything.
@@ -15,8 +15,11 @@
  * @module
  */
 export * from '../data/object/ChangeLog';
+export * from '../data/object/DataObjectBinding';
 export * from '../data/position/GCS';
 export * from '../data/values/scalars';
+export * from '../data/position/Pose';
+export * from '../serialization/DataSerializerUtils';
 export * from '../compat';
 export * from '../services/CalibrationService';
 export * from '../services/LocationBasedService';

@@ -7,7 +7,6 @@ import { InvalidValueError } from '../../utils/errors';
 import { deepClone } from '../../utils/deepClone';
 import type { ReferenceSpace } from '../space/ReferenceSpace';
 import type { DataService } from '../../services/DataService';
-import { DataObjectBinding } from './DataObjectBinding';
 
 /**
  * Anything relevant to positioning: a tracked person or asset, a sensor, a landmark, a
@@ -148,12 +147,4 @@ export class DataObject {
         return deepClone(this);
     }
 
-    /**
-     * Bind this object to the data service that stores it: `object.bind(service).save()`.
-     *
-     * @throws {InvalidValueError} When `service` is not a data service
-     */
-    public bind(service: DataService<string, this>): DataObjectBinding<this> {
-        return new DataObjectBinding(this, service);
-    }
 }

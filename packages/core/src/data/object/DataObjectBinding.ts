@@ -1,7 +1,7 @@
 import { EventEmitter } from '../../utils/EventEmitter';
 import { InvalidValueError } from '../../utils/errors';
 import type { DataService } from '../../services/DataService';
-import type { DataObject } from './DataObject';
+import { DataObject } from './DataObject';
 
 /**
  * A data object bound to the data service that stores it (`object.bind(service)`): `save()`
@@ -49,3 +49,19 @@ export class DataObjectBinding<T extends DataObject = DataObject> extends EventE
         this.emit('delete', this.target);
     }
 }
+
+declare module './DataObject' {
+    interface DataObject {
+        /**
+         * Bind this object to the data service that stores it: `object.bind(service).save()`.
+         * (In the browser, part of the upstream add-on.)
+         *
+         * @throws {InvalidValueError} When `service` is not a data service
+         */
+        bind(service: DataService<string, this>): DataObjectBinding<this>;
+    }
+}
+
+DataObject.prototype.bind = function <T extends DataObject>(this: T, service: DataService<string, T>): DataObjectBinding<T> {
+    return new DataObjectBinding(this, service);
+};
