@@ -77,7 +77,7 @@ describe('@openhps/core browser bundle size', function () {
     it(`keeps the state estimator and the filters in the fusion add-on (at most ${FUSION_BUDGET.minified / 1024} KB minified and ${FUSION_BUDGET.gzip / 1024} KB gzipped)`, function () {
         // what src/web/fusion.ts moves out of the core bundle, besides the estimator and its linear algebra
         const moved =
-            /processing\/filters\/(EMA|LP|HP|Kalman|PositionKalman)FilterNode\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts/;
+            /processing\/filters\/((EMA|LP|HP|Kalman|PositionKalman)FilterNode|RelativePositionFilter)\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts/;
         expect(report.sources.filter((s) => /processing\/estimation\//.test(s) || moved.test(s))).to.deep.equal([]);
         expect(
             fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s) && !moved.test(s)),

@@ -10,6 +10,7 @@ import { CloneNode } from '../nodes/shapes/CloneNode';
 import { DelayNode } from '../nodes/shapes/DelayNode';
 import { PropertyFilterNode } from '../nodes/processing/filters/PropertyFilterNode';
 import { DataFrame } from '../data/DataFrame';
+import { DataObject } from '../data/object/DataObject';
 import { PushOptions } from '../graph/options';
 import { TimeUnit } from '../units/TimeUnit';
 import { TimeService } from '../services/TimeService';
@@ -317,3 +318,35 @@ declare module '../serialization/DataSerializer' {
         function clone<T, D = T>(value: T, type?: Constructor<D>): D;
     }
 }
+
+/**
+ * Upstream's Proxy handler for data services (`new Proxy(service, new DataServiceProxy())`):
+ * property reads go to the service, and its methods are bound to it, so the proxy behaves as the
+ * service itself (uid, dataType, insert, findAll ...).
+ *
+ * @deprecated use the service itself; a WorkerNode gives its workers the model's services.
+ */
+export class DataServiceProxy<S extends object = any> implements ProxyHandler<S> {
+    /** Read a property of the service; methods come bound to the service (classes, such as `dataType`, as they are). */
+    public get(target: S, property: string | symbol): any {
+        const value = Reflect.get(target, property, target);
+        return typeof value === 'function' && value.prototype === undefined ? value.bind(target) : value;
+    }
+}
+
+declare module '../data/object/DataObject' {
+    interface DataObject {
+        /**
+         * The relative positions (upstream's field; read-only here).
+         * @deprecated use `getRelativePositions()`, `addRelativePosition()`, `removeRelativePositions()`
+         */
+        readonly relativePositions: RelativePosition[];
+    }
+}
+
+Object.defineProperty(DataObject.prototype, 'relativePositions', {
+    configurable: true,
+    get(this: DataObject): RelativePosition[] {
+        return this.getRelativePositions();
+    },
+});

@@ -201,7 +201,9 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
                 await n.emitAsync('build', this);
             } catch (e) {
                 await model.destroy().catch(() => undefined);
-                throw new GraphValidationError(`Node "${n.name}" failed to build: ${(e as Error).message}`, e);
+                // an Error is wrapped (its message and cause kept); any other reason is the rejection
+                if (!(e instanceof Error)) throw e;
+                throw new GraphValidationError(`Node "${n.name}" failed to build: ${e.message}`, e);
             }
         }
         for (const n of all) n.emit('ready');

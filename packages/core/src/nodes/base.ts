@@ -6,6 +6,7 @@ export * from './CallbackNode';
 export * from './PlaceholderNode';
 export * from './sources/CallbackSourceNode';
 export * from './sources/ListSourceNode';
+export * from './sources/HistorySourceNode';
 export * from './sinks/CallbackSinkNode';
 export * from './sinks/LoggingSinkNode';
 export * from './sinks/OutletNode';

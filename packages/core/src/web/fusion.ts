@@ -21,6 +21,7 @@ export * from '../nodes/processing/filters/LPFilterNode';
 export * from '../nodes/processing/filters/HPFilterNode';
 export * from '../nodes/processing/filters/KalmanFilterNode';
 export * from '../nodes/processing/filters/PositionKalmanFilterNode';
+export * from '../nodes/processing/filters/RelativePositionFilter';
 export * from '../nodes/processing/VelocityCalculationNode';
 export * from '../nodes/processing/AccuracyModifierNode';
 export * from '../nodes/processing/AccelerationProcessingNode';

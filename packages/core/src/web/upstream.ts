@@ -1,8 +1,8 @@
 /**
  * Entry of the browser add-on bundle `dist/web/openhps-core-upstream.min.js`: the upstream 1.x
  * features that stand on their own (change logs, `object.bind(service)`, geographic coordinate systems, scalar sensor
- * readings, Pose), the serialisation registry's introspection (DataSerializerUtils), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), the
- * LocationBasedService and the deprecated upstream names (the compat module). Loaded after
+ * readings, Pose), the serialisation registry's introspection (DataSerializerUtils), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), HistorySourceNode,
+ * DataFrameService.insertFrame/findByDataObject, the LocationBasedService and the deprecated upstream names (the compat module). Loaded after
  * `openhps-core.min.js`, it adds its classes to the same `OpenHPS` global. Node.js and bundlers
  * use the package index, which has everything.
  *
@@ -24,4 +24,6 @@ export * from '../compat';
 export * from '../services/CalibrationService';
 export * from '../services/LocationBasedService';
 export * from '../nodes/processing/CalibrationNode';
+export * from '../nodes/sources/HistorySourceNode';
+export * from '../services/DataFrameQueries';
 export * from '../math/fitSimilarity2D';

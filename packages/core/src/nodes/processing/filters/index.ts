@@ -5,3 +5,4 @@ export * from './LPFilterNode';
 export * from './HPFilterNode';
 export * from './KalmanFilterNode';
 export * from './PositionKalmanFilterNode';
+export * from './RelativePositionFilter';
