@@ -243,8 +243,10 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     }
 
     protected async handlePush(frame: In | In[], options: PushOptions): Promise<void> {
-        if (!this._inlet) throw new InvalidFrameError('This model has no inlet: start a shape with from() to push into the model');
-        await this._inlet.push(frame, options);
+        // without a from() inlet, a push enters every node that nothing feeds (a shape starting at a source)
+        const entries = this._inlet ? [this._inlet] : this._nodes.filter((n) => !n.inlets.length);
+        if (!entries.length) throw new InvalidFrameError('This model has no inlet: start a shape with from() to push into the model');
+        await Promise.all(entries.map((n) => n.push(frame, options)));
     }
 
     /** A model answers pulls when one of its nodes does (a nested model with sources). */

@@ -16,6 +16,9 @@ import {
     RelativeRSSI,
     GraphValidationError,
     PlaceholderNode,
+    GraphBuilder,
+    CallbackSourceNode,
+    CallbackNode,
 } from '../../src';
 
 // Upstream 1.x sources, filters and service methods: HistorySourceNode, RelativePositionFilter,
@@ -111,5 +114,20 @@ describe('upstream sources, filters and service methods', () => {
         expect(caught).to.be.instanceOf(GraphValidationError);
         expect((caught as Error).message).to.match(/failed to build: no sensor/);
         expect((caught as any).cause).to.equal(cause);
+    });
+
+    it('model.push without a from() inlet enters the nodes nothing feeds (a shape that starts at a source)', async () => {
+        const seen: string[] = [];
+        const model = await ModelBuilder.create()
+            .addShape(
+                GraphBuilder.create()
+                    .from(new CallbackSourceNode(() => undefined))
+                    .via(new CallbackNode((f: DataFrame) => void seen.push(`via:${f.source!.uid}`)))
+                    .to(new CallbackSinkNode((f) => void seen.push(`sink:${f.source!.uid}`))),
+            )
+            .build();
+        await model.push(new DataFrame(new DataObject('x')));
+        expect(seen).to.deep.equal(['via:x', 'sink:x']);
+        await model.destroy();
     });
 });
