@@ -28,6 +28,8 @@ export { startPostgres } from './postgres';
 export type { PostgresOptions, PostgresServer } from './postgres';
 export { startMosquitto, findMosquitto, needMosquitto } from './mosquitto';
 export type { MosquittoOptions, MosquittoBroker, MosquittoContext } from './mosquitto';
+export { startRabbitMQ, findRabbitMQ, needRabbitMQ } from './rabbitmq';
+export type { RabbitMQOptions, RabbitMQNode } from './rabbitmq';
 export { startMqttBroker } from './mqtt';
 export type { MqttBroker, MqttBrokerOptions } from './mqtt';
 export type { ChromiumBinary } from './chromium';

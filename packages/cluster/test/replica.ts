@@ -1,0 +1,174 @@
+/**
+ * One replica of the clustered test model, in-process (buildReplica) or as a forked process
+ * (`fork(replica.ts, [JSON config])`): ClusterSourceNode -> chain check -> PositionKalmanFilterNode
+ * (state in a ClusterNodeDataService) -> optional busy work / poison -> ClusterSinkNode, with the
+ * node data, the objects and the receipts on a shared PostgreSQL (or node data on Redis).
+ */
+import {
+    Absolute2DPosition,
+    Accuracy1D,
+    CallbackNode,
+    DataFrame,
+    DataObject,
+    DataObjectService,
+    DataService,
+    LengthUnit,
+    MemoryDataService,
+    Model,
+    ModelBuilder,
+    NodeData,
+    NodeDataService,
+    PositionKalmanFilterNode,
+} from '@openhps/core';
+import { PostgresDataServiceDriver } from '@openhps/storage';
+import { ClusterNodeDataService, ClusterSinkNode, ClusterSourceNode, FrameReceipt, RedisDataServiceDriver } from '@openhps/cluster';
+
+/** What a replica needs to know. */
+export interface ReplicaConfig {
+    id: string;
+    url: string;
+    exchange: string;
+    partitions: number;
+    /** PostgreSQL connection string; the replica's tables live in `schema`. */
+    pg?: string;
+    schema?: string;
+    /** Redis url: node data there instead of PostgreSQL. */
+    redis?: string;
+    /** Keep everything in memory (no shared state; the benchmark's CPU-bound model). */
+    memory?: boolean;
+    replica?: { index: number; count: number };
+    standbyDelay?: number;
+    prefetch?: number;
+    maxAttempts?: number;
+    /** Milliseconds of busy work per frame. */
+    busyMs?: number;
+    /** Frames of this object throw. */
+    poison?: string;
+    /** Skip the Kalman filter (a pass-through model). */
+    noFilter?: boolean;
+}
+
+/** What the receipt keeps: the estimate, the measurement time, the filter's time before this frame, the replica. */
+export interface ReceiptData {
+    x: number;
+    y: number;
+    t: number;
+    prevT: number | null;
+    replica: string;
+}
+
+/** The frame of object `i` at step `j`: a deterministic noisy walk, 100 ms apart. */
+export function makeFrame(i: number, j: number): DataFrame {
+    const object = new DataObject(`obj-${i}`);
+    const noise = Math.sin(i * 12.9898 + j * 78.233) * 0.3;
+    const p = new Absolute2DPosition(i + Math.cos(j / 7) * 3 + noise, Math.sin(j / 5) * 2 - noise, LengthUnit.METER);
+    p.timestamp = 1_000_000 + j * 100;
+    p.accuracy = new Accuracy1D(0.5 + (j % 3) * 0.25, LengthUnit.METER);
+    object.position = p;
+    return new DataFrame(object);
+}
+
+function busy(ms: number): void {
+    const end = performance.now() + ms;
+    while (performance.now() < end) {
+        /* the CPU-bound part of the model */
+    }
+}
+
+/** The per-frame part of the model shared by the replicas and the single-process reference. */
+function graph(builder: ModelBuilder<any, any>, config: Pick<ReplicaConfig, 'busyMs' | 'poison' | 'noFilter'>) {
+    const chain = new CallbackNode<DataFrame>(
+        async (frame) => {
+            const nodeData = frame && (chain.model!.findDataService(NodeData) as NodeDataService);
+            const s = await nodeData.findData<{ t: number }>('kf', frame.source.uid);
+            (frame as any).prevT = s ? s.t : null;
+            if (config.poison && frame.source.uid === config.poison) throw new Error(`poison frame ${frame.uid}`);
+            if (config.busyMs) busy(config.busyMs);
+        },
+        undefined,
+        { name: 'chain' },
+    );
+    return config.noFilter
+        ? builder.via(chain)
+        : builder.via(chain).via(new PositionKalmanFilterNode({ uid: 'kf', name: 'kf', processNoise: 0.3 }));
+}
+
+/** The receipt of a frame. */
+export function receiptOf(frame: DataFrame, replica: string): ReceiptData {
+    const v = frame.source.position!.toVector3(LengthUnit.METER);
+    return { x: v.x, y: v.y, t: frame.source.position!.timestamp, prevT: (frame as any).prevT ?? null, replica };
+}
+
+/** Build a replica model. */
+export async function buildReplica(config: ReplicaConfig): Promise<{ model: Model; source: ClusterSourceNode; sink: ClusterSinkNode }> {
+    const pg = config.pg ? { connection: { connectionString: config.pg, max: 4 }, schema: config.schema } : undefined;
+    const nodeDriver = config.redis
+        ? new RedisDataServiceDriver<string, NodeData>(NodeData, { url: config.redis, prefix: `${config.schema ?? 'openhps'}:node:` })
+        : pg && !config.memory
+          ? new PostgresDataServiceDriver<string, NodeData>(NodeData, pg)
+          : new MemoryDataService<string, NodeData>(NodeData);
+    const source = new ClusterSourceNode({
+        url: config.url,
+        exchange: config.exchange,
+        partitions: config.partitions,
+        replica: config.replica,
+        standbyDelay: config.standbyDelay,
+        prefetch: config.prefetch,
+        maxAttempts: config.maxAttempts,
+        name: 'cluster',
+    });
+    const sink = new ClusterSinkNode({ receipt: (f) => receiptOf(f, config.id) });
+    const builder = ModelBuilder.create()
+        .addService(new ClusterNodeDataService(nodeDriver))
+        .addService(
+            new DataService<string, FrameReceipt>(
+                pg && !config.memory ? new PostgresDataServiceDriver(FrameReceipt, pg) : new MemoryDataService(FrameReceipt),
+            ),
+        );
+    if (pg && !config.memory) builder.addService(new DataObjectService(new PostgresDataServiceDriver(DataObject, pg)));
+    const model = await graph(builder.from(source), config).to(sink).build();
+    return { model, source, sink };
+}
+
+/** The single-process reference: the same per-frame model, frames pushed in publish order, state in memory. */
+export async function referenceRun(frames: DataFrame[], config: Pick<ReplicaConfig, 'noFilter'> = {}): Promise<Map<string, ReceiptData>> {
+    const out = new Map<string, ReceiptData>();
+    const builder = ModelBuilder.create()
+        .addService(new ClusterNodeDataService())
+        .addService(new DataService(new MemoryDataService(FrameReceipt)));
+    const model = await graph(builder.from(), config)
+        .to(new ClusterSinkNode({ receipt: (f) => (out.set(f.uid, receiptOf(f, 'reference')), undefined) }))
+        .build();
+    for (const f of frames) await model.push(f).completed();
+    await model.destroy();
+    return out;
+}
+
+if (require.main === module) {
+    const config = JSON.parse(process.argv[2]) as ReplicaConfig;
+    buildReplica(config)
+        .then(({ source, sink }) => {
+            const report = () =>
+                process.send?.({
+                    id: config.id,
+                    processed: source.processed,
+                    duplicates: source.duplicates + sink.duplicates,
+                    stored: sink.stored,
+                    dead: source.deadLettered,
+                    owned: source.ownedPartitions,
+                });
+            source.on('reconnected', report);
+            sink.on('completed', () => {
+                if ((source.processed + 1) % 100 === 0) report();
+            });
+            setInterval(report, 200).unref();
+            process.on('message', (m: any) => {
+                if (m === 'report') report();
+            });
+            process.send?.({ id: config.id, ready: true });
+        })
+        .catch((e) => {
+            console.error(`replica ${config.id}:`, e);
+            process.exit(1);
+        });
+}
