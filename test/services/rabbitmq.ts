@@ -127,7 +127,11 @@ export async function startRabbitMQ(options: RabbitMQOptions = {}): Promise<Rabb
             RABBITMQ_ENABLED_PLUGINS_FILE: path.join(dir, 'enabled_plugins'),
             RABBITMQ_PID_FILE: path.join(dir, 'rabbitmq.pid'),
             ERL_CRASH_DUMP_SECONDS: '0',
+            // the script then execs the Erlang VM instead of waiting beside it: the child is the
+            // broker, and killing it (also when the test process ends) leaves nothing behind
+            RUNNING_UNDER_SYSTEMD: 'true',
         };
+        delete env.NOTIFY_SOCKET;
         const url = `amqp://guest:guest@127.0.0.1:${port}`;
         const launch = async () => {
             const t0 = Date.now();
@@ -142,28 +146,13 @@ export async function startRabbitMQ(options: RabbitMQOptions = {}): Promise<Rabb
             });
             await waitForAmqp(url, started.child, timeoutMs);
             // the Erlang VM (its command line names this directory) is what a later run must stop
-            let beam: number | undefined;
-            try {
-                beam = Number(fs.readFileSync(env.RABBITMQ_PID_FILE!, 'utf8').trim()) || undefined;
-            } catch {
-                beam = undefined;
-            }
-            recordServer(dir, beam ?? started.child.pid);
-            return { child: started.child, ms: Date.now() - t0, beam };
+            recordServer(dir, started.child.pid);
+            return { child: started.child, ms: Date.now() - t0 };
         };
         let started = await launch();
         child = started.child;
         let stopped: Promise<void> | undefined;
-        const kill = async (signal: NodeJS.Signals) => {
-            if (started.beam) {
-                try {
-                    process.kill(started.beam, signal);
-                } catch {
-                    // gone already
-                }
-            }
-            await stopProcess(child!, signal, 15000);
-        };
+        const kill = (signal: NodeJS.Signals) => stopProcess(child!, signal, 15000);
         const node: RabbitMQNode = {
             url,
             port,

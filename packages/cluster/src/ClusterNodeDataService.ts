@@ -40,6 +40,9 @@ function clone<T>(v: T): T {
  * ```
  */
 export class ClusterNodeDataService extends NodeDataService {
+    /** Reads that served a frame processed again the state from before its first run. */
+    public replays = 0;
+
     constructor(driver?: DataServiceDriver<string, NodeData>) {
         super(driver);
     }
@@ -55,8 +58,10 @@ export class ClusterNodeDataService extends NodeDataService {
         }
         if (ctx) ctx.states.set(key, stored);
         // written by an earlier run of this frame (not by this run): read what that run read
-        if (ctx && stored.frame === ctx.frameUID && !ctx.written.has(key))
+        if (ctx && stored.frame === ctx.frameUID && !ctx.written.has(key)) {
+            this.replays++;
             return (stored.hasPrev ? clone(stored.prev) : undefined) as T | undefined;
+        }
         return clone(stored.data) as T | undefined;
     }
 

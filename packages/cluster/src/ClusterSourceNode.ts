@@ -18,8 +18,8 @@ import { ClusterTopology, ClusterTopologyOptions, connectAny, declareTopology, r
 /** Options of a {@link ClusterSourceNode}. */
 export interface ClusterSourceNodeOptions extends SourceNodeOptions, ClusterTopologyOptions {
     /**
-     * Unacknowledged frames the broker may hand this replica per partition (AMQP prefetch; the
-     * frames of one partition are processed one after the other, so this is read-ahead). Default 16.
+     * Unacknowledged frames the broker may hand this replica per partition (AMQP prefetch): the
+     * bound on frames in process per partition (frames of one object wait for each other). Default 16.
      */
     prefetch?: number;
     /**
@@ -68,9 +68,10 @@ const noop = () => undefined;
 /**
  * The source of a clustered model: it consumes every partition queue of the topology (see
  * {@link FramePublisher}); the broker gives each partition to one replica at a time
- * (single-active-consumer) and hands it to another when that replica dies. The frames of a
- * partition are pushed one after the other, so each object's frames are processed in the order
- * they were published; a frame is acknowledged only after a sink of the model stored it (its
+ * (single-active-consumer) and hands it to another when that replica dies. The frames of one
+ * object are pushed one after the other (the next once a sink stored the previous), so each
+ * object's frames are processed in the order they were published; frames of other objects in
+ * the partition (up to `prefetch`) are processed meanwhile; a frame is acknowledged only after a sink of the model stored it (its
  * `completed` event), so a frame in process when its replica died is delivered again.
  *
  * - A redelivered frame that a {@link ClusterSinkNode} already stored (it has a
@@ -78,6 +79,8 @@ const noop = () => undefined;
  * - A frame whose processing throws is retried in place up to `maxAttempts`, then dead-lettered
  *   and counted ({@link deadLettered}, the `deadletter` event): it never blocks its partition.
  * - A message that is not a frame is dead-lettered at once ({@link invalid}).
+ * - Events: `consuming` (every partition has this replica as a consumer, active or standby),
+ *   `deadletter` ({@link DeadLetterEvent}), `disconnected`, `reconnected`.
  * - When the broker goes away, unacknowledged frames stay with the broker and the source
  *   reconnects (with growing delays, on the model's TimeService).
  *
@@ -184,7 +187,7 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
     }
 
     private async connect(): Promise<void> {
-        const connection = await connectAny(this.topology.urls, this.options.socketOptions);
+        const connection = await connectAny(this.topology.urls, { timeout: 5000, ...this.options.socketOptions });
         let channel: Channel;
         try {
             channel = await connection.createChannel();
@@ -213,10 +216,11 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         const mine = this.topology.queues.filter((_, p) => !share || p % share.count === share.index);
         const others = this.topology.queues.filter((q) => !mine.includes(q));
         for (const queue of mine) await this.consumeQueue(channel, queue);
-        if (others.length === 0) return;
+        if (others.length === 0) return void this.emit('consuming', this.topology.queues);
         await new Promise<void>((resolve) => this.after(this.options.standbyDelay ?? 1000, resolve));
         if (this._channel !== channel) return;
         for (const queue of others) await this.consumeQueue(channel, queue);
+        this.emit('consuming', this.topology.queues);
     }
 
     private async consumeQueue(channel: Channel, queue: string): Promise<void> {
@@ -224,9 +228,16 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
             await channel.consume(queue, (msg) => {
                 if (msg === null) return; // cancelled by the broker (queue deleted)
                 this._owned.add(queue);
-                const previous = this._chains.get(queue) ?? Promise.resolve();
-                const next = previous.then(() => this.handle(channel, queue, msg)).catch((e) => this.emitUpstream('error', e));
-                this._chains.set(queue, next);
+                // one object's frames one after the other; other objects' frames of the partition meanwhile
+                const key = msg.fields.routingKey;
+                const previous = this._chains.get(key) ?? Promise.resolve();
+                const next = previous
+                    .then(() => this.handle(channel, queue, msg))
+                    .catch((e) => this.emitUpstream('error', e))
+                    .finally(() => {
+                        if (this._chains.get(key) === next) this._chains.delete(key);
+                    });
+                this._chains.set(key, next);
             });
         }
     }
@@ -240,14 +251,34 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         const retry = () => {
             this._timer = undefined;
             if (this._closing) return;
+            // a broker that is still starting may take the connection but not answer: give up
+            // on an attempt after 10 s (its connection is closed) and try again
+            let settled = false;
+            const watchdog = this.after(10000, () => {
+                if (settled) return;
+                settled = true;
+                const c = this._connection;
+                this._connection = undefined;
+                this._channel = undefined;
+                c?.close().catch(noop);
+                this.lost(new ClusterError('CONNECTION', 'the broker did not answer within 10 s'));
+            });
             this.connect()
                 .then(() => this.consume())
                 .then(() => {
+                    if (settled) return;
+                    settled = true;
+                    this.cancel(watchdog);
                     this._delay = 0;
                     this.reconnects++;
                     this.emit('reconnected');
                 })
-                .catch((e) => this.lost(e));
+                .catch((e) => {
+                    if (settled) return;
+                    settled = true;
+                    this.cancel(watchdog);
+                    this.lost(e);
+                });
         };
         this._timer = this.after(this._delay, retry);
     }

@@ -14,10 +14,16 @@ export interface ClusterTopologyOptions {
      */
     partitions?: number;
     /**
-     * A safety net for frames that crash their replica (not a thrown error, which the source
-     * retries itself): the broker dead-letters a frame delivered this many more times
-     * (`x-delivery-limit` of the quorum queue). Default 10.
+     * The kind of partition queue. `classic` (the default): durable classic queues, which recover
+     * at once after a broker restart; a frame that kills its replica every time is redelivered to
+     * the next replica without a broker-side count. `quorum`: replicated quorum queues (for a
+     * RabbitMQ cluster), whose `x-delivery-count` counts such deliveries as attempts and whose
+     * `x-delivery-limit` ({@link deliveryLimit}) dead-letters the frame. On RabbitMQ 3.10 a
+     * single-node quorum queue killed with SIGKILL did not always accept consumers again within a
+     * minute in our tests, hence the default.
      */
+    queueType?: 'classic' | 'quorum';
+    /** Quorum queues: the broker dead-letters a frame delivered this many more times (`x-delivery-limit`). Default 10. */
     deliveryLimit?: number;
 }
 
@@ -33,6 +39,7 @@ export interface ClusterTopology {
     /** The queue that keeps them, `${exchange}.dead`. */
     deadQueue: string;
     deliveryLimit: number;
+    queueType: 'classic' | 'quorum';
 }
 
 /**
@@ -57,29 +64,41 @@ export function resolveTopology(options: ClusterTopologyOptions): ClusterTopolog
     const deliveryLimit = options.deliveryLimit ?? 10;
     if (!Number.isInteger(deliveryLimit) || deliveryLimit < 1)
         throw new ClusterError('INVALID_OPTIONS', `deliveryLimit must be a positive integer, not ${deliveryLimit}`);
+    const queueType = options.queueType ?? 'classic';
+    if (queueType !== 'classic' && queueType !== 'quorum')
+        throw new ClusterError('INVALID_OPTIONS', `queueType must be "classic" or "quorum", not ${JSON.stringify(queueType)}`);
     const queues = Array.from({ length: partitions }, (_, i) => `${exchange}.p${i}`);
-    return { urls, exchange, partitions, queues, deadExchange: `${exchange}.dead`, deadQueue: `${exchange}.dead`, deliveryLimit };
+    return {
+        urls,
+        exchange,
+        partitions,
+        queues,
+        deadExchange: `${exchange}.dead`,
+        deadQueue: `${exchange}.dead`,
+        deliveryLimit,
+        queueType,
+    };
 }
 
 /**
  * Declare the topology (idempotent; publisher and replicas all call it): the consistent-hash
- * exchange, P durable quorum queues with single-active-consumer, each bound with weight 1, and
+ * exchange, P durable queues (classic or quorum) with single-active-consumer, each bound with weight 1, and
  * the dead-letter exchange and queue.
  * @throws ClusterError `TOPOLOGY` when the broker refuses (e.g. the plugin is not enabled)
  */
 export async function declareTopology(channel: Channel, t: ClusterTopology): Promise<void> {
     try {
         await channel.assertExchange(t.deadExchange, 'fanout', { durable: true });
-        await channel.assertQueue(t.deadQueue, { durable: true, arguments: { 'x-queue-type': 'quorum' } });
+        await channel.assertQueue(t.deadQueue, { durable: true, arguments: { 'x-queue-type': t.queueType } });
         await channel.bindQueue(t.deadQueue, t.deadExchange, '');
         await channel.assertExchange(t.exchange, 'x-consistent-hash', { durable: true });
         for (const q of t.queues) {
             await channel.assertQueue(q, {
                 durable: true,
                 arguments: {
-                    'x-queue-type': 'quorum',
+                    'x-queue-type': t.queueType,
                     'x-single-active-consumer': true,
-                    'x-delivery-limit': t.deliveryLimit,
+                    ...(t.queueType === 'quorum' ? { 'x-delivery-limit': t.deliveryLimit } : {}),
                     'x-dead-letter-exchange': t.deadExchange,
                 },
             });

@@ -1,9 +1,58 @@
 import { expect } from 'chai';
+import { ChildProcess, fork } from 'child_process';
+import * as path from 'path';
 import { Client } from 'pg';
-import { DataFrame, DataObject } from '@openhps/core';
+import { DataFrame, DataObject, DataSerializer } from '@openhps/core';
 import { ClusterError, ClusterSourceNode, FramePublisher, resolveTopology } from '@openhps/cluster';
 import { needRabbitMQ, startRabbitMQ, RabbitMQNode, testServices } from '../../../test/services';
-import { buildReplica, makeFrame, ReceiptData } from './replica';
+import { buildReplica, makeFrame, ReceiptData, ReplicaConfig, referenceRun } from './replica';
+
+/** What a forked replica last reported. */
+interface ReplicaReport {
+    id: string;
+    processed: number;
+    duplicates: number;
+    stored: number;
+    dead: number;
+    replays: number;
+    owned: string[];
+}
+
+/** A replica process (test/replica.ts through ts-node with SWC, as the examples run). */
+class ReplicaProcess {
+    public child: ChildProcess;
+    public report?: ReplicaReport;
+    public ready: Promise<void>;
+    public consuming: Promise<void>;
+    public exited: Promise<void>;
+
+    constructor(config: ReplicaConfig) {
+        const root = path.join(__dirname, '..', '..', '..');
+        this.child = fork(path.join(__dirname, 'replica.ts'), [JSON.stringify(config)], {
+            execArgv: ['--conditions=openhps-src', '-r', path.join(root, 'examples', 'ts-node-swc.js'), '-r', 'reflect-metadata'],
+            env: { ...process.env, TS_NODE_PROJECT: path.join(root, 'tsconfig.json') },
+            stdio: ['ignore', 'inherit', 'inherit', 'ipc'],
+        });
+        let ready!: () => void;
+        let consuming!: () => void;
+        this.ready = new Promise((r) => (ready = r));
+        this.consuming = new Promise((r) => (consuming = r));
+        this.exited = new Promise((r) => this.child.once('exit', () => r()));
+        this.child.on('message', (m: any) => {
+            if (m.ready) ready();
+            else if (m.consuming) consuming();
+            else this.report = m;
+        });
+    }
+
+    /** The replica's counters, asked for now. */
+    public async fresh(): Promise<ReplicaReport> {
+        const before = this.report;
+        this.child.send('report');
+        await until(() => this.report !== before, 5000, 'a report');
+        return this.report!;
+    }
+}
 
 let schemas = 0;
 /** A fresh schema name per test: its tables (node data, objects, receipts) start empty. */
@@ -178,6 +227,135 @@ describe('cluster: partitioned ingestion on a private RabbitMQ node', function (
         } finally {
             await publisher.close();
             await r.model.destroy();
+            await dropSchema(pg, schema);
+        }
+    });
+
+    it('a broker that goes away: the replica keeps its frames unacknowledged, reconnects, and stores each once', async function () {
+        this.timeout(120000);
+        const schema = newSchema();
+        const exchange = `t.restart.${schema}`;
+        const r = await buildReplica({ url: node.url, exchange, partitions: 2, pg, schema, id: 'x', prefetch: 4 });
+        const publisher = new FramePublisher({ url: node.url, exchange, partitions: 2 });
+        const disconnected: unknown[] = [];
+        r.source.on('disconnected', (e) => disconnected.push(e));
+        try {
+            const frames: DataFrame[] = [];
+            for (let j = 0; j < 20; j++) for (let i = 0; i < 10; i++) frames.push(makeFrame(i, j));
+            await Promise.all(frames.map((f) => publisher.publish(f)));
+            await publisher.close();
+            await until(() => r.sink.stored >= 30, 30000, '30 frames stored');
+            await node.restart(); // SIGKILL: the frames in flight were not acknowledged
+            await until(() => r.source.reconnects >= 1, 60000, 'the replica to reconnect');
+            await until(() => r.sink.stored === frames.length, 30000, 'every frame stored');
+            expect(disconnected.length).to.be.greaterThan(0);
+            expect(disconnected[0]).to.be.instanceOf(ClusterError);
+            const rows = await receipts(pg, schema);
+            expect(rows.length).to.equal(frames.length);
+            const amqp = await import('amqplib');
+            const conn = await amqp.connect(node.url);
+            const ch = await conn.createChannel();
+            await until(
+                async () =>
+                    (await ch.checkQueue(`${exchange}.p0`)).messageCount + (await ch.checkQueue(`${exchange}.p1`)).messageCount === 0,
+                10000,
+                'empty partitions',
+            );
+            await conn.close();
+        } finally {
+            await publisher.close();
+            await r.model.destroy();
+            await dropSchema(pg, schema);
+        }
+    });
+
+    it('10 000 frames, 200 objects, 3 replica processes, one killed with SIGKILL: stored once, in order, filter state continued', async function () {
+        this.timeout(180000);
+        const t0 = Date.now();
+        const schema = newSchema();
+        const exchange = `t.kill.${schema}`;
+        const objects = 200;
+        const steps = 50;
+        const frames: DataFrame[] = [];
+        for (let j = 0; j < steps; j++) for (let i = 0; i < objects; i++) frames.push(makeFrame(i, j));
+        // the same frames (same uids) through one in-process model with its state in memory
+        const reference = await referenceRun(frames.map((f) => DataSerializer.parse(DataSerializer.stringify(f)) as DataFrame));
+        const tReference = Date.now();
+        const base = { url: node.url, exchange, partitions: 12, pg, schema, standbyDelay: 4000, prefetch: 16 };
+        const replicas = [0, 1, 2].map((k) => new ReplicaProcess({ ...base, id: `r${k}`, replica: { index: k, count: 3 } }));
+        const publisher = new FramePublisher({ url: node.url, exchange, partitions: 12 });
+        try {
+            await Promise.all(replicas.map((r) => r.ready));
+            const tReady = Date.now();
+            const published = Promise.all(frames.map((f) => publisher.publish(f)));
+            // kill r0 once it has stored a few hundred frames and the others stand by for its partitions
+            const victim = replicas[0];
+            await Promise.all(replicas.map((r) => r.consuming));
+            await until(() => (victim.report?.stored ?? 0) >= 600, 60000, 'r0 to store 600 frames');
+            const owned = victim.report!.owned;
+            victim.child.kill('SIGKILL');
+            const tKill = Date.now();
+            await victim.exited;
+            await published;
+            const c = new Client({ connectionString: pg });
+            await c.connect();
+            try {
+                await until(
+                    async () => Number((await c.query(`SELECT count(*) FROM "${schema}"."frame_receipt"`)).rows[0].count) >= frames.length,
+                    90000,
+                    'all frames to be stored',
+                );
+                const tDone = Date.now();
+                const rows = (await c.query(`SELECT uid, doc FROM "${schema}"."frame_receipt"`)).rows as { uid: string; doc: any }[];
+                // every frame stored exactly once (receipts are keyed by frame uid; and no frame is missing)
+                expect(rows.length).to.equal(frames.length);
+                expect(new Set(rows.map((r) => r.uid))).to.deep.equal(new Set(frames.map((f) => f.uid)));
+                // each object's frames went through its filter in timestamp order, none twice, none skipped,
+                // and every estimate equals the single-process run's
+                const byObject = new Map<string, ReceiptData[]>();
+                let maxDiff = 0;
+                for (const r of rows) {
+                    const d = r.doc.data as ReceiptData;
+                    const ref = reference.get(r.uid)!;
+                    maxDiff = Math.max(maxDiff, Math.abs(d.x - ref.x), Math.abs(d.y - ref.y));
+                    const o = r.doc.objectUIDs[0] as string;
+                    if (!byObject.has(o)) byObject.set(o, []);
+                    byObject.get(o)!.push(d);
+                }
+                expect(maxDiff).to.be.lessThan(1e-9);
+                expect(byObject.size).to.equal(objects);
+                let continued = 0;
+                for (const list of byObject.values()) {
+                    list.sort((x, y) => x.t - y.t);
+                    expect(list.length).to.equal(steps);
+                    list.forEach((r, n) => expect(r.prevT).to.equal(n === 0 ? null : list[n - 1].t));
+                    // an object whose frames were stored by r0 and, after the kill, by another replica
+                    const by = list.map((r) => r.replica);
+                    if (by.includes('r0') && by[by.length - 1] !== 'r0') continued++;
+                }
+                expect(continued, 'objects taken over from the killed replica').to.be.greaterThan(0);
+                const survivors = await Promise.all(replicas.slice(1).map((r) => r.fresh()));
+                const duplicates = survivors.reduce((n, r) => n + r.duplicates, 0);
+                const replays = survivors.reduce((n, r) => n + r.replays, 0);
+                const takenOver = survivors.flatMap((r) => r.owned).filter((q) => owned.includes(q));
+                expect(takenOver.sort()).to.deep.equal([...owned].sort());
+                console.log(
+                    `      ${frames.length} frames: reference run ${((tReference - t0) / 1000).toFixed(1)} s, replicas ready ${((tReady - tReference) / 1000).toFixed(1)} s, ` +
+                        `r0 killed after ${((tKill - tReady) / 1000).toFixed(1)} s (owned ${owned.length} partitions), all stored ${((tDone - tKill) / 1000).toFixed(1)} s later; ` +
+                        `${continued} objects continued on another replica, ${duplicates} redelivered frames skipped as stored, ${replays} replayed from the state before them; max |estimate - reference| ${maxDiff.toExponential(1)}`,
+                );
+                const amqp = await import('amqplib');
+                const conn = await amqp.connect(node.url);
+                const channel = await conn.createChannel();
+                for (const q of publisher.topology.queues) expect((await channel.checkQueue(q)).messageCount, q).to.equal(0);
+                await conn.close();
+            } finally {
+                await c.end();
+            }
+        } finally {
+            await publisher.close();
+            for (const r of replicas) if (r.child.exitCode === null && r.child.signalCode === null) r.child.kill('SIGTERM');
+            await Promise.all(replicas.map((r) => r.exited));
             await dropSchema(pg, schema);
         }
     });

@@ -147,9 +147,12 @@ export async function referenceRun(frames: DataFrame[], config: Pick<ReplicaConf
 if (require.main === module) {
     const config = JSON.parse(process.argv[2]) as ReplicaConfig;
     buildReplica(config)
-        .then(({ source, sink }) => {
+        .then(({ model, source, sink }) => {
+            const nodeData = model.findDataService(NodeData) as ClusterNodeDataService;
+            source.on('consuming', () => process.send?.({ id: config.id, consuming: true }));
             const report = () =>
                 process.send?.({
+                    replays: nodeData.replays,
                     id: config.id,
                     processed: source.processed,
                     duplicates: source.duplicates + sink.duplicates,
@@ -162,6 +165,8 @@ if (require.main === module) {
                 if ((source.processed + 1) % 100 === 0) report();
             });
             setInterval(report, 200).unref();
+            // the test (or whoever forked this replica) is gone: so is the replica
+            process.on('disconnect', () => process.exit(0));
             process.on('message', (m: any) => {
                 if (m === 'report') report();
             });
