@@ -44,6 +44,8 @@ export interface ClusterSourceNodeOptions extends SourceNodeOptions, ClusterTopo
     replica?: { index: number; count: number };
     /** Milliseconds before the partitions outside this replica's share are consumed. Default 1000. */
     standbyDelay?: number;
+    /** Start consuming when the model is ready. Default true; false: call {@link ClusterSourceNode.start}. */
+    autoStart?: boolean;
 }
 
 /** The `deadletter` event of a {@link ClusterSourceNode}. */
@@ -111,6 +113,7 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
     private _connection?: ChannelModel;
     private _channel?: Channel;
     private _closing = false;
+    private _started = false;
     private _delay = 0;
     private _timer?: unknown;
     private readonly _waiters = new Map<string, Waiter>();
@@ -153,7 +156,7 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         });
         this.on('build', () => this.connect());
         this.on('ready', () => {
-            this.consume().catch((e) => this.lost(e));
+            if (this.options.autoStart !== false) this.start();
         });
         this.on('destroy', () => this.close());
     }
@@ -166,6 +169,13 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
     /** Whether the source has a channel to the broker. */
     public get connected(): boolean {
         return this._channel !== undefined;
+    }
+
+    /** Start consuming the partitions (done on the model's `ready` unless `autoStart` is false). Idempotent. */
+    public start(): void {
+        if (this._started) return;
+        this._started = true;
+        this.consume().catch((e) => this.lost(e));
     }
 
     /** A push-based source: pulls produce nothing. */

@@ -44,6 +44,8 @@ export interface ReplicaConfig {
     busyMs?: number;
     /** Frames of this object throw. */
     poison?: string;
+    /** Wait for a 'start' message before consuming. */
+    manualStart?: boolean;
     /** Skip the Kalman filter (a pass-through model). */
     noFilter?: boolean;
 }
@@ -115,6 +117,7 @@ export async function buildReplica(config: ReplicaConfig): Promise<{ model: Mode
         standbyDelay: config.standbyDelay,
         prefetch: config.prefetch,
         maxAttempts: config.maxAttempts,
+        autoStart: !config.manualStart,
         name: 'cluster',
     });
     const sink = new ClusterSinkNode({ receipt: (f) => receiptOf(f, config.id) });
@@ -169,6 +172,7 @@ if (require.main === module) {
             process.on('disconnect', () => process.exit(0));
             process.on('message', (m: any) => {
                 if (m === 'report') report();
+                if (m === 'start') source.start();
             });
             process.send?.({ id: config.id, ready: true });
         })
