@@ -7,12 +7,12 @@ import { ClusterNodeDataService, ClusterSinkNode, ClusterSourceNode, FrameReceip
 const shared = { connection: process.env.PG_URL ?? 'postgres://postgres@127.0.0.1:5432/test', schema: 'tracking' };
 const [index, count] = (process.env.REPLICA ?? '0/1').split('/').map(Number);
 
-const model = await ModelBuilder.create()
+ModelBuilder.create()
     .addService(new ClusterNodeDataService(new PostgresDataServiceDriver(NodeData, shared))) // filter state
     .addService(new DataObjectService(new PostgresDataServiceDriver(DataObject, shared))) // objects
     .addService(new DataService(new PostgresDataServiceDriver(FrameReceipt, shared))) // stored frames
     .from(new ClusterSourceNode({ url: 'amqp://guest:guest@127.0.0.1:5672', partitions: 8, replica: { index, count } }))
     .via(new PositionKalmanFilterNode({ uid: 'kf' })) // a fixed uid: the same state key in every replica
     .to(new ClusterSinkNode())
-    .build();
-model.on('error', (e) => console.error(e));
+    .build()
+    .then((model) => model.on('error', (e) => console.error(e)));
