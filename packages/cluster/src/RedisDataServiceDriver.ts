@@ -86,7 +86,8 @@ export class RedisDataServiceDriver<I = string, T = any> extends DataServiceDriv
         return this.decode(await (await this.client()).get(this.prefix + String(uid)));
     }
 
-    private async all(): Promise<T[]> {
+    /** Every key of this prefix with its value. */
+    private async entries(): Promise<[string, T][]> {
         const c = await this.client();
         const keys: string[] = [];
         let cursor = '0';
@@ -95,9 +96,20 @@ export class RedisDataServiceDriver<I = string, T = any> extends DataServiceDriv
             cursor = next;
             keys.push(...found);
         } while (cursor !== '0');
-        if (keys.length === 0) return [];
-        const values = await c.mget(...keys);
-        return values.map((v) => this.decode(v)).filter((v): v is T => v !== undefined);
+        const out: [string, T][] = [];
+        for (let i = 0; i < keys.length; i += 500) {
+            const chunk = keys.slice(i, i + 500);
+            const values = await c.mget(...chunk);
+            values.forEach((v, k) => {
+                const value = this.decode(v);
+                if (value !== undefined) out.push([chunk[k], value]);
+            });
+        }
+        return out;
+    }
+
+    private async all(): Promise<T[]> {
+        return (await this.entries()).map(([, v]) => v);
     }
 
     /** The first value that matches (in process). */
@@ -133,9 +145,8 @@ export class RedisDataServiceDriver<I = string, T = any> extends DataServiceDriv
     /** Remove the values that match (all without a query). */
     public async deleteAll(query?: FilterQuery<T>): Promise<void> {
         const c = await this.client();
-        const values = await this.all();
-        const uids = values.filter((v) => !query || matchesQuery(v, query)).map((v) => this.prefix + String((v as any).uid));
-        for (let i = 0; i < uids.length; i += 500) await c.del(...uids.slice(i, i + 500));
+        const keys = (await this.entries()).filter(([, v]) => !query || matchesQuery(v, query)).map(([k]) => k);
+        for (let i = 0; i < keys.length; i += 500) await c.del(...keys.slice(i, i + 500));
     }
 
     /** How many values match. */
