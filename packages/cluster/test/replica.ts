@@ -12,6 +12,7 @@ import {
     DataObject,
     DataObjectService,
     DataService,
+    GraphShapeBuilder,
     LengthUnit,
     MemoryDataService,
     Model,
@@ -78,7 +79,7 @@ function busy(ms: number): void {
 }
 
 /** The per-frame part of the model shared by the replicas and the single-process reference. */
-function graph(builder: ModelBuilder<any, any>, config: Pick<ReplicaConfig, 'busyMs' | 'poison' | 'noFilter'>) {
+function graph(builder: GraphShapeBuilder<any>, config: Pick<ReplicaConfig, 'busyMs' | 'poison' | 'noFilter'>) {
     const chain = new CallbackNode<DataFrame>(
         async (frame) => {
             const nodeData = frame && (chain.model!.findDataService(NodeData) as NodeDataService);
