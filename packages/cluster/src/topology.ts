@@ -23,6 +23,13 @@ export interface ClusterTopologyOptions {
      * minute in our tests, hence the default.
      */
     queueType?: 'classic' | 'quorum';
+    /**
+     * Also take frames that devices publish over MQTT (RabbitMQ's `rabbitmq_mqtt` plugin) to
+     * `<mqttTopic>/<object uid>`, e.g. `openhps/frames/phone-1`, the payload a serialised DataFrame
+     * (`DataSerializer.stringify`): the exchange is bound to `amq.topic`, and the topic, one per
+     * object, is the routing key that picks the partition. Default: no MQTT ingress.
+     */
+    mqttTopic?: string;
     /** Quorum queues: the broker dead-letters a frame delivered this many more times (`x-delivery-limit`). Default 10. */
     deliveryLimit?: number;
 }
@@ -40,6 +47,7 @@ export interface ClusterTopology {
     deadQueue: string;
     deliveryLimit: number;
     queueType: 'classic' | 'quorum';
+    mqttTopic?: string;
 }
 
 /**
@@ -67,6 +75,12 @@ export function resolveTopology(options: ClusterTopologyOptions): ClusterTopolog
     const queueType = options.queueType ?? 'classic';
     if (queueType !== 'classic' && queueType !== 'quorum')
         throw new ClusterError('INVALID_OPTIONS', `queueType must be "classic" or "quorum", not ${JSON.stringify(queueType)}`);
+    const mqttTopic = options.mqttTopic;
+    if (mqttTopic !== undefined && (typeof mqttTopic !== 'string' || !/^[A-Za-z0-9_-]+(\/[A-Za-z0-9_-]+)*$/.test(mqttTopic)))
+        throw new ClusterError(
+            'INVALID_OPTIONS',
+            `mqttTopic must be a topic without wildcards, like "openhps/frames", not ${JSON.stringify(mqttTopic)}`,
+        );
     const queues = Array.from({ length: partitions }, (_, i) => `${exchange}.p${i}`);
     return {
         urls,
@@ -77,6 +91,7 @@ export function resolveTopology(options: ClusterTopologyOptions): ClusterTopolog
         deadQueue: `${exchange}.dead`,
         deliveryLimit,
         queueType,
+        mqttTopic,
     };
 }
 
@@ -88,10 +103,11 @@ export function resolveTopology(options: ClusterTopologyOptions): ClusterTopolog
  */
 export async function declareTopology(channel: Channel, t: ClusterTopology): Promise<void> {
     try {
+        // first: a broker without the plugin refuses it before anything else is declared
+        await channel.assertExchange(t.exchange, 'x-consistent-hash', { durable: true });
         await channel.assertExchange(t.deadExchange, 'fanout', { durable: true });
         await channel.assertQueue(t.deadQueue, { durable: true, arguments: { 'x-queue-type': t.queueType } });
         await channel.bindQueue(t.deadQueue, t.deadExchange, '');
-        await channel.assertExchange(t.exchange, 'x-consistent-hash', { durable: true });
         for (const q of t.queues) {
             await channel.assertQueue(q, {
                 durable: true,
@@ -104,6 +120,10 @@ export async function declareTopology(channel: Channel, t: ClusterTopology): Pro
             });
             // the binding key of a consistent-hash exchange is the queue's weight
             await channel.bindQueue(q, t.exchange, '1');
+        }
+        if (t.mqttTopic !== undefined) {
+            // RabbitMQ's MQTT plugin publishes to amq.topic with the topic's slashes as dots
+            await channel.bindExchange(t.exchange, 'amq.topic', `${t.mqttTopic.replace(/\//g, '.')}.#`);
         }
     } catch (e) {
         const msg = (e as Error).message ?? String(e);

@@ -122,7 +122,7 @@ describe('cluster: partitioned ingestion on a private RabbitMQ node', function (
         this.timeout(120000);
         needRabbitMQ(this);
         pg = (await testServices.postgres()).url;
-        node = await startRabbitMQ({ log: (l) => console.log(`      ${l}`) });
+        node = await startRabbitMQ({ mqtt: true, log: (l) => console.log(`      ${l}`) });
         console.log(
             `      [test services] RabbitMQ: a private node ${node.nodename} on 127.0.0.1:${node.port} (started in ${(node.startMs / 1000).toFixed(1)} s)`,
         );
@@ -226,6 +226,42 @@ describe('cluster: partitioned ingestion on a private RabbitMQ node', function (
             await conn.close();
         } finally {
             await publisher.close();
+            await r.model.destroy();
+            await dropSchema(pg, schema);
+        }
+    });
+
+    it('takes frames that devices publish over MQTT (RabbitMQ MQTT plugin) into the same partitions, in order', async function () {
+        this.timeout(60000);
+        const schema = newSchema();
+        const exchange = `t.mqtt.${schema}`;
+        const topic = `openhps/${schema}`;
+        const r = await buildReplica({ url: node.url, exchange, partitions: 4, pg, schema, id: 'm', mqttTopic: topic });
+        const mqtt = await import('mqtt');
+        const client = await mqtt.connectAsync(node.mqttUrl!, { clientId: `test-${schema}` });
+        try {
+            const frames: DataFrame[] = [];
+            for (let j = 0; j < 10; j++) for (let i = 0; i < 3; i++) frames.push(makeFrame(i, j));
+            for (const f of frames) await client.publishAsync(`${topic}/${f.source.uid}`, DataSerializer.stringify(f), { qos: 1 });
+            await until(() => r.sink.stored >= frames.length, 30000, 'the MQTT frames to be stored').catch((e) => {
+                throw new Error(
+                    `${e.message}: stored ${r.sink.stored}, invalid ${r.source.invalid}, dead ${r.source.deadLettered}, processed ${r.source.processed}`,
+                );
+            });
+            const rows = await receipts(pg, schema);
+            expect(new Set(rows.map((x) => x.uid))).to.deep.equal(new Set(frames.map((f) => f.uid)));
+            const byObject = new Map<number, ReceiptData[]>();
+            for (const x of rows) {
+                const k = Math.round(frames.findIndex((f) => f.uid === x.uid) % 3);
+                if (!byObject.has(k)) byObject.set(k, []);
+                byObject.get(k)!.push(x.data);
+            }
+            for (const list of byObject.values()) {
+                list.sort((a, b) => a.t - b.t);
+                list.forEach((x, n) => expect(x.prevT).to.equal(n === 0 ? null : list[n - 1].t));
+            }
+        } finally {
+            await client.endAsync();
             await r.model.destroy();
             await dropSchema(pg, schema);
         }

@@ -45,6 +45,8 @@ export interface ReplicaConfig {
     busyMs?: number;
     /** Frames of this object throw. */
     poison?: string;
+    /** MQTT ingress topic (see ClusterTopologyOptions.mqttTopic). */
+    mqttTopic?: string;
     /** Wait for a 'start' message before consuming. */
     manualStart?: boolean;
     /** Skip the Kalman filter (a pass-through model). */
@@ -119,6 +121,7 @@ export async function buildReplica(config: ReplicaConfig): Promise<{ model: Mode
         prefetch: config.prefetch,
         maxAttempts: config.maxAttempts,
         autoStart: !config.manualStart,
+        mqttTopic: config.mqttTopic,
         name: 'cluster',
     });
     const sink = new ClusterSinkNode({ receipt: (f) => receiptOf(f, config.id) });
