@@ -17,7 +17,7 @@ import { machine, table, writeResult } from '../lib/report';
 
 const ROOT = path.join(__dirname, '..', '..');
 const FRAMES = Number(process.argv[2] ?? 3000);
-const OBJECTS = 512;
+const OBJECTS = 1500;
 
 interface Report {
     stored: number;

@@ -127,6 +127,9 @@ export async function startRabbitMQ(options: RabbitMQOptions = {}): Promise<Rabb
             RABBITMQ_ENABLED_PLUGINS_FILE: path.join(dir, 'enabled_plugins'),
             RABBITMQ_PID_FILE: path.join(dir, 'rabbitmq.pid'),
             ERL_CRASH_DUMP_SECONDS: '0',
+            // no busy-waiting schedulers: on a small shared machine they take CPU from the
+            // processes under test
+            RABBITMQ_SERVER_ADDITIONAL_ERL_ARGS: '+sbwt none +sbwtdcpu none +sbwtdio none',
             // the script then execs the Erlang VM instead of waiting beside it: the child is the
             // broker, and killing it (also when the test process ends) leaves nothing behind
             RUNNING_UNDER_SYSTEMD: 'true',
