@@ -2,8 +2,8 @@ import { expect } from 'chai';
 import { ChildProcess, fork } from 'child_process';
 import * as path from 'path';
 import { Client } from 'pg';
-import { DataFrame, DataObject, DataSerializer } from '@openhps/core';
-import { ClusterError, ClusterSourceNode, FramePublisher, resolveTopology } from '@openhps/cluster';
+import { DataFrame, DataObject, DataSerializer, ModelBuilder } from '@openhps/core';
+import { ClusterError, ClusterPublisherNode, ClusterSourceNode, FramePublisher, resolveTopology } from '@openhps/cluster';
 import { needRabbitMQ, startRabbitMQ, RabbitMQNode, testServices } from '../../../test/services';
 import { buildReplica, makeFrame, ReceiptData, ReplicaConfig, referenceRun } from './replica';
 
@@ -262,6 +262,25 @@ describe('cluster: partitioned ingestion on a private RabbitMQ node', function (
             }
         } finally {
             await client.endAsync();
+            await r.model.destroy();
+            await dropSchema(pg, schema);
+        }
+    });
+
+    it('a producer model ends in a ClusterPublisherNode: completed once the broker confirmed, then stored by a replica', async function () {
+        this.timeout(60000);
+        const schema = newSchema();
+        const exchange = `t.node.${schema}`;
+        const r = await buildReplica({ url: node.url, exchange, partitions: 2, pg, schema, id: 'n' });
+        const publisherNode = new ClusterPublisherNode({ url: node.url, exchange, partitions: 2 });
+        const producer = await ModelBuilder.create().from().to(publisherNode).build();
+        try {
+            const frames = [0, 1, 2].map((j) => makeFrame(7, j));
+            for (const f of frames) await producer.push(f).completed();
+            expect(publisherNode.publisher.published).to.equal(3);
+            await until(() => r.sink.stored === 3, 20000, 'the frames to be stored');
+        } finally {
+            await producer.destroy();
             await r.model.destroy();
             await dropSchema(pg, schema);
         }
