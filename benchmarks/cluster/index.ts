@@ -41,6 +41,8 @@ class Replica {
         this.ready = new Promise((r) => (ready = r));
         this.consuming = new Promise((r) => (consuming = r));
         this.exited = new Promise((r) => this.child.once('exit', () => r()));
+        // a report asked for just as the replica was killed (EPIPE): it is gone, nothing to report
+        this.child.on('error', () => undefined);
         this.child.on('message', (m: any) => {
             if (m.ready) ready();
             else if (m.consuming) consuming();
