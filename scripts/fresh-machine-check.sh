@@ -5,7 +5,7 @@
 #
 # Clones the repository (REF) into a temporary directory and runs the README's two commands,
 # `npm ci && npm run demo`, then `npm test`, as a machine with only Node.js 20 and npm would:
-# - a PATH without chromium, ffmpeg/ffprobe, mosquitto and the PostgreSQL programs (a temporary
+# - a PATH without chromium, ffmpeg/ffprobe, mosquitto, rabbitmq-server, redis-server and the PostgreSQL programs (a temporary
 #   bin directory linking every other program of this PATH);
 # - OPENHPS_TEST_SERVICES=own: the tests start their own PostgreSQL, MQTT broker, Chromium and
 #   ffmpeg from npm packages instead of using this machine's;
@@ -36,7 +36,7 @@ git clone --quiet --no-hardlinks "$SRC" "$WORK/repo"
 git -C "$WORK/repo" checkout --quiet --detach "$(git -C "$SRC" rev-parse "$REF")"
 
 # A PATH without the programs a fresh machine does not have.
-HIDDEN='^(chromium.*|chrome|google-chrome.*|ffmpeg|ffprobe|ffplay|mosquitto.*|postgres|postmaster|initdb|pg_.*|psql|opencv_.*)$'
+HIDDEN='^(chromium.*|chrome|google-chrome.*|ffmpeg|ffprobe|ffplay|mosquitto.*|postgres|postmaster|initdb|pg_.*|psql|opencv_.*|rabbitmq.*|redis-.*|erl|erlc|epmd)$'
 BIN="$WORK/bin"
 mkdir -p "$BIN"
 IFS=: read -r -a dirs <<< "$PATH"
@@ -47,14 +47,14 @@ for dir in "${dirs[@]}"; do
         if [ -x "$f" ] && [ ! -d "$f" ] && [ ! -e "$BIN/$name" ] && ! [[ "$name" =~ $HIDDEN ]]; then ln -s "$f" "$BIN/$name"; fi
     done
 done
-for tool in chromium ffmpeg ffprobe mosquitto postgres; do
+for tool in chromium ffmpeg ffprobe mosquitto postgres rabbitmq-server redis-server; do
     if PATH="$BIN" command -v "$tool" >/dev/null; then
         echo "fresh-machine: $tool is still on the PATH" >&2
         exit 1
     fi
 done
 
-unset OPENHPS_TEST_PG OPENHPS_TEST_MQTT CHROMIUM_PATH FFMPEG_PATH FFPROBE_PATH MOSQUITTO_PATH PGUSER PGHOST PGPORT \
+unset OPENHPS_REQUIRE_RABBITMQ OPENHPS_REQUIRE_REDIS OPENHPS_REQUIRE_MOSQUITTO RABBITMQ_SERVER OPENHPS_TEST_PG OPENHPS_TEST_MQTT CHROMIUM_PATH FFMPEG_PATH FFPROBE_PATH MOSQUITTO_PATH PGUSER PGHOST PGPORT \
     OPENHPS_OPENCV_BACKEND OPENHPS_REQUIRE_NATIVE_OPENCV OPENCV_INCLUDE_DIR OPENCV_LIB_DIR MQTT_URL
 export PATH="$BIN" OPENHPS_TEST_SERVICES=own OPENHPS_OPENCV_NATIVE=0
 if [ "${FRESH_NPM_CACHE:-fresh}" != shared ]; then export npm_config_cache="$WORK/npm-cache"; fi

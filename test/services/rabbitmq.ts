@@ -50,15 +50,19 @@ const SERVICE = 'rabbitmq';
 let counter = 0;
 
 /**
- * The rabbitmq-server script: `RABBITMQ_SERVER`, else `/usr/lib/rabbitmq/bin/rabbitmq-server`
- * (Debian's; the one on the PATH is a wrapper that switches to the rabbitmq user), else
- * `rabbitmq-server` on the PATH, else `undefined`.
+ * The rabbitmq-server script: `RABBITMQ_SERVER`, else, when `rabbitmq-server` is on the PATH,
+ * `/usr/lib/rabbitmq/bin/rabbitmq-server` (Debian's; the one on the PATH is a wrapper that
+ * switches to the rabbitmq user) or the one on the PATH; `undefined` when it is not on the PATH
+ * (a machine without RabbitMQ, or the fresh-machine check's PATH).
  */
 export function findRabbitMQ(): string | undefined {
     if (process.env.RABBITMQ_SERVER) return process.env.RABBITMQ_SERVER;
+    const onPath = findOnPath('rabbitmq-server');
+    if (!onPath) return undefined;
+    // Debian's /usr/sbin/rabbitmq-server switches to the rabbitmq user (losing the private node's
+    // environment); the script it wraps runs as the caller
     const debian = '/usr/lib/rabbitmq/bin/rabbitmq-server';
-    if (fs.existsSync(debian)) return debian;
-    return findOnPath('rabbitmq-server');
+    return fs.existsSync(debian) ? debian : onPath;
 }
 
 /** Resolves once an AMQP connection to `url` succeeds; rejects after `timeoutMs`. */

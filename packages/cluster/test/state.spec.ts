@@ -3,6 +3,7 @@ import { spawn } from 'child_process';
 import { MemoryDataService, NodeData } from '@openhps/core';
 import { ClusterError, ClusterNodeDataService, frameContext, RedisDataServiceDriver } from '@openhps/cluster';
 import { freePort, portAnswers } from '../../../test/services/processes';
+import { serviceMode } from '../../../test/services';
 
 /** Run `fn` as the processing of frame `uid` (what ClusterSourceNode does for every frame). */
 const asFrame = <T>(uid: string, fn: () => Promise<T>) => frameContext.run({ frameUID: uid, states: new Map(), written: new Set() }, fn);
@@ -51,7 +52,8 @@ describe('cluster: RedisDataServiceDriver', function () {
 
     before(async function () {
         this.timeout(20000);
-        if (await portAnswers(6379)) {
+        // the machine's Redis, unless the run must own its services (OPENHPS_TEST_SERVICES=own)
+        if (serviceMode() === 'auto' && (await portAnswers(6379))) {
             url = 'redis://127.0.0.1:6379';
             return;
         }
@@ -72,6 +74,8 @@ describe('cluster: RedisDataServiceDriver', function () {
         });
         if (!started) {
             child.kill();
+            // .ci/run installs redis-server: there a missing Redis is a failure, not a pending test
+            if (process.env.OPENHPS_REQUIRE_REDIS === '1') throw new Error('Redis: no redis-server could be started; OPENHPS_REQUIRE_REDIS=1 requires it');
             console.log(
                 '      [test services] Redis: no server on 127.0.0.1:6379 and no redis-server installed; the Redis driver tests are pending',
             );
