@@ -1,5 +1,14 @@
 import { EventEmitter } from 'events';
-import { DataFrame, DataSerializer, DeserializationError, generateUUID, Service } from '@openhps/core';
+import {
+    DataFrame,
+    DataSerializer,
+    DeserializationError,
+    generateUUID,
+    READ_SERVICE_METHODS,
+    Service,
+    ServiceExposure,
+    WRITE_SERVICE_METHODS,
+} from '@openhps/core';
 import { identifierProblem, MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
 import { RemoteBusyError, RemoteClosedError, RemoteError, RemoteIdentifierError, RemoteTimeoutError } from './errors';
 import { decodeValue, encodeValue, fromWireError, toWireError } from './values';
@@ -157,7 +166,9 @@ export interface ExposeServiceOptions {
     /**
      * Methods remote callers may call. Default the read-only DataService methods
      * ({@link READ_SERVICE_METHODS}: findByUID, findOne, findAll, count), plus
-     * {@link WRITE_SERVICE_METHODS} (insert, delete, deleteAll) with `allowWrites`.
+     * {@link WRITE_SERVICE_METHODS} (insert, delete, deleteAll) with `allowWrites`; a service that
+     * is not a DataService: with `allowWrites` all its public methods. Private (`_`) methods and
+     * those of EventEmitter and Service are never callable (core's `ServiceExposure` rules).
      */
     methods?: string[];
     /** Also let remote callers insert and delete (ignored when `methods` is given). Default false. */
@@ -177,17 +188,14 @@ interface Pending {
 }
 
 interface Exposed {
-    service: Service;
-    methods: Set<string>;
+    exposure: ServiceExposure;
     authorize?: RemoteAuthorizer;
     detach: () => void;
 }
 
-/** The DataService methods that only read: what an exposed service allows by default. */
-export const READ_SERVICE_METHODS: readonly string[] = Object.freeze(['findByUID', 'findOne', 'findAll', 'count']);
-/** The DataService methods that change data: allowed with `exposeService(service, { allowWrites: true })`. */
-export const WRITE_SERVICE_METHODS: readonly string[] = Object.freeze(['insert', 'delete', 'deleteAll']);
-/** The methods an exposed service allows by default ({@link READ_SERVICE_METHODS}). */
+/** core's READ_SERVICE_METHODS and WRITE_SERVICE_METHODS, re-exported where remote users found them. */
+export { READ_SERVICE_METHODS, WRITE_SERVICE_METHODS };
+/** The methods an exposed service allows by default (core's {@link READ_SERVICE_METHODS}). */
 export const DEFAULT_SERVICE_METHODS = READ_SERVICE_METHODS;
 
 /**
@@ -360,20 +368,17 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const name = options.name ?? service.name;
         assertIdentifier('service name', name);
         const events = options.events ?? ['insert', 'delete'];
-        const listeners = events.map((event) => {
-            const listener = (...args: unknown[]) => {
-                this.sendEvent(name, event, args.map(encodeValue));
-            };
-            service.on(event, listener);
-            return [event, listener] as const;
-        });
+        const exposure = new ServiceExposure(
+            service,
+            { methods: options.methods, allowWrites: options.allowWrites, caller: 'remotely' },
+            name,
+        );
+        const offs = events.map((event) => exposure.on(event, (...args: unknown[]) => this.sendEvent(name, event, args.map(encodeValue))));
         const detach = () => {
-            for (const [event, listener] of listeners) service.off(event, listener);
+            for (const off of offs) off();
         };
         this._services.get(name)?.detach();
-        const methods =
-            options.methods ?? (options.allowWrites ? [...READ_SERVICE_METHODS, ...WRITE_SERVICE_METHODS] : READ_SERVICE_METHODS);
-        this._services.set(name, { service, methods: new Set(methods), authorize: options.authorize, detach });
+        this._services.set(name, { exposure, authorize: options.authorize, detach });
         await this.connect();
         await this.subscribeUID(name, ['service']);
     }
@@ -824,22 +829,10 @@ export abstract class RemoteEndpoint extends EventEmitter {
             this.respond(msg, seen);
             return undefined;
         }
-        if (!exposed.methods.has(msg.method!) || typeof (exposed.service as any)[msg.method!] !== 'function') {
+        const refused = exposed.exposure.refusal(msg.method);
+        if (refused) {
             this.drop('forbidden-method', `${msg.method} of service ${msg.uid}`);
-            this.respond(
-                msg,
-                Promise.resolve({
-                    ok: false,
-                    error: {
-                        name: 'RemoteForbiddenError',
-                        message: `Method ${msg.method} of service ${msg.uid} cannot be called remotely${
-                            WRITE_SERVICE_METHODS.includes(msg.method!)
-                                ? ' (the service is exposed read-only: expose it with allowWrites)'
-                                : ''
-                        }`,
-                    },
-                }),
-            );
+            this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteForbiddenError', message: refused } }));
             return;
         }
         let args: unknown[];
@@ -851,7 +844,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
             return;
         }
         const answer = Promise.resolve()
-            .then(() => (exposed.service as any)[msg.method!](...args))
+            .then(() => exposed.exposure.call(msg.method!, args))
             .then(
                 (result) => ({ ok: true, result: encodeValue(result) }),
                 (e) => ({ ok: false, error: toWireError(e) }),

@@ -1,4 +1,4 @@
-import { DataSerializer, DeserializationError } from '@openhps/core';
+import { DataSerializer, DeserializationError, errorFields, serializeError } from '@openhps/core';
 import type { WireError } from './protocol';
 import { RemoteBusyError, RemoteError, RemoteForbiddenError } from './errors';
 
@@ -62,17 +62,15 @@ export function decodeValue(value: unknown, path = '$'): unknown {
     return value;
 }
 
-/** An error as it crosses the link: class name and message only. */
+/** An error as it crosses the link: class name and message only (core's `serializeError` without details). */
 export function toWireError(e: unknown): WireError {
     if (e instanceof RemoteError && e.remoteName) return { name: e.remoteName, message: e.message };
-    if (e instanceof Error) return { name: e.name || 'Error', message: e.message };
-    return { name: 'Error', message: String(e) };
+    return serializeError(e, false); // a trust boundary: no stack, no internals
 }
 
 /** A {@link RemoteError} from an error that crossed the link. */
 export function fromWireError(w: WireError): RemoteError {
-    const name = typeof w?.name === 'string' ? w.name.slice(0, 100) : 'Error';
-    const message = typeof w?.message === 'string' ? w.message.slice(0, 10000) : 'unknown remote error';
+    const { name, message } = errorFields(w);
     if (name === 'RemoteForbiddenError') return new RemoteForbiddenError(message, name);
     if (name === 'RemoteBusyError') return new RemoteBusyError(message, name);
     return new RemoteError(message, name);

@@ -12,3 +12,4 @@ export * from './NodeDataService';
 export * from './TrajectoryService';
 export * from './CalibrationService';
 export * from './LocationBasedService';
+export * from './ServiceCall';

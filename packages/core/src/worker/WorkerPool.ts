@@ -10,14 +10,13 @@ import { NodeDataService } from '../services/NodeDataService';
 import { TrajectoryService } from '../services/TrajectoryService';
 import { TimeService } from '../services/TimeService';
 import { VirtualTimeService } from '../services/VirtualTimeService';
-import { EventEmitter } from '../utils/EventEmitter';
-import { BackpressureError, ServiceNotFoundError } from '../utils/errors';
+import { BackpressureError } from '../utils/errors';
+import { ServiceCallForbiddenError, ServiceExposure } from '../services/ServiceCall';
 import { WorkerError } from './WorkerError';
 import { JobQueue } from './JobQueue';
 import { WorkerHandle, WorkerHandleHost, WorkerJob } from './WorkerHandle';
 import type { WorkerOverflowPolicy } from './WorkerNodeOptions';
 import {
-    DATA_SERVICE_METHODS,
     FromWorker,
     SerializedError,
     ThreadLike,
@@ -68,8 +67,6 @@ const CORE_DATA_SERVICES: Array<[string, Function]> = [
     ['DataService', DataService],
 ];
 
-const NOT_PROXIED = new Set(Object.getOwnPropertyNames(EventEmitter.prototype).concat(Object.getOwnPropertyNames(Service.prototype)));
-
 /**
  * The worker threads of a {@link WorkerNode} and the dispatching of pushes and pulls to them:
  * least busy worker first; at most `concurrency` jobs held by a worker, then a bounded queue per
@@ -84,6 +81,7 @@ export class WorkerPool implements WorkerHandleHost {
     private waiting = new JobQueue<WorkerJob>();
     private nextJob = 1;
     private rr = 0;
+    private exposures = new WeakMap<Service, ServiceExposure>();
     private started = false;
     private stopping = false;
     /** Number of workers started again after a crash. */
@@ -167,7 +165,7 @@ export class WorkerPool implements WorkerHandleHost {
                 const dataType = s.dataType ? (DataSerializer.typeName(s.dataType) ?? s.dataType.name) : undefined;
                 out.push({ uid: s.uid, name: s.name, kind: 'data', base, dataType });
             } else {
-                out.push({ uid: s.uid, name: s.name, kind: 'service', methods: methodsOf(s) });
+                out.push({ uid: s.uid, name: s.name, kind: 'service', methods: Array.from(this.exposure(s).methods) });
             }
         }
         return out;
@@ -392,6 +390,13 @@ export class WorkerPool implements WorkerHandleHost {
         return this.model.services.find((s) => s.uid === uid);
     }
 
+    /** How workers see a main-thread service: every DataService method, and every public method of other services. */
+    private exposure(service: Service): ServiceExposure {
+        let e = this.exposures.get(service);
+        if (!e) this.exposures.set(service, (e = new ServiceExposure(service, { allowWrites: true, caller: 'by a worker' })));
+        return e;
+    }
+
     private onCall(h: WorkerHandle, id: number, uid: string, method: string, args: unknown[]): void {
         const generation = h.generation;
         const answer = (ok: boolean, value?: unknown, error?: unknown) => {
@@ -399,33 +404,15 @@ export class WorkerPool implements WorkerHandleHost {
             if (ok) h.post({ t: 'res', id, ok, value: value === undefined ? undefined : encode(value) });
             else h.post({ t: 'res', id, ok, error: serializeError(error) });
         };
-        const service = this.findService(uid) as any;
-        let allowed = false;
-        if (service instanceof DataService) allowed = DATA_SERVICE_METHODS.has(method);
-        else if (service) allowed = typeof service[method] === 'function' && !NOT_PROXIED.has(method) && !method.startsWith('_');
-        if (!allowed) {
-            answer(
-                false,
-                undefined,
-                new ServiceNotFoundError(
-                    service
-                        ? `Service "${service.name}" has no method "${method}" a worker may call`
-                        : `No service ${uid} on the main thread`,
-                ),
+        const service = this.findService(uid);
+        if (!service) return answer(false, undefined, new ServiceCallForbiddenError(`No service ${uid} on the main thread`));
+        this.exposure(service)
+            .call(method, args)
+            .then(
+                // an inserted object is not sent back: the worker has it
+                (value) => answer(true, service instanceof DataService && method === 'insert' ? undefined : value),
+                (e) => answer(false, undefined, e),
             );
-            return;
-        }
-        let result: unknown;
-        try {
-            result = service[method](...args);
-        } catch (e) {
-            answer(false, undefined, e);
-            return;
-        }
-        Promise.resolve(result).then(
-            (value) => answer(true, service instanceof DataService && method === 'insert' ? undefined : value),
-            (e) => answer(false, undefined, e),
-        );
     }
 
     private onSubscribe(h: WorkerHandle, uid: string, event: string): void {
@@ -564,22 +551,4 @@ function indent(text: string): string {
         .split('\n')
         .map((l) => `    ${l.trimStart()}`)
         .join('\n');
-}
-
-/** The methods of a service a worker may call: functions of its classes below Service, not private. */
-function methodsOf(service: Service): string[] {
-    const names = new Set<string>();
-    let proto = Object.getPrototypeOf(service);
-    while (proto && proto !== Service.prototype && proto !== EventEmitter.prototype && proto !== Object.prototype) {
-        for (const name of Object.getOwnPropertyNames(proto)) {
-            if (name === 'constructor' || name.startsWith('_') || NOT_PROXIED.has(name)) continue;
-            const d = Object.getOwnPropertyDescriptor(proto, name);
-            if (d && typeof d.value === 'function') names.add(name);
-        }
-        proto = Object.getPrototypeOf(proto);
-    }
-    for (const name of Object.keys(service)) {
-        if (!name.startsWith('_') && typeof (service as any)[name] === 'function' && !NOT_PROXIED.has(name)) names.add(name);
-    }
-    return Array.from(names);
 }

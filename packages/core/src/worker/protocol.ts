@@ -6,16 +6,11 @@
  * @module
  */
 import { DataSerializer, Serialized } from '../serialization/DataSerializer';
-import { NodeError } from '../utils/errors';
+import { serializeError, deserializeError } from '../services/ServiceCall';
+import type { SerializedError } from '../services/ServiceCall';
 
-/** An error as it crosses the thread boundary. @internal */
-export interface SerializedError {
-    name: string;
-    message: string;
-    stack?: string;
-    nodeUID?: string;
-    frameUID?: string;
-}
+export { serializeError, deserializeError };
+export type { SerializedError };
 
 /** A value as it crosses the thread boundary. @internal */
 export type Encoded =
@@ -133,27 +128,6 @@ export interface WorkerInit {
     index: number;
 }
 
-/** Turn an error into something that can be posted. @internal */
-export function serializeError(e: unknown): SerializedError {
-    if (e instanceof Error) {
-        const out: SerializedError = { name: e.name, message: e.message, stack: e.stack };
-        if (e instanceof NodeError) {
-            out.nodeUID = e.nodeUID;
-            out.frameUID = e.frameUID;
-        }
-        return out;
-    }
-    return { name: 'Error', message: String(e) };
-}
-
-/** Rebuild a plain Error from a serialized one (the worker side uses it; the main side builds WorkerErrors). @internal */
-export function deserializeError(e: SerializedError): Error {
-    const err = new Error(e.message);
-    err.name = e.name;
-    if (e.stack) err.stack = e.stack;
-    return err;
-}
-
 /** Encode a value for postMessage. @internal */
 export function encode(value: unknown): Encoded {
     if (value === undefined) return { k: 3 };
@@ -191,9 +165,6 @@ export function wireOptions(options: Record<string, unknown> | undefined): WireO
     }
     return out;
 }
-
-/** The methods of a DataService that a worker may call on the main thread's service. @internal */
-export const DATA_SERVICE_METHODS = new Set(['findByUID', 'findOne', 'findAll', 'insert', 'delete', 'deleteAll', 'count']);
 
 /** How worker-side proxies reach the main thread. @internal */
 export interface WorkerLink {
