@@ -7,6 +7,8 @@ import {
     READ_SERVICE_METHODS,
     Service,
     ServiceExposure,
+    TimeService,
+    TimeUnit,
     WRITE_SERVICE_METHODS,
 } from '@openhps/core';
 import { identifierProblem, MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
@@ -147,6 +149,13 @@ export interface RemoteEndpointOptions {
      * response wins.
      */
     peer?: string;
+    /**
+     * The clock of acknowledgement timeouts, re-sends and request deadlines (`ackTimeout` and
+     * `requestTimeout` stay in milliseconds). Default the TimeService of the first model whose
+     * remote node is built on this endpoint, and a real-time clock until then. A
+     * VirtualTimeService makes retries and timeouts run when that clock is advanced.
+     */
+    timeService?: TimeService;
 }
 
 /** What a {@link RemoteNode} does with messages for it. Implemented by the remote nodes. */
@@ -183,7 +192,9 @@ interface Pending {
     msg: RemoteMessage;
     resolve: (result: unknown) => void;
     reject: (e: unknown) => void;
-    timer?: ReturnType<typeof setTimeout>;
+    /** The acknowledgement timer on the endpoint's TimeService. */
+    timer?: unknown;
+    /** When the request times out, in the TimeService's unit. */
     deadline: number;
 }
 
@@ -250,7 +261,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
         },
     };
     /** The options the endpoint was created with. */
-    public readonly endpointOptions: Required<Omit<RemoteEndpointOptions, 'id' | 'logger' | 'authorize' | 'peer'>> & {
+    public readonly endpointOptions: Required<Omit<RemoteEndpointOptions, 'id' | 'logger' | 'authorize' | 'peer' | 'timeService'>> & {
         logger: RemoteLogger;
         authorize?: RemoteAuthorizer;
         peer?: string;
@@ -267,6 +278,8 @@ export abstract class RemoteEndpoint extends EventEmitter {
     private _serviceListeners = new Map<string, (event: string, payload: unknown[]) => void>();
     private _connecting?: Promise<void>;
     private _closed = false;
+    private _time: TimeService;
+    private _timeGiven: boolean;
 
     /** @param options see {@link RemoteEndpointOptions} */
     constructor(options: RemoteEndpointOptions = {}) {
@@ -286,6 +299,28 @@ export abstract class RemoteEndpoint extends EventEmitter {
             peer: options.peer,
         };
         if (options.peer !== undefined) assertIdentifier('peer endpoint id', options.peer);
+        this._timeGiven = options.timeService !== undefined;
+        this._time = options.timeService ?? new TimeService();
+    }
+
+    /** The clock of this endpoint's acknowledgements, re-sends and deadlines. */
+    public get timeService(): TimeService {
+        return this._time;
+    }
+
+    /**
+     * @internal Use a model's TimeService when none was given and no model's was adopted yet
+     * (remote nodes call it when they are built), while no request waits.
+     */
+    public adoptTimeService(time: TimeService | undefined): void {
+        if (this._timeGiven || time === undefined || this._pending.size > 0) return;
+        this._timeGiven = true;
+        this._time = time;
+    }
+
+    /** Milliseconds (the unit of the options) in the TimeService's unit. */
+    private ms(value: number): number {
+        return this._time.toUnit(value, TimeUnit.MILLISECOND);
     }
 
     /** Open the transport; calling it again returns the same promise. */
@@ -317,7 +352,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
         if (this._closed) return;
         this._closed = true;
         for (const [id, p] of this._pending) {
-            if (p.timer) clearTimeout(p.timer);
+            if (p.timer !== undefined) this._time.clearTimeout(p.timer);
             this._pending.delete(id);
             p.reject(new RemoteClosedError(`Endpoint ${this.id} closed while waiting for ${p.msg.kind} ${id} to ${p.msg.uid}`));
         }
@@ -419,7 +454,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const id = generateUUID();
         const msg: RemoteMessage = { v: PROTOCOL_VERSION, kind, uid, from: this.id, id, ...fields, ...(to !== undefined ? { to } : {}) };
         return new Promise((resolve, reject) => {
-            const p: Pending = { msg, resolve, reject, deadline: Date.now() + this.endpointOptions.requestTimeout };
+            const p: Pending = { msg, resolve, reject, deadline: this._time.now() + this.ms(this.endpointOptions.requestTimeout) };
             this._pending.set(id, p);
             this.transmit(p, false);
         });
@@ -445,13 +480,15 @@ export abstract class RemoteEndpoint extends EventEmitter {
     }
 
     private transmit(p: Pending, retry: boolean): void {
-        if (p.timer) clearTimeout(p.timer);
+        if (p.timer !== undefined) this._time.clearTimeout(p.timer);
         if (retry) this.stats.retries++;
         this.send(p.msg);
-        const wait = Math.min(this.endpointOptions.ackTimeout, Math.max(1, p.deadline - Date.now()));
-        p.timer = setTimeout(() => {
+        const time = this._time;
+        const wait = Math.min(this.ms(this.endpointOptions.ackTimeout), Math.max(this.ms(1), p.deadline - time.now()));
+        p.timer = time.setTimeout(() => {
+            p.timer = undefined;
             if (!this._pending.has(p.msg.id!)) return;
-            if (Date.now() >= p.deadline) {
+            if (time.now() >= p.deadline) {
                 this._pending.delete(p.msg.id!);
                 p.reject(
                     new RemoteTimeoutError(
@@ -567,7 +604,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
             return;
         }
         this._pending.delete(msg.id!);
-        if (p.timer) clearTimeout(p.timer);
+        if (p.timer !== undefined) this._time.clearTimeout(p.timer);
         if (msg.ok) {
             let result: unknown;
             try {

@@ -30,7 +30,10 @@ class RemoteBinding {
         handler: RemoteNodeHandler,
     ) {
         const transport = options.transport;
-        node.on('build', () => transport.registerNode(this.key, handler, options.remoteEndpoint ?? transport.endpointOptions.peer));
+        node.on('build', () => {
+            transport.adoptTimeService(node.model?.timeService);
+            return transport.registerNode(this.key, handler, options.remoteEndpoint ?? transport.endpointOptions.peer);
+        });
         node.on('destroy', () => transport.unregisterNode(this.key));
         if (options.forwardEvents !== false) {
             for (const event of ['completed', 'error']) {

@@ -2,7 +2,7 @@ import { expect } from 'chai';
 import * as https from 'https';
 import { AddressInfo } from 'net';
 import * as mqtt from 'mqtt';
-import { DataObject, DataObjectService, MemoryDataService } from '@openhps/core';
+import { DataObject, DataObjectService, MemoryDataService, VirtualTimeService } from '@openhps/core';
 import { MQTTClient, PROTOCOL_VERSION, RemoteContext, RemoteError, RemoteService, SocketClient, SocketServer } from '../src';
 import { startMosquitto, MosquittoBroker, needMosquitto } from '../../../test/services';
 import { makeCertificates, passwordFile } from './tls';
@@ -167,8 +167,10 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
         await local.insert('tag', new DataObject('tag', 'a tag'));
         const server = link('server', 'server-pw', { authorize: (ctx: RemoteContext) => ctx.sender === 'phone' });
         await server.exposeService(local, { name: 'objects' });
+        const time = new VirtualTimeService(); // acknowledgement timeouts on virtual time: no waiting
         const byCertificate = (cn: string, id: string) => {
             const l = new MQTTClient({
+                timeService: time,
                 url: `mqtts://127.0.0.1:${broker.ports.mtls}`,
                 tls: { ca: certs.ca, cert: certs.clients[cn].cert, key: certs.clients[cn].key },
                 id,
@@ -184,10 +186,13 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
         expect(await new RemoteService(byCertificate('phone', 'phone'), 'objects', { endpoint: 'server' }).count()).to.equal(1);
         // mallory's certificate with the endpoint id phone: the broker drops the request (write ACL)
         // and does not deliver responses for phone to her (read ACL): the call times out
-        await expect(new RemoteService(byCertificate('mallory', 'phone'), 'objects', { endpoint: 'server' }).count()).to.be.rejectedWith(
-            RemoteError,
-            /No acknowledgement of service/,
-        );
+        const mallory = byCertificate('mallory', 'phone');
+        await mallory.connect();
+        const call = new RemoteService(mallory, 'objects', { endpoint: 'server' }).count();
+        call.catch(() => undefined); // asserted below
+        await time.advance(1500); // re-sent at 500 and 1000 ms, rejected at the 1500 ms deadline
+        await expect(call).to.be.rejectedWith(RemoteError, /No acknowledgement of service .* within 1500 ms/);
+        expect(mallory.stats.retries).to.equal(2);
         // no certificate at all: refused by the listener
         const none = new MQTTClient({
             url: `mqtts://127.0.0.1:${broker.ports.mtls}`,
