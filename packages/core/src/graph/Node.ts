@@ -3,6 +3,7 @@ import { generateUUID } from '../utils/uuid';
 import { DataFrame } from '../data/DataFrame';
 import { Edge } from './Edge';
 import { NodeOptions, OverflowPolicy, PullOptions, PushOptions } from './options';
+import { overflow, overflowPolicy } from './overflow';
 import { BackpressureError, InvalidFrameError, NodeError, DestroyedError, InvalidValueError } from '../utils/errors';
 import { OpenHPSError } from '../utils/OpenHPSError';
 import type { Model } from '../model/Model';
@@ -71,7 +72,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         this._name = options.name;
         this._concurrency = options.concurrency ?? Infinity;
         this._queueSize = options.queueSize ?? 1000;
-        this._overflow = options.overflow ?? 'drop-oldest';
+        this._overflow = overflowPolicy(options.overflow, 'drop-oldest', `Node overflow`);
     }
 
     /** The node's name (default its uid). Names connect shapes: `from("name")`. */
@@ -120,7 +121,7 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (options.name !== undefined) this._name = options.name;
         if (options.concurrency !== undefined) this._concurrency = options.concurrency;
         if (options.queueSize !== undefined) this._queueSize = options.queueSize;
-        if (options.overflow !== undefined) this._overflow = options.overflow;
+        if (options.overflow !== undefined) this._overflow = overflowPolicy(options.overflow, this._overflow, `Node overflow`);
         return this;
     }
 
@@ -178,25 +179,15 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (this._active < this._concurrency) return this._run(frame, options);
         return new Promise<void>((resolve, reject) => {
             const item: Queued = { frame, options, resolve, reject };
-            if (this._overflow === 'queue' || this._queue.length < this._queueSize) {
+            if (this._queue.length < this._queueSize) {
                 this._queue.push(item);
                 return;
             }
-            switch (this._overflow) {
-                case 'drop-oldest': {
-                    const dropped = this._queue.shift()!;
-                    this.emit('drop', dropped.frame);
-                    dropped.resolve();
-                    this._queue.push(item);
-                    break;
-                }
-                case 'drop-newest':
-                    this.emit('drop', frame);
-                    resolve();
-                    break;
-                default:
-                    reject(new BackpressureError(`Node "${this.name}" is full (${this._queue.length} queued)`));
-            }
+            const outcome = overflow(this._queue, item, this._overflow);
+            if (outcome.dropped) {
+                this.emit('drop', outcome.dropped.frame);
+                outcome.dropped.resolve();
+            } else if (!outcome.queued) reject(new BackpressureError(`Node "${this.name}" is full (${this._queue.length} queued)`));
         });
     }
 

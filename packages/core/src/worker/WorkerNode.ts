@@ -46,7 +46,7 @@ import {
  *   least busy worker, whose sources answer with pushes (the paper's `from("video")`). A pull
  *   that reaches a worker's inlet comes back to the nodes before this node.
  * - Each worker holds at most `workerConcurrency` frames; then frames wait in a bounded queue per
- *   worker (`workerQueueSize`), and `workerOverflow` decides (block, drop-oldest, reject). A
+ *   worker (`workerQueueSize`), and `workerOverflow` decides (queue, drop-oldest, drop-newest, reject: the nodes' policies). A
  *   worker with room takes the oldest frames queued for a busier one, so none idles while
  *   another has a backlog. Results come back in batches of about `workerBatchTime` ms of work
  *   while a worker has a backlog, and at once when it has none.

@@ -1,5 +1,6 @@
 import { Node } from '../graph/Node';
 import { PullOptions, PushOptions } from '../graph/options';
+import { overflowPolicy } from '../graph/overflow';
 import { DataFrame } from '../data/DataFrame';
 import { BackpressureError, InvalidValueError, NodeError } from '../utils/errors';
 import { WorkerInfo, WorkerNodeOptions } from './WorkerNodeOptions';
@@ -70,7 +71,7 @@ export abstract class WorkerNodeBase<In extends DataFrame = DataFrame, Out exten
             poolSize,
             concurrency: positive(o.workerConcurrency, 8, 'workerConcurrency', 1),
             queueSize: positive(o.workerQueueSize, 100, 'workerQueueSize', 0),
-            overflow: o.workerOverflow ?? 'block',
+            overflow: overflowPolicy(o.workerOverflow, 'queue', 'WorkerNode workerOverflow'),
             maxRetries: positive(o.maxRetries, 1, 'maxRetries', 0),
             maxRestarts: positive(o.maxRestarts, 3, 'maxRestarts', 0),
             proxyServices: o.proxyServices !== false,

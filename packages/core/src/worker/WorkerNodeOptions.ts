@@ -1,16 +1,20 @@
-import type { NodeOptions } from '../graph/options';
+import type { NodeOptions, OverflowPolicy } from '../graph/options';
 import type { GraphShapeBuilder } from '../model/GraphShapeBuilder';
 import type { ModelBuilder } from '../model/ModelBuilder';
 
 /**
- * What a {@link WorkerNode} does with a frame when the least busy worker's queue is full:
- * - `block`: the push waits (does not resolve) until there is room, so a producer that awaits
+ * What a {@link WorkerNode} does with a frame when the least busy worker's queue is full: the
+ * nodes' {@link OverflowPolicy}, with the same names:
+ * - `queue`: the push waits (does not resolve) until there is room, so a producer that awaits
  *   its pushes slows down to the pool's pace;
  * - `drop-oldest`: the oldest frame waiting for that worker is dropped (its push resolves and a
- *   `drop` event is emitted) to make room: the freshest data wins;
- * - `reject`: the push rejects with a BackpressureError.
+ *   `drop` event with its frame is emitted) to make room: the freshest data wins;
+ * - `drop-newest`: the incoming frame is dropped (its push resolves, `drop` event with it);
+ * - `reject`: the push rejects with a BackpressureError;
+ * - `block`: deprecated, the old name of `queue`.
+ * @deprecated use {@link OverflowPolicy}; `block` is `queue`
  */
-export type WorkerOverflowPolicy = 'block' | 'drop-oldest' | 'reject';
+export type WorkerOverflowPolicy = OverflowPolicy | 'block';
 
 /**
  * The function that builds a worker's graph. It is serialised (`toString()`) and evaluated in
@@ -69,8 +73,8 @@ export interface WorkerNodeOptions extends NodeOptions {
      * already (the bounded queue per worker). Default 100.
      */
     workerQueueSize?: number;
-    /** What happens when the least busy worker's queue is full. Default `block`. */
-    workerOverflow?: WorkerOverflowPolicy;
+    /** What happens when the least busy worker's queue is full (see {@link WorkerOverflowPolicy}). Default `queue`. */
+    workerOverflow?: OverflowPolicy | 'block';
     /**
      * How often a frame (or pull) is given to another worker when the worker that held it
      * crashed before accepting it. After that its push rejects with a WorkerError. Default 1.

@@ -15,7 +15,8 @@ import { ServiceCallForbiddenError, ServiceExposure } from '../services/ServiceC
 import { WorkerError } from './WorkerError';
 import { JobQueue } from './JobQueue';
 import { WorkerHandle, WorkerHandleHost, WorkerJob } from './WorkerHandle';
-import type { WorkerOverflowPolicy } from './WorkerNodeOptions';
+import type { OverflowPolicy } from '../graph/options';
+import { overflow } from '../graph/overflow';
 import {
     FromWorker,
     SerializedError,
@@ -48,7 +49,7 @@ export interface WorkerPoolSettings {
     poolSize: number;
     concurrency: number;
     queueSize: number;
-    overflow: WorkerOverflowPolicy;
+    overflow: OverflowPolicy;
     maxRetries: number;
     maxRestarts: number;
     proxyServices: boolean;
@@ -77,7 +78,7 @@ const CORE_DATA_SERVICES: Array<[string, Function]> = [
 export class WorkerPool implements WorkerHandleHost {
     /** The worker slots. */
     public handles: WorkerHandle[] = [];
-    /** Jobs blocked because every queue is full (`block` policy). */
+    /** Jobs waiting for room because every queue is full (`queue` policy). */
     private waiting = new JobQueue<WorkerJob>();
     private nextJob = 1;
     private rr = 0;
@@ -222,30 +223,24 @@ export class WorkerPool implements WorkerHandleHost {
         else this.overflow(job, h);
     }
 
+    /**
+     * A job found the least busy worker's queue full (or jobs already wait for room): the pool's
+     * overflow policy decides. `queue` (old name `block`) holds it in the pool's waiting line
+     * until a worker has room; the other policies work on that worker's queue.
+     */
     private overflow(job: WorkerJob, h: WorkerHandle | undefined): void {
-        switch (this.settings.overflow) {
-            case 'block':
-                this.waiting.push(job);
-                return;
-            case 'drop-oldest': {
-                const queue = h ? h.queue : this.waiting;
-                const dropped = queue.length > 0 ? queue.shift()! : job;
-                if (dropped !== job) queue.push(job);
-                this.drop(dropped);
-                return;
-            }
-            default:
-                job.reject(
-                    new BackpressureError(
-                        `WorkerNode "${this.owner.name}" is full (${this.settings.poolSize} workers, ${this.settings.concurrency} held and ${this.settings.queueSize} queued each)`,
-                    ),
-                );
+        const policy = this.settings.overflow;
+        const outcome = overflow(policy === 'queue' || !h ? this.waiting : h.queue, job, policy);
+        if (outcome.dropped) {
+            if (outcome.dropped.frames) this.owner.emit('drop', outcome.dropped.frames);
+            outcome.dropped.resolve();
+        } else if (!outcome.queued) {
+            job.reject(
+                new BackpressureError(
+                    `WorkerNode "${this.owner.name}" is full (${this.settings.poolSize} workers, ${this.settings.concurrency} held and ${this.settings.queueSize} queued each)`,
+                ),
+            );
         }
-    }
-
-    private drop(job: WorkerJob): void {
-        if (job.frames) this.owner.emit('drop', job.frames);
-        job.resolve();
     }
 
     private send(h: WorkerHandle, job: WorkerJob): void {

@@ -17,6 +17,7 @@ import {
     Absolute2DPosition,
     PushOptions,
     OverflowPolicy,
+    InvalidValueError,
 } from '../../src';
 
 class RecordingNode extends ProcessingNode<DataFrame> {
@@ -264,6 +265,17 @@ describe('process network: swim lanes', () => {
             expect(r.handled).to.deep.equal(['f1', 'f2', 'f3', 'f4', 'f5']);
             expect(r.dropped).to.deep.equal([]);
             expect(r.outcomes).to.deep.equal(['f1 ok', 'f2 ok', 'f3 ok', 'f4 ok', 'f5 ok']);
+        });
+
+        it("block (WorkerNode's old name) is queue; an unknown policy is an InvalidValueError naming the four", async () => {
+            const r = await overflow('block' as OverflowPolicy);
+            expect(r.waiting).to.equal(4);
+            expect(r.handled).to.deep.equal(['f1', 'f2', 'f3', 'f4', 'f5']);
+            expect(() => new CallbackNode(undefined, undefined, { overflow: 'drop' as OverflowPolicy })).to.throw(
+                InvalidValueError,
+                'Node overflow must be one of queue, drop-oldest, drop-newest, reject (got "drop")',
+            );
+            expect(() => new CallbackNode().setOptions({ overflow: 'newest' as OverflowPolicy })).to.throw(InvalidValueError);
         });
     });
 

@@ -11,6 +11,8 @@ import {
     GraphValidationError,
     Service,
     DataService,
+    InvalidValueError,
+    OverflowPolicy,
 } from '../../src';
 import { collector, events } from './helpers';
 
@@ -198,7 +200,7 @@ describe('WorkerNode: faults and back-pressure', () => {
     });
 
     describe('a bounded queue per worker', () => {
-        async function gatedModel(overflow: 'block' | 'drop-oldest' | 'reject') {
+        async function gatedModel(overflow: OverflowPolicy | 'block') {
             const gate = new Gate();
             const worker = new WorkerNode(
                 (builder: GraphShapeBuilder) => {
@@ -243,20 +245,21 @@ describe('WorkerNode: faults and back-pressure', () => {
             await model.destroy();
         });
 
-        it('block: the push waits until there is room', async () => {
-            const { gate, worker, model, frames, received } = await gatedModel('block');
-            const settled: string[] = [];
-            const pushes = frames.map((f) => model.push(f).then(() => settled.push(f.source!.uid)));
-            await events(gate, 'waiting'); // f1 is in the worker, waiting at the gate
-            expect(worker.workers[0]).to.include({ held: 1, queued: 1 }); // f2 waits for the worker, f3 for room
-            expect(settled).to.deep.equal([]);
-            gate.open();
-            await Promise.all(pushes);
-            await model.whenIdle();
-            expect(settled).to.deep.equal(['f1', 'f2', 'f3']);
-            expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f2', 'f3']);
-            await model.destroy();
-        });
+        for (const policy of ['queue', 'block'] as const)
+            it(`${policy}: the push waits until there is room${policy === 'block' ? ' (the deprecated name of queue)' : ''}`, async () => {
+                const { gate, worker, model, frames, received } = await gatedModel(policy);
+                const settled: string[] = [];
+                const pushes = frames.map((f) => model.push(f).then(() => settled.push(f.source!.uid)));
+                await events(gate, 'waiting'); // f1 is in the worker, waiting at the gate
+                expect(worker.workers[0]).to.include({ held: 1, queued: 1 }); // f2 waits for the worker, f3 for room
+                expect(settled).to.deep.equal([]);
+                gate.open();
+                await Promise.all(pushes);
+                await model.whenIdle();
+                expect(settled).to.deep.equal(['f1', 'f2', 'f3']);
+                expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f2', 'f3']);
+                await model.destroy();
+            });
 
         it('drop-oldest: the oldest waiting frame is dropped (its push resolves, a drop event names it)', async () => {
             const { gate, worker, model, frames, received } = await gatedModel('drop-oldest');
@@ -265,11 +268,39 @@ describe('WorkerNode: faults and back-pressure', () => {
             const pushes = frames.map((f) => model.push(f));
             await pushes[1]; // f2 was dropped for f3
             expect(dropped.map((f) => f.source!.uid)).to.deep.equal(['f2']);
+            expect(dropped[0]).to.equal(frames[1]); // the drop event carries the frame that was pushed
             gate.open();
             await Promise.all(pushes);
             await model.whenIdle();
             expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f3']);
             await model.destroy();
+        });
+
+        it('drop-newest: the incoming frame is dropped (its push resolves, a drop event carries that frame)', async () => {
+            const { gate, worker, model, frames, received } = await gatedModel('drop-newest');
+            const dropped: DataFrame[] = [];
+            worker.on('drop', (f: DataFrame) => dropped.push(f));
+            const pushes = frames.map((f) => model.push(f));
+            await pushes[2]; // f3 found f2 waiting and the queue full
+            expect(dropped).to.have.length(1);
+            expect(dropped[0]).to.equal(frames[2]);
+            expect(worker.workers[0]).to.include({ held: 1, queued: 1 });
+            gate.open();
+            await Promise.all(pushes);
+            await model.whenIdle();
+            expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f2']);
+            await model.destroy();
+        });
+
+        it('an unknown workerOverflow fails the build with an InvalidValueError', async () => {
+            const error = await gatedModel('drop' as OverflowPolicy).then(
+                () => undefined,
+                (e) => e,
+            );
+            expect(error?.cause ?? error).to.be.instanceOf(InvalidValueError);
+            expect((error?.cause ?? error).message).to.equal(
+                'WorkerNode workerOverflow must be one of queue, drop-oldest, drop-newest, reject (got "drop")',
+            );
         });
 
         it('reject: the push rejects with a BackpressureError', async () => {
