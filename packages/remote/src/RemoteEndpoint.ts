@@ -1,227 +1,35 @@
 import { EventEmitter } from 'events';
+import { DataFrame, DataSerializer, generateUUID, READ_SERVICE_METHODS, Service, TimeService, WRITE_SERVICE_METHODS } from '@openhps/core';
+import { MessageKind, PROTOCOL_VERSION, RemoteMessage } from './protocol';
+import { RemoteClosedError } from './errors';
+import { decodeValue } from './values';
 import {
-    DataFrame,
-    DataSerializer,
-    DeserializationError,
-    generateUUID,
-    READ_SERVICE_METHODS,
-    Service,
-    ServiceExposure,
-    TimeService,
-    TimeUnit,
-    WRITE_SERVICE_METHODS,
-} from '@openhps/core';
-import { identifierProblem, MessageKind, PROTOCOL_VERSION, RemoteMessage, validateMessage } from './protocol';
-import { RemoteBusyError, RemoteClosedError, RemoteError, RemoteIdentifierError, RemoteTimeoutError } from './errors';
-import { decodeValue, encodeValue, fromWireError, toWireError } from './values';
+    assertIdentifier,
+    defaultLogger,
+    DropReason,
+    emptyStats,
+    ExposeServiceOptions,
+    MessageOrigin,
+    MessageTopic,
+    RemoteAuthorizer,
+    RemoteEndpointOptions,
+    RemoteLogger,
+    RemoteNodeHandler,
+    RemoteStats,
+} from './endpointTypes';
+import { ReliableDelivery } from './ReliableDelivery';
+import { DedupWindow } from './Deduplication';
+import { NodeServer } from './NodeServer';
+import { ServiceServer } from './ServiceServer';
+import { RequestGate } from './RequestGate';
+import { readEnvelope } from './routing';
 
-/** A logger, as a model's: `(level, message, data?)`. */
-export type RemoteLogger = (level: 'debug' | 'info' | 'warn' | 'error', message: string, data?: unknown) => void;
-
-/** Why an incoming message was dropped. */
-export type DropReason =
-    | 'oversize'
-    | 'malformed'
-    | 'invalid'
-    | 'deserialize'
-    | 'unknown-node'
-    | 'unknown-service'
-    | 'forbidden-method'
-    | 'unauthorized'
-    | 'unexpected-sender'
-    | 'busy';
-
-/**
- * What the `authorize` hook knows about a request: who sent it, as far as the transport proves it.
- */
-export interface RemoteContext {
-    /** The receiving endpoint. */
-    endpoint: RemoteEndpoint;
-    /** The sender's endpoint id (the message's `from`, which the transport checked against `origin`). */
-    sender: string;
-    /**
-     * Whether the transport vouches for `sender`: over socket.io the endpoint id bound at the
-     * handshake; over MQTT the topic's sender level, which the broker proves only when its ACL
-     * binds it to the client id or user name (docs/remote.md). False for transports that cannot tell.
-     */
-    proven: boolean;
-    /** The identity the transport's authentication gave (socket.io: what the server's `auth` function returned). */
-    identity?: string;
-    /** `push`, `pull` or `service`. */
-    kind: MessageKind;
-    /** The node uid or service name. */
-    uid: string;
-    /** Service calls: the method. */
-    method?: string;
-}
-
-/**
- * Decides a request before it runs: return (or resolve) true to run it. A refused request is
- * answered with a {@link RemoteForbiddenError} and counted (`droppedBy.unauthorized`).
- *
- * @example
- * ```ts
- * const authorize: RemoteAuthorizer = (ctx) => ctx.method === 'count' || (ctx.proven && ctx.sender === 'admin');
- * ```
- */
-export type RemoteAuthorizer = (context: RemoteContext, message: RemoteMessage) => boolean | Promise<boolean>;
-
-/** Counters of an endpoint, for monitoring and tests. */
-export interface RemoteStats {
-    /** Messages sent (re-sends included). */
-    sent: number;
-    /** Messages received (own echoes excluded). */
-    received: number;
-    /** Requests re-sent after their acknowledgement timeout or a reconnection. */
-    retries: number;
-    /** Pushes whose frame uid was already handled (answered from the de-duplication window). */
-    duplicates: number;
-    /** Responses to requests that were already answered (late or duplicate acknowledgements). */
-    lateResponses: number;
-    /** Dropped messages, total. */
-    dropped: number;
-    /** Dropped messages by reason. */
-    droppedBy: Record<DropReason, number>;
-    /** Reconnections of the transport. */
-    reconnects: number;
-}
-
-/** Where a transport received a message (MQTT: from its topic). */
-export interface MessageTopic {
-    /** The uid level of the topic. */
-    uid: string;
-    /** The kind level. */
-    kind: MessageKind;
-    /** Responses: the addressed endpoint level. */
-    to?: string;
-}
-
-/** Who sent a message, as far as the transport can tell. */
-export interface MessageOrigin {
-    /**
-     * The sender the transport saw: the MQTT topic's sender level (proven by the broker when its
-     * ACL binds it to the client id or user name), the endpoint id bound to the socket.io
-     * connection at its handshake. A message whose `from` differs is dropped as invalid.
-     */
-    sender: string;
-    /** The identity the transport's authentication established (socket.io: what the `auth` function returned). */
-    identity?: string;
-}
-
-/** Options every endpoint (transport) accepts. */
-export interface RemoteEndpointOptions {
-    /** Id of this endpoint (responses are addressed to it). Default a random id. */
-    id?: string;
-    /** Largest accepted incoming message in bytes; larger ones are dropped. Default 1 MiB. */
-    maxMessageSize?: number;
-    /** Milliseconds to wait for an acknowledgement before a request is sent again. Default 2000. */
-    ackTimeout?: number;
-    /** Milliseconds after which an unacknowledged request is rejected with a RemoteTimeoutError. Default 60000. */
-    requestTimeout?: number;
-    /** How many handled frame uids (and request ids) are remembered for de-duplication. Default 100000. */
-    dedupWindow?: number;
-    /**
-     * Bytes (as JSON text) of service results kept to answer duplicate requests. Past it the
-     * oldest results are let go and only their outcome is kept: a duplicate of such a request is
-     * answered with a RemoteError saying it ran, never run twice. Default 8 MiB.
-     */
-    dedupBytes?: number;
-    /** Requests of this endpoint that may wait for their answers at once; more reject with a RemoteBusyError. Default 10000. */
-    maxPending?: number;
-    /**
-     * Incoming requests (pushes, pulls, service calls) that may run here at once; more are answered
-     * with a RemoteBusyError (and not remembered, so a re-send later runs). Default 1000.
-     */
-    maxInFlight?: number;
-    /** Where warnings (dropped messages) go. Default: warnings and errors to the console. */
-    logger?: RemoteLogger;
-    /**
-     * Decides every push, pull and service request this endpoint receives (after the service's
-     * own `authorize`, if any). Default: every request that reaches an exposed method or a
-     * registered node runs.
-     */
-    authorize?: RemoteAuthorizer;
-    /**
-     * The endpoint id of the remote end requests go to by default (a {@link RemoteService} or
-     * remote node may name another). With it, only that endpoint handles them, a response from
-     * any other endpoint is dropped (`droppedBy['unexpected-sender']`), and node events are
-     * accepted only from it. Without it a request goes to whoever holds the uid, and the first
-     * response wins.
-     */
-    peer?: string;
-    /**
-     * The clock of acknowledgement timeouts, re-sends and request deadlines (`ackTimeout` and
-     * `requestTimeout` stay in milliseconds). Default the TimeService of the first model whose
-     * remote node is built on this endpoint, and a real-time clock until then. A
-     * VirtualTimeService makes retries and timeouts run when that clock is advanced.
-     */
-    timeService?: TimeService;
-}
-
-/** What a {@link RemoteNode} does with messages for it. Implemented by the remote nodes. */
-export interface RemoteNodeHandler {
-    /** A frame pushed by the remote end: resolve when handled here. */
-    onRemotePush(frame: DataFrame, from: string): Promise<void>;
-    /** A pull from the remote end: resolve when the pull was handled here. */
-    onRemotePull(count: number | undefined, from: string): Promise<void>;
-    /** A `completed`/`error` event from the remote end. */
-    onRemoteEvent(event: string, payload: unknown, from: string): void;
-}
-
-/** Options of {@link RemoteEndpoint.exposeService}. */
-export interface ExposeServiceOptions {
-    /** Name the service is called by (default `service.name`). */
-    name?: string;
-    /**
-     * Methods remote callers may call. Default the read-only DataService methods
-     * ({@link READ_SERVICE_METHODS}: findByUID, findOne, findAll, count), plus
-     * {@link WRITE_SERVICE_METHODS} (insert, delete, deleteAll) with `allowWrites`; a service that
-     * is not a DataService: with `allowWrites` all its public methods. Private (`_`) methods and
-     * those of EventEmitter and Service are never callable (core's `ServiceExposure` rules).
-     */
-    methods?: string[];
-    /** Also let remote callers insert and delete (ignored when `methods` is given). Default false. */
-    allowWrites?: boolean;
-    /** Decides every call of this service (before the endpoint's `authorize`). */
-    authorize?: RemoteAuthorizer;
-    /** Events forwarded to remote listeners. Default `insert` and `delete`. */
-    events?: string[];
-}
-
-interface Pending {
-    msg: RemoteMessage;
-    resolve: (result: unknown) => void;
-    reject: (e: unknown) => void;
-    /** The acknowledgement timer on the endpoint's TimeService. */
-    timer?: unknown;
-    /** When the request times out, in the TimeService's unit. */
-    deadline: number;
-}
-
-interface Exposed {
-    exposure: ServiceExposure;
-    authorize?: RemoteAuthorizer;
-    detach: () => void;
-}
+export * from './endpointTypes';
 
 /** core's READ_SERVICE_METHODS and WRITE_SERVICE_METHODS, re-exported where remote users found them. */
 export { READ_SERVICE_METHODS, WRITE_SERVICE_METHODS };
 /** The methods an exposed service allows by default (core's {@link READ_SERVICE_METHODS}). */
 export const DEFAULT_SERVICE_METHODS = READ_SERVICE_METHODS;
-
-/**
- * Throw a {@link RemoteIdentifierError} when `value` cannot be an identifier on the wire (see
- * {@link identifierProblem}).
- * @param what what the value is, for the message (`node uid`, `endpoint id`...)
- */
-export function assertIdentifier(what: string, value: unknown): asserts value is string {
-    const problem = identifierProblem(value);
-    if (problem) throw new RemoteIdentifierError(`The ${what} ${JSON.stringify(value)} ${problem}`);
-}
-
-const defaultLogger: RemoteLogger = (level, message) => {
-    if (level === 'warn' || level === 'error') console.warn(message);
-};
 
 /**
  * One end of a link between models: the transport-neutral part of every transport (MQTT,
@@ -239,47 +47,27 @@ export abstract class RemoteEndpoint extends EventEmitter {
     /** Id of this endpoint. */
     public readonly id: string;
     /** Counters. */
-    public readonly stats: RemoteStats = {
-        sent: 0,
-        received: 0,
-        retries: 0,
-        duplicates: 0,
-        lateResponses: 0,
-        dropped: 0,
-        reconnects: 0,
-        droppedBy: {
-            oversize: 0,
-            malformed: 0,
-            invalid: 0,
-            deserialize: 0,
-            'unknown-node': 0,
-            'unknown-service': 0,
-            'forbidden-method': 0,
-            unauthorized: 0,
-            'unexpected-sender': 0,
-            busy: 0,
-        },
-    };
+    public readonly stats: RemoteStats = emptyStats();
     /** The options the endpoint was created with. */
     public readonly endpointOptions: Required<Omit<RemoteEndpointOptions, 'id' | 'logger' | 'authorize' | 'peer' | 'timeService'>> & {
         logger: RemoteLogger;
         authorize?: RemoteAuthorizer;
         peer?: string;
     };
-    private _nodes = new Map<string, RemoteNodeHandler>();
     private _eventSenders = new Map<string, string>();
-    private _services = new Map<string, Exposed>();
-    private _pending = new Map<string, Pending>();
-    private _handledFrames = new Map<string, Promise<void>>();
-    private _handledRequests = new Map<string, Promise<Partial<RemoteMessage>>>();
-    private _cachedResults = new Map<string, number>(); // request keys whose cached answer holds a result: its bytes, oldest first
-    private _cachedBytes = 0;
-    private _inFlight = 0;
+    /** Requests sent and waiting for their acknowledgements. */
+    private _delivery: ReliableDelivery;
+    /** What was handled, to answer duplicates. */
+    private _dedup: DedupWindow;
+    /** Pushes and pulls for the registered nodes. */
+    private _nodeServer: NodeServer;
+    /** Calls of the exposed services. */
+    private _serviceServer: ServiceServer;
+    /** Authorises and bounds incoming requests. */
+    private _gate: RequestGate;
     private _serviceListeners = new Map<string, (event: string, payload: unknown[]) => void>();
     private _connecting?: Promise<void>;
     private _closed = false;
-    private _time: TimeService;
-    private _timeGiven: boolean;
 
     /** @param options see {@link RemoteEndpointOptions} */
     constructor(options: RemoteEndpointOptions = {}) {
@@ -299,13 +87,24 @@ export abstract class RemoteEndpoint extends EventEmitter {
             peer: options.peer,
         };
         if (options.peer !== undefined) assertIdentifier('peer endpoint id', options.peer);
-        this._timeGiven = options.timeService !== undefined;
-        this._time = options.timeService ?? new TimeService();
+        const host = {
+            id: this.id,
+            stats: this.stats,
+            drop: this.drop.bind(this),
+            send: this.send.bind(this),
+            respond: this.respond.bind(this),
+            log: this.log.bind(this),
+        };
+        this._delivery = new ReliableDelivery(host, this.endpointOptions, options.timeService);
+        this._dedup = new DedupWindow(this.endpointOptions);
+        this._nodeServer = new NodeServer(host, this._dedup);
+        this._serviceServer = new ServiceServer(host, this._dedup);
+        this._gate = new RequestGate(this, host, this._dedup, this._nodeServer, this._serviceServer);
     }
 
     /** The clock of this endpoint's acknowledgements, re-sends and deadlines. */
     public get timeService(): TimeService {
-        return this._time;
+        return this._delivery.timeService;
     }
 
     /**
@@ -313,14 +112,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
      * (remote nodes call it when they are built), while no request waits.
      */
     public adoptTimeService(time: TimeService | undefined): void {
-        if (this._timeGiven || time === undefined || this._pending.size > 0) return;
-        this._timeGiven = true;
-        this._time = time;
-    }
-
-    /** Milliseconds (the unit of the options) in the TimeService's unit. */
-    private ms(value: number): number {
-        return this._time.toUnit(value, TimeUnit.MILLISECOND);
+        this._delivery.adopt(time);
     }
 
     /** Open the transport; calling it again returns the same promise. */
@@ -344,20 +136,15 @@ export abstract class RemoteEndpoint extends EventEmitter {
 
     /** Number of requests waiting for an acknowledgement. */
     public get pendingRequests(): number {
-        return this._pending.size;
+        return this._delivery.size;
     }
 
     /** Close the transport; waiting requests reject with a RemoteClosedError. */
     public async close(): Promise<void> {
         if (this._closed) return;
         this._closed = true;
-        for (const [id, p] of this._pending) {
-            if (p.timer !== undefined) this._time.clearTimeout(p.timer);
-            this._pending.delete(id);
-            p.reject(new RemoteClosedError(`Endpoint ${this.id} closed while waiting for ${p.msg.kind} ${id} to ${p.msg.uid}`));
-        }
-        for (const e of this._services.values()) e.detach();
-        this._services.clear();
+        this._delivery.closeAll();
+        this._serviceServer.clear();
         await this.closeTransport();
         this.emit('close');
     }
@@ -376,14 +163,14 @@ export abstract class RemoteEndpoint extends EventEmitter {
             assertIdentifier('peer endpoint id', peer);
             this._eventSenders.set(uid, peer);
         }
-        this._nodes.set(uid, handler);
+        this._nodeServer.nodes.set(uid, handler);
         await this.connect();
         await this.subscribeUID(uid, ['push', 'pull', 'event']);
     }
 
     /** Stop receiving the messages for a node uid. */
     public async unregisterNode(uid: string): Promise<void> {
-        this._nodes.delete(uid);
+        this._nodeServer.nodes.delete(uid);
         this._eventSenders.delete(uid);
         if (!this._closed) await this.unsubscribeUID(uid, ['push', 'pull', 'event']);
     }
@@ -402,18 +189,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
     public async exposeService(service: Service, options: ExposeServiceOptions = {}): Promise<void> {
         const name = options.name ?? service.name;
         assertIdentifier('service name', name);
-        const events = options.events ?? ['insert', 'delete'];
-        const exposure = new ServiceExposure(
-            service,
-            { methods: options.methods, allowWrites: options.allowWrites, caller: 'remotely' },
-            name,
-        );
-        const offs = events.map((event) => exposure.on(event, (...args: unknown[]) => this.sendEvent(name, event, args.map(encodeValue))));
-        const detach = () => {
-            for (const off of offs) off();
-        };
-        this._services.get(name)?.detach();
-        this._services.set(name, { exposure, authorize: options.authorize, detach });
+        this._serviceServer.expose(name, service, options, (event, args) => this.sendEvent(name, event, args));
         await this.connect();
         await this.subscribeUID(name, ['service']);
     }
@@ -447,17 +223,9 @@ export abstract class RemoteEndpoint extends EventEmitter {
         const to = fields.to ?? this.endpointOptions.peer;
         if (to !== undefined) assertIdentifier('addressed endpoint id', to);
         await this.connect();
-        if (this._pending.size >= this.endpointOptions.maxPending)
-            throw new RemoteBusyError(
-                `${this._pending.size} requests of ${this.id} are waiting for their answers (maxPending ${this.endpointOptions.maxPending}): ${kind} to ${uid} not sent`,
-            );
         const id = generateUUID();
         const msg: RemoteMessage = { v: PROTOCOL_VERSION, kind, uid, from: this.id, id, ...fields, ...(to !== undefined ? { to } : {}) };
-        return new Promise((resolve, reject) => {
-            const p: Pending = { msg, resolve, reject, deadline: this._time.now() + this.ms(this.endpointOptions.requestTimeout) };
-            this._pending.set(id, p);
-            this.transmit(p, false);
-        });
+        return this._delivery.request(msg as RemoteMessage & { id: string });
     }
 
     /**
@@ -479,28 +247,6 @@ export abstract class RemoteEndpoint extends EventEmitter {
         this.send(msg);
     }
 
-    private transmit(p: Pending, retry: boolean): void {
-        if (p.timer !== undefined) this._time.clearTimeout(p.timer);
-        if (retry) this.stats.retries++;
-        this.send(p.msg);
-        const time = this._time;
-        const wait = Math.min(this.ms(this.endpointOptions.ackTimeout), Math.max(this.ms(1), p.deadline - time.now()));
-        p.timer = time.setTimeout(() => {
-            p.timer = undefined;
-            if (!this._pending.has(p.msg.id!)) return;
-            if (time.now() >= p.deadline) {
-                this._pending.delete(p.msg.id!);
-                p.reject(
-                    new RemoteTimeoutError(
-                        `No acknowledgement of ${p.msg.kind} ${p.msg.id} to ${p.msg.uid} within ${this.endpointOptions.requestTimeout} ms`,
-                    ),
-                );
-                return;
-            }
-            this.transmit(p, true);
-        }, wait);
-    }
-
     /** @returns the bytes sent (of the JSON text), 0 when it could not be sent */
     private send(msg: RemoteMessage): number {
         this.stats.sent++;
@@ -518,7 +264,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
     protected reconnected(): void {
         this.stats.reconnects++;
         this.emit('reconnect');
-        for (const p of this._pending.values()) this.transmit(p, true);
+        this._delivery.resendAll();
     }
 
     /** Log through the endpoint's logger. Never pass credentials. */
@@ -549,85 +295,24 @@ export abstract class RemoteEndpoint extends EventEmitter {
     }
 
     private receiveUnsafe(data: string | Uint8Array, topic?: MessageTopic, origin?: MessageOrigin): void {
-        const size = typeof data === 'string' ? Buffer.byteLength(data) : data.byteLength;
-        if (size > this.endpointOptions.maxMessageSize) {
-            this.drop('oversize', `${size} bytes > ${this.endpointOptions.maxMessageSize}${topic ? ` on ${topic.uid}/${topic.kind}` : ''}`);
-            return;
-        }
-        let msg: RemoteMessage;
-        try {
-            msg = JSON.parse(typeof data === 'string' ? data : Buffer.from(data.buffer, data.byteOffset, data.byteLength).toString('utf8'));
-        } catch (e) {
-            this.drop('malformed', `invalid JSON (${(e as Error).message})`);
-            return;
-        }
-        const invalid = validateMessage(msg);
-        if (invalid) {
-            this.drop('invalid', invalid);
-            return;
-        }
-        if (msg.from === this.id) return; // our own message, echoed by a broker
-        if (topic && (topic.uid !== msg.uid || topic.kind !== msg.kind)) {
-            this.drop('invalid', `a ${msg.kind} message for ${msg.uid} on the topic of ${topic.uid}/${topic.kind}`);
-            return;
-        }
-        if (topic?.to !== undefined && topic.to !== msg.to) {
-            this.drop('invalid', `a ${msg.kind} message to ${msg.to} on the topic of ${topic.to}`);
-            return;
-        }
-        if (origin && origin.sender !== msg.from) {
-            this.drop('invalid', `a ${msg.kind} message that claims to be from ${msg.from} on the link of ${origin.sender}`);
-            return;
-        }
+        const msg = readEnvelope(data, topic, origin, this.id, this.endpointOptions.maxMessageSize, (r, d) => this.drop(r, d));
+        if (msg === undefined) return;
         if (msg.to !== undefined && msg.to !== this.id) return; // addressed to another endpoint
         this.stats.received++;
         switch (msg.kind) {
             case 'response':
-                return this.onResponse(msg);
+                return this._delivery.onResponse(msg);
             case 'event':
                 return this.onEvent(msg);
             case 'push':
             case 'pull':
             case 'service':
-                return this.onRequest(msg, origin);
-        }
-    }
-
-    private onResponse(msg: RemoteMessage): void {
-        const p = this._pending.get(msg.id!);
-        if (!p) {
-            this.stats.lateResponses++;
-            return;
-        }
-        if (p.msg.to !== undefined && msg.from !== p.msg.to) {
-            this.drop('unexpected-sender', `a response to ${p.msg.kind} ${msg.id} from ${msg.from}; the request went to ${p.msg.to}`);
-            return;
-        }
-        this._pending.delete(msg.id!);
-        if (p.timer !== undefined) this._time.clearTimeout(p.timer);
-        if (msg.ok) {
-            let result: unknown;
-            try {
-                result = decodeValue(msg.result);
-            } catch (e) {
-                this.drop('deserialize', `the result of ${p.msg.kind} ${msg.id}: ${(e as Error).message}`);
-                p.reject(
-                    new RemoteError(
-                        `The result of ${p.msg.method ?? p.msg.kind} did not deserialise: ${(e as Error).message}`,
-                        'DeserializationError',
-                        e,
-                    ),
-                );
-                return;
-            }
-            p.resolve(result);
-        } else {
-            p.reject(fromWireError(msg.error!));
+                return this._gate.admit(msg, origin);
         }
     }
 
     private onEvent(msg: RemoteMessage): void {
-        const node = this._nodes.get(msg.uid);
+        const node = this._nodeServer.nodes.get(msg.uid);
         const serviceListener = this._serviceListeners.get(msg.uid);
         if (!node && !serviceListener) return; // events are broadcast: not every endpoint has every node
         const expected = node ? this._eventSenders.get(msg.uid) : this._eventSenders.get(`service:${msg.uid}`);
@@ -661,10 +346,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
         }
     }
 
-    /**
-     * Answer a request once `answer` settles.
-     * @param cacheKey the request's key when `answer` is the one just remembered for it: its result's bytes count against `dedupBytes`
-     */
+    /** Answer a request once `answer` settles (`cacheKey`: its result counts against `dedupBytes`). */
     private respond(req: RemoteMessage, answer: Promise<Partial<RemoteMessage>>, cacheKey?: string): void {
         answer.then((fields) => {
             if (this._closed) return;
@@ -677,218 +359,18 @@ export abstract class RemoteEndpoint extends EventEmitter {
                 id: req.id,
                 ...fields,
             } as RemoteMessage);
-            if (cacheKey !== undefined && fields.result !== undefined && this._handledRequests.get(cacheKey) === answer)
-                this.countCachedResult(cacheKey, req, bytes);
+            if (cacheKey !== undefined && fields.result !== undefined) this._dedup.countResult(cacheKey, answer, req, bytes);
         });
-    }
-
-    /** Count a cached result's bytes; past `dedupBytes`, keep only the outcome of the oldest ones. */
-    private countCachedResult(key: string, req: RemoteMessage, bytes: number): void {
-        this._cachedResults.set(key, bytes);
-        this._cachedBytes += bytes;
-        while (this._cachedBytes > this.endpointOptions.dedupBytes && this._cachedResults.size > 0) {
-            const [oldest, size] = this._cachedResults.entries().next().value as [string, number];
-            this.forgetCachedResult(oldest);
-            if (!this._handledRequests.has(oldest)) continue;
-            const outcome: Partial<RemoteMessage> = {
-                ok: false,
-                error: {
-                    name: 'RemoteError',
-                    message: `request ${oldest.slice(oldest.lastIndexOf('/') + 1)} (${req.method ?? req.kind}) ran once here; its result (${size} bytes) is no longer kept for duplicates`,
-                },
-            };
-            this._handledRequests.set(oldest, Promise.resolve(outcome));
-        }
-    }
-
-    private forgetCachedResult(key: string): void {
-        const size = this._cachedResults.get(key);
-        if (size === undefined) return;
-        this._cachedResults.delete(key);
-        this._cachedBytes -= size;
     }
 
     /** Bytes of service results kept for duplicate requests (at most about `dedupBytes`). */
     public get cachedResultBytes(): number {
-        return this._cachedBytes;
+        return this._dedup.resultBytes;
     }
 
     /** Incoming requests running here now (at most `maxInFlight`). */
     public get inFlightCount(): number {
-        return this._inFlight;
-    }
-
-    private remember<V>(map: Map<string, V>, key: string, value: V): void {
-        map.set(key, value);
-        if (map.size > this.endpointOptions.dedupWindow) {
-            const oldest = map.keys().next().value as string;
-            map.delete(oldest);
-            if (map === (this._handledRequests as Map<string, unknown>)) this.forgetCachedResult(oldest);
-        }
-    }
-
-    /** Authorise a request (service hook, then endpoint hook), then run it; refusals are answered. */
-    private onRequest(msg: RemoteMessage, origin?: MessageOrigin): void {
-        const exposed = msg.kind === 'service' ? this._services.get(msg.uid) : undefined;
-        const hooks = [exposed?.authorize, this.endpointOptions.authorize].filter((h): h is RemoteAuthorizer => h !== undefined);
-        const known = msg.kind === 'service' ? exposed !== undefined : this._nodes.has(msg.uid);
-        const seen = this._handledRequests.has(`${msg.from}/${msg.id}`);
-        const run = () => (msg.kind === 'service' ? this.onServiceRequest(msg) : this.onNodeRequest(msg));
-        if (!known || seen) return void run();
-        if (this._inFlight >= this.endpointOptions.maxInFlight) {
-            const message = `${this._inFlight} requests are running at ${this.id} (maxInFlight ${this.endpointOptions.maxInFlight}): ${msg.kind} ${msg.id} not run`;
-            this.drop('busy', message);
-            this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteBusyError', message } }));
-            return;
-        }
-        this._inFlight++;
-        const release = () => void this._inFlight--;
-        if (hooks.length === 0) {
-            const work = run();
-            if (work) work.then(release, release);
-            else release();
-            return;
-        }
-        const context: RemoteContext = {
-            endpoint: this,
-            sender: msg.from,
-            proven: origin !== undefined,
-            ...(origin?.identity !== undefined ? { identity: origin.identity } : {}),
-            kind: msg.kind,
-            uid: msg.uid,
-            ...(msg.method !== undefined ? { method: msg.method } : {}),
-        };
-        const decide = async (): Promise<boolean> => {
-            for (const hook of hooks) if ((await hook(context, msg)) !== true) return false;
-            return true;
-        };
-        decide().then(
-            (ok) => {
-                if (this._closed) return release();
-                if (ok) {
-                    const work = run();
-                    if (work) work.then(release, release);
-                    else release();
-                    return;
-                }
-                release();
-                this.refuse(
-                    msg,
-                    `${msg.kind === 'service' ? `Calling ${msg.method} of service` : `A ${msg.kind} of node`} ${msg.uid} is not authorised for ${msg.from}`,
-                );
-            },
-            (e) => {
-                release();
-                this.log('error', `@openhps/remote ${this.id}: the authorize hook failed: ${(e as Error)?.message ?? String(e)}`);
-                this.refuse(msg, `The authorisation of ${msg.kind} ${msg.id} failed`);
-            },
-        );
-    }
-
-    private refuse(msg: RemoteMessage, message: string): void {
-        this.drop('unauthorized', message);
-        this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteForbiddenError', message } }));
-    }
-
-    /** @returns the answer when the request ran here */
-    private onNodeRequest(msg: RemoteMessage): Promise<unknown> | undefined {
-        const node = this._nodes.get(msg.uid);
-        if (!node) {
-            this.drop('unknown-node', `${msg.kind} ${msg.id} for node ${msg.uid}`);
-            return;
-        }
-        const requestKey = `${msg.from}/${msg.id}`;
-        const seen = this._handledRequests.get(requestKey);
-        if (seen) {
-            if (msg.kind === 'push') this.stats.duplicates++;
-            this.respond(msg, seen);
-            return undefined;
-        }
-        let answer: Promise<Partial<RemoteMessage>>;
-        if (msg.kind === 'push') {
-            const frameKey = `${msg.uid}/${msg.frameUID}`;
-            let handled = this._handledFrames.get(frameKey);
-            if (handled) {
-                this.stats.duplicates++;
-            } else {
-                let frame: DataFrame;
-                try {
-                    frame = DataSerializer.deserialize(msg.frame);
-                    if (!(frame instanceof DataFrame))
-                        throw new DeserializationError(`expected a DataFrame, got ${(frame as any)?.constructor?.name}`, '$');
-                    if (frame.uid !== msg.frameUID)
-                        throw new DeserializationError(`frame uid ${frame.uid} does not match ${msg.frameUID}`, '$.uid');
-                } catch (e) {
-                    this.drop('deserialize', `frame ${msg.frameUID} for node ${msg.uid}: ${(e as Error).message}`);
-                    this.respond(
-                        msg,
-                        Promise.resolve({
-                            ok: false,
-                            error: {
-                                name: 'DeserializationError',
-                                message: `frame ${msg.frameUID} did not deserialise at the remote end: ${(e as Error).message}`,
-                            },
-                        }),
-                    );
-                    return;
-                }
-                handled = Promise.resolve().then(() => node.onRemotePush(frame, msg.from));
-                handled.catch(() => undefined);
-                this.remember(this._handledFrames, frameKey, handled);
-            }
-            answer = handled.then(
-                () => ({ ok: true }),
-                (e) => ({ ok: false, error: toWireError(e) }),
-            );
-        } else {
-            answer = Promise.resolve()
-                .then(() => node.onRemotePull(msg.count, msg.from))
-                .then(
-                    () => ({ ok: true }),
-                    (e) => ({ ok: false, error: toWireError(e) }),
-                );
-        }
-        this.remember(this._handledRequests, requestKey, answer);
-        this.respond(msg, answer);
-        return answer;
-    }
-
-    /** @returns the answer when the call ran here */
-    private onServiceRequest(msg: RemoteMessage): Promise<unknown> | undefined {
-        const exposed = this._services.get(msg.uid);
-        if (!exposed) {
-            this.drop('unknown-service', `call of ${msg.method} on service ${msg.uid}`);
-            return;
-        }
-        const requestKey = `${msg.from}/${msg.id}`;
-        const seen = this._handledRequests.get(requestKey);
-        if (seen) {
-            this.respond(msg, seen);
-            return undefined;
-        }
-        const refused = exposed.exposure.refusal(msg.method);
-        if (refused) {
-            this.drop('forbidden-method', `${msg.method} of service ${msg.uid}`);
-            this.respond(msg, Promise.resolve({ ok: false, error: { name: 'RemoteForbiddenError', message: refused } }));
-            return;
-        }
-        let args: unknown[];
-        try {
-            args = msg.args!.map((a, i) => decodeValue(a, `$.args[${i}]`));
-        } catch (e) {
-            this.drop('deserialize', `arguments of ${msg.method} on service ${msg.uid}: ${(e as Error).message}`);
-            this.respond(msg, Promise.resolve({ ok: false, error: { name: 'DeserializationError', message: (e as Error).message } }));
-            return;
-        }
-        const answer = Promise.resolve()
-            .then(() => exposed.exposure.call(msg.method!, args))
-            .then(
-                (result) => ({ ok: true, result: encodeValue(result) }),
-                (e) => ({ ok: false, error: toWireError(e) }),
-            );
-        this.remember(this._handledRequests, requestKey, answer);
-        this.respond(msg, answer, requestKey);
-        return answer;
+        return this._gate.inFlight;
     }
 
     /** Open the connection. */
