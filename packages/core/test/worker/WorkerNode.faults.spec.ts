@@ -14,7 +14,7 @@ import {
     InvalidValueError,
     OverflowPolicy,
 } from '../../src';
-import { collector, events } from './helpers';
+import { collector, events, workerModel } from './helpers';
 
 /** A main-thread service a worker can wait at, until the test opens it. */
 class Gate extends Service {
@@ -92,8 +92,7 @@ describe('WorkerNode: faults and back-pressure', () => {
             },
             { poolSize: 1, name: 'fragile' },
         );
-        const { sink, done } = collector(3);
-        const model = await ModelBuilder.create().from().via(worker).to(sink).build();
+        const { model, done } = await workerModel(worker, { count: 3 });
         const before = worker.workers[0].threadId;
         const errors = events<WorkerError>(model, 'error');
         const pushes = ['a', 'fatal', 'b'].map((uid) => model.push(new DataFrame(new DataObject(uid))));
@@ -121,8 +120,7 @@ describe('WorkerNode: faults and back-pressure', () => {
             },
             { poolSize: 1, maxRetries: 0, name: 'fragile' },
         );
-        const { sink, done } = collector(2);
-        const model = await ModelBuilder.create().from().via(worker).to(sink).build();
+        const { model, done } = await workerModel(worker, { count: 2 });
         const crash = events<WorkerError>(model, 'error');
         const fatal = new DataFrame(new DataObject('fatal'));
         const rejection = await model.push(fatal).then(
@@ -155,8 +153,7 @@ describe('WorkerNode: faults and back-pressure', () => {
             },
             { poolSize: 1, name: 'driver' },
         );
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create().from().via(worker).to(sink).build();
+        const { model, done } = await workerModel(worker, { count: 1 });
         const crashes = events<WorkerError>(model, 'error', 2);
         const boom = new DataFrame(new DataObject('boom'));
         const rejection = await model.push(boom).then(
@@ -213,10 +210,9 @@ describe('WorkerNode: faults and back-pressure', () => {
                 },
                 { poolSize: 1, workerConcurrency: 1, workerQueueSize: 1, workerOverflow: overflow },
             );
-            const c = collector(0);
-            const model = await ModelBuilder.create().addService(gate).from().via(worker).to(c.sink).build();
+            const { model, frames: received } = await workerModel(worker, { services: [gate] });
             const frames = ['f1', 'f2', 'f3'].map((uid) => new DataFrame(new DataObject(uid)));
-            return { gate, worker, model, frames, received: c.frames };
+            return { gate, worker, model, frames, received };
         }
 
         it('a worker with room takes the oldest frames waiting for a busy one', async () => {
@@ -232,8 +228,7 @@ describe('WorkerNode: faults and back-pressure', () => {
                 },
                 { poolSize: 2, workerConcurrency: 1, workerQueueSize: 10 },
             );
-            const { sink, done, frames: received } = collector(5);
-            const model = await ModelBuilder.create().addService(gate).from().via(worker).to(sink).build();
+            const { model, done, frames: received } = await workerModel(worker, { count: 5, services: [gate] });
             const pushes = ['slow', 'f1', 'f2', 'f3', 'f4', 'f5'].map((uid) => model.push(new DataFrame(new DataObject(uid))));
             await done; // every other frame went through while one worker holds 'slow'
             expect(received.map((f) => f.source!.uid)).to.have.members(['f1', 'f2', 'f3', 'f4', 'f5']);
@@ -329,26 +324,22 @@ describe('WorkerNode: faults and back-pressure', () => {
     });
 
     it('frames of a model with a data service in the worker stay in the worker (its own services win)', async () => {
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create()
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder, modelBuilder: ModelBuilder) => {
-                        const { CallbackNode, DataObjectService, DataObject: Obj } = require('@openhps/core');
-                        modelBuilder.addService(new DataObjectService());
-                        builder.via(
-                            new CallbackNode(async function (this: any, frame: DataFrame) {
-                                await this.model.findDataService(Obj).insert('local', new Obj('local'));
-                                frame.source!.displayName = String(await this.model.findDataService(Obj).count());
-                            }),
-                        );
-                    },
-                    { poolSize: 1 },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder, modelBuilder: ModelBuilder) => {
+                    const { CallbackNode, DataObjectService, DataObject: Obj } = require('@openhps/core');
+                    modelBuilder.addService(new DataObjectService());
+                    builder.via(
+                        new CallbackNode(async function (this: any, frame: DataFrame) {
+                            await this.model.findDataService(Obj).insert('local', new Obj('local'));
+                            frame.source!.displayName = String(await this.model.findDataService(Obj).count());
+                        }),
+                    );
+                },
+                { poolSize: 1 },
+            ),
+            { count: 1 },
+        );
         await model.push(new DataFrame(new DataObject('a')));
         const [out] = await done;
         expect(Number(out.source!.displayName)).to.be.greaterThan(0);

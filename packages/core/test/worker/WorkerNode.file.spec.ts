@@ -14,7 +14,7 @@ import {
     Service,
     GraphShapeBuilder,
 } from '../../src';
-import { collector } from './helpers';
+import { collector, workerModel } from './helpers';
 
 describe("WorkerNode: the paper's threaded graph (a graph declared in its own file)", () => {
     it('runs Listing "Threaded graph creation": pulls to the node named "video" go to a pool of four workers', async () => {
@@ -47,8 +47,7 @@ describe("WorkerNode: the paper's threaded graph (a graph declared in its own fi
         expect(fromCwd.worker).to.equal(path.join(__dirname, 'fixtures', 'graph.js'));
         const withoutExtension = new WorkerNode('fixtures/graph', { poolSize: 1 });
         expect(withoutExtension.worker).to.equal(path.join(__dirname, 'fixtures', 'graph.js'));
-        const { sink, done } = collector(3);
-        const model = await ModelBuilder.create().from().via(withoutExtension).to(sink).build();
+        const { model, done } = await workerModel(withoutExtension, { count: 3 });
         for (const uid of ['a', 'b', 'c']) await model.push(new DataFrame(new DataObject(uid)));
         const out = await done;
         expect(out.map((f) => f.source!.uid).sort()).to.deep.equal(['a', 'b', 'c']);
@@ -59,25 +58,21 @@ describe("WorkerNode: the paper's threaded graph (a graph declared in its own fi
     it('options.directory is the base of a relative file and of require() in a builder function', async () => {
         const fixtures = path.join(__dirname, 'fixtures');
         expect(new WorkerNode('graph.js', { directory: fixtures }).worker).to.equal(path.join(fixtures, 'graph.js'));
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create()
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder) => {
-                        const { CallbackNode } = require('@openhps/core');
-                        const graph = require('./graph.js'); // relative to options.directory
-                        builder.via(
-                            new CallbackNode((frame: DataFrame) => {
-                                frame.source!.displayName = graph.default.constructor.name;
-                            }),
-                        );
-                    },
-                    { poolSize: 1, directory: fixtures },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder) => {
+                    const { CallbackNode } = require('@openhps/core');
+                    const graph = require('./graph.js'); // relative to options.directory
+                    builder.via(
+                        new CallbackNode((frame: DataFrame) => {
+                            frame.source!.displayName = graph.default.constructor.name;
+                        }),
+                    );
+                },
+                { poolSize: 1, directory: fixtures },
+            ),
+            { count: 1 },
+        );
         await model.push(new DataFrame(new DataObject('a')));
         expect((await done)[0].source!.displayName).to.equal('GraphBuilder');
         await model.destroy();
@@ -89,13 +84,10 @@ describe("WorkerNode: the paper's threaded graph (a graph declared in its own fi
                 return a + b;
             }
         }
-        const { sink, done } = collector(2);
-        const model = await ModelBuilder.create()
-            .addService(new Calculator())
-            .from()
-            .via(new WorkerNode('fixtures/services.ts', { poolSize: 1 }))
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(new WorkerNode('fixtures/services.ts', { poolSize: 1 }), {
+            count: 2,
+            services: [new Calculator()],
+        });
         const objects = model.findDataService<DataService<string, DataObject>>(DataObject)!;
         const insertedOnMain: string[] = [];
         objects.on('insert', (uid: string) => insertedOnMain.push(uid));

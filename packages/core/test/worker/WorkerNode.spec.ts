@@ -16,7 +16,7 @@ import {
     LengthUnit,
     DataService,
 } from '../../src';
-import { collector, events } from './helpers';
+import { collector, events, workerModel } from './helpers';
 
 describe("WorkerNode: the paper's threaded node (builder function)", () => {
     it('runs Listing "Threaded node creation" as printed, with a pool of 4 workers', async () => {
@@ -66,25 +66,21 @@ describe("WorkerNode: the paper's threaded node (builder function)", () => {
     });
 
     it('the same listing with a CallbackNode: 100 pushes in, 100 frames out, none twice, spread over the pool', async () => {
-        const { sink, done } = collector(100);
-        const model = await ModelBuilder.create()
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder) => {
-                        const { CallbackNode } = require('@openhps/core');
-                        const { threadId } = require('worker_threads');
-                        builder.via(
-                            new CallbackNode((frame: DataFrame) => {
-                                frame.source!.displayName = `thread ${threadId}`;
-                            }),
-                        );
-                    },
-                    { poolSize: 4 },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder) => {
+                    const { CallbackNode } = require('@openhps/core');
+                    const { threadId } = require('worker_threads');
+                    builder.via(
+                        new CallbackNode((frame: DataFrame) => {
+                            frame.source!.displayName = `thread ${threadId}`;
+                        }),
+                    );
+                },
+                { poolSize: 4 },
+            ),
+            { count: 100 },
+        );
         const sent = Array.from({ length: 100 }, (_, i) => new DataFrame(new DataObject(`object-${i}`)));
         await Promise.all(sent.map((f) => model.push(f)));
         const received = await done;
@@ -100,25 +96,21 @@ describe("WorkerNode: the paper's threaded node (builder function)", () => {
     });
 
     it('require() in the builder resolves from the file that created the WorkerNode; args are passed', async () => {
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create()
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder, _model: unknown, args: { suffix: string }) => {
-                        const { CallbackNode } = require('@openhps/core');
-                        const helpers = require('./helpers'); // relative to this spec file
-                        builder.via(
-                            new CallbackNode((frame: DataFrame) => {
-                                frame.source!.displayName = `${typeof helpers.collector} ${args.suffix} ${__filename.endsWith('WorkerNode.spec.ts')}`;
-                            }),
-                        );
-                    },
-                    { poolSize: 1, args: { suffix: 'ok' } },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder, _model: unknown, args: { suffix: string }) => {
+                    const { CallbackNode } = require('@openhps/core');
+                    const helpers = require('./helpers'); // relative to this spec file
+                    builder.via(
+                        new CallbackNode((frame: DataFrame) => {
+                            frame.source!.displayName = `${typeof helpers.collector} ${args.suffix} ${__filename.endsWith('WorkerNode.spec.ts')}`;
+                        }),
+                    );
+                },
+                { poolSize: 1, args: { suffix: 'ok' } },
+            ),
+            { count: 1 },
+        );
         await model.push(new DataFrame(new DataObject('a')));
         const [out] = await done;
         expect(out.source!.displayName).to.equal('function ok true');
@@ -187,27 +179,22 @@ describe("WorkerNode: the paper's threaded node (builder function)", () => {
 
     it("workers read the main thread's clock: virtual time, and timers that run on it", async () => {
         const time = new VirtualTimeService({ start: 1000 });
-        const { sink, frames } = collector(2);
-        const model = await ModelBuilder.create()
-            .addService(time)
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder) => {
-                        const { CallbackNode, DelayNode, DataFrame: Frame, DataObject: Obj } = require('@openhps/core');
-                        builder
-                            .via(
-                                new CallbackNode(function (this: any, frame: DataFrame) {
-                                    frame.source!.displayName = `stamped ${this.model.timeService.now()} created ${new Frame(new Obj('x')).createdTimestamp}`;
-                                }),
-                            )
-                            .via(new DelayNode(50));
-                    },
-                    { poolSize: 2 },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, frames } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder) => {
+                    const { CallbackNode, DelayNode, DataFrame: Frame, DataObject: Obj } = require('@openhps/core');
+                    builder
+                        .via(
+                            new CallbackNode(function (this: any, frame: DataFrame) {
+                                frame.source!.displayName = `stamped ${this.model.timeService.now()} created ${new Frame(new Obj('x')).createdTimestamp}`;
+                            }),
+                        )
+                        .via(new DelayNode(50));
+                },
+                { poolSize: 2 },
+            ),
+            { count: 2, services: [time] },
+        );
         model.push(new DataFrame(new DataObject('a')));
         await model.whenIdle(); // the worker asked the main clock for a timer and is idle
         expect(frames).to.have.length(0);
@@ -224,24 +211,20 @@ describe("WorkerNode: the paper's threaded node (builder function)", () => {
     });
 
     it("workers on a real clock stamp frames with the main thread's time", async () => {
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create()
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder) => {
-                        const { CallbackNode } = require('@openhps/core');
-                        builder.via(
-                            new CallbackNode(function (this: any, frame: DataFrame) {
-                                frame.source!.displayName = String(this.model.timeService.now());
-                            }),
-                        );
-                    },
-                    { poolSize: 1 },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder) => {
+                    const { CallbackNode } = require('@openhps/core');
+                    builder.via(
+                        new CallbackNode(function (this: any, frame: DataFrame) {
+                            frame.source!.displayName = String(this.model.timeService.now());
+                        }),
+                    );
+                },
+                { poolSize: 1 },
+            ),
+            { count: 1 },
+        );
         const before = model.timeService.now();
         await model.push(new DataFrame(new DataObject('a')));
         const [out] = await done;
@@ -260,7 +243,7 @@ describe("WorkerNode: the paper's threaded node (builder function)", () => {
             },
             { poolSize: 2 },
         );
-        const model = await ModelBuilder.create().from().via(worker).to().build();
+        const { model } = await workerModel(worker);
         expect(worker.workers.map((w) => w.state)).to.deep.equal(['ready', 'ready']);
         await model.destroy();
         expect(worker.workers.map((w) => w.state)).to.deep.equal(['stopped', 'stopped']);

@@ -1,4 +1,4 @@
-import { CallbackSinkNode, DataFrame } from '../../src';
+import { CallbackSinkNode, DataFrame, Model, ModelBuilder, Node, Service } from '../../src';
 
 /** A sink that records frames, and a promise for the moment it has received `count` of them. */
 export function collector(count: number): { sink: CallbackSinkNode; frames: DataFrame[]; done: Promise<DataFrame[]> } {
@@ -26,4 +26,19 @@ export function events<T = unknown>(
             if (seen.length === count) resolve(seen);
         });
     });
+}
+
+/**
+ * The model most worker specs build: the model's inlet, then `worker`, then a sink that records
+ * frames (resolving `done` once it has `count` of them), with the given main-thread services.
+ */
+export async function workerModel(
+    worker: Node<any, any>,
+    options: { count?: number; services?: Service[] } = {},
+): Promise<{ model: Model<any, any>; sink: CallbackSinkNode; frames: DataFrame[]; done: Promise<DataFrame[]> }> {
+    const { sink, frames, done } = collector(options.count ?? 0);
+    const builder = ModelBuilder.create();
+    for (const service of options.services ?? []) builder.addService(service);
+    const model = await builder.from().via(worker).to(sink).build();
+    return { model, sink, frames, done };
 }
