@@ -4,7 +4,9 @@ import { InvalidValueError } from '../utils/errors';
 import { WorkerNotSupportedError } from './WorkerNotSupportedError';
 import { WorkerBuilderFunction, WorkerNodeOptions } from './WorkerNodeOptions';
 import { WorkerNodeBase } from './WorkerNodeBase';
-import { WorkerInit, TsSetup, ThreadLike } from './protocol';
+import { WorkerInit, TsSetup, ThreadLike, NodeDescription } from './protocol';
+import { Node } from '../graph/Node';
+import { describeNode } from './nodeInstances';
 import { BOOTSTRAP_SOURCE } from './bootstrap';
 import {
     builtin,
@@ -90,17 +92,19 @@ import {
 export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends WorkerNodeBase<In, Out> {
     /** The builder function's source, or the resolved graph file. */
     public readonly worker: string;
-    /** Whether the graph comes from a builder function or a file. */
-    public readonly kind: 'function' | 'file';
+    /** Whether the graph comes from a builder function, a file or a node instance. */
+    public readonly kind: 'function' | 'file' | 'node';
     private _caller: string;
 
     /**
-     * @param worker a builder function (evaluated in every worker) or the path of a graph file
+     * @param worker a builder function (evaluated in every worker), the path of a graph file, or a
+     *   node instance whose class `options.imports` defines (see {@link WorkerNodeOptions.imports});
+     *   undefined with `options.worker` (a graph file, upstream 1.x's form)
      * @param options pool size, queueing, fault handling, ...
      * @throws WorkerNotSupportedError where there are no worker threads
      * @throws InvalidValueError for a graph file that does not exist
      */
-    constructor(worker: WorkerBuilderFunction | string, options: WorkerNodeOptions = {}) {
+    constructor(worker: WorkerBuilderFunction | string | Node<any, any> | undefined, options: WorkerNodeOptions = {}) {
         super(options);
         if (!(this.constructor as typeof WorkerNode).isSupported()) {
             throw new WorkerNotSupportedError(
@@ -112,7 +116,23 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         const directory = options.directory ?? (caller ? path.dirname(caller) : process.cwd());
         // the builder function's require() resolves from the caller's file, or from `directory` when given
         this._caller = options.directory !== undefined || !caller ? path.join(directory, '[worker builder]') : caller;
-        if (typeof worker === 'function') {
+        if (worker === undefined && typeof options.worker === 'string') worker = options.worker;
+        if (worker instanceof Node) {
+            this.kind = 'node';
+            const imports = (options.imports ?? []).map((file) => {
+                const resolved = typeof file === 'string' ? resolveWorkerFile(file, [directory, process.cwd()]) : undefined;
+                if (!resolved)
+                    throw new InvalidValueError(
+                        `WorkerNode: cannot find the module "${file}" of imports (looked in ${directory} and ${process.cwd()})`,
+                    );
+                return resolved;
+            });
+            if (imports.length === 0)
+                throw new InvalidValueError(
+                    `WorkerNode: a node instance (${worker.constructor.name}) needs options.imports, the modules that define its class`,
+                );
+            this.worker = JSON.stringify(describeNode(worker, imports));
+        } else if (typeof worker === 'function') {
             this.kind = 'function';
             this.worker = worker.toString();
         } else if (typeof worker === 'string') {
@@ -124,7 +144,7 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
                 );
             this.worker = resolved;
         } else {
-            throw new InvalidValueError('WorkerNode needs a builder function or the path of a graph file');
+            throw new InvalidValueError('WorkerNode needs a builder function, the path of a graph file or a node instance');
         }
         const poolSize = this.checkedPoolSize();
         this.on('build', () => this.startThreads(poolSize));
@@ -143,7 +163,9 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         const threads = loadWorkerThreads()!;
         const o = this.options;
         const fromSources = runsFromSources();
-        const needsTs = fromSources || (this.kind === 'file' && /\.(c?ts|tsx)$/.test(this.worker));
+        const files =
+            this.kind === 'file' ? [this.worker] : this.kind === 'node' ? (JSON.parse(this.worker) as NodeDescription).imports : [];
+        const needsTs = fromSources || files.some((f) => /\.(c?ts|tsx)$/.test(f));
         let ts: TsSetup | undefined;
         if (!needsTs && mainRunsTsNode()) {
             // a ts-node application on the built core: its builder may require .ts modules, so the
@@ -153,10 +175,7 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         }
         if (needsTs) {
             const path = builtin<typeof import('path')>('path');
-            ts = tsSetup(
-                path.dirname(this.kind === 'file' ? this.worker : this._caller),
-                o.tsCache === undefined ? defaultTsCacheDir() : o.tsCache,
-            );
+            ts = tsSetup(path.dirname(files[0] ?? this._caller), o.tsCache === undefined ? defaultTsCacheDir() : o.tsCache);
             if (!ts)
                 throw new InvalidValueError(
                     `WorkerNode "${this.name}" needs ts-node to run ${fromSources ? 'the core sources' : this.worker} in workers (npm install --save-dev ts-node)`,

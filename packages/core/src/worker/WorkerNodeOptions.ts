@@ -116,6 +116,32 @@ export interface WorkerNodeOptions extends NodeOptions {
      * builder function uses. Default: the OpenHPS bundles loaded in the page, in load order.
      */
     scripts?: string[];
+    /**
+     * With a node instance (`new WorkerNode(node, { imports })`): the modules (paths, resolved
+     * like a graph file) that define its class. Every worker loads them, takes the exported class
+     * of the node's class name, creates it with no arguments and gives it the node's data
+     * properties (numbers, strings, booleans, plain objects and arrays of them, registered
+     * serialisable objects). Nothing else of the node crosses: functions and listeners come from
+     * the class's constructor in the worker.
+     */
+    imports?: string[];
+    /**
+     * Functions to call in a worker with {@link WorkerNode.invokeMethod}: each `handler` gets the
+     * worker's model and the (serialised) arguments, and its result (or the value it resolves)
+     * comes back serialised. Handlers are serialised (`toString()`) and evaluated in every worker,
+     * as a builder function is: they use what they `require`, not variables of their file.
+     */
+    methods?: WorkerMethod[];
+    /** Upstream 1.x's name of a graph file given in the options (`new WorkerNode(undefined, { worker })`). */
+    worker?: string;
+}
+
+/** A function that {@link WorkerNode.invokeMethod} calls in a worker. */
+export interface WorkerMethod {
+    /** The name it is invoked by. */
+    name: string;
+    /** Runs in a worker with its model and the arguments; may return a promise. */
+    handler: (model: any, ...args: any[]) => unknown;
 }
 
 /** The state of one worker of a pool: `starting`, `ready`, `restarting` (after a crash), `dead` (gave up) or `stopped`. */

@@ -9,8 +9,6 @@
 import type { MessagePort } from 'worker_threads';
 import { ModelBuilder } from '../model/ModelBuilder';
 import { GraphBuilder } from '../model/GraphBuilder';
-import { GraphShapeBuilder } from '../model/GraphShapeBuilder';
-import { INLET, OUTLET, NodeRef } from '../model/refs';
 import { Model } from '../model/Model';
 import { SourceNode } from '../nodes/SourceNode';
 import { DataSerializer } from '../serialization/DataSerializer';
@@ -31,7 +29,21 @@ import { WorkerTimeService } from './WorkerTimeService';
 import { WorkerDataServiceDriver } from './WorkerDataServiceDriver';
 import { ServiceProxy } from './ServiceProxy';
 import { proxyDataService } from './proxyDataService';
-import { FromWorker, ToWorker, ToWorkerBatch, WorkerInit, WorkerLink, decode, deserializeError, encode, serializeError } from './protocol';
+import {
+    Encoded,
+    FromWorker,
+    NodeDescription,
+    ToWorker,
+    ToWorkerBatch,
+    WorkerInit,
+    WorkerLink,
+    decode,
+    deserializeError,
+    encode,
+    serializeError,
+} from './protocol';
+import { nodeFromDescription } from './nodeInstances';
+import { BuilderFunction, describe, evaluate, rewireEnds } from './workerGraph';
 
 const DATA_SERVICE_CLASSES: Record<string, new (driver: any) => DataService<any, any>> = {
     DataService: DataService as any,
@@ -40,9 +52,6 @@ const DATA_SERVICE_CLASSES: Record<string, new (driver: any) => DataService<any,
     NodeDataService,
     TrajectoryService,
 };
-
-/** The function given to `new WorkerNode(fn)`, as evaluated in the worker. */
-type BuilderFunction = (builder: GraphShapeBuilder<any>, modelBuilder: ModelBuilder<any, any>, args?: unknown) => unknown;
 
 /** What the runner needs from its environment. @internal */
 export interface RunnerEnvironment {
@@ -79,6 +88,7 @@ class WorkerRunner {
     private inboxHead = 0;
     private pumpScheduled = false;
     private link: WorkerLink;
+    private methods = new Map<string, (...args: unknown[]) => unknown>();
 
     constructor(
         private port: MessagePort,
@@ -122,6 +132,10 @@ class WorkerRunner {
         };
         if (init.kind === 'function') {
             await runFunction(evaluate(init.source, init.filename, this.env));
+        } else if (init.kind === 'node') {
+            if (!this.env.loadFile) throw new InvalidValueError('node instances need Node.js worker threads: pass a builder function');
+            const node = nodeFromDescription(JSON.parse(init.source) as NodeDescription, this.env.loadFile);
+            await runFunction((shape) => shape.via(node));
         } else {
             if (!this.env.loadFile)
                 throw new InvalidValueError(`graph files need Node.js worker threads: pass a builder function (${init.source})`);
@@ -260,6 +274,9 @@ class WorkerRunner {
                 if (proxy) EventEmitter.prototype.emit.call(proxy, m.event, ...m.args.map(decode));
                 break;
             }
+            case 'invoke':
+                this.onInvoke(m.id, m.method, m.args);
+                break;
             case 'destroy':
                 this.destroy();
                 break;
@@ -289,6 +306,25 @@ class WorkerRunner {
             () => this.post({ t: 'ack', id }),
             (e) => this.post({ t: 'ack', id, error: serializeError(e) }),
         );
+    }
+
+    /** Run a function of `options.methods` with the worker's model; answer with its result. */
+    private onInvoke(id: number, name: string, args: Encoded[]): void {
+        const answer = (ok: boolean, value?: unknown) =>
+            this.post(ok ? { t: 'ret', id, ok, value: encode(value) } : { t: 'ret', id, ok, error: serializeError(value) });
+        Promise.resolve()
+            .then(() => {
+                const source = this.init.methods?.find((m) => m.name === name)?.source;
+                if (source === undefined)
+                    throw new InvalidValueError(`worker ${this.init.index} of "${this.init.name}" has no method "${name}"`);
+                let fn = this.methods.get(name);
+                if (!fn) this.methods.set(name, (fn = evaluate(source, this.init.filename, this.env) as (...a: unknown[]) => unknown));
+                return fn(this.model, ...args.map(decode));
+            })
+            .then(
+                (value) => answer(true, value),
+                (e) => answer(false, e),
+            );
     }
 
     private onPull(id: number, options?: Record<string, unknown>): void {
@@ -345,42 +381,4 @@ class WorkerRunner {
         }
         this.flush();
     };
-}
-
-/** Replace `from()`/`to()` (the model's inlet and outlet) in a shape and the shapes added to it with the worker's. */
-function rewireEnds(builder: GraphBuilder<any, any>, inlet: WorkerInletNode, outlet: WorkerOutletNode): void {
-    const map = (ref: NodeRef): NodeRef => (ref === INLET ? inlet : ref === OUTLET ? outlet : ref);
-    builder._edges = builder._edges.map(([a, b]) => [map(a), map(b)] as [NodeRef, NodeRef]);
-    for (const shape of builder._shapes) rewireEnds(shape, inlet, outlet);
-}
-
-/**
- * Evaluate a builder function's source (`fn.toString()` on the main thread) with the
- * environment's `require`, and `__filename` and `__dirname` of the file that created the
- * WorkerNode. Method shorthand
- * (`build(builder) { ... }`) is accepted too.
- */
-function evaluate(source: string, filename: string, env: RunnerEnvironment): BuilderFunction {
-    const make = (expression: string) =>
-        new Function('require', '__filename', '__dirname', `return (${expression});`)(env.require, filename, env.dirname);
-    let fn: unknown;
-    try {
-        fn = make(source);
-    } catch (e) {
-        if (!(e instanceof SyntaxError)) throw e;
-        try {
-            const holder = make(`{ ${source} }`) as Record<string, unknown>;
-            fn = Object.values(holder)[0];
-        } catch {
-            throw new InvalidValueError(`The WorkerNode builder function could not be evaluated in the worker: ${e.message}\n${source}`, e);
-        }
-    }
-    if (typeof fn !== 'function') throw new InvalidValueError(`The WorkerNode builder is not a function: ${source}`);
-    return fn as BuilderFunction;
-}
-
-function describe(v: unknown): string {
-    if (v === null || v === undefined) return String(v);
-    if (typeof v === 'object') return `a ${(v as object).constructor?.name ?? 'object'}`;
-    return `a ${typeof v}`;
 }

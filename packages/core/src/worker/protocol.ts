@@ -30,6 +30,7 @@ export type ToWorker =
     | { t: 'fire'; id: number }
     | { t: 'res'; id: number; ok: boolean; value?: Encoded; error?: SerializedError }
     | { t: 'evt'; service: string; event: string; args: Encoded[] }
+    | { t: 'invoke'; id: number; method: string; args: Encoded[] }
     | { t: 'destroy' };
 
 /** A batch of messages to a worker: its sequence number and the main thread's time. @internal */
@@ -65,6 +66,7 @@ export type FromWorker =
     | { t: 'ready'; info: WorkerGraphInfo }
     | { t: 'init-error'; error: SerializedError }
     | { t: 'ack'; id: number; error?: SerializedError }
+    | { t: 'ret'; id: number; ok: boolean; value?: Encoded; error?: SerializedError }
     | { t: 'out'; frames: Serialized }
     | { t: 'idle'; s: number }
     | { t: 'event'; name: string; payload: Encoded }
@@ -111,8 +113,8 @@ export interface WorkerInit {
     /** Absolute path of the worker-side runner module. */
     runner: string;
     ts?: TsSetup;
-    kind: 'function' | 'file';
-    /** The builder function's source, or the absolute path of the graph file. */
+    kind: 'function' | 'file' | 'node';
+    /** The builder function's source, the absolute path of the graph file, or a node's description (JSON of a {@link NodeDescription}). */
     source: string;
     /** The file whose `require` the builder function uses (the caller of `new WorkerNode`). */
     filename: string;
@@ -126,6 +128,18 @@ export interface WorkerInit {
     batchTime: number;
     name: string;
     index: number;
+    /** The sources of the functions `invokeMethod` calls, by name. */
+    methods?: Array<{ name: string; source: string }>;
+}
+
+/** A node instance as it crosses to a worker: where its class is, and its data. @internal */
+export interface NodeDescription {
+    /** Absolute paths of the modules that define the class. */
+    imports: string[];
+    /** The class's name (the export to take). */
+    className: string;
+    /** The node's own data properties, encoded. */
+    state: Record<string, Encoded>;
 }
 
 /** Encode a value for postMessage. @internal */
