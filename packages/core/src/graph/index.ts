@@ -1,3 +1,4 @@
 export * from './Node';
 export * from './options';
 export * from './completion';
+export * from './overflow';

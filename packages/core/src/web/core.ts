@@ -32,7 +32,6 @@ export * from '../services/DataFrameService';
 export * from '../services/NodeData';
 export * from '../services/NodeDataService';
 export * from '../services/TrajectoryService';
-export * from '../services/ServiceCall';
 // the data model, without the IMU sensor objects of data/object/sensors (the fusion add-on)
 import '../data/registerMath';
 export * from '../data/values';

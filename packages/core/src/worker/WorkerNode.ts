@@ -2,7 +2,8 @@ import type * as WorkerThreads from 'worker_threads';
 import { DataFrame } from '../data/DataFrame';
 import { InvalidValueError } from '../utils/errors';
 import { WorkerNotSupportedError } from './WorkerNotSupportedError';
-import { WorkerBuilderFunction, WorkerNodeOptions } from './WorkerNodeOptions';
+import { WorkerBuilderFunction, WorkerMethod, WorkerNodeOptions } from './WorkerNodeOptions';
+import { WorkerInvocations } from './WorkerInvocations';
 import { WorkerNodeBase } from './WorkerNodeBase';
 import { WorkerInit, TsSetup, ThreadLike, NodeDescription } from './protocol';
 import { Node } from '../graph/Node';
@@ -146,8 +147,31 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         } else {
             throw new InvalidValueError('WorkerNode needs a builder function, the path of a graph file or a node instance');
         }
+        methodSources(options.methods); // bad methods fail when the node is created
         const poolSize = this.checkedPoolSize();
         this.on('build', () => this.startThreads(poolSize));
+    }
+
+    /**
+     * Call a function of `options.methods` in a worker (the least busy ready one) with its model
+     * and `args`; resolves with what it returns (serialised across the thread boundary). Counted
+     * as activity of the model while it runs.
+     * @throws {InvalidValueError} (rejects) for a name that `options.methods` does not have
+     * @throws {WorkerError} (rejects) when the function throws in the worker, or the worker crashes or is stopped
+     *
+     * @example
+     * ```ts
+     * const worker = new WorkerNode(new MyNode(), { imports: ['./MyNode'], methods: [{ name: 'space', handler: (model) => model.referenceSpace }] });
+     * const space = await worker.invokeMethod('space');
+     * ```
+     */
+    public invokeMethod<R = any>(name: string, ...args: unknown[]): Promise<R> {
+        if (!(this.options.methods ?? []).some((m) => m.name === name))
+            return Promise.reject(new InvalidValueError(`WorkerNode "${this.name}" has no method "${name}" (options.methods)`));
+        if (!this.pool) return Promise.reject(new InvalidValueError(`WorkerNode "${this.name}" is not built: its workers are not running`));
+        const invocations = (this.pool.invocations ??= new WorkerInvocations(this.pool, this)) as WorkerInvocations;
+        const work = invocations.invoke(name, args) as Promise<R>;
+        return this.model ? this.model.track(work) : work;
     }
 
     /** Whether worker threads are available here (Node.js with `worker_threads`). */
@@ -202,7 +226,19 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
             kind: this.kind,
             source: this.worker,
             filename: this._caller,
+            methods: methodSources(o.methods),
             createThread,
         });
     }
+}
+
+/** The sources of the functions `invokeMethod` calls (checked: a name and a function each). */
+function methodSources(methods: WorkerMethod[] | undefined): Array<{ name: string; source: string }> | undefined {
+    if (methods === undefined) return undefined;
+    if (!Array.isArray(methods)) throw new InvalidValueError('WorkerNode methods must be an array of { name, handler }');
+    return methods.map((m) => {
+        if (typeof m?.name !== 'string' || typeof m.handler !== 'function')
+            throw new InvalidValueError(`WorkerNode methods need a name and a handler function each (got ${JSON.stringify(m?.name)})`);
+        return { name: m.name, source: m.handler.toString() };
+    });
 }

@@ -3,12 +3,12 @@ import { PullOptions, PushOptions } from '../graph/options';
 import { overflowPolicy } from '../graph/overflow';
 import { DataFrame } from '../data/DataFrame';
 import { BackpressureError, InvalidValueError, NodeError } from '../utils/errors';
-import { WorkerInfo, WorkerMethod, WorkerNodeOptions } from './WorkerNodeOptions';
+import { WorkerInfo, WorkerNodeOptions } from './WorkerNodeOptions';
 import { WorkerPool } from './WorkerPool';
 import { ThreadLike, wireOptions, WorkerInit } from './protocol';
 
 /** How a WorkerNode of one environment starts its workers. @internal */
-export interface WorkerPoolSetup extends Pick<WorkerInit, 'runner' | 'ts' | 'kind' | 'source' | 'filename'> {
+export interface WorkerPoolSetup extends Pick<WorkerInit, 'runner' | 'ts' | 'kind' | 'source' | 'filename' | 'methods'> {
     /** Start one worker (a Node.js worker thread, a Web Worker) with its init data. */
     createThread: (init: WorkerInit) => ThreadLike;
 }
@@ -26,7 +26,6 @@ export abstract class WorkerNodeBase<In extends DataFrame = DataFrame, Out exten
 
     constructor(options: WorkerNodeOptions = {}) {
         super(options);
-        methodSources(options.methods); // bad methods fail when the node is created
         this.on('destroy', () => this.pool?.stop());
     }
 
@@ -77,31 +76,10 @@ export abstract class WorkerNodeBase<In extends DataFrame = DataFrame, Out exten
             maxRestarts: positive(o.maxRestarts, 3, 'maxRestarts', 0),
             proxyServices: o.proxyServices !== false,
             startupTimeout: o.startupTimeout ?? 60000,
-            init: { ...init, args: o.args, batchTime, methods: methodSources(o.methods) },
+            init: { ...init, args: o.args, batchTime },
             createThread,
         });
         await this.pool.start();
-    }
-
-    /**
-     * Call a function of `options.methods` in a worker (the least busy ready one) with its model
-     * and `args`; resolves with what it returns (serialised across the thread boundary). Counted
-     * as activity of the model while it runs.
-     * @throws {InvalidValueError} (rejects) for a name that `options.methods` does not have
-     * @throws {WorkerError} (rejects) when the function throws in the worker, or the worker crashes or is stopped
-     *
-     * @example
-     * ```ts
-     * const worker = new WorkerNode(new MyNode(), { imports: ['./MyNode'], methods: [{ name: 'space', handler: (model) => model.referenceSpace }] });
-     * const space = await worker.invokeMethod('space');
-     * ```
-     */
-    public invokeMethod<R = any>(name: string, ...args: unknown[]): Promise<R> {
-        if (!(this.options.methods ?? []).some((m) => m.name === name))
-            return Promise.reject(new InvalidValueError(`WorkerNode "${this.name}" has no method "${name}" (options.methods)`));
-        if (!this.pool) return Promise.reject(new InvalidValueError(`WorkerNode "${this.name}" is not built: its workers are not running`));
-        const work = this.pool.invoke(name, args) as Promise<R>;
-        return this.model ? this.model.track(work) : work;
     }
 
     /** Hand the frame to the least busy worker; resolves when that worker's graph has accepted it. */
@@ -149,15 +127,4 @@ function positive(value: number | undefined, fallback: number, name: string, min
     const v = value ?? fallback;
     if (!(Number.isInteger(v) && v >= min)) throw new InvalidValueError(`WorkerNode ${name} must be an integer >= ${min} (got ${value})`);
     return v;
-}
-
-/** The sources of the functions `invokeMethod` calls (checked: a name and a function each). */
-function methodSources(methods: WorkerMethod[] | undefined): Array<{ name: string; source: string }> | undefined {
-    if (methods === undefined) return undefined;
-    if (!Array.isArray(methods)) throw new InvalidValueError('WorkerNode methods must be an array of { name, handler }');
-    return methods.map((m) => {
-        if (typeof m?.name !== 'string' || typeof m.handler !== 'function')
-            throw new InvalidValueError(`WorkerNode methods need a name and a handler function each (got ${JSON.stringify(m?.name)})`);
-        return { name: m.name, source: m.handler.toString() };
-    });
 }

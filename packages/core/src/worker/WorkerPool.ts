@@ -8,7 +8,7 @@ import { WorkerHandle, WorkerHandleHost, WorkerJob } from './WorkerHandle';
 import { WorkerServiceHost } from './WorkerServiceHost';
 import { WorkerDispatcher, frameUID } from './WorkerDispatcher';
 import { remoteError, startError } from './workerErrors';
-import { Encoded, FromWorker, SerializedError, ThreadLike, WireOptions, WorkerInit, decode, encode, serializeError } from './protocol';
+import { FromWorker, SerializedError, ThreadLike, WireOptions, WorkerInit, decode, serializeError } from './protocol';
 
 /** What the pool needs from its WorkerNode. @internal */
 export interface WorkerPoolOwner {
@@ -56,8 +56,11 @@ export class WorkerPool implements WorkerHandleHost {
     private dispatcher: WorkerDispatcher;
     /** The workers' services and timers on the main thread. */
     private services = new WorkerServiceHost(() => this.model);
-    /** `invokeMethod` calls waiting for their worker's answer, by id. */
-    private invocations = new Map<number, { h: WorkerHandle; resolve: (v: unknown) => void; reject: (e: unknown) => void }>();
+    /** Answers `ret` messages and hears of crashes and the stop: the Node.js WorkerNode's invokeMethod (WorkerInvocations). */
+    public invocations?: {
+        onReturn(h: WorkerHandle, m: Extract<FromWorker, { t: 'ret' }>): void;
+        fail(h: WorkerHandle | undefined, why: string): void;
+    };
     /** Per busy worker: ends the model activity that the pool tracks for it. */
     private busyWork = new Map<WorkerHandle, () => void>();
     private started = false;
@@ -135,36 +138,6 @@ export class WorkerPool implements WorkerHandleHost {
         });
     }
 
-    /** Call a function of `options.methods` in the least busy ready worker; resolves with its result. */
-    public invoke(method: string, args: unknown[]): Promise<unknown> {
-        let h: WorkerHandle | undefined;
-        for (const c of this.handles) if (c.state === 'ready' && (!h || c.load < h.load)) h = c;
-        if (!h || this.stopping) return Promise.reject(new WorkerError(`No worker of "${this.owner.name}" is running`, this.owner.uid));
-        const id = this.nextJob++;
-        const target = h;
-        return new Promise((resolve, reject) => {
-            this.invocations.set(id, { h: target, resolve, reject });
-            target.post({ t: 'invoke', id, method, args: args.map(encode) });
-        });
-    }
-
-    private onReturn(h: WorkerHandle, id: number, ok: boolean, value?: Encoded, error?: SerializedError): void {
-        const call = this.invocations.get(id);
-        if (!call) return;
-        this.invocations.delete(id);
-        if (ok) call.resolve(value === undefined ? undefined : decode(value));
-        else call.reject(remoteError({ owner: this.owner, handle: h }, error ?? { name: 'Error', message: 'the method failed' }));
-    }
-
-    /** Reject the invocations a worker held (it crashed, or the pool stops). */
-    private failInvocations(h: WorkerHandle | undefined, why: string): void {
-        for (const [id, call] of this.invocations) {
-            if (h && call.h !== h) continue;
-            this.invocations.delete(id);
-            call.reject(new WorkerError(`Worker ${call.h.index} of "${this.owner.name}" ${why} before a method returned`, this.owner.uid));
-        }
-    }
-
     // ---------------------------------------------------------------- messages from workers
 
     /** The main thread's time (sent with every batch to a worker). @internal */
@@ -192,7 +165,7 @@ export class WorkerPool implements WorkerHandleHost {
                     this.onAck(h, m.id, m.error);
                     break;
                 case 'ret':
-                    this.onReturn(h, m.id, m.ok, m.value, m.error);
+                    this.invocations?.onReturn(h, m);
                     break;
                 case 'out':
                     this.onOut(h, m.frames);
@@ -303,7 +276,7 @@ export class WorkerPool implements WorkerHandleHost {
         const held = Array.from(h.inFlight.values());
         h.inFlight.clear();
         this.owner.emitUpstream('error', err);
-        this.failInvocations(h, 'crashed');
+        this.invocations?.fail(h, 'crashed');
         for (const job of held.reverse()) this.retry(job, h);
         this.restart(h);
     }
@@ -361,7 +334,7 @@ export class WorkerPool implements WorkerHandleHost {
                 this.release(h);
             }),
         );
-        this.failInvocations(undefined, 'was stopped');
+        this.invocations?.fail(undefined, 'was stopped');
         for (const job of jobs) job.resolve();
     }
 }

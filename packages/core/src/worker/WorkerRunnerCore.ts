@@ -30,7 +30,6 @@ import { WorkerDataServiceDriver } from './WorkerDataServiceDriver';
 import { ServiceProxy } from './ServiceProxy';
 import { proxyDataService } from './proxyDataService';
 import {
-    Encoded,
     FromWorker,
     NodeDescription,
     ToWorker,
@@ -42,7 +41,7 @@ import {
     encode,
     serializeError,
 } from './protocol';
-import { nodeFromDescription } from './nodeInstances';
+import type { Node } from '../graph/Node';
 import { BuilderFunction, describe, evaluate, rewireEnds } from './workerGraph';
 
 const DATA_SERVICE_CLASSES: Record<string, new (driver: any) => DataService<any, any>> = {
@@ -61,6 +60,10 @@ export interface RunnerEnvironment {
     dirname: string;
     /** Load a graph file (Node.js only). */
     loadFile?: (file: string) => unknown;
+    /** Answer an `invokeMethod` call (Node.js only: `methods` of the WorkerNode's options). */
+    invoke?: (m: Extract<ToWorker, { t: 'invoke' }>, model: Model<any, any> | undefined, post: (answer: FromWorker) => void) => void;
+    /** Create the node a WorkerNode was given as an instance (Node.js only: it loads the node's imports). */
+    loadNode?: (description: NodeDescription) => Node<any, any>;
 }
 
 /** Start the runner on a port (a worker thread's parentPort, a Web Worker's scope). @internal */
@@ -88,7 +91,6 @@ class WorkerRunner {
     private inboxHead = 0;
     private pumpScheduled = false;
     private link: WorkerLink;
-    private methods = new Map<string, (...args: unknown[]) => unknown>();
 
     constructor(
         private port: MessagePort,
@@ -133,8 +135,8 @@ class WorkerRunner {
         if (init.kind === 'function') {
             await runFunction(evaluate(init.source, init.filename, this.env));
         } else if (init.kind === 'node') {
-            if (!this.env.loadFile) throw new InvalidValueError('node instances need Node.js worker threads: pass a builder function');
-            const node = nodeFromDescription(JSON.parse(init.source) as NodeDescription, this.env.loadFile);
+            if (!this.env.loadNode) throw new InvalidValueError('node instances need Node.js worker threads: pass a builder function');
+            const node = this.env.loadNode(JSON.parse(init.source) as NodeDescription);
             await runFunction((shape) => shape.via(node));
         } else {
             if (!this.env.loadFile)
@@ -275,7 +277,7 @@ class WorkerRunner {
                 break;
             }
             case 'invoke':
-                this.onInvoke(m.id, m.method, m.args);
+                this.env.invoke?.(m, this.model, (answer) => this.post(answer));
                 break;
             case 'destroy':
                 this.destroy();
@@ -306,25 +308,6 @@ class WorkerRunner {
             () => this.post({ t: 'ack', id }),
             (e) => this.post({ t: 'ack', id, error: serializeError(e) }),
         );
-    }
-
-    /** Run a function of `options.methods` with the worker's model; answer with its result. */
-    private onInvoke(id: number, name: string, args: Encoded[]): void {
-        const answer = (ok: boolean, value?: unknown) =>
-            this.post(ok ? { t: 'ret', id, ok, value: encode(value) } : { t: 'ret', id, ok, error: serializeError(value) });
-        Promise.resolve()
-            .then(() => {
-                const source = this.init.methods?.find((m) => m.name === name)?.source;
-                if (source === undefined)
-                    throw new InvalidValueError(`worker ${this.init.index} of "${this.init.name}" has no method "${name}"`);
-                let fn = this.methods.get(name);
-                if (!fn) this.methods.set(name, (fn = evaluate(source, this.init.filename, this.env) as (...a: unknown[]) => unknown));
-                return fn(this.model, ...args.map(decode));
-            })
-            .then(
-                (value) => answer(true, value),
-                (e) => answer(false, e),
-            );
     }
 
     private onPull(id: number, options?: Record<string, unknown>): void {
