@@ -2,7 +2,9 @@
  * Entry of the browser add-on bundle `dist/web/openhps-core-upstream.min.js`: the upstream 1.x
  * features that stand on their own (change logs, geographic coordinate systems, scalar sensor
  * readings), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), the
- * LocationBasedService and the deprecated upstream names (the compat module). Loaded after
+ * LocationBasedService, the deprecated upstream names (the compat module) and the service-call
+ * rules (`ServiceExposure`, READ_/WRITE_SERVICE_METHODS, error serialisation: the worker add-on
+ * carries its own copy). Loaded after
  * `openhps-core.min.js`, it adds its classes to the same `OpenHPS` global. Node.js and bundlers
  * use the package index, which has everything.
  *
@@ -22,3 +24,4 @@ export * from '../services/CalibrationService';
 export * from '../services/LocationBasedService';
 export * from '../nodes/processing/CalibrationNode';
 export * from '../math/fitSimilarity2D';
+export * from '../services/ServiceCall';
