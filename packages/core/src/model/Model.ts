@@ -90,12 +90,24 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
      * ```
      */
     public track<T>(work: Promise<T>): Promise<T> {
-        this._pending++;
-        const done = () => {
-            this._pending--;
-        };
+        const done = this.hold();
         work.then(done, done);
         return work;
+    }
+
+    /**
+     * Count one piece of activity that is not a promise (a worker thread that is busy) until the
+     * returned function is called (once; later calls do nothing).
+     * @internal
+     */
+    public hold(): () => void {
+        this._pending++;
+        let held = true;
+        return () => {
+            if (!held) return;
+            held = false;
+            this._pending--;
+        };
     }
 
     /** Resolve when no push or pull is in progress (after chained promises settled). */

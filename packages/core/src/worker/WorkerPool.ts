@@ -153,7 +153,7 @@ export class WorkerPool implements WorkerHandleHost {
             return;
         }
         const model = this.owner.model;
-        if (model && !this.busyWork.has(h)) model.track(new Promise<void>((done) => this.busyWork.set(h, done)));
+        if (model && !this.busyWork.has(h)) this.busyWork.set(h, model.hold());
     }
 
     /** Handle a batch of messages from a worker. @internal */
