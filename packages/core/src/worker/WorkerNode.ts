@@ -2,9 +2,12 @@ import type * as WorkerThreads from 'worker_threads';
 import { DataFrame } from '../data/DataFrame';
 import { InvalidValueError } from '../utils/errors';
 import { WorkerNotSupportedError } from './WorkerNotSupportedError';
-import { WorkerBuilderFunction, WorkerNodeOptions } from './WorkerNodeOptions';
+import { WorkerBuilderFunction, WorkerMethod, WorkerNodeOptions } from './WorkerNodeOptions';
+import { WorkerInvocations } from './WorkerInvocations';
 import { WorkerNodeBase } from './WorkerNodeBase';
-import { WorkerInit, TsSetup, ThreadLike } from './protocol';
+import { WorkerInit, TsSetup, ThreadLike, NodeDescription } from './protocol';
+import { Node } from '../graph/Node';
+import { describeNode } from './nodeInstances';
 import { BOOTSTRAP_SOURCE } from './bootstrap';
 import {
     builtin,
@@ -46,7 +49,7 @@ import {
  *   least busy worker, whose sources answer with pushes (the paper's `from("video")`). A pull
  *   that reaches a worker's inlet comes back to the nodes before this node.
  * - Each worker holds at most `workerConcurrency` frames; then frames wait in a bounded queue per
- *   worker (`workerQueueSize`), and `workerOverflow` decides (block, drop-oldest, reject). A
+ *   worker (`workerQueueSize`), and `workerOverflow` decides (queue, drop-oldest, drop-newest, reject: the nodes' policies). A
  *   worker with room takes the oldest frames queued for a busier one, so none idles while
  *   another has a backlog. Results come back in batches of about `workerBatchTime` ms of work
  *   while a worker has a backlog, and at once when it has none.
@@ -90,17 +93,19 @@ import {
 export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends WorkerNodeBase<In, Out> {
     /** The builder function's source, or the resolved graph file. */
     public readonly worker: string;
-    /** Whether the graph comes from a builder function or a file. */
-    public readonly kind: 'function' | 'file';
+    /** Whether the graph comes from a builder function, a file or a node instance. */
+    public readonly kind: 'function' | 'file' | 'node';
     private _caller: string;
 
     /**
-     * @param worker a builder function (evaluated in every worker) or the path of a graph file
+     * @param worker a builder function (evaluated in every worker), the path of a graph file, or a
+     *   node instance whose class `options.imports` defines (see {@link WorkerNodeOptions.imports});
+     *   undefined with `options.worker` (a graph file, upstream 1.x's form)
      * @param options pool size, queueing, fault handling, ...
      * @throws WorkerNotSupportedError where there are no worker threads
      * @throws InvalidValueError for a graph file that does not exist
      */
-    constructor(worker: WorkerBuilderFunction | string, options: WorkerNodeOptions = {}) {
+    constructor(worker: WorkerBuilderFunction | string | Node<any, any> | undefined, options: WorkerNodeOptions = {}) {
         super(options);
         if (!(this.constructor as typeof WorkerNode).isSupported()) {
             throw new WorkerNotSupportedError(
@@ -112,7 +117,23 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         const directory = options.directory ?? (caller ? path.dirname(caller) : process.cwd());
         // the builder function's require() resolves from the caller's file, or from `directory` when given
         this._caller = options.directory !== undefined || !caller ? path.join(directory, '[worker builder]') : caller;
-        if (typeof worker === 'function') {
+        if (worker === undefined && typeof options.worker === 'string') worker = options.worker;
+        if (worker instanceof Node) {
+            this.kind = 'node';
+            const imports = (options.imports ?? []).map((file) => {
+                const resolved = typeof file === 'string' ? resolveWorkerFile(file, [directory, process.cwd()]) : undefined;
+                if (!resolved)
+                    throw new InvalidValueError(
+                        `WorkerNode: cannot find the module "${file}" of imports (looked in ${directory} and ${process.cwd()})`,
+                    );
+                return resolved;
+            });
+            if (imports.length === 0)
+                throw new InvalidValueError(
+                    `WorkerNode: a node instance (${worker.constructor.name}) needs options.imports, the modules that define its class`,
+                );
+            this.worker = JSON.stringify(describeNode(worker, imports));
+        } else if (typeof worker === 'function') {
             this.kind = 'function';
             this.worker = worker.toString();
         } else if (typeof worker === 'string') {
@@ -124,10 +145,33 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
                 );
             this.worker = resolved;
         } else {
-            throw new InvalidValueError('WorkerNode needs a builder function or the path of a graph file');
+            throw new InvalidValueError('WorkerNode needs a builder function, the path of a graph file or a node instance');
         }
+        methodSources(options.methods); // bad methods fail when the node is created
         const poolSize = this.checkedPoolSize();
         this.on('build', () => this.startThreads(poolSize));
+    }
+
+    /**
+     * Call a function of `options.methods` in a worker (the least busy ready one) with its model
+     * and `args`; resolves with what it returns (serialised across the thread boundary). Counted
+     * as activity of the model while it runs.
+     * @throws {InvalidValueError} (rejects) for a name that `options.methods` does not have
+     * @throws {WorkerError} (rejects) when the function throws in the worker, or the worker crashes or is stopped
+     *
+     * @example
+     * ```ts
+     * const worker = new WorkerNode(new MyNode(), { imports: ['./MyNode'], methods: [{ name: 'space', handler: (model) => model.referenceSpace }] });
+     * const space = await worker.invokeMethod('space');
+     * ```
+     */
+    public invokeMethod<R = any>(name: string, ...args: unknown[]): Promise<R> {
+        if (!(this.options.methods ?? []).some((m) => m.name === name))
+            return Promise.reject(new InvalidValueError(`WorkerNode "${this.name}" has no method "${name}" (options.methods)`));
+        if (!this.pool) return Promise.reject(new InvalidValueError(`WorkerNode "${this.name}" is not built: its workers are not running`));
+        const invocations = (this.pool.invocations ??= new WorkerInvocations(this.pool, this)) as WorkerInvocations;
+        const work = invocations.invoke(name, args) as Promise<R>;
+        return this.model ? this.model.track(work) : work;
     }
 
     /** Whether worker threads are available here (Node.js with `worker_threads`). */
@@ -143,7 +187,9 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         const threads = loadWorkerThreads()!;
         const o = this.options;
         const fromSources = runsFromSources();
-        const needsTs = fromSources || (this.kind === 'file' && /\.(c?ts|tsx)$/.test(this.worker));
+        const files =
+            this.kind === 'file' ? [this.worker] : this.kind === 'node' ? (JSON.parse(this.worker) as NodeDescription).imports : [];
+        const needsTs = fromSources || files.some((f) => /\.(c?ts|tsx)$/.test(f));
         let ts: TsSetup | undefined;
         if (!needsTs && mainRunsTsNode()) {
             // a ts-node application on the built core: its builder may require .ts modules, so the
@@ -153,10 +199,7 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
         }
         if (needsTs) {
             const path = builtin<typeof import('path')>('path');
-            ts = tsSetup(
-                path.dirname(this.kind === 'file' ? this.worker : this._caller),
-                o.tsCache === undefined ? defaultTsCacheDir() : o.tsCache,
-            );
+            ts = tsSetup(path.dirname(files[0] ?? this._caller), o.tsCache === undefined ? defaultTsCacheDir() : o.tsCache);
             if (!ts)
                 throw new InvalidValueError(
                     `WorkerNode "${this.name}" needs ts-node to run ${fromSources ? 'the core sources' : this.worker} in workers (npm install --save-dev ts-node)`,
@@ -183,7 +226,19 @@ export class WorkerNode<In extends DataFrame = DataFrame, Out extends DataFrame 
             kind: this.kind,
             source: this.worker,
             filename: this._caller,
+            methods: methodSources(o.methods),
             createThread,
         });
     }
+}
+
+/** The sources of the functions `invokeMethod` calls (checked: a name and a function each). */
+function methodSources(methods: WorkerMethod[] | undefined): Array<{ name: string; source: string }> | undefined {
+    if (methods === undefined) return undefined;
+    if (!Array.isArray(methods)) throw new InvalidValueError('WorkerNode methods must be an array of { name, handler }');
+    return methods.map((m) => {
+        if (typeof m?.name !== 'string' || typeof m.handler !== 'function')
+            throw new InvalidValueError(`WorkerNode methods need a name and a handler function each (got ${JSON.stringify(m?.name)})`);
+        return { name: m.name, source: m.handler.toString() };
+    });
 }

@@ -1,33 +1,14 @@
 import type { Model } from '../model/Model';
 import { DataFrame } from '../data/DataFrame';
 import { DataSerializer } from '../serialization/DataSerializer';
-import { Service } from '../services/Service';
-import { DataService } from '../services/DataService';
-import { DataServiceDriver } from '../services/DataServiceDriver';
-import { DataObjectService } from '../services/DataObjectService';
-import { DataFrameService } from '../services/DataFrameService';
-import { NodeDataService } from '../services/NodeDataService';
-import { TrajectoryService } from '../services/TrajectoryService';
-import { TimeService } from '../services/TimeService';
 import { VirtualTimeService } from '../services/VirtualTimeService';
-import { EventEmitter } from '../utils/EventEmitter';
-import { BackpressureError, ServiceNotFoundError } from '../utils/errors';
+import type { OverflowPolicy } from '../graph/options';
 import { WorkerError } from './WorkerError';
-import { JobQueue } from './JobQueue';
 import { WorkerHandle, WorkerHandleHost, WorkerJob } from './WorkerHandle';
-import type { WorkerOverflowPolicy } from './WorkerNodeOptions';
-import {
-    DATA_SERVICE_METHODS,
-    FromWorker,
-    SerializedError,
-    ThreadLike,
-    ServiceDescriptor,
-    WireOptions,
-    WorkerInit,
-    decode,
-    encode,
-    serializeError,
-} from './protocol';
+import { WorkerServiceHost } from './WorkerServiceHost';
+import { WorkerDispatcher, frameUID } from './WorkerDispatcher';
+import { remoteError, startError } from './workerErrors';
+import { FromWorker, SerializedError, ThreadLike, WireOptions, WorkerInit, decode, serializeError } from './protocol';
 
 /** What the pool needs from its WorkerNode. @internal */
 export interface WorkerPoolOwner {
@@ -49,41 +30,39 @@ export interface WorkerPoolSettings {
     poolSize: number;
     concurrency: number;
     queueSize: number;
-    overflow: WorkerOverflowPolicy;
+    overflow: OverflowPolicy;
     maxRetries: number;
     maxRestarts: number;
     proxyServices: boolean;
     startupTimeout: number;
     /** Everything of the workers' init data that does not depend on the model. */
-    init: Pick<WorkerInit, 'runner' | 'ts' | 'kind' | 'source' | 'filename' | 'args' | 'batchTime'>;
+    init: Pick<WorkerInit, 'runner' | 'ts' | 'kind' | 'source' | 'filename' | 'args' | 'batchTime' | 'methods'>;
     /** Start a worker with its init data: a Node.js worker thread, or a Web Worker in browsers. */
     createThread: (init: WorkerInit) => ThreadLike;
 }
 
-const CORE_DATA_SERVICES: Array<[string, Function]> = [
-    ['TrajectoryService', TrajectoryService],
-    ['NodeDataService', NodeDataService],
-    ['DataFrameService', DataFrameService],
-    ['DataObjectService', DataObjectService],
-    ['DataService', DataService],
-];
-
-const NOT_PROXIED = new Set(Object.getOwnPropertyNames(EventEmitter.prototype).concat(Object.getOwnPropertyNames(Service.prototype)));
-
 /**
- * The worker threads of a {@link WorkerNode} and the dispatching of pushes and pulls to them:
- * least busy worker first; at most `concurrency` jobs held by a worker, then a bounded queue per
- * worker with an overflow policy. It answers the workers' service calls and timers on the main
- * thread, turns their errors into WorkerErrors, and replaces workers that crash.
+ * The worker threads of a {@link WorkerNode}: it starts them, hands pushes and pulls to them
+ * (through its {@link WorkerDispatcher}), handles their messages (services and timers through its
+ * {@link WorkerServiceHost}, errors as WorkerErrors from ./workerErrors), and replaces workers
+ * that crash.
  * @internal
  */
 export class WorkerPool implements WorkerHandleHost {
     /** The worker slots. */
     public handles: WorkerHandle[] = [];
-    /** Jobs blocked because every queue is full (`block` policy). */
-    private waiting = new JobQueue<WorkerJob>();
     private nextJob = 1;
-    private rr = 0;
+    /** Which worker gets each job. */
+    private dispatcher: WorkerDispatcher;
+    /** The workers' services and timers on the main thread. */
+    private services = new WorkerServiceHost(() => this.model);
+    /** Answers `ret` messages and hears of crashes and the stop: the Node.js WorkerNode's invokeMethod (WorkerInvocations). */
+    public invocations?: {
+        onReturn(h: WorkerHandle, m: Extract<FromWorker, { t: 'ret' }>): void;
+        fail(h: WorkerHandle | undefined, why: string): void;
+    };
+    /** Per busy worker: ends the model activity that the pool tracks for it. */
+    private busyWork = new Map<WorkerHandle, () => void>();
     private started = false;
     private stopping = false;
     /** Number of workers started again after a crash. */
@@ -96,7 +75,9 @@ export class WorkerPool implements WorkerHandleHost {
     constructor(
         private owner: WorkerPoolOwner,
         private settings: WorkerPoolSettings,
-    ) {}
+    ) {
+        this.dispatcher = new WorkerDispatcher(owner, settings, () => this.handles);
+    }
 
     private get model(): Model<any, any> {
         return this.owner.model!;
@@ -121,25 +102,8 @@ export class WorkerPool implements WorkerHandleHost {
 
     private spawn(h: WorkerHandle): Promise<void> {
         return h.start(this.settings.createThread, this.initData(h.index), this.settings.startupTimeout).catch((e) => {
-            throw this.startError(h, e);
+            throw startError({ owner: this.owner, handle: h }, e);
         });
-    }
-
-    private startError(h: WorkerHandle, e: unknown): WorkerError {
-        if (e instanceof WorkerError) return e;
-        const cause = e instanceof Error ? e : new Error(String(e));
-        const err = new WorkerError(
-            `Worker ${h.index} of "${this.owner.name}" failed to start: ${cause.message}`,
-            this.owner.uid,
-            undefined,
-            cause,
-        );
-        err.workerIndex = h.index;
-        err.threadId = h.threadId;
-        err.remoteName = cause.name;
-        err.remoteStack = cause.stack;
-        err.stack = `${err.name}: ${err.message}\n${indent(cause.stack ?? '')}`;
-        return err;
     }
 
     /** The data every worker starts with. */
@@ -148,7 +112,7 @@ export class WorkerPool implements WorkerHandleHost {
         const time = model.timeService;
         return {
             ...this.settings.init,
-            services: this.describeServices(),
+            services: this.services.describe(),
             proxyServices: this.settings.proxyServices,
             time: { unit: time.unit.name, virtual: time instanceof VirtualTimeService, now: time.now() },
             referenceSpace: DataSerializer.serialize(model.referenceSpace),
@@ -158,136 +122,20 @@ export class WorkerPool implements WorkerHandleHost {
         };
     }
 
-    private describeServices(): ServiceDescriptor[] {
-        const out: ServiceDescriptor[] = [];
-        for (const s of this.model.services) {
-            if (s instanceof TimeService || s instanceof DataServiceDriver) continue;
-            if (s instanceof DataService) {
-                const base = CORE_DATA_SERVICES.find(([, c]) => s instanceof (c as any))![0];
-                const dataType = s.dataType ? (DataSerializer.typeName(s.dataType) ?? s.dataType.name) : undefined;
-                out.push({ uid: s.uid, name: s.name, kind: 'data', base, dataType });
-            } else {
-                out.push({ uid: s.uid, name: s.name, kind: 'service', methods: methodsOf(s) });
-            }
-        }
-        return out;
-    }
-
     // ---------------------------------------------------------------- dispatch
 
     /** Hand frames to the least busy worker; resolves when that worker's graph accepted them. */
     public push(frames: DataFrame | DataFrame[], options?: WireOptions): Promise<void> {
         return new Promise<void>((resolve, reject) => {
-            this.dispatch({ id: this.nextJob++, kind: 'push', frames, options, attempts: 0, resolve, reject });
+            this.dispatcher.dispatch({ id: this.nextJob++, kind: 'push', frames, options, attempts: 0, resolve, reject });
         });
     }
 
     /** Pull the sources of the least busy worker's graph. */
     public pull(options?: WireOptions): Promise<void> {
         return new Promise<void>((resolve, reject) => {
-            this.dispatch({ id: this.nextJob++, kind: 'pull', options, attempts: 0, resolve, reject });
+            this.dispatcher.dispatch({ id: this.nextJob++, kind: 'pull', options, attempts: 0, resolve, reject });
         });
-    }
-
-    private pick(): WorkerHandle | undefined {
-        const n = this.handles.length;
-        let best: WorkerHandle | undefined;
-        for (const readyOnly of [true, false]) {
-            for (let k = 0; k < n; k++) {
-                const h = this.handles[(this.rr + k) % n];
-                if (readyOnly ? h.state !== 'ready' : !h.alive) continue;
-                if (!best || h.load < best.load) best = h;
-            }
-            if (best) break;
-        }
-        if (best) this.rr = (best.index + 1) % n;
-        return best;
-    }
-
-    private dispatch(job: WorkerJob, retry = false): void {
-        if (this.stopping) {
-            job.resolve();
-            return;
-        }
-        if (!retry && this.waiting.length > 0) {
-            this.overflow(job, undefined);
-            return;
-        }
-        const h = this.pick();
-        if (!h) {
-            job.reject(new WorkerError(`No worker of "${this.owner.name}" is running`, this.owner.uid, frameUID(job)));
-            return;
-        }
-        if (h.state === 'ready' && h.inFlight.size < this.settings.concurrency) this.send(h, job);
-        else if (retry) h.queue.unshift(job);
-        else if (h.queue.length < this.settings.queueSize) h.queue.push(job);
-        else this.overflow(job, h);
-    }
-
-    private overflow(job: WorkerJob, h: WorkerHandle | undefined): void {
-        switch (this.settings.overflow) {
-            case 'block':
-                this.waiting.push(job);
-                return;
-            case 'drop-oldest': {
-                const queue = h ? h.queue : this.waiting;
-                const dropped = queue.length > 0 ? queue.shift()! : job;
-                if (dropped !== job) queue.push(job);
-                this.drop(dropped);
-                return;
-            }
-            default:
-                job.reject(
-                    new BackpressureError(
-                        `WorkerNode "${this.owner.name}" is full (${this.settings.poolSize} workers, ${this.settings.concurrency} held and ${this.settings.queueSize} queued each)`,
-                    ),
-                );
-        }
-    }
-
-    private drop(job: WorkerJob): void {
-        if (job.frames) this.owner.emit('drop', job.frames);
-        job.resolve();
-    }
-
-    private send(h: WorkerHandle, job: WorkerJob): void {
-        if (job.kind === 'pull') {
-            h.inFlight.set(job.id, job);
-            h.post({ t: 'pull', id: job.id, options: job.options });
-            return;
-        }
-        if (job.payload === undefined) {
-            try {
-                job.payload = DataSerializer.serialize(job.frames);
-            } catch (e) {
-                job.reject(e);
-                return;
-            }
-        }
-        h.inFlight.set(job.id, job);
-        h.post({ t: 'push', id: job.id, frames: job.payload, options: job.options });
-    }
-
-    /**
-     * Send what waits for a worker that has room: its own queue first, then the jobs blocked for
-     * room, then (so that no worker idles while another has a backlog) the oldest job of the
-     * longest other queue.
-     */
-    private pump(h: WorkerHandle): void {
-        if (h.state !== 'ready') return;
-        const { concurrency, queueSize } = this.settings;
-        while (h.inFlight.size < concurrency && h.queue.length > 0) this.send(h, h.queue.shift()!);
-        while (this.waiting.length > 0 && (h.inFlight.size < concurrency || h.queue.length < queueSize)) {
-            const job = this.waiting.shift()!;
-            if (h.inFlight.size < concurrency) this.send(h, job);
-            else h.queue.push(job);
-        }
-        while (h.inFlight.size < concurrency) {
-            let victim: WorkerHandle | undefined;
-            for (const other of this.handles) if (other !== h && other.queue.length > (victim?.queue.length ?? 0)) victim = other;
-            if (!victim) break;
-            this.send(h, victim.queue.shift()!);
-        }
     }
 
     // ---------------------------------------------------------------- messages from workers
@@ -298,9 +146,14 @@ export class WorkerPool implements WorkerHandleHost {
     }
 
     /** A worker became busy or idle: it counts as pending work of the model (so a virtual clock waits). @internal */
-    public onBusy(_h: WorkerHandle, busy: boolean): void {
+    public onBusy(h: WorkerHandle, busy: boolean): void {
+        if (!busy) {
+            this.busyWork.get(h)?.();
+            this.busyWork.delete(h);
+            return;
+        }
         const model = this.owner.model;
-        if (model) model._pending += busy ? 1 : -1;
+        if (model && !this.busyWork.has(h)) this.busyWork.set(h, model.hold());
     }
 
     /** Handle a batch of messages from a worker. @internal */
@@ -311,6 +164,9 @@ export class WorkerPool implements WorkerHandleHost {
                 case 'ack':
                     this.onAck(h, m.id, m.error);
                     break;
+                case 'ret':
+                    this.invocations?.onReturn(h, m);
+                    break;
                 case 'out':
                     this.onOut(h, m.frames);
                     break;
@@ -318,27 +174,24 @@ export class WorkerPool implements WorkerHandleHost {
                     h.idle(m.s);
                     break;
                 case 'event':
-                    if (m.payload.k === 4) this.owner.emitUpstream(m.name, this.remoteError(h, m.payload.v));
+                    if (m.payload.k === 4) this.owner.emitUpstream(m.name, remoteError({ owner: this.owner, handle: h }, m.payload.v));
                     else this.owner.emitUpstream(m.name, decode(m.payload));
                     break;
                 case 'pull':
                     this.owner._pullInlets();
                     break;
                 case 'call':
-                    this.onCall(h, m.id, m.service, m.method, m.args.map(decode));
+                    this.services.call(h, m.id, m.service, m.method, m.args.map(decode));
                     break;
                 case 'sub':
-                    this.onSubscribe(h, m.service, m.event);
+                    this.services.subscribe(h, m.service, m.event);
                     break;
                 case 'timer':
-                    this.onTimer(h, m.id, m.delay);
+                    this.services.setTimer(h, m.id, m.delay);
                     break;
-                case 'clear': {
-                    const handle = h.timers.get(m.id);
-                    if (handle !== undefined) this.model.timeService.clearTimeout(handle);
-                    h.timers.delete(m.id);
+                case 'clear':
+                    this.services.clearTimer(h, m.id);
                     break;
-                }
                 case 'log':
                     this.model.logger(m.level, `[${this.owner.name}#${h.index}] ${m.message}`);
                     break;
@@ -348,7 +201,7 @@ export class WorkerPool implements WorkerHandleHost {
                     h.resolveReady();
                     break;
                 case 'init-error':
-                    h.rejectReady(this.remoteError(h, m.error, undefined, 'failed to start: '));
+                    h.rejectReady(remoteError({ owner: this.owner, handle: h }, m.error, undefined, 'failed to start: '));
                     h.thread?.terminate().catch(() => undefined);
                     break;
                 case 'destroyed':
@@ -363,7 +216,7 @@ export class WorkerPool implements WorkerHandleHost {
         if (!job) return;
         h.inFlight.delete(id);
         if (error) {
-            job.reject(this.remoteError(h, error, frameUID(job)));
+            job.reject(remoteError({ owner: this.owner, handle: h }, error, frameUID(job)));
         } else {
             if (job.frames) {
                 if (h.accepted.size >= 10000) h.accepted.delete(h.accepted.values().next().value as string);
@@ -372,7 +225,7 @@ export class WorkerPool implements WorkerHandleHost {
             }
             job.resolve();
         }
-        this.pump(h);
+        this.dispatcher.pump(h);
     }
 
     private onOut(h: WorkerHandle, document: unknown): void {
@@ -380,7 +233,10 @@ export class WorkerPool implements WorkerHandleHost {
         try {
             frames = DataSerializer.deserialize(document);
         } catch (e) {
-            this.owner.emitUpstream('error', this.remoteError(h, serializeError(e), undefined, 'sent a frame that cannot be read: '));
+            this.owner.emitUpstream(
+                'error',
+                remoteError({ owner: this.owner, handle: h }, serializeError(e), undefined, 'sent a frame that cannot be read: '),
+            );
             return;
         }
         if (Array.isArray(frames)) for (const f of frames) h.accepted.delete(f.uid);
@@ -388,86 +244,11 @@ export class WorkerPool implements WorkerHandleHost {
         this.owner._output(frames);
     }
 
-    private findService(uid: string): Service | undefined {
-        return this.model.services.find((s) => s.uid === uid);
-    }
-
-    private onCall(h: WorkerHandle, id: number, uid: string, method: string, args: unknown[]): void {
-        const generation = h.generation;
-        const answer = (ok: boolean, value?: unknown, error?: unknown) => {
-            if (h.generation !== generation) return; // the thread that asked is gone
-            if (ok) h.post({ t: 'res', id, ok, value: value === undefined ? undefined : encode(value) });
-            else h.post({ t: 'res', id, ok, error: serializeError(error) });
-        };
-        const service = this.findService(uid) as any;
-        let allowed = false;
-        if (service instanceof DataService) allowed = DATA_SERVICE_METHODS.has(method);
-        else if (service) allowed = typeof service[method] === 'function' && !NOT_PROXIED.has(method) && !method.startsWith('_');
-        if (!allowed) {
-            answer(
-                false,
-                undefined,
-                new ServiceNotFoundError(
-                    service
-                        ? `Service "${service.name}" has no method "${method}" a worker may call`
-                        : `No service ${uid} on the main thread`,
-                ),
-            );
-            return;
-        }
-        let result: unknown;
-        try {
-            result = service[method](...args);
-        } catch (e) {
-            answer(false, undefined, e);
-            return;
-        }
-        Promise.resolve(result).then(
-            (value) => answer(true, service instanceof DataService && method === 'insert' ? undefined : value),
-            (e) => answer(false, undefined, e),
-        );
-    }
-
-    private onSubscribe(h: WorkerHandle, uid: string, event: string): void {
-        const service = this.findService(uid);
-        if (!service) return;
-        const generation = h.generation;
-        const listener = (...args: unknown[]) => {
-            if (h.generation === generation) h.post({ t: 'evt', service: uid, event, args: args.map(encode) });
-        };
-        service.on(event, listener);
-        h.subscriptions.push(() => service.off(event, listener));
-    }
-
-    private onTimer(h: WorkerHandle, id: number, delay: number): void {
-        const generation = h.generation;
-        const handle = this.model.timeService.setTimeout(() => {
-            h.timers.delete(id);
-            if (h.generation === generation) h.post({ t: 'fire', id });
-        }, delay);
-        h.timers.set(id, handle);
-    }
-
-    /** A WorkerError for an error that happened in a worker. */
-    private remoteError(h: WorkerHandle, e: SerializedError, frame?: string, prefix = ''): WorkerError {
-        const err = new WorkerError(`Worker ${h.index} of "${this.owner.name}" ${prefix}${e.message}`, this.owner.uid, e.frameUID ?? frame);
-        err.workerIndex = h.index;
-        err.threadId = h.threadId;
-        err.remoteName = e.name;
-        err.remoteStack = e.stack;
-        err.remoteNodeUID = e.nodeUID;
-        err.stack = `${err.name}: ${err.message}\n    in worker ${h.index} (thread ${h.threadId}):\n${indent(e.stack ?? `${e.name}: ${e.message}`)}`;
-        return err;
-    }
-
     // ---------------------------------------------------------------- faults
 
     /** Release what a thread held on the main thread (timers, subscriptions, idleness). */
     private release(h: WorkerHandle): void {
-        for (const handle of h.timers.values()) this.model.timeService.clearTimeout(handle);
-        h.timers.clear();
-        for (const off of h.subscriptions) off();
-        h.subscriptions = [];
+        this.services.release(h);
         h.clearBusy();
     }
 
@@ -483,7 +264,7 @@ export class WorkerPool implements WorkerHandleHost {
         if (!this.started || h.state !== 'ready') return;
         // a ready worker crashed: report it, give its frames to the others, start a new one
         const err = cause
-            ? this.remoteError(h, serializeError(cause), undefined, 'crashed: ')
+            ? remoteError({ owner: this.owner, handle: h }, serializeError(cause), undefined, 'crashed: ')
             : new WorkerError(`Worker ${h.index} of "${this.owner.name}" exited with code ${code}`, this.owner.uid);
         err.workerIndex = h.index;
         err.threadId = h.threadId;
@@ -495,6 +276,7 @@ export class WorkerPool implements WorkerHandleHost {
         const held = Array.from(h.inFlight.values());
         h.inFlight.clear();
         this.owner.emitUpstream('error', err);
+        this.invocations?.fail(h, 'crashed');
         for (const job of held.reverse()) this.retry(job, h);
         this.restart(h);
     }
@@ -513,13 +295,13 @@ export class WorkerPool implements WorkerHandleHost {
             );
             return;
         }
-        this.dispatch(job, true);
+        this.dispatcher.dispatch(job, true);
     }
 
     private restart(h: WorkerHandle): void {
         if (this.stopping) return;
         this.spawn(h).then(
-            () => this.pump(h),
+            () => this.dispatcher.pump(h),
             (e) => {
                 if (this.stopping || h.state === 'stopped') return;
                 this.owner.emitUpstream('error', e);
@@ -531,7 +313,7 @@ export class WorkerPool implements WorkerHandleHost {
                 }
                 h.state = 'dead';
                 const jobs = h.queue.drain();
-                for (const job of jobs) this.dispatch(job, true);
+                for (const job of jobs) this.dispatcher.dispatch(job, true);
             },
         );
     }
@@ -539,7 +321,8 @@ export class WorkerPool implements WorkerHandleHost {
     /** Stop every worker; jobs that still wait are let go (like a destroyed node's queue). */
     public async stop(): Promise<void> {
         this.stopping = true;
-        const jobs = this.waiting.drain();
+        this.dispatcher.stopping = true;
+        const jobs = this.dispatcher.drain();
         for (const h of this.handles) {
             for (const job of h.queue.drain()) jobs.push(job);
             for (const job of h.inFlight.values()) jobs.push(job);
@@ -551,35 +334,7 @@ export class WorkerPool implements WorkerHandleHost {
                 this.release(h);
             }),
         );
+        this.invocations?.fail(undefined, 'was stopped');
         for (const job of jobs) job.resolve();
     }
-}
-
-function frameUID(job: WorkerJob): string | undefined {
-    return job.frames && !Array.isArray(job.frames) ? job.frames.uid : undefined;
-}
-
-function indent(text: string): string {
-    return text
-        .split('\n')
-        .map((l) => `    ${l.trimStart()}`)
-        .join('\n');
-}
-
-/** The methods of a service a worker may call: functions of its classes below Service, not private. */
-function methodsOf(service: Service): string[] {
-    const names = new Set<string>();
-    let proto = Object.getPrototypeOf(service);
-    while (proto && proto !== Service.prototype && proto !== EventEmitter.prototype && proto !== Object.prototype) {
-        for (const name of Object.getOwnPropertyNames(proto)) {
-            if (name === 'constructor' || name.startsWith('_') || NOT_PROXIED.has(name)) continue;
-            const d = Object.getOwnPropertyDescriptor(proto, name);
-            if (d && typeof d.value === 'function') names.add(name);
-        }
-        proto = Object.getPrototypeOf(proto);
-    }
-    for (const name of Object.keys(service)) {
-        if (!name.startsWith('_') && typeof (service as any)[name] === 'function' && !NOT_PROXIED.has(name)) names.add(name);
-    }
-    return Array.from(names);
 }

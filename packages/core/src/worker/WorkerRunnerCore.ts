@@ -9,8 +9,6 @@
 import type { MessagePort } from 'worker_threads';
 import { ModelBuilder } from '../model/ModelBuilder';
 import { GraphBuilder } from '../model/GraphBuilder';
-import { GraphShapeBuilder } from '../model/GraphShapeBuilder';
-import { INLET, OUTLET, NodeRef } from '../model/refs';
 import { Model } from '../model/Model';
 import { SourceNode } from '../nodes/SourceNode';
 import { DataSerializer } from '../serialization/DataSerializer';
@@ -31,7 +29,20 @@ import { WorkerTimeService } from './WorkerTimeService';
 import { WorkerDataServiceDriver } from './WorkerDataServiceDriver';
 import { ServiceProxy } from './ServiceProxy';
 import { proxyDataService } from './proxyDataService';
-import { FromWorker, ToWorker, ToWorkerBatch, WorkerInit, WorkerLink, decode, deserializeError, encode, serializeError } from './protocol';
+import {
+    FromWorker,
+    NodeDescription,
+    ToWorker,
+    ToWorkerBatch,
+    WorkerInit,
+    WorkerLink,
+    decode,
+    deserializeError,
+    encode,
+    serializeError,
+} from './protocol';
+import type { Node } from '../graph/Node';
+import { BuilderFunction, describe, evaluate, rewireEnds } from './workerGraph';
 
 const DATA_SERVICE_CLASSES: Record<string, new (driver: any) => DataService<any, any>> = {
     DataService: DataService as any,
@@ -41,9 +52,6 @@ const DATA_SERVICE_CLASSES: Record<string, new (driver: any) => DataService<any,
     TrajectoryService,
 };
 
-/** The function given to `new WorkerNode(fn)`, as evaluated in the worker. */
-type BuilderFunction = (builder: GraphShapeBuilder<any>, modelBuilder: ModelBuilder<any, any>, args?: unknown) => unknown;
-
 /** What the runner needs from its environment. @internal */
 export interface RunnerEnvironment {
     /** The `require` a builder function gets (Node: of the file that created the WorkerNode). */
@@ -52,6 +60,10 @@ export interface RunnerEnvironment {
     dirname: string;
     /** Load a graph file (Node.js only). */
     loadFile?: (file: string) => unknown;
+    /** Answer an `invokeMethod` call (Node.js only: `methods` of the WorkerNode's options). */
+    invoke?: (m: Extract<ToWorker, { t: 'invoke' }>, model: Model<any, any> | undefined, post: (answer: FromWorker) => void) => void;
+    /** Create the node a WorkerNode was given as an instance (Node.js only: it loads the node's imports). */
+    loadNode?: (description: NodeDescription) => Node<any, any>;
 }
 
 /** Start the runner on a port (a worker thread's parentPort, a Web Worker's scope). @internal */
@@ -122,6 +134,10 @@ class WorkerRunner {
         };
         if (init.kind === 'function') {
             await runFunction(evaluate(init.source, init.filename, this.env));
+        } else if (init.kind === 'node') {
+            if (!this.env.loadNode) throw new InvalidValueError('node instances need Node.js worker threads: pass a builder function');
+            const node = this.env.loadNode(JSON.parse(init.source) as NodeDescription);
+            await runFunction((shape) => shape.via(node));
         } else {
             if (!this.env.loadFile)
                 throw new InvalidValueError(`graph files need Node.js worker threads: pass a builder function (${init.source})`);
@@ -260,6 +276,9 @@ class WorkerRunner {
                 if (proxy) EventEmitter.prototype.emit.call(proxy, m.event, ...m.args.map(decode));
                 break;
             }
+            case 'invoke':
+                this.env.invoke?.(m, this.model, (answer) => this.post(answer));
+                break;
             case 'destroy':
                 this.destroy();
                 break;
@@ -345,42 +364,4 @@ class WorkerRunner {
         }
         this.flush();
     };
-}
-
-/** Replace `from()`/`to()` (the model's inlet and outlet) in a shape and the shapes added to it with the worker's. */
-function rewireEnds(builder: GraphBuilder<any, any>, inlet: WorkerInletNode, outlet: WorkerOutletNode): void {
-    const map = (ref: NodeRef): NodeRef => (ref === INLET ? inlet : ref === OUTLET ? outlet : ref);
-    builder._edges = builder._edges.map(([a, b]) => [map(a), map(b)] as [NodeRef, NodeRef]);
-    for (const shape of builder._shapes) rewireEnds(shape, inlet, outlet);
-}
-
-/**
- * Evaluate a builder function's source (`fn.toString()` on the main thread) with the
- * environment's `require`, and `__filename` and `__dirname` of the file that created the
- * WorkerNode. Method shorthand
- * (`build(builder) { ... }`) is accepted too.
- */
-function evaluate(source: string, filename: string, env: RunnerEnvironment): BuilderFunction {
-    const make = (expression: string) =>
-        new Function('require', '__filename', '__dirname', `return (${expression});`)(env.require, filename, env.dirname);
-    let fn: unknown;
-    try {
-        fn = make(source);
-    } catch (e) {
-        if (!(e instanceof SyntaxError)) throw e;
-        try {
-            const holder = make(`{ ${source} }`) as Record<string, unknown>;
-            fn = Object.values(holder)[0];
-        } catch {
-            throw new InvalidValueError(`The WorkerNode builder function could not be evaluated in the worker: ${e.message}\n${source}`, e);
-        }
-    }
-    if (typeof fn !== 'function') throw new InvalidValueError(`The WorkerNode builder is not a function: ${source}`);
-    return fn as BuilderFunction;
-}
-
-function describe(v: unknown): string {
-    if (v === null || v === undefined) return String(v);
-    if (typeof v === 'object') return `a ${(v as object).constructor?.name ?? 'object'}`;
-    return `a ${typeof v}`;
 }

@@ -6,16 +6,11 @@
  * @module
  */
 import { DataSerializer, Serialized } from '../serialization/DataSerializer';
-import { NodeError } from '../utils/errors';
+import { serializeError, deserializeError } from '../services/ServiceCall';
+import type { SerializedError } from '../services/ServiceCall';
 
-/** An error as it crosses the thread boundary. @internal */
-export interface SerializedError {
-    name: string;
-    message: string;
-    stack?: string;
-    nodeUID?: string;
-    frameUID?: string;
-}
+export { serializeError, deserializeError };
+export type { SerializedError };
 
 /** A value as it crosses the thread boundary. @internal */
 export type Encoded =
@@ -35,6 +30,7 @@ export type ToWorker =
     | { t: 'fire'; id: number }
     | { t: 'res'; id: number; ok: boolean; value?: Encoded; error?: SerializedError }
     | { t: 'evt'; service: string; event: string; args: Encoded[] }
+    | { t: 'invoke'; id: number; method: string; args: Encoded[] }
     | { t: 'destroy' };
 
 /** A batch of messages to a worker: its sequence number and the main thread's time. @internal */
@@ -70,6 +66,7 @@ export type FromWorker =
     | { t: 'ready'; info: WorkerGraphInfo }
     | { t: 'init-error'; error: SerializedError }
     | { t: 'ack'; id: number; error?: SerializedError }
+    | { t: 'ret'; id: number; ok: boolean; value?: Encoded; error?: SerializedError }
     | { t: 'out'; frames: Serialized }
     | { t: 'idle'; s: number }
     | { t: 'event'; name: string; payload: Encoded }
@@ -116,8 +113,8 @@ export interface WorkerInit {
     /** Absolute path of the worker-side runner module. */
     runner: string;
     ts?: TsSetup;
-    kind: 'function' | 'file';
-    /** The builder function's source, or the absolute path of the graph file. */
+    kind: 'function' | 'file' | 'node';
+    /** The builder function's source, the absolute path of the graph file, or a node's description (JSON of a {@link NodeDescription}). */
     source: string;
     /** The file whose `require` the builder function uses (the caller of `new WorkerNode`). */
     filename: string;
@@ -131,27 +128,18 @@ export interface WorkerInit {
     batchTime: number;
     name: string;
     index: number;
+    /** The sources of the functions `invokeMethod` calls, by name. */
+    methods?: Array<{ name: string; source: string }>;
 }
 
-/** Turn an error into something that can be posted. @internal */
-export function serializeError(e: unknown): SerializedError {
-    if (e instanceof Error) {
-        const out: SerializedError = { name: e.name, message: e.message, stack: e.stack };
-        if (e instanceof NodeError) {
-            out.nodeUID = e.nodeUID;
-            out.frameUID = e.frameUID;
-        }
-        return out;
-    }
-    return { name: 'Error', message: String(e) };
-}
-
-/** Rebuild a plain Error from a serialized one (the worker side uses it; the main side builds WorkerErrors). @internal */
-export function deserializeError(e: SerializedError): Error {
-    const err = new Error(e.message);
-    err.name = e.name;
-    if (e.stack) err.stack = e.stack;
-    return err;
+/** A node instance as it crosses to a worker: where its class is, and its data. @internal */
+export interface NodeDescription {
+    /** Absolute paths of the modules that define the class. */
+    imports: string[];
+    /** The class's name (the export to take). */
+    className: string;
+    /** The node's own data properties, encoded. */
+    state: Record<string, Encoded>;
 }
 
 /** Encode a value for postMessage. @internal */
@@ -191,9 +179,6 @@ export function wireOptions(options: Record<string, unknown> | undefined): WireO
     }
     return out;
 }
-
-/** The methods of a DataService that a worker may call on the main thread's service. @internal */
-export const DATA_SERVICE_METHODS = new Set(['findByUID', 'findOne', 'findAll', 'insert', 'delete', 'deleteAll', 'count']);
 
 /** How worker-side proxies reach the main thread. @internal */
 export interface WorkerLink {

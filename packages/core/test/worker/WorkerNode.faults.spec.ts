@@ -11,8 +11,10 @@ import {
     GraphValidationError,
     Service,
     DataService,
+    InvalidValueError,
+    OverflowPolicy,
 } from '../../src';
-import { collector, events } from './helpers';
+import { collector, events, workerModel } from './helpers';
 
 /** A main-thread service a worker can wait at, until the test opens it. */
 class Gate extends Service {
@@ -90,8 +92,7 @@ describe('WorkerNode: faults and back-pressure', () => {
             },
             { poolSize: 1, name: 'fragile' },
         );
-        const { sink, done } = collector(3);
-        const model = await ModelBuilder.create().from().via(worker).to(sink).build();
+        const { model, done } = await workerModel(worker, { count: 3 });
         const before = worker.workers[0].threadId;
         const errors = events<WorkerError>(model, 'error');
         const pushes = ['a', 'fatal', 'b'].map((uid) => model.push(new DataFrame(new DataObject(uid))));
@@ -119,8 +120,7 @@ describe('WorkerNode: faults and back-pressure', () => {
             },
             { poolSize: 1, maxRetries: 0, name: 'fragile' },
         );
-        const { sink, done } = collector(2);
-        const model = await ModelBuilder.create().from().via(worker).to(sink).build();
+        const { model, done } = await workerModel(worker, { count: 2 });
         const crash = events<WorkerError>(model, 'error');
         const fatal = new DataFrame(new DataObject('fatal'));
         const rejection = await model.push(fatal).then(
@@ -153,8 +153,7 @@ describe('WorkerNode: faults and back-pressure', () => {
             },
             { poolSize: 1, name: 'driver' },
         );
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create().from().via(worker).to(sink).build();
+        const { model, done } = await workerModel(worker, { count: 1 });
         const crashes = events<WorkerError>(model, 'error', 2);
         const boom = new DataFrame(new DataObject('boom'));
         const rejection = await model.push(boom).then(
@@ -198,7 +197,7 @@ describe('WorkerNode: faults and back-pressure', () => {
     });
 
     describe('a bounded queue per worker', () => {
-        async function gatedModel(overflow: 'block' | 'drop-oldest' | 'reject') {
+        async function gatedModel(overflow: OverflowPolicy | 'block') {
             const gate = new Gate();
             const worker = new WorkerNode(
                 (builder: GraphShapeBuilder) => {
@@ -211,10 +210,9 @@ describe('WorkerNode: faults and back-pressure', () => {
                 },
                 { poolSize: 1, workerConcurrency: 1, workerQueueSize: 1, workerOverflow: overflow },
             );
-            const c = collector(0);
-            const model = await ModelBuilder.create().addService(gate).from().via(worker).to(c.sink).build();
+            const { model, frames: received } = await workerModel(worker, { services: [gate] });
             const frames = ['f1', 'f2', 'f3'].map((uid) => new DataFrame(new DataObject(uid)));
-            return { gate, worker, model, frames, received: c.frames };
+            return { gate, worker, model, frames, received };
         }
 
         it('a worker with room takes the oldest frames waiting for a busy one', async () => {
@@ -230,8 +228,7 @@ describe('WorkerNode: faults and back-pressure', () => {
                 },
                 { poolSize: 2, workerConcurrency: 1, workerQueueSize: 10 },
             );
-            const { sink, done, frames: received } = collector(5);
-            const model = await ModelBuilder.create().addService(gate).from().via(worker).to(sink).build();
+            const { model, done, frames: received } = await workerModel(worker, { count: 5, services: [gate] });
             const pushes = ['slow', 'f1', 'f2', 'f3', 'f4', 'f5'].map((uid) => model.push(new DataFrame(new DataObject(uid))));
             await done; // every other frame went through while one worker holds 'slow'
             expect(received.map((f) => f.source!.uid)).to.have.members(['f1', 'f2', 'f3', 'f4', 'f5']);
@@ -243,20 +240,21 @@ describe('WorkerNode: faults and back-pressure', () => {
             await model.destroy();
         });
 
-        it('block: the push waits until there is room', async () => {
-            const { gate, worker, model, frames, received } = await gatedModel('block');
-            const settled: string[] = [];
-            const pushes = frames.map((f) => model.push(f).then(() => settled.push(f.source!.uid)));
-            await events(gate, 'waiting'); // f1 is in the worker, waiting at the gate
-            expect(worker.workers[0]).to.include({ held: 1, queued: 1 }); // f2 waits for the worker, f3 for room
-            expect(settled).to.deep.equal([]);
-            gate.open();
-            await Promise.all(pushes);
-            await model.whenIdle();
-            expect(settled).to.deep.equal(['f1', 'f2', 'f3']);
-            expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f2', 'f3']);
-            await model.destroy();
-        });
+        for (const policy of ['queue', 'block'] as const)
+            it(`${policy}: the push waits until there is room${policy === 'block' ? ' (the deprecated name of queue)' : ''}`, async () => {
+                const { gate, worker, model, frames, received } = await gatedModel(policy);
+                const settled: string[] = [];
+                const pushes = frames.map((f) => model.push(f).then(() => settled.push(f.source!.uid)));
+                await events(gate, 'waiting'); // f1 is in the worker, waiting at the gate
+                expect(worker.workers[0]).to.include({ held: 1, queued: 1 }); // f2 waits for the worker, f3 for room
+                expect(settled).to.deep.equal([]);
+                gate.open();
+                await Promise.all(pushes);
+                await model.whenIdle();
+                expect(settled).to.deep.equal(['f1', 'f2', 'f3']);
+                expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f2', 'f3']);
+                await model.destroy();
+            });
 
         it('drop-oldest: the oldest waiting frame is dropped (its push resolves, a drop event names it)', async () => {
             const { gate, worker, model, frames, received } = await gatedModel('drop-oldest');
@@ -265,11 +263,39 @@ describe('WorkerNode: faults and back-pressure', () => {
             const pushes = frames.map((f) => model.push(f));
             await pushes[1]; // f2 was dropped for f3
             expect(dropped.map((f) => f.source!.uid)).to.deep.equal(['f2']);
+            expect(dropped[0]).to.equal(frames[1]); // the drop event carries the frame that was pushed
             gate.open();
             await Promise.all(pushes);
             await model.whenIdle();
             expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f3']);
             await model.destroy();
+        });
+
+        it('drop-newest: the incoming frame is dropped (its push resolves, a drop event carries that frame)', async () => {
+            const { gate, worker, model, frames, received } = await gatedModel('drop-newest');
+            const dropped: DataFrame[] = [];
+            worker.on('drop', (f: DataFrame) => dropped.push(f));
+            const pushes = frames.map((f) => model.push(f));
+            await pushes[2]; // f3 found f2 waiting and the queue full
+            expect(dropped).to.have.length(1);
+            expect(dropped[0]).to.equal(frames[2]);
+            expect(worker.workers[0]).to.include({ held: 1, queued: 1 });
+            gate.open();
+            await Promise.all(pushes);
+            await model.whenIdle();
+            expect(received.map((f) => f.source!.uid)).to.deep.equal(['f1', 'f2']);
+            await model.destroy();
+        });
+
+        it('an unknown workerOverflow fails the build with an InvalidValueError', async () => {
+            const error = await gatedModel('drop' as OverflowPolicy).then(
+                () => undefined,
+                (e) => e,
+            );
+            expect(error?.cause ?? error).to.be.instanceOf(InvalidValueError);
+            expect((error?.cause ?? error).message).to.equal(
+                'WorkerNode workerOverflow must be one of queue, drop-oldest, drop-newest, reject (got "drop")',
+            );
         });
 
         it('reject: the push rejects with a BackpressureError', async () => {
@@ -298,26 +324,22 @@ describe('WorkerNode: faults and back-pressure', () => {
     });
 
     it('frames of a model with a data service in the worker stay in the worker (its own services win)', async () => {
-        const { sink, done } = collector(1);
-        const model = await ModelBuilder.create()
-            .from()
-            .via(
-                new WorkerNode(
-                    (builder: GraphShapeBuilder, modelBuilder: ModelBuilder) => {
-                        const { CallbackNode, DataObjectService, DataObject: Obj } = require('@openhps/core');
-                        modelBuilder.addService(new DataObjectService());
-                        builder.via(
-                            new CallbackNode(async function (this: any, frame: DataFrame) {
-                                await this.model.findDataService(Obj).insert('local', new Obj('local'));
-                                frame.source!.displayName = String(await this.model.findDataService(Obj).count());
-                            }),
-                        );
-                    },
-                    { poolSize: 1 },
-                ),
-            )
-            .to(sink)
-            .build();
+        const { model, done } = await workerModel(
+            new WorkerNode(
+                (builder: GraphShapeBuilder, modelBuilder: ModelBuilder) => {
+                    const { CallbackNode, DataObjectService, DataObject: Obj } = require('@openhps/core');
+                    modelBuilder.addService(new DataObjectService());
+                    builder.via(
+                        new CallbackNode(async function (this: any, frame: DataFrame) {
+                            await this.model.findDataService(Obj).insert('local', new Obj('local'));
+                            frame.source!.displayName = String(await this.model.findDataService(Obj).count());
+                        }),
+                    );
+                },
+                { poolSize: 1 },
+            ),
+            { count: 1 },
+        );
         await model.push(new DataFrame(new DataObject('a')));
         const [out] = await done;
         expect(Number(out.source!.displayName)).to.be.greaterThan(0);
