@@ -9,9 +9,18 @@ import { formatReport, sizeReport } from './sizeReport';
  */
 export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
 export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
-export const WORKER_BUDGET = { minified: 30 * 1024, gzip: 10 * 1024 };
-/** The fusion add-on (issue 18): the state estimator with its motion models and linear algebra, the filters and IMU processing that the core bundle leaves out. */
-export const FUSION_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
+/**
+ * The Web Worker add-on. 32 KB since the worker-side modules (WorkerTimeService,
+ * WorkerDataServiceDriver, ServiceProxy: what only a worker runs) moved out of the core bundle into
+ * it: a page with both files loads the same bytes, a page without workers 2 KB less.
+ */
+export const WORKER_BUDGET = { minified: 32 * 1024, gzip: 10.5 * 1024 };
+/**
+ * The fusion add-on (issue 18): the state estimator with its motion models and linear algebra, the
+ * filters and IMU processing that the core bundle leaves out, the calibrated camera's
+ * PerspectivePlaneSpace and RelativePositionFilter (44 KB since those two joined it).
+ */
+export const FUSION_BUDGET = { minified: 44 * 1024, gzip: 14 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);

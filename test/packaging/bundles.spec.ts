@@ -39,7 +39,7 @@ describe('@openhps/core browser bundles (core + RF add-on)', function () {
         expect(O.CalibrationService).to.equal(undefined);
         vm.runInContext(fs.readFileSync(RF_MIN_BUNDLE, 'utf8'), context, { filename: 'openhps-core-rf.min.js' });
         expect(context.OpenHPS).to.equal(O); // the add-on extends the same global
-        for (const addOn of ['fusion', 'upstream']) {
+        for (const addOn of ['fusion', 'upstream', 'worker']) {
             const file = path.join(path.dirname(RF_MIN_BUNDLE), `openhps-core-${addOn}.min.js`);
             vm.runInContext(fs.readFileSync(file, 'utf8'), context, { filename: path.basename(file) });
         }

@@ -75,4 +75,9 @@ export * from '../nodes/processing/VelocityProcessingNode';
 export * from '../nodes/processing/filters/PropertyFilterNode';
 export * from '../nodes/processing/filters/SMAFilterNode';
 export * from '../model';
-export * from '../worker';
+// the worker's public names; the worker-side time service, data-service driver and service proxy
+// are in the worker add-on, which runs them
+export * from '../worker/WorkerNode';
+export * from '../worker/WorkerNodeOptions';
+export * from '../worker/WorkerError';
+export * from '../worker/WorkerNotSupportedError';

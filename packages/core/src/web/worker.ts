@@ -15,3 +15,6 @@
 export { WorkerNode } from '../worker/web/WebWorkerNode';
 /** @internal the Blob script of every Web Worker calls it after `importScripts` */
 export { runWebWorker as __runWebWorker } from '../worker/web/runWebWorker';
+export * from '../worker/WorkerTimeService';
+export * from '../worker/WorkerDataServiceDriver';
+export * from '../worker/ServiceProxy';
