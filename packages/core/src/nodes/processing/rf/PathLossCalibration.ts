@@ -1,4 +1,5 @@
 import { InvalidValueError } from '../../../utils/errors';
+import { fitLogDistance } from './pathLossFit';
 import type { PathLossModel } from './RelativeRSSIProcessing';
 
 /** Options of {@link PathLossCalibration.fitPerReference}. */
@@ -51,30 +52,7 @@ export class PathLossCalibration {
      * @throws InvalidValueError with fewer than two distinct distances
      */
     public static fit(samples: { rssi: number; distance: number }[], minDistance = 0.1): PathLossModel {
-        let n = 0,
-            sx = 0,
-            sy = 0,
-            sxx = 0,
-            sxy = 0;
-        const pts: [number, number][] = [];
-        for (const s of samples) {
-            if (!Number.isFinite(s.rssi) || !Number.isFinite(s.distance)) continue;
-            const x = -10 * Math.log10(Math.max(s.distance, minDistance));
-            pts.push([x, s.rssi]);
-            n++;
-            sx += x;
-            sy += s.rssi;
-            sxx += x * x;
-            sxy += x * s.rssi;
-        }
-        const den = n * sxx - sx * sx;
-        if (n < 2 || !(Math.abs(den) > 1e-12 * n * n))
-            throw new InvalidValueError('the path-loss fit needs samples at two or more distinct distances');
-        const slope = (n * sxy - sx * sy) / den;
-        const intercept = (sy - slope * sx) / n;
-        let ss = 0;
-        for (const [x, y] of pts) ss += (y - (intercept + slope * x)) ** 2;
-        return { calibratedRSSI: intercept, environmentFactor: slope, stdDev: Math.sqrt(ss / Math.max(1, n - 2)), count: n };
+        return fitLogDistance(samples, minDistance, 'the path-loss fit');
     }
 
     /**

@@ -1,4 +1,4 @@
-import { InvalidValueError } from '../../../utils/errors';
+import { fitLogDistance } from './pathLossFit';
 import { LengthUnit } from '../../../units';
 import { DataFrame } from '../../../data/DataFrame';
 import { DataObject } from '../../../data/object/DataObject';
@@ -105,29 +105,7 @@ export class RelativeRSSIProcessing<In extends DataFrame = DataFrame> extends Re
      * @throws InvalidValueError with fewer than two distinct distances
      */
     public static fitPathLoss(samples: { rssi: number; distance: number }[], minDistance = 0.1): PathLossModel {
-        let n = 0,
-            sx = 0,
-            sy = 0,
-            sxx = 0,
-            sxy = 0;
-        const pts: [number, number][] = [];
-        for (const s of samples) {
-            if (!Number.isFinite(s.rssi) || !Number.isFinite(s.distance)) continue;
-            const x = -10 * Math.log10(Math.max(s.distance, minDistance));
-            pts.push([x, s.rssi]);
-            n++;
-            sx += x;
-            sy += s.rssi;
-            sxx += x * x;
-            sxy += x * s.rssi;
-        }
-        const den = n * sxx - sx * sx;
-        if (n < 2 || !(Math.abs(den) > 1e-12 * n * n)) throw new InvalidValueError('fitPathLoss needs samples at two or more distinct distances');
-        const slope = (n * sxy - sx * sy) / den;
-        const intercept = (sy - slope * sx) / n;
-        let ss = 0;
-        for (const [x, y] of pts) ss += (y - (intercept + slope * x)) ** 2;
-        return { calibratedRSSI: intercept, environmentFactor: slope, stdDev: Math.sqrt(ss / Math.max(1, n - 2)), count: n };
+        return fitLogDistance(samples, minDistance, 'fitPathLoss');
     }
 
     public async processObject(object: DataObject, frame: In): Promise<DataObject> {
