@@ -40,6 +40,8 @@ export const defaultLogger: Logger = (level, message, data) => {
 export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In> extends Node<In, Out> {
     /** @internal number of pushes and pulls in progress, for idleness */
     public _pending = 0;
+    /** @internal called each time the count of work in progress falls to zero (a worker's runner reports idleness with it) */
+    public _onIdle?: () => void;
     /**
      * The global reference space, in which positions are stored. It is kept in the model's
      * service for ReferenceSpace (`findDataService(ReferenceSpace)`), not among the data objects.
@@ -105,7 +107,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
 
     /** Count one piece of work of the model as finished. @internal */
     public _workEnded(): void {
-        this._pending--;
+        if (--this._pending === 0 && this._onIdle) this._onIdle();
     }
 
     /**
@@ -119,7 +121,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         return () => {
             if (!held) return;
             held = false;
-            this._pending--;
+            if (--this._pending === 0 && this._onIdle) this._onIdle();
         };
     }
 

@@ -83,7 +83,6 @@ class WorkerRunner {
     private calls = new Map<number, { resolve: (v: any) => void; reject: (e: unknown) => void }>();
     private nextCall = 1;
     private proxies = new Map<string, EventEmitter>();
-    private pending = 0;
     private lastBatch = 0;
     private reportedBatch = 0;
     private inbox: ToWorker[] = [];
@@ -198,16 +197,7 @@ class WorkerRunner {
 
     /** Watch the model's count of pushes and pulls in progress, to tell the main thread when it is idle. */
     private hookPending(model: Model<any, any>): void {
-        this.pending = model._pending;
-        Object.defineProperty(model, '_pending', {
-            configurable: true,
-            enumerable: true,
-            get: () => this.pending,
-            set: (v: number) => {
-                this.pending = v;
-                if (v === 0) this.scheduleTurn();
-            },
-        });
+        model._onIdle = () => this.scheduleTurn();
     }
 
     private onBatch(batch: ToWorkerBatch): void {
@@ -358,7 +348,13 @@ class WorkerRunner {
 
     private turn = (): void => {
         this.turnScheduled = false;
-        if (this.model && this.pending === 0 && this.calls.size === 0 && !this.pumpScheduled && this.lastBatch > this.reportedBatch) {
+        if (
+            this.model &&
+            this.model.pendingCount() === 0 &&
+            this.calls.size === 0 &&
+            !this.pumpScheduled &&
+            this.lastBatch > this.reportedBatch
+        ) {
             this.reportedBatch = this.lastBatch;
             this.outbox.push({ t: 'idle', s: this.lastBatch });
         }
