@@ -85,6 +85,8 @@ export { MemoryDataService } from './services/MemoryDataService';
 export { DataService } from './services/DataService';
 export { DataObjectService } from './services/DataObjectService';
 export { DataFrameService } from './services/DataFrameService';
+// adds insertFrame and findByDataObject to DataFrameService (upstream 1.x)
+import './services/DataFrameQueries';
 export { NodeData } from './services/NodeData';
 export { NodeDataService } from './services/NodeDataService';
 export { TrajectoryEntry, TrajectoryService } from './services/TrajectoryService';
