@@ -85,6 +85,7 @@ export { MemoryDataService } from './services/MemoryDataService';
 export { DataService } from './services/DataService';
 export { DataObjectService } from './services/DataObjectService';
 export { DataFrameService } from './services/DataFrameService';
+export { KeyValueDataService } from './services/KeyValueDataService';
 export { NodeData } from './services/NodeData';
 export { NodeDataService } from './services/NodeDataService';
 export { TrajectoryEntry, TrajectoryService } from './services/TrajectoryService';

@@ -159,7 +159,8 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
     }
 
     /**
-     * The data service that stores a kind of object: by class, by instance, or by class name.
+     * The data service that stores a kind of object: by class, by instance, or by class name; a
+     * string also finds a data service by its uid (`findDataService("settings")` for a KeyValueDataService).
      * The service of the nearest registered superclass is used when a class has none of its own.
      * Given a data service class (`findDataService(DataObjectService)`), the first service of that class.
      * @returns the service, or undefined when none stores that kind of object
@@ -175,7 +176,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         let ctor: Function | undefined;
         if (typeof type === 'string') {
             const direct = this._services.find(
-                (s) => s instanceof DataService && (DataSerializer.typeName(s.dataType) === type || s.dataType.name === type),
+                (s) => s instanceof DataService && (s.uid === type || DataSerializer.typeName(s.dataType) === type || s.dataType.name === type),
             );
             if (direct) return direct as S;
             ctor = DataSerializer.findTypeByName(type);
