@@ -1,4 +1,4 @@
-import { EventEmitter } from '../utils/EventEmitter';
+import { EventEmitter, Listener } from '../utils/EventEmitter';
 import { generateUUID } from '../utils/uuid';
 import { DataFrame } from '../data/DataFrame';
 import { Edge } from './Edge';
@@ -51,8 +51,8 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     public uid: string;
     /** Options the node was created with. */
     public options: NodeOptions;
-    /** The model this node belongs to (set when the model is built). */
-    public model?: Model<any, any>;
+    private _model?: Model<any, any>;
+    private _pushHandlers?: Listener[];
     /** @internal incoming edges */
     public inlets: Edge[] = [];
     /** @internal outgoing edges */
@@ -73,6 +73,28 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         this._concurrency = options.concurrency ?? Infinity;
         this._queueSize = options.queueSize ?? 1000;
         this._overflow = overflowPolicy(options.overflow, 'drop-oldest', `Node overflow`);
+    }
+
+    /**
+     * The model this node belongs to (set when the model is built). When it is set, a Node
+     * subclass that keeps the pass-through `handlePush` takes the `push` listeners it already has
+     * as its push handlers (upstream 1.x's form, see {@link handlePush}).
+     */
+    public get model(): Model<any, any> | undefined {
+        return this._model;
+    }
+
+    public set model(model: Model<any, any> | undefined) {
+        this._model = model;
+        if (model && (model as unknown) !== this && !this._pushHandlers && this.constructor !== Node && this.handlePush === Node.prototype.handlePush) {
+            this._pushHandlers = this.listeners('push');
+            this.removeAllListeners('push');
+        }
+    }
+
+    /** The model this node belongs to: upstream 1.x's name for {@link model}. */
+    public get graph(): Model<any, any> | undefined {
+        return this._model;
     }
 
     /** The node's name (default its uid). Names connect shapes: `from("name")`. */
@@ -266,8 +288,17 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
     /**
      * Handle a pushed frame. The default passes it on to every outlet. Subclasses override this
      * (ProcessingNode calls `process`, SinkNode calls `onPush`).
+     *
+     * Upstream 1.x's form works too: a Node subclass that does not override this method and
+     * registers `push` listeners before it joins a model (in its constructor:
+     * `this.on('push', this.onPush.bind(this))`) is handled by those listeners instead. They
+     * push to `this.outlets` themselves (nothing is forwarded for them) and the push resolves
+     * or rejects with the promises they return. `push` listeners added after the node joined a
+     * model only observe, as on every other node.
      */
     protected handlePush(frame: In | In[], options: PushOptions): Promise<void> | void {
+        const handlers = this._pushHandlers;
+        if (handlers && handlers.length) return Promise.all(handlers.map((h) => h.call(this, frame, options))).then(noop);
         this.forward(frame as unknown as Out, options);
     }
 
