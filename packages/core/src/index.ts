@@ -87,6 +87,7 @@ export { DataObjectService } from './services/DataObjectService';
 export { DataFrameService } from './services/DataFrameService';
 // adds insertFrame and findByDataObject to DataFrameService (upstream 1.x)
 import './services/DataFrameQueries';
+export { KeyValueDataService } from './services/KeyValueDataService';
 export { NodeData } from './services/NodeData';
 export { NodeDataService } from './services/NodeDataService';
 export { TrajectoryEntry, TrajectoryService } from './services/TrajectoryService';
