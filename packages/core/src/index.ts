@@ -267,7 +267,7 @@ export { MotionModel2D } from './nodes/processing/estimation/MotionModel2D';
 export type { MotionModel2DOptions } from './nodes/processing/estimation/MotionModel2D';
 export { MotionModel3D, rotationZYX } from './nodes/processing/estimation/MotionModel3D';
 export type { MotionModel3DOptions } from './nodes/processing/estimation/MotionModel3D';
-export type { EstimatorInput } from './nodes/processing/estimation/EstimatorInput';
+export type { EstimatorInput, EstimatorControl } from './nodes/processing/estimation/EstimatorInput';
 export { StateEstimationNode } from './nodes/processing/estimation/StateEstimationNode';
 export type { EstimatorDrop, StateEstimationOptions } from './nodes/processing/estimation/StateEstimationNode';
 // adds the builder method .estimate() to GraphShapeBuilder

@@ -332,6 +332,48 @@ describe('StateEstimationNode', () => {
         for (const r of [v, two]) await r.model.destroy();
     });
 
+    it('a control input drives the predicted velocity toward the command: v = u + (v0 - u) exp(-dt / tau), with its process noise (to 1e-12)', async () => {
+        const q = 0.02; // the model's vx process noise, (m/s)^2 per s
+        const qc = 0.3; // the control's
+        const r = await run(
+            {
+                initialCovariance: { vx: 0.01 },
+                model: new MotionModel2D({ processNoise: { vx: q } }),
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['vx'], time: 'frame', control: { timeConstant: 0.5, processNoise: { vx: qc } } },
+                ],
+            },
+            [xy('a', 0, 1, 2), { source: 'b', t: 0, vx: 1 }, { source: 'b', t: 200, vx: 1 }],
+        );
+        const s = (await r.node.getState('obj'))!;
+        const e = Math.exp(-0.2 / 0.5);
+        expect(s.t).to.equal(200);
+        expect(Math.abs(s.state.vx - (1 - e))).to.be.lessThan(1e-12);
+        // the velocity at the step's start (0) moves the position: none
+        expect(Math.abs(s.state.x - 1)).to.be.lessThan(1e-12);
+        // P_vx = e^2 P0 + (q + qc) dt
+        expect(Math.abs(s.covariance[3][3] - (e * e * 0.01 + (q + qc) * 0.2))).to.be.lessThan(1e-12);
+        // with an acceleration limit of 1 m/s^2 the step is 0.2 m/s (the first-order step, 0.33, is limited); Jacobian 1
+        const lim = await run(
+            {
+                initialCovariance: { vx: 0.01 },
+                model: new MotionModel2D({ processNoise: { vx: q } }),
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['vx'], time: 'frame', control: { timeConstant: 0.5, accelerationLimit: 1 } },
+                ],
+            },
+            [xy('a', 0, 1, 2), { source: 'b', t: 0, vx: 1 }, { source: 'b', t: 200, vx: 1 }],
+        );
+        const l = (await lim.node.getState('obj'))!;
+        expect(Math.abs(l.state.vx - 0.2)).to.be.lessThan(1e-12);
+        expect(Math.abs(l.covariance[3][3] - (0.01 + q * 0.2))).to.be.lessThan(1e-12);
+        expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['x'], control: { timeConstant: 1 } }] })).to.throw(InvalidValueError, 'cannot be commanded');
+        expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['vx'], control: { timeConstant: 0 } }] })).to.throw(InvalidValueError, 'timeConstant');
+        for (const x of [r, lim]) await x.model.destroy();
+    });
+
     it('in differential mode, tracks a constant velocity without lagging by an interval', async () => {
         // only a differential source, started at the known position: its displacement over each
         // interval is fused at the start of the interval, so the position follows it exactly

@@ -57,4 +57,34 @@ export interface EstimatorInput {
      * position with fresh velocities, such as a commanded-velocity source).
      */
     time?: 'position' | 'frame';
+    /**
+     * Use this input as a control input of the prediction instead of a measurement
+     * (robot_localization's `use_control`): the velocities it names in `measure` (vx, vy, vz,
+     * vroll, vpitch, vyaw, read from the position's velocity) are the commanded ones, in force
+     * from the input's time until the next command. See {@link EstimatorControl}.
+     */
+    control?: EstimatorControl;
+}
+
+/**
+ * How a commanded velocity drives the prediction of a {@link StateEstimationNode}. Over a
+ * prediction step of dt seconds, each commanded body velocity v (after the motion model's
+ * transition) moves toward its command u by `d = (u - v) (1 - exp(-dt / timeConstant))`, limited
+ * to `|d| <= accelerationLimit * dt` when a limit is given: `v' = v + d`. Its Jacobian entry is
+ * `exp(-dt / timeConstant)` (1 while the limit holds), and `processNoise[v] * dt` is added to
+ * the variance of v on top of the motion model's. A command applies from the state's time on;
+ * intervals re-predicted for a late measurement use the newest command.
+ *
+ * @example
+ * ```ts
+ * const command: EstimatorInput = { source: 'input', measure: ['vx'], time: 'frame', control: { timeConstant: 0.3, processNoise: { vx: 0.01 } } };
+ * ```
+ */
+export interface EstimatorControl {
+    /** Time constant of the first-order response to a command, seconds (> 0). */
+    timeConstant: number;
+    /** Largest change of a commanded velocity per second (m/s^2 or rad/s^2, > 0). Default none. */
+    accelerationLimit?: number;
+    /** Extra process noise of the commanded variables, unit^2 per second (>= 0). Default 0. */
+    processNoise?: Partial<Record<StateVariable, number>>;
 }

@@ -133,12 +133,15 @@ interface ObjectState {
     /** False while only differential references are known (nothing to estimate from yet). */
     initialised: boolean;
     references: Record<string, Reference>;
+    /** The command in force (a control input's velocities): input index, state indices, values. */
+    control?: { input: number; idx: number[]; u: number[] };
 }
 
 type Outcome = 'accepted' | 'rejected' | 'not-positive-definite';
 
 const POSITION_VARS: StateVariable[] = ['x', 'y', 'z'];
 const ANGLE_VARS: StateVariable[] = ['roll', 'pitch', 'yaw'];
+const CONTROL_VARS: StateVariable[] = ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'];
 const RATE_OF: Partial<Record<StateVariable, StateVariable>> = {
     x: 'vx',
     y: 'vy',
@@ -259,7 +262,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 throw new InvalidValueError(
                     `${name}.measure: "${v}"${target !== v ? ` (differential: ${target})` : ''} is not held by the motion model`,
                 );
-            if (!POSITION_VARS.includes(v) && input.noise?.[v] === undefined)
+            if (!input.control && !POSITION_VARS.includes(v) && input.noise?.[v] === undefined)
                 throw new InvalidValueError(`${name}.noise.${v} is required: the data model has no accuracy for ${v}`);
         }
         for (const [v, sigma] of Object.entries(input.noise ?? {})) {
@@ -268,6 +271,19 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         }
         if (input.rejectionThreshold !== undefined && !(input.rejectionThreshold > 0))
             throw new InvalidValueError(`${name}.rejectionThreshold must be > 0, got ${input.rejectionThreshold}`);
+        if (input.control) {
+            const c = input.control;
+            if (input.differential) throw new InvalidValueError(`${name}: a control input cannot be differential`);
+            if (!(c.timeConstant > 0) || !Number.isFinite(c.timeConstant))
+                throw new InvalidValueError(`${name}.control.timeConstant must be a finite number of seconds > 0, got ${c.timeConstant}`);
+            if (c.accelerationLimit !== undefined && !(c.accelerationLimit > 0))
+                throw new InvalidValueError(`${name}.control.accelerationLimit must be > 0, got ${c.accelerationLimit}`);
+            for (const v of input.measure)
+                if (!CONTROL_VARS.includes(v)) throw new InvalidValueError(`${name}.measure: "${v}" cannot be commanded (only velocities)`);
+            for (const [v, q] of Object.entries(c.processNoise ?? {}))
+                if (!input.measure.includes(v as StateVariable) || !(q! >= 0) || !Number.isFinite(q))
+                    throw new InvalidValueError(`${name}.control.processNoise.${v} must be a finite number >= 0 of a commanded variable`);
+        }
         if (input.differential) {
             const pos = input.measure.filter((v) => POSITION_VARS.includes(v));
             const need = model.has('z') ? POSITION_VARS : ['x', 'y'];
@@ -331,6 +347,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     ): ObjectState | undefined {
         const input = this.options.inputs[inputIndex];
         const t = input.time === 'frame' ? frame.createdTimestamp : position.timestamp;
+        if (input.control) return this.command(state, inputIndex, position, t, frame, objectUID);
         const raw = this.read(position, input);
         if (typeof raw === 'string' || !Number.isFinite(t)) {
             const reason = raw === 'invalid-noise' ? 'invalid-noise' : 'invalid-value';
@@ -362,11 +379,11 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         // a differential input's first measurement: only the reference is kept
         if (!m) return state ?? this.emptyState(t, references);
         if (!state || !state.initialised) {
-            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references);
+            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references, state?.control);
             // a differential input's velocity holds from the start of its interval: initialise
             // there, then predict to now
             m.t = this.previousReference;
-            const s = this.initialise(m, references);
+            const s = this.initialise(m, references, state?.control);
             const dt = this.seconds(t - s.t);
             if (dt > 0) this.predict(s, dt);
             s.t = t;
@@ -391,6 +408,37 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             }
         }
         return this.insert(state, m, frame, objectUID);
+    }
+
+    /**
+     * A control input's command: predict the state to the command's time under the previous
+     * command (when it is newer than the state), then put the new one in force.
+     */
+    private command(
+        state: ObjectState | undefined,
+        inputIndex: number,
+        position: AbsolutePosition,
+        t: number,
+        frame: In,
+        objectUID: string,
+    ): ObjectState | undefined {
+        const input = this.options.inputs[inputIndex];
+        const u: number[] = [];
+        for (const v of input.measure) {
+            const value = v.startsWith('v') && v.length === 2 ? position.velocity.linear[v[1] as 'x' | 'y' | 'z'] : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
+            if (typeof value !== 'number' || !Number.isFinite(value) || !Number.isFinite(t)) {
+                this.drop(frame, objectUID, t, 'invalid-value', `invalid-value in a command for ${objectUID} from inputs[${inputIndex}]`, true);
+                return state;
+            }
+            u.push(value);
+        }
+        const s = state ?? this.emptyState(t, {});
+        if (s.initialised && t > s.t) {
+            this.predict(s, this.seconds(t - s.t));
+            s.t = t;
+        } else if (!s.initialised && t > s.t) s.t = t;
+        s.control = { input: inputIndex, idx: input.measure.map((v) => this.motionModel.indexOf(v)), u };
+        return s;
     }
 
     /** Read the measured variables from a position: values and variances, or why it cannot be used. */
@@ -530,9 +578,10 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     }
 
     /** A new state from a first measurement: measured variables take its values and covariance. */
-    private initialise(m: Measurement, references: Record<string, Reference>): ObjectState {
+    private initialise(m: Measurement, references: Record<string, Reference>, control?: ObjectState['control']): ObjectState {
         const s = this.emptyState(m.t, references);
         s.initialised = true;
+        if (control) s.control = control;
         const n = this.motionModel.size;
         const k = m.idx.length;
         for (let i = 0; i < k; i++) {
@@ -612,7 +661,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 `StateEstimationNode ${this.name}: state of ${objectUID} diverged; reset from the measurement at ${m.t}`,
             );
             this.emit('reset', objectUID, 'diverged');
-            return this.initialise(m, s.references);
+            return this.initialise(m, s.references, s.control);
         }
         // prune: keep the newest entry at or before the cutoff as the anchor for late measurements
         const newCutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
@@ -662,10 +711,25 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const n = model.size;
         const F = model.jacobian(s.x, dt);
         s.x = model.transition(s.x, dt);
+        const q = model.processNoise.map((v) => v * dt);
+        const c = s.control;
+        if (c) {
+            // the commanded velocities move toward their command (EstimatorControl's law)
+            const opts = this.options.inputs[c.input].control!;
+            const decay = Math.exp(-dt / opts.timeConstant);
+            const limit = opts.accelerationLimit !== undefined ? opts.accelerationLimit * dt : Infinity;
+            c.idx.forEach((i, j) => {
+                const d = (c.u[j] - s.x[i]) * (1 - decay);
+                const limited = Math.abs(d) > limit;
+                s.x[i] += limited ? Math.sign(d) * limit : d;
+                if (!limited) for (let k = 0; k < n; k++) F.data[i * n + k] *= decay;
+                q[i] += (opts.processNoise?.[model.variables[i]] ?? 0) * dt;
+            });
+        }
         this.wrap(s.x);
         const P = new DenseMatrix(n, n, s.P);
         const out = F.multiply(P).multiply(F.transpose());
-        for (let i = 0; i < n; i++) out.data[i * n + i] += model.processNoise[i] * dt;
+        for (let i = 0; i < n; i++) out.data[i * n + i] += q[i];
         s.P = symmetric(out.data, n);
     }
 
