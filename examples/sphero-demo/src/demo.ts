@@ -226,7 +226,7 @@ export async function runReplay(
     const parts = { time, referenceSpace: global, video, sensor, input, sink, sources };
     const model: Model = fusion === 'merge' ? await buildDemoModel(parts) : await buildEstimatorModel(parts, config);
     const driving = (async () => {
-        if (!sources.includes('input') || (fusion === 'estimator' && !(config ?? DEFAULT_CONFIG).input && !(config ?? DEFAULT_CONFIG).lateral)) return; // the input control is not an input of the estimator
+        if (!sources.includes('input') || (fusion === 'estimator' && !(config ?? DEFAULT_CONFIG).input && !(config ?? DEFAULT_CONFIG).lateral && !(config ?? DEFAULT_CONFIG).control)) return; // the input control is not an input of the estimator
         for (const { t, command } of recording.commands) {
             if (t > time.now()) await new Promise<void>((r) => time.setTimeout(r, t - time.now(), TimeUnit.MILLISECOND));
             await input.roll(command.speed, command.heading, command.duration);

@@ -28,6 +28,12 @@ export interface EstimatorConfig {
      * control's frames, whose velocity is (speed, 0, 0)), m/s.
      */
     lateral: { noise: number } | false;
+    /**
+     * The input control's commanded velocity (speed, 0) as a control input of the prediction
+     * (EstimatorInput `control`): the body vx (and vy, with `lateral`) follow the command with a
+     * time constant (s), an optional acceleration limit (m/s^2) and their own process noise ((m/s)^2/s).
+     */
+    control?: { timeConstant: number; accelerationLimit?: number; processNoise?: number; lateral?: boolean } | false;
     /** Initial variances (m^2, rad^2, (m/s)^2, ...): the toy starts at START, aimed along +X, at rest. */
     initialCovariance: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
     /** Rotate each prediction step by its midpoint yaw (MotionModel2D's `midpoint`). */
@@ -100,6 +106,17 @@ export function estimatorInputs(sources: SourceName[], config: EstimatorConfig =
         if (config.yaw) inputs.push({ source: 'sensor', measure: ['yaw'], differential: !!config.yaw.differential, noise: { yaw: config.yaw.noise } });
         if (config.yawRate) inputs.push({ source: 'sensor', measure: ['vyaw'], noise: { vyaw: config.yawRate.noise } });
     }
+    if (sources.includes('input') && config.control) {
+        const c = config.control;
+        const measure: ('vx' | 'vy')[] = c.lateral ? ['vx', 'vy'] : ['vx'];
+        const q = c.processNoise ?? 0;
+        inputs.push({
+            source: 'input',
+            measure,
+            time: 'frame',
+            control: { timeConstant: c.timeConstant, accelerationLimit: c.accelerationLimit, processNoise: c.lateral ? { vx: q, vy: q } : { vx: q } },
+        });
+    }
     if (sources.includes('input') && config.input) inputs.push({ source: 'input', measure: ['vx'], time: 'frame', noise: { vx: config.input.noise }, rejectionThreshold: config.input.rejectionThreshold });
     if (sources.includes('input') && config.lateral) inputs.push({ source: 'input', measure: ['vy'], time: 'frame', noise: { vy: config.lateral.noise } });
     return inputs;
@@ -124,7 +141,7 @@ export async function buildEstimatorModel(parts: DemoModelParts, config: Estimat
         builder.addShape(GraphBuilder.create().from(parts.sensor).to('sensor'));
         inlets.push('sensor');
     }
-    if (parts.input && sources.includes('input') && (config.input || config.lateral)) {
+    if (parts.input && sources.includes('input') && (config.input || config.lateral || config.control)) {
         builder.addShape(GraphBuilder.create().from(parts.input).to('input'));
         inlets.push('input');
     }

@@ -31,6 +31,17 @@ const DIR = process.env.TUNE_DIR ?? '/tmp/openhps-tune';
 export const CANDIDATES: Record<string, EstimatorConfig> = {
     untuned: UNTUNED_CONFIG,
     default: DEFAULT_CONFIG,
+    // the commanded speed as a control input of the prediction (beside or instead of the gated
+    // measurement). Training seeds 100-109, mean without video (default 1.95 cm, worst seed 2.23):
+    // controlBeside 2.10, controlOnly 5.07, controlSlow 1.96, controlSlower 1.93, controlSlowest
+    // 1.91 (worst seed 2.00), controlOnlyFast 7.74; the all-sources ratio and blind-spot maxima
+    // are unchanged (0.312x, 1.51 / 2.13 cm) for the slow ones, worse for the others.
+    controlBeside: { ...DEFAULT_CONFIG, control: { timeConstant: 0.15, processNoise: 0.01 } },
+    controlOnly: { ...DEFAULT_CONFIG, input: false, control: { timeConstant: 0.15, processNoise: 0.01 } },
+    controlSlow: { ...DEFAULT_CONFIG, control: { timeConstant: 0.3, processNoise: 0.01 } },
+    controlSlower: { ...DEFAULT_CONFIG, control: { timeConstant: 0.6, processNoise: 0.002 } },
+    controlSlowest: { ...DEFAULT_CONFIG, control: { timeConstant: 1.2, processNoise: 0.001 } },
+    controlOnlyFast: { ...DEFAULT_CONFIG, input: false, control: { timeConstant: 0.08, processNoise: 0.02 } },
 };
 
 interface Cached {
