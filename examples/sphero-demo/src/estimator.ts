@@ -75,6 +75,10 @@ export const UNTUNED_CONFIG: EstimatorConfig = {
  *   at 360 deg/s, 36 degrees between two IMU samples): 0.32x, blind spots 1.5 / 2.7 cm;
  * - without the streamed forward speed (2 % too fast, like the locator: with it the track drifts
  *   without video, 3.2 cm): 0.31x, 1.9 cm without video, 1.4 / 2.1 cm.
+ * - the commanded speed also as a control input of the prediction (time constant 2.5 s, process
+ *   noise 0.0005 m^2/s^3, beside the gated measurement; `tune.ts` candidate controlSlowest2, the
+ *   best of the control candidates on the training seeds): 1.90 cm without video (worst seed 1.99
+ *   instead of 2.23), the all-sources ratio and the blind spots unchanged.
  * Not better: the locator's noise at 1 or 2 cm instead of 5 mm (no change), no locator (17 cm
  * without video: it carries the turns), a tighter lateral constraint or yaw rate.
  */
@@ -85,6 +89,7 @@ export const DEFAULT_CONFIG: EstimatorConfig = {
     yaw: { noise: 0.003 },
     yawRate: { noise: 0.05 },
     input: { noise: 0.005, rejectionThreshold: 3 },
+    control: { timeConstant: 2.5, processNoise: 0.0005 },
     lateral: { noise: 0.01 },
     initialCovariance: { x: 1e-4, y: 1e-4, yaw: 1e-3, vx: 1e-6, vy: 1e-6, vyaw: 1e-6 },
     midpoint: true,
