@@ -5,55 +5,18 @@
  * - takeover time: a replica killed with SIGKILL until its partitions deliver to the other
  * - per-operation latency of the node data drivers: PostgreSQL and Redis
  */
-import { ChildProcess, fork, spawn } from 'child_process';
-import * as path from 'path';
+import { spawn } from 'child_process';
 import { DataFrame, DataSerializer, NodeData } from '@openhps/core';
 import { PostgresDataServiceDriver } from '@openhps/storage';
 import { FramePublisher, RedisDataServiceDriver } from '@openhps/cluster';
 import { startRabbitMQ, testServices } from '../../test/services';
 import { freePort, portAnswers } from '../../test/services/processes';
 import { makeFrame, referenceRun, ReplicaConfig } from '../../packages/cluster/test/replica';
+import { ReplicaProcess as Replica } from '../../packages/cluster/test/ReplicaProcess';
 import { machine, table, writeResult } from '../lib/report';
 
-const ROOT = path.join(__dirname, '..', '..');
 const FRAMES = Number(process.argv[2] ?? 3000);
 const OBJECTS = 1500;
-
-interface Report {
-    stored: number;
-    owned: string[];
-}
-
-class Replica {
-    public child: ChildProcess;
-    public report: Report = { stored: 0, owned: [] };
-    public ready: Promise<void>;
-    public consuming: Promise<void>;
-    public exited: Promise<void>;
-    constructor(config: ReplicaConfig) {
-        this.child = fork(path.join(ROOT, 'packages', 'cluster', 'test', 'replica.ts'), [JSON.stringify(config)], {
-            execArgv: ['--conditions=openhps-src', '-r', path.join(ROOT, 'examples', 'ts-node-swc.js'), '-r', 'reflect-metadata'],
-            env: { ...process.env, TS_NODE_PROJECT: path.join(ROOT, 'tsconfig.json') },
-            stdio: ['ignore', 'inherit', 'inherit', 'ipc'],
-        });
-        let ready!: () => void;
-        let consuming!: () => void;
-        this.ready = new Promise((r) => (ready = r));
-        this.consuming = new Promise((r) => (consuming = r));
-        this.exited = new Promise((r) => this.child.once('exit', () => r()));
-        // a report asked for just as the replica was killed (EPIPE): it is gone, nothing to report
-        this.child.on('error', () => undefined);
-        this.child.on('message', (m: any) => {
-            if (m.ready) ready();
-            else if (m.consuming) consuming();
-            else this.report = m;
-        });
-    }
-    stop(): Promise<void> {
-        if (this.child.exitCode === null && this.child.signalCode === null) this.child.kill('SIGTERM');
-        return this.exited;
-    }
-}
 
 const sleep = (ms: number) => new Promise((r) => setTimeout(r, ms));
 
@@ -106,12 +69,12 @@ async function throughput(url: string, count: number, config: Partial<ReplicaCon
         const t0 = performance.now();
         replicas.forEach((r) => r.child.send('start'));
         const poll = setInterval(() => replicas.forEach((r) => r.child.connected && r.child.send('report')), 5);
-        await until(() => replicas.reduce((n, r) => n + r.report.stored, 0) >= list.length, 300000, 'the frames');
+        await until(() => replicas.reduce((n, r) => n + (r.report?.stored ?? 0), 0) >= list.length, 300000, 'the frames');
         clearInterval(poll);
         const rate = list.length / ((performance.now() - t0) / 1000);
         if (count > 1)
             console.log(
-                `  frames per replica: ${replicas.map((r) => `${r.report.stored} (${r.report.owned.length} partitions)`).join(', ')}`,
+                `  frames per replica: ${replicas.map((r) => `${r.report?.stored ?? 0} (${r.report?.owned.length ?? 0} partitions)`).join(', ')}`,
             );
         return rate;
     } finally {
@@ -151,11 +114,11 @@ async function takeover(url: string): Promise<{ ms: number; partitions: number }
             }
         })();
         const poll = setInterval(() => replicas.forEach((r) => r.child.connected && r.child.send('report')), 2);
-        await until(() => replicas[0].report.stored > 500, 60000, 'r0 to work');
-        const owned = replicas[0].report.owned;
+        await until(() => (replicas[0].report?.stored ?? 0) > 500, 60000, 'r0 to work');
+        const owned = replicas[0].report!.owned;
         replicas[0].child.kill('SIGKILL');
         const t0 = performance.now();
-        await until(() => replicas[1].report.owned.some((q) => owned.includes(q)), 60000, 'the takeover', 1);
+        await until(() => (replicas[1].report?.owned ?? []).some((q) => owned.includes(q)), 60000, 'the takeover', 1);
         const ms = performance.now() - t0;
         clearInterval(poll);
         streaming = false;

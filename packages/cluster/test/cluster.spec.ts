@@ -1,58 +1,10 @@
 import { expect } from 'chai';
-import { ChildProcess, fork } from 'child_process';
-import * as path from 'path';
 import { Client } from 'pg';
 import { DataFrame, DataObject, DataSerializer, ModelBuilder } from '@openhps/core';
 import { ClusterError, ClusterPublisherNode, ClusterSourceNode, FramePublisher, resolveTopology } from '@openhps/cluster';
 import { needRabbitMQ, startRabbitMQ, RabbitMQNode, testServices } from '../../../test/services';
 import { buildReplica, makeFrame, ReceiptData, ReplicaConfig, referenceRun } from './replica';
-
-/** What a forked replica last reported. */
-interface ReplicaReport {
-    id: string;
-    processed: number;
-    duplicates: number;
-    stored: number;
-    dead: number;
-    replays: number;
-    owned: string[];
-}
-
-/** A replica process (test/replica.ts through ts-node with SWC, as the examples run). */
-class ReplicaProcess {
-    public child: ChildProcess;
-    public report?: ReplicaReport;
-    public ready: Promise<void>;
-    public consuming: Promise<void>;
-    public exited: Promise<void>;
-
-    constructor(config: ReplicaConfig) {
-        const root = path.join(__dirname, '..', '..', '..');
-        this.child = fork(path.join(__dirname, 'replica.ts'), [JSON.stringify(config)], {
-            execArgv: ['--conditions=openhps-src', '-r', path.join(root, 'examples', 'ts-node-swc.js'), '-r', 'reflect-metadata'],
-            env: { ...process.env, TS_NODE_PROJECT: path.join(root, 'tsconfig.json') },
-            stdio: ['ignore', 'inherit', 'inherit', 'ipc'],
-        });
-        let ready!: () => void;
-        let consuming!: () => void;
-        this.ready = new Promise((r) => (ready = r));
-        this.consuming = new Promise((r) => (consuming = r));
-        this.exited = new Promise((r) => this.child.once('exit', () => r()));
-        this.child.on('message', (m: any) => {
-            if (m.ready) ready();
-            else if (m.consuming) consuming();
-            else this.report = m;
-        });
-    }
-
-    /** The replica's counters, asked for now. */
-    public async fresh(): Promise<ReplicaReport> {
-        const before = this.report;
-        this.child.send('report');
-        await until(() => this.report !== before, 5000, 'a report');
-        return this.report!;
-    }
-}
+import { ReplicaProcess } from './ReplicaProcess';
 
 let schemas = 0;
 /** A fresh schema name per test: its tables (node data, objects, receipts) start empty. */
