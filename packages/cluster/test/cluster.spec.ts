@@ -3,7 +3,7 @@ import { Client } from 'pg';
 import { DataFrame, DataObject, DataSerializer, ModelBuilder } from '@openhps/core';
 import { ClusterError, ClusterPublisherNode, ClusterSourceNode, FramePublisher, resolveTopology } from '@openhps/cluster';
 import { needRabbitMQ, startRabbitMQ, RabbitMQNode, testServices } from '../../../test/services';
-import { buildReplica, makeFrame, ReceiptData, ReplicaConfig, referenceRun } from './replica';
+import { buildReplica, makeFrame, ReceiptData, referenceRun } from './replica';
 import { ReplicaProcess } from './ReplicaProcess';
 
 let schemas = 0;
