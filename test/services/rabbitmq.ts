@@ -37,6 +37,8 @@ export interface RabbitMQNode {
     startMs: number;
     /** The node's directory (configuration, data, logs). */
     dir: string;
+    /** The process id of the broker (the Erlang VM), e.g. to read its CPU time. */
+    readonly pid: number | undefined;
     /**
      * Stops the node (SIGKILL: the broker "goes away") and starts it again on the same ports with
      * the same data: durable queues and their persistent messages survive.
@@ -167,6 +169,9 @@ export async function startRabbitMQ(options: RabbitMQOptions = {}): Promise<Rabb
             nodename,
             startMs: started.ms,
             dir,
+            get pid() {
+                return child?.pid;
+            },
             restart: async () => {
                 if (stopped) throw new ServiceError(SERVICE, 'restart() after stop()');
                 await kill('SIGKILL');

@@ -10,6 +10,7 @@ import {
     SourceNodeOptions,
     TimeUnit,
 } from '@openhps/core';
+import { AckBatcher } from './AckBatcher';
 import { ClusterError } from './ClusterError';
 import { FrameReceipt } from './FrameReceipt';
 import { frameContext } from './frameContext';
@@ -110,8 +111,11 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
     public invalid = 0;
     /** Reconnections after the broker went away. */
     public reconnects = 0;
+    /** `basic.ack` / `basic.nack` frames sent to the broker (frames stored together are acknowledged with one). */
+    public acknowledgements = 0;
     private _connection?: ChannelModel;
     private _channel?: Channel;
+    private _acks?: AckBatcher;
     private _closing = false;
     private _started = false;
     private _delay = 0;
@@ -166,6 +170,11 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         return Array.from(this._owned).sort();
     }
 
+    /** Frames received from the broker and not yet settled (in process, or waiting for the object's previous frame). */
+    public get inProcess(): number {
+        return this._acks?.unsettled ?? 0;
+    }
+
     /** Whether the source has a channel to the broker. */
     public get connected(): boolean {
         return this._channel !== undefined;
@@ -217,6 +226,7 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         });
         this._connection = connection;
         this._channel = channel;
+        this._acks = new AckBatcher(channel, () => this.acknowledgements++);
     }
 
     private async consume(): Promise<void> {
@@ -234,15 +244,17 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
     }
 
     private async consumeQueue(channel: Channel, queue: string): Promise<void> {
+        const acks = this._acks!;
         {
             await channel.consume(queue, (msg) => {
                 if (msg === null) return; // cancelled by the broker (queue deleted)
+                acks.delivered(msg);
                 this._owned.add(queue);
                 // one object's frames one after the other; other objects' frames of the partition meanwhile
                 const key = msg.fields.routingKey;
                 const previous = this._chains.get(key) ?? Promise.resolve();
                 const next = previous
-                    .then(() => this.handle(channel, queue, msg))
+                    .then(() => this.handle(acks, queue, msg))
                     .catch((e) => this.emitUpstream('error', e))
                     .finally(() => {
                         if (this._chains.get(key) === next) this._chains.delete(key);
@@ -293,16 +305,10 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         this._timer = this.after(this._delay, retry);
     }
 
-    private async handle(channel: Channel, queue: string, msg: ConsumeMessage): Promise<void> {
-        const settle = (ack: boolean) => {
-            // on a channel that is gone the broker has requeued the frame already
-            try {
-                if (ack) channel.ack(msg);
-                else channel.nack(msg, false, false);
-            } catch {
-                /* closed */
-            }
-        };
+    private async handle(acks: AckBatcher, queue: string, msg: ConsumeMessage): Promise<void> {
+        // acknowledgements are batched per channel (at the end of the turn, in delivery order);
+        // on a channel that is gone the broker has requeued the frame already
+        const settle = (ack: boolean) => acks.settle(msg, ack);
         let frame: Out;
         try {
             frame = DataSerializer.parse(msg.content.toString('utf8')) as Out;

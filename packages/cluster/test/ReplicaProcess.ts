@@ -6,6 +6,10 @@ import type { ReplicaConfig } from './replica';
 export interface ReplicaReport {
     id: string;
     processed: number;
+    /** basic.ack / basic.nack frames the replica sent. */
+    acks: number;
+    /** CPU time of the replica process so far (all its threads), ms. */
+    cpuMs: number;
     duplicates: number;
     stored: number;
     dead: number;

@@ -41,8 +41,13 @@ export interface ReplicaConfig {
     standbyDelay?: number;
     prefetch?: number;
     maxAttempts?: number;
-    /** Milliseconds of busy work per frame. */
+    /** Milliseconds of busy work per frame (a spin on the wall clock). */
     busyMs?: number;
+    /**
+     * Iterations of a fixed computation per frame ({@link fixedWork}): the same CPU work per frame
+     * however busy the machine is (a wall-clock spin finishes early when its process waited for a core).
+     */
+    workIterations?: number;
     /** Frames of this object throw. */
     poison?: string;
     /** MQTT ingress topic (see ClusterTopologyOptions.mqttTopic). */
@@ -80,8 +85,35 @@ function busy(ms: number): void {
     }
 }
 
+let workSink = 0;
+
+/** A fixed amount of CPU work: `iterations` steps of a floating-point recurrence. Returns its result (so it cannot be optimised away). */
+export function fixedWork(iterations: number): number {
+    let a = 1.000001;
+    let b = 0.5;
+    for (let i = 0; i < iterations; i++) {
+        a = a * 1.0000001 + Math.sqrt(b + i);
+        b = (b + a) % 97.3;
+    }
+    workSink += b;
+    return b;
+}
+
+/** Iterations of {@link fixedWork} that take about `ms` milliseconds of this process's CPU time. */
+export function calibrateWork(ms: number): number {
+    let n = 10000;
+    for (;;) {
+        const c0 = process.cpuUsage();
+        fixedWork(n);
+        const used = process.cpuUsage(c0);
+        const usedMs = (used.user + used.system) / 1000;
+        if (usedMs >= 50) return Math.max(1, Math.round((n * ms) / usedMs));
+        n *= 2;
+    }
+}
+
 /** The per-frame part of the model shared by the replicas and the single-process reference. */
-function graph(builder: GraphShapeBuilder<any>, config: Pick<ReplicaConfig, 'busyMs' | 'poison' | 'noFilter'>) {
+function graph(builder: GraphShapeBuilder<any>, config: Pick<ReplicaConfig, 'busyMs' | 'workIterations' | 'poison' | 'noFilter'>) {
     const chain = new CallbackNode<DataFrame>(
         async (frame) => {
             const nodeData = frame && (chain.model!.findDataService(NodeData) as NodeDataService);
@@ -89,6 +121,7 @@ function graph(builder: GraphShapeBuilder<any>, config: Pick<ReplicaConfig, 'bus
             (frame as any).prevT = s ? s.t : null;
             if (config.poison && frame.source.uid === config.poison) throw new Error(`poison frame ${frame.uid}`);
             if (config.busyMs) busy(config.busyMs);
+            if (config.workIterations) fixedWork(config.workIterations);
         },
         undefined,
         { name: 'chain' },
@@ -162,6 +195,11 @@ if (require.main === module) {
                     replays: nodeData.replays,
                     id: config.id,
                     processed: source.processed,
+                    acks: source.acknowledgements,
+                    cpuMs: (() => {
+                        const c = process.cpuUsage();
+                        return (c.user + c.system) / 1000;
+                    })(),
                     duplicates: source.duplicates + sink.duplicates,
                     stored: sink.stored,
                     dead: source.deadLettered,
@@ -170,6 +208,8 @@ if (require.main === module) {
             source.on('reconnected', report);
             sink.on('completed', () => {
                 if ((source.processed + 1) % 100 === 0) report();
+                // and when nothing is left in process (the end of a run: the benchmark needs no polling)
+                else setImmediate(() => source.inProcess === 0 && report());
             });
             setInterval(report, 200).unref();
             // the test (or whoever forked this replica) is gone: so is the replica
