@@ -94,7 +94,7 @@ export class AckBatcher {
             if (lastAck) this.send(lastAck, true, true);
             this._order.splice(0, i);
             // settled behind one in process: each on its own
-            for (let j = 1; j < this._order.length; ) {
+            for (let j = 1; j < this._order.length;) {
                 const d = this._order[j];
                 if (d.outcome === undefined) {
                     j++;

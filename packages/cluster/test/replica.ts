@@ -85,9 +85,7 @@ function busy(ms: number): void {
     }
 }
 
-let workSink = 0;
-
-/** A fixed amount of CPU work: `iterations` steps of a floating-point recurrence. Returns its result (so it cannot be optimised away). */
+/** A fixed amount of CPU work: `iterations` steps of a floating-point recurrence. Returns its result (kept by the caller, so it cannot be optimised away). */
 export function fixedWork(iterations: number): number {
     let a = 1.000001;
     let b = 0.5;
@@ -95,7 +93,6 @@ export function fixedWork(iterations: number): number {
         a = a * 1.0000001 + Math.sqrt(b + i);
         b = (b + a) % 97.3;
     }
-    workSink += b;
     return b;
 }
 
@@ -121,7 +118,7 @@ function graph(builder: GraphShapeBuilder<any>, config: Pick<ReplicaConfig, 'bus
             (frame as any).prevT = s ? s.t : null;
             if (config.poison && frame.source.uid === config.poison) throw new Error(`poison frame ${frame.uid}`);
             if (config.busyMs) busy(config.busyMs);
-            if (config.workIterations) fixedWork(config.workIterations);
+            if (config.workIterations) (frame as any).work = fixedWork(config.workIterations);
         },
         undefined,
         { name: 'chain' },

@@ -75,7 +75,8 @@ describe('cluster: RedisDataServiceDriver', function () {
         if (!started) {
             child.kill();
             // .ci/run installs redis-server: there a missing Redis is a failure, not a pending test
-            if (process.env.OPENHPS_REQUIRE_REDIS === '1') throw new Error('Redis: no redis-server could be started; OPENHPS_REQUIRE_REDIS=1 requires it');
+            if (process.env.OPENHPS_REQUIRE_REDIS === '1')
+                throw new Error('Redis: no redis-server could be started; OPENHPS_REQUIRE_REDIS=1 requires it');
             console.log(
                 '      [test services] Redis: no server on 127.0.0.1:6379 and no redis-server installed; the Redis driver tests are pending',
             );

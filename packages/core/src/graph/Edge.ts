@@ -14,7 +14,7 @@ export class Edge {
     ) {}
 
     /** Deliver a frame to the output node (announced as `output` on the input node when listened to). */
-    public push(frame: DataFrame | DataFrame[], options: PushOptions): Promise<void> {
+    public push(frame: DataFrame | DataFrame[], options: PushOptions = {}): Promise<void> {
         const from = this.inputNode;
         if (from.listenerCount('output') !== 0) from.emit('output', frame, this.outputNode);
         return this.outputNode.push(frame, options);

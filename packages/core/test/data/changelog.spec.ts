@@ -21,8 +21,8 @@ describe('change logs', () => {
         o.displayName = 'Maxim';
         expect(getChangeLog(o)!.getLatestChanges()).to.eql([]);
         o.displayName = 'Maxim';
-        expect(o[CHANGELOG_METADATA_KEY]).to.be.instanceOf(ChangeLog);
-        expect(o[CHANGELOG_METADATA_KEY].getLatestChanges()).to.eql([]);
+        expect((o as any)[CHANGELOG_METADATA_KEY]).to.be.instanceOf(ChangeLog);
+        expect((o as any)[CHANGELOG_METADATA_KEY].getLatestChanges()).to.eql([]);
     });
 
     it('added and deleted properties', () => {

@@ -16,15 +16,15 @@ import {
 @SerializableObject({ name: 'ExtSensor', rdf: { type: ['sosa:Sensor'], prefix: 'ex' } })
 class ExtSensor {
     @SerializableMember({ rdf: { predicate: ['rdfs:label'] }, primaryKey: true })
-    label: string;
+    label!: string;
     @SerializableArrayMember(Number)
-    readings: number[];
+    readings!: number[];
 }
 
 @SerializableObject({ name: 'ExtThermometer', rdf: { type: ['ssn:Thermometer'] } })
 class ExtThermometer extends ExtSensor {
     @SerializableMember(Number)
-    offset: number;
+    offset!: number;
 }
 
 class Celsius {
@@ -39,9 +39,9 @@ DataSerializer.registerType(Celsius, {
 @SerializableObject({ name: 'ExtReading' })
 class ExtReading {
     @SerializableMember(Celsius)
-    temperature: Celsius;
+    temperature!: Celsius;
     @SerializableMember({ type: Date, serializer: (d: Date) => d.getTime(), deserializer: (ms: number) => new Date(ms) })
-    at: Date;
+    at!: Date;
 }
 
 describe('serialisation extension API', () => {
@@ -122,7 +122,7 @@ describe('serialisation extension API', () => {
         expect(() => {
             @SerializableObject({ name: 'ExtSensor' })
             class Other {
-                @SerializableMember(Number) a: number;
+                @SerializableMember(Number) a!: number;
             }
             return Other;
         }).to.throw(SerializationError, /"ExtSensor" is already registered by another class/);

@@ -38,7 +38,7 @@ describe('KeyValueDataService', () => {
     });
 
     it('stores through the driver it is given', async () => {
-        const driver = new MemoryDataService<string, number>(Number);
+        const driver = new MemoryDataService<string, number>(Number as any);
         const kv = new KeyValueDataService<number>('counts', driver);
         await kv.setValue('a', 5);
         expect(await driver.findByUID('a')).to.equal(5);

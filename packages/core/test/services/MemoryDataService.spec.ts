@@ -26,7 +26,7 @@ const uids = (objects: DataObject[]) => objects.map((o) => o.uid);
 describe('MemoryDataService queries (core)', () => {
     it('every comparison operator on its boundary value (x = 2)', async () => {
         const s = await store();
-        const at = async (query: object) => uids(await s.findAll(query));
+        const at = async (query: any) => uids(await s.findAll(query));
         expect(await at({ 'position.x': { $lt: 2 } })).to.deep.equal(['a']);
         expect(await at({ 'position.x': { $lte: 2 } })).to.deep.equal(['a', 'b', 'c']);
         expect(await at({ 'position.x': { $gt: 2 } })).to.deep.equal(['d']);
@@ -47,7 +47,7 @@ describe('MemoryDataService queries (core)', () => {
 
     it('strings compare in code-unit order on their boundary; numbers never compare with strings', async () => {
         const s = await store();
-        const at = async (query: object) => uids(await s.findAll(query));
+        const at = async (query: any) => uids(await s.findAll(query));
         expect(await at({ displayName: { $lt: 'beta' } })).to.deep.equal(['a']);
         expect(await at({ displayName: { $lte: 'beta' } })).to.deep.equal(['a', 'b']);
         expect(await at({ displayName: { $gt: 'delta' } })).to.deep.equal(['e']);
@@ -63,7 +63,7 @@ describe('MemoryDataService queries (core)', () => {
 
     it('$and, $or and several fields: every condition must hold', async () => {
         const s = await store();
-        const at = async (query: object) => uids(await s.findAll(query));
+        const at = async (query: any) => uids(await s.findAll(query));
         expect(await at({ $or: [{ 'position.x': { $lt: 2 } }, { displayName: 'delta' }] })).to.deep.equal(['a', 'd']);
         expect(await at({ $and: [{ 'position.x': { $gte: 2 } }, { displayName: { $lt: 'c' } }] })).to.deep.equal(['b', 'c']);
         expect(await at({ 'position.x': 2, displayName: 'bravo' })).to.deep.equal(['c']);
@@ -104,7 +104,7 @@ describe('MemoryDataService queries (core)', () => {
         await d.insert('r1', { uid: 'r1', data: { a: 1, b: [1, 2] }, tags: ['x', 'y'], parent: { child: null } });
         await d.insert('r2', { uid: 'r2', data: { a: 2 }, tags: [], parent: null });
         await d.insert('r3', { uid: 'r3', data: {}, tags: ['x'] });
-        const at = async (query: object) => (await d.findAll(query)).map((r) => r.uid);
+        const at = async (query: any) => (await d.findAll(query)).map((r) => r.uid);
         expect(await at({ data: { a: 1, b: [1, 2] } })).to.deep.equal(['r1']);
         expect(await at({ data: { $eq: { a: 2 } } })).to.deep.equal(['r2']);
         expect(await at({ data: {} })).to.deep.equal(['r3']); // {} is a value, not an empty operator list
