@@ -42,6 +42,9 @@ export default {
         // .mocharc.js decides the spec files from the command line, which is Stryker's here
         // (STRYKER_SPEC narrows the specs while iterating on one file: `--spec <glob>` of scripts/mutate.js)
         spec: process.env.STRYKER_SPEC ? process.env.STRYKER_SPEC.split(',') : [`packages/${pkg}/test/**/*.spec.ts`],
+        // specs that compile the package with tsc and test the built dist: in the sandbox the
+        // sources are instrumented (they do not build), and a dist never carries the active mutant
+        ignore: ['packages/core/test/worker/WorkerNode.process.spec.ts'],
     },
     // mocha runs inside Stryker's test runner process, so .mocharc.js's `node-option` does not
     // apply: give the runner the export condition that loads sources (packages/*/src) and the

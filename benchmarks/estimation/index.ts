@@ -33,10 +33,11 @@ function frame(uid: string, t: number, x: number, y: number): DataFrame {
 async function build(
     historyLength = 1,
     passThrough = false,
+    filter: 'ekf' | 'ukf' = 'ekf',
 ): Promise<{ model: Model; node: StateEstimationNode; time: VirtualTimeService; count: () => number }> {
     const time = new VirtualTimeService();
     let n = 0;
-    const node = new StateEstimationNode({ model: new MotionModel2D(), historyLength, inputs: [{ source: 'fix', measure: ['x', 'y'] }] });
+    const node = new StateEstimationNode({ model: new MotionModel2D(), historyLength, filter, inputs: [{ source: 'fix', measure: ['x', 'y'] }] });
     const model = await ModelBuilder.create()
         .addService(time)
         .from('fix')
@@ -46,8 +47,13 @@ async function build(
     return { model, node, time, count: () => n };
 }
 
-async function updatesPerSecond(objects: number, historyLength: number, passThrough = false): Promise<{ rate: number; depth: number }> {
-    const { model, time, node } = await build(historyLength, passThrough);
+async function updatesPerSecond(
+    objects: number,
+    historyLength: number,
+    passThrough = false,
+    filter: 'ekf' | 'ukf' = 'ekf',
+): Promise<{ rate: number; depth: number }> {
+    const { model, time, node } = await build(historyLength, passThrough, filter);
     const inlet = model.findNodeByName('fix')!;
     const uids = Array.from({ length: objects }, (_, i) => `o${i}`);
     let t = 0;
@@ -102,17 +108,20 @@ async function lateCost(): Promise<{ inOrder: number; late: number; reapplied: n
 }
 
 async function main(): Promise<void> {
-    console.log(`estimation: StateEstimationNode (MotionModel2D, x/y measurements) through a model on virtual time; ${SECONDS}s per case`);
+    console.log(
+        `estimation: StateEstimationNode (MotionModel2D, x/y measurements; extended filter unless named) through a model on virtual time; ${SECONDS}s per case`,
+    );
     console.log(`machine: ${machine()}`);
     const rows: (string | number)[][] = [
-        ['tracked objects', 'updates/s, no history', 'updates/s, 1 s history', 'history entries per object'],
+        ['tracked objects', 'updates/s, no history', 'updates/s, 1 s history', 'history entries per object', 'unscented (ukf), 1 s history', 'ekf / ukf'],
     ];
-    const results: Record<string, { noHistory: number; history1s: number; depth: number }> = {};
+    const results: Record<string, { noHistory: number; history1s: number; depth: number; unscented1s: number }> = {};
     for (const n of [1, 100, 10000]) {
         const a = await updatesPerSecond(n, 0);
         const b = await updatesPerSecond(n, 1);
-        results[String(n)] = { noHistory: a.rate, history1s: b.rate, depth: b.depth };
-        rows.push([n, Math.round(a.rate), Math.round(b.rate), b.depth]);
+        const u = await updatesPerSecond(n, 1, false, 'ukf');
+        results[String(n)] = { noHistory: a.rate, history1s: b.rate, depth: b.depth, unscented1s: u.rate };
+        rows.push([n, Math.round(a.rate), Math.round(b.rate), b.depth, Math.round(u.rate), (b.rate / u.rate).toFixed(2)]);
     }
     console.log(table(rows));
     const pass = await updatesPerSecond(1, 0, true);

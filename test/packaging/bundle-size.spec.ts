@@ -18,9 +18,10 @@ export const WORKER_BUDGET = { minified: 32 * 1024, gzip: 10.5 * 1024 };
 /**
  * The fusion add-on (issue 18): the state estimator with its motion models and linear algebra, the
  * filters and IMU processing that the core bundle leaves out, the calibrated camera's
- * PerspectivePlaneSpace and RelativePositionFilter (44 KB since those two joined it).
+ * PerspectivePlaneSpace and RelativePositionFilter (44 KB since those two joined it), and the
+ * unscented Kalman filter beside the extended one (48 KB / 15 KB since it joined: it added 3.3 KB).
  */
-export const FUSION_BUDGET = { minified: 44 * 1024, gzip: 14 * 1024 };
+export const FUSION_BUDGET = { minified: 48 * 1024, gzip: 15 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);

@@ -273,6 +273,7 @@ export type { MotionModel3DOptions } from './nodes/processing/estimation/MotionM
 export type { EstimatorInput, EstimatorControl } from './nodes/processing/estimation/EstimatorInput';
 export { StateEstimationNode } from './nodes/processing/estimation/StateEstimationNode';
 export type { EstimatorDrop, StateEstimationOptions } from './nodes/processing/estimation/StateEstimationNode';
+export type { UnscentedOptions } from './nodes/processing/estimation/UnscentedKalmanFilter';
 // adds the builder method .estimate() to GraphShapeBuilder
 import './nodes/processing/estimation/estimateShape';
 export { Model, defaultLogger } from './model/Model';

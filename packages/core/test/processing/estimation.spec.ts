@@ -524,6 +524,129 @@ describe('StateEstimationNode', () => {
         await model.destroy();
     });
 
+    describe('unscented filter (filter: ukf)', () => {
+        /** A linear 1D constant-velocity model: the unscented and the extended filter must agree on it exactly. */
+        class ConstantVelocity1D extends MotionModel {
+            constructor(qx: number, qv: number) {
+                super(['x', 'vx'], { processNoise: { x: qx, vx: qv } });
+            }
+            public transition(x: readonly number[], dt: number): number[] {
+                return [x[0] + x[1] * dt, x[1]];
+            }
+        }
+
+        it('on a linear model it is the Kalman filter: the same Riccati steady state (to 1e-9) and the same estimates as the extended filter (to 1e-8)', async () => {
+            const T = 0.1;
+            const r = 0.01;
+            const qx = 0.01;
+            const qv = 0.1;
+            // the steady state of the 1D constant-velocity model, as in the test above
+            const b = (a: number) => Math.sqrt(qv * T * (a + r));
+            const f = (a: number) => a * a - T * b(a) * (2 * r + a) - qx * T * (a + r);
+            let lo = 0,
+                hi = 10;
+            for (let i = 0; i < 200; i++) {
+                const mid = (lo + hi) / 2;
+                if (f(mid) > 0) hi = mid;
+                else lo = mid;
+            }
+            const a = (lo + hi) / 2;
+            const sa = a + r;
+            const noise = gaussian(11);
+            const measurements: Meas[] = [];
+            for (let i = 0; i < 600; i++) measurements.push({ source: 'a', t: i * 100, x: 0.3 * i * T + 0.1 * noise(), y: 0, accuracy: 0.1 });
+            const runs = await Promise.all(
+                (['ekf', 'ukf'] as const).map((filter) =>
+                    run({ model: new ConstantVelocity1D(qx, qv), filter, inputs: [{ source: 'a', measure: ['x'] }] }, measurements),
+                ),
+            );
+            const [ekf, ukf] = await Promise.all(runs.map((r) => r.node.getState('obj')));
+            expect(ukf!.covariance[0][0]).to.be.closeTo((a * r) / sa, 1e-9);
+            expect(ukf!.covariance[0][1]).to.be.closeTo((b(a) * r) / sa, 1e-9);
+            // every output of the two filters, not only the last: the same to rounding (the sigma
+            // points lie 1e-3 standard deviations from a mean of up to 18 m, which costs digits)
+            expect(runs[1].out.length).to.equal(600);
+            let dx = 0;
+            let dv = 0;
+            runs[1].out.forEach((o, i) => {
+                const pu = o.source.getPosition()!;
+                const pe = runs[0].out[i].source.getPosition()!;
+                dx = Math.max(dx, Math.abs(pu.x - pe.x));
+                dv = Math.max(dv, Math.abs(pu.velocity.linear!.x - pe.velocity.linear!.x));
+            });
+            expect(dx).to.be.below(1e-8);
+            expect(dv).to.be.below(1e-8);
+            expect(ukf!.state.x).to.be.closeTo(ekf!.state.x, 1e-8);
+            await Promise.all(runs.map((r) => r.model.destroy()));
+        });
+
+        it('through a nonlinear motion the mean is right to second order: heading sd 0.5 rad, 1 m/s for 1 s gives x = 1 - 0.5^2/2 (the EKF says 1)', async () => {
+            // yaw ~ N(0, 0.25), vx = 1 m/s exactly: the true E[x] after 1 s is E[cos yaw] = exp(-0.125) = 0.8825,
+            // its second-order value 1 - 0.125 = 0.875 and variance 0.25^2 / 2 = 0.03125; the EKF linearises
+            // cos at 0 (x = 1, no variance from the heading)
+            const sigma2 = 0.25;
+            const quiet = { x: 0, y: 0, yaw: 0, vx: 0, vy: 0, vyaw: 0 };
+            const result = await Promise.all(
+                (['ekf', 'ukf'] as const).map(async (filter) => {
+                    const { node, model } = await run(
+                        {
+                            model: new MotionModel2D({ processNoise: quiet }),
+                            filter,
+                            inputs: [{ source: 'a', measure: ['vyaw'], noise: { vyaw: 1e-6 } }],
+                            initialState: { vx: 1 },
+                            initialCovariance: { x: 1e-12, y: 1e-12, yaw: sigma2, vx: 1e-12, vy: 1e-12 },
+                        },
+                        // a yaw-rate measurement at 0 and 1 s: it says nothing about x
+                        [
+                            { source: 'a', t: 0, vyaw: 0 },
+                            { source: 'a', t: 1000, vyaw: 0 },
+                        ],
+                    );
+                    const st = (await node.getState('obj'))!;
+                    await model.destroy();
+                    return st;
+                }),
+            );
+            const [ekf, ukf] = result;
+            expect(ekf.state.x).to.be.closeTo(1, 1e-12);
+            expect(ekf.covariance[0][0]).to.be.closeTo(0, 1e-9);
+            // the unscented transform's own 4th-order term is (n + lambda) sigma^4 / 24 = 1.6e-8 here
+            expect(ukf.state.x).to.be.closeTo(1 - sigma2 / 2, 1e-7);
+            expect(ukf.covariance[0][0]).to.be.closeTo((sigma2 * sigma2) / 2, 1e-6);
+            expect(ukf.state.yaw).to.be.closeTo(0, 1e-12);
+            expect(ukf.covariance[2][2]).to.be.closeTo(sigma2, 1e-9);
+        });
+
+        it('tracks a constant-velocity target measured with 0.1 mm noise to 0.01 mm, and rejects a 10-sigma outlier', async () => {
+            const measurements: Meas[] = [];
+            for (let i = 0; i < 50; i++) measurements.push(xy('a', i * 100, 0.5 * i * 0.1, -0.2 * i * 0.1, 1e-4));
+            measurements.push(xy('a', 5000, 2.5 + 10 * 1e-1, -1, 1e-1));
+            const { node, model, drops } = await run(
+                {
+                    model: new MotionModel2D({ processNoise: { x: 1e-8, y: 1e-8, vx: 1e-4, vy: 1e-4, yaw: 1e-8, vyaw: 1e-8 } }),
+                    filter: 'ukf',
+                    inputs: [{ source: 'a', measure: ['x', 'y'], rejectionThreshold: 5 }],
+                },
+                measurements,
+            );
+            const st = (await node.getState('obj'))!;
+            // the outlier is rejected: the state is the prediction to its time, 5 s
+            expect(st.state.x).to.be.closeTo(0.5 * 5, 1e-5);
+            expect(st.state.y).to.be.closeTo(-0.2 * 5, 1e-5);
+            expect(node.rejected).to.equal(1);
+            expect(drops.map((d) => d.reason)).to.deep.equal(['rejected']);
+            await model.destroy();
+        });
+
+        it('refuses unscented options it cannot honour with an InvalidValueError naming the option', () => {
+            const inputs = [{ source: 'a', measure: ['x' as const] }];
+            expect(() => new StateEstimationNode({ inputs, filter: 'pf' as any })).to.throw(InvalidValueError, /filter/);
+            expect(() => new StateEstimationNode({ inputs, filter: 'ukf', unscented: { alpha: 0 } })).to.throw(InvalidValueError, /alpha/);
+            expect(() => new StateEstimationNode({ inputs, filter: 'ukf', unscented: { beta: -1 } })).to.throw(InvalidValueError, /beta/);
+            expect(() => new StateEstimationNode({ inputs, filter: 'ukf', unscented: { kappa: -6 } })).to.throw(InvalidValueError, /kappa/);
+        });
+    });
+
     describe('bad input', () => {
         it('drops NaN and infinite measurements and non-positive accuracies with a warning; never emits NaN', async () => {
             const ms: Meas[] = [

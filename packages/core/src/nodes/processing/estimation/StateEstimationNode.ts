@@ -19,6 +19,10 @@ import { PushOptions } from '../../../graph/options';
 import { MotionModel } from './MotionModel';
 import { MotionModel2D } from './MotionModel2D';
 import { rotationZYX } from './MotionModel3D';
+import { ExtendedKalmanFilter } from './ExtendedKalmanFilter';
+import { UnscentedKalmanFilter, UnscentedOptions } from './UnscentedKalmanFilter';
+import { FilterOutcome, StateFilter, wrapState } from './StateFilter';
+import { Measurement, decodeHistory, encodeEntry, entryLength } from './EstimatorHistory';
 import { EstimatorInput } from './EstimatorInput';
 import { STATE_VARIABLES, StateVariable, wrapAngle } from './StateVariable';
 
@@ -68,6 +72,17 @@ export interface StateEstimationOptions extends ObjectProcessingNodeOptions {
     predictionInterval?: number;
     /** Unit of `predictionInterval`. Default milliseconds. */
     predictionUnit?: TimeUnit;
+    /**
+     * The filter: `ekf` (default), the extended Kalman filter (robot_localization's
+     * `ekf_localization_node`: the motion model and the observations linearised by their
+     * Jacobians), or `ukf`, the unscented Kalman filter (`ukf_localization_node`: 2n + 1 sigma
+     * points through the motion model and the observations, right to second order where the
+     * motion is strongly nonlinear, e.g. fast turns with an uncertain heading; about 2n + 1 model
+     * evaluations per step instead of n).
+     */
+    filter?: 'ekf' | 'ukf';
+    /** The sigma points' scaling of the `ukf` filter (alpha 0.001, beta 2, kappa 0 by default, as robot_localization). */
+    unscented?: UnscentedOptions;
 }
 
 /** Why a measurement was dropped (the second argument of the `drop` event). */
@@ -86,29 +101,6 @@ export interface EstimatorDrop {
     timestamp: number;
     /** A readable explanation. */
     message: string;
-}
-
-/** One measurement as the filter uses it: state indices, values and their covariance (m x m, row-major). */
-interface Measurement {
-    t: number;
-    seq: number;
-    /**
-     * How many of the first components are world-frame velocities (from a differential position
-     * input): their prediction is R(roll, pitch, yaw) (vx, vy[, vz]), a nonlinear observation.
-     * The others observe the state variable `idx[i]` directly.
-     */
-    w: number;
-    idx: number[];
-    z: number[];
-    R: number[];
-    threshold: number;
-}
-
-interface HistoryEntry {
-    m: Measurement;
-    t: number;
-    x: number[];
-    P: number[];
 }
 
 interface Reference {
@@ -137,7 +129,7 @@ interface ObjectState {
     control?: { input: number; idx: number[]; u: number[] };
 }
 
-type Outcome = 'accepted' | 'rejected' | 'not-positive-definite';
+type Outcome = FilterOutcome;
 
 const POSITION_VARS: StateVariable[] = ['x', 'y', 'z'];
 const ANGLE_VARS: StateVariable[] = ['roll', 'pitch', 'yaw'];
@@ -193,6 +185,8 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     private readonly initialState: number[];
     private readonly historyLength: number;
     private readonly maxVariance: number;
+    /** The predict and correct steps (extended or unscented). */
+    private readonly filter: StateFilter;
     /** The last frame per object, for the predictions at a rate. */
     private readonly lastFrames = new Map<string, { frame: In; options?: PushOptions }>();
     private stopPrediction?: () => void;
@@ -230,6 +224,17 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             if (!model.has(key as StateVariable))
                 throw new InvalidValueError(`"${key}" in initialState/initialCovariance is not a variable of the motion model`);
         options.inputs.forEach((input, i) => this.validateInput(input, i));
+        const kind = options.filter ?? 'ekf';
+        if (kind !== 'ekf' && kind !== 'ukf')
+            throw new InvalidValueError(`filter must be 'ekf' or 'ukf', got ${JSON.stringify(options.filter)}`);
+        const u = options.unscented ?? {};
+        if (u.alpha !== undefined && !(u.alpha > 0 && u.alpha <= 1))
+            throw new InvalidValueError(`unscented.alpha must be in (0, 1], got ${u.alpha}`);
+        if (u.beta !== undefined && !(u.beta >= 0 && Number.isFinite(u.beta)))
+            throw new InvalidValueError(`unscented.beta must be a finite number >= 0, got ${u.beta}`);
+        if (u.kappa !== undefined && !(Number.isFinite(u.kappa) && model.size + u.kappa > 0))
+            throw new InvalidValueError(`unscented.kappa must be finite with n + kappa > 0 (n = ${model.size}), got ${u.kappa}`);
+        this.filter = kind === 'ukf' ? new UnscentedKalmanFilter(model, u) : new ExtendedKalmanFilter(model);
         if (options.predictionInterval !== undefined && !(options.predictionInterval > 0))
             throw new InvalidValueError(`predictionInterval must be > 0, got ${options.predictionInterval}`);
         this.on('build', () => {
@@ -425,9 +430,19 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const input = this.options.inputs[inputIndex];
         const u: number[] = [];
         for (const v of input.measure) {
-            const value = v.startsWith('v') && v.length === 2 ? position.velocity.linear[v[1] as 'x' | 'y' | 'z'] : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
+            const value =
+                v.startsWith('v') && v.length === 2
+                    ? position.velocity.linear[v[1] as 'x' | 'y' | 'z']
+                    : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
             if (typeof value !== 'number' || !Number.isFinite(value) || !Number.isFinite(t)) {
-                this.drop(frame, objectUID, t, 'invalid-value', `invalid-value in a command for ${objectUID} from inputs[${inputIndex}]`, true);
+                this.drop(
+                    frame,
+                    objectUID,
+                    t,
+                    'invalid-value',
+                    `invalid-value in a command for ${objectUID} from inputs[${inputIndex}]`,
+                    true,
+                );
                 return state;
             }
             u.push(value);
@@ -707,121 +722,27 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     }
 
     private predict(s: ObjectState, dt: number): void {
-        const model = this.motionModel;
-        const n = model.size;
-        const F = model.jacobian(s.x, dt);
-        s.x = model.transition(s.x, dt);
-        const q = model.processNoise.map((v) => v * dt);
         const c = s.control;
-        if (c) {
-            // the commanded velocities move toward their command (EstimatorControl's law)
-            const opts = this.options.inputs[c.input].control!;
-            const decay = Math.exp(-dt / opts.timeConstant);
-            const limit = opts.accelerationLimit !== undefined ? opts.accelerationLimit * dt : Infinity;
-            c.idx.forEach((i, j) => {
-                const d = (c.u[j] - s.x[i]) * (1 - decay);
-                const limited = Math.abs(d) > limit;
-                s.x[i] += limited ? Math.sign(d) * limit : d;
-                if (!limited) for (let k = 0; k < n; k++) F.data[i * n + k] *= decay;
-                q[i] += (opts.processNoise?.[model.variables[i]] ?? 0) * dt;
-            });
-        }
-        this.wrap(s.x);
-        const P = new DenseMatrix(n, n, s.P);
-        const out = F.multiply(P).multiply(F.transpose());
-        for (let i = 0; i < n; i++) out.data[i * n + i] += q[i];
-        s.P = symmetric(out.data, n);
-    }
-
-    /** The predicted measurement h(x) and its Jacobian H (k x n, row-major). */
-    private observe(x: number[], m: Measurement): { h: number[]; H: number[] } {
-        const model = this.motionModel;
-        const n = model.size;
-        const k = m.idx.length;
-        const h = new Array<number>(k);
-        const H = new Array<number>(k * n).fill(0);
-        const w = m.w;
-        if (w > 0) {
-            const angles = (['roll', 'pitch', 'yaw'] as StateVariable[]).map((v) => model.indexOf(v));
-            const a = angles.map((i) => (i >= 0 ? x[i] : 0));
-            const v = [0, 0, 0];
-            for (let i = 0; i < w; i++) v[i] = x[m.idx[i]];
-            const rotate = (r: number, p: number, y: number) => {
-                const R = rotationZYX(r, p, y);
-                return [0, 1, 2].map((i) => R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2]);
-            };
-            const R = rotationZYX(a[0], a[1], a[2]);
-            const hw = rotate(a[0], a[1], a[2]);
-            for (let i = 0; i < w; i++) {
-                h[i] = hw[i];
-                for (let j = 0; j < w; j++) H[i * n + m.idx[j]] += R[i][j];
-            }
-            // d h / d angle, by central differences (exact to ~1e-10 for these smooth functions)
-            for (let q = 0; q < 3; q++) {
-                if (angles[q] < 0) continue;
-                const e = 1e-6;
-                const ap = a.slice();
-                const am = a.slice();
-                ap[q] += e;
-                am[q] -= e;
-                const hp = rotate(ap[0], ap[1], ap[2]);
-                const hm = rotate(am[0], am[1], am[2]);
-                for (let i = 0; i < w; i++) H[i * n + angles[q]] += (hp[i] - hm[i]) / (2 * e);
-            }
-        }
-        for (let i = w; i < k; i++) {
-            h[i] = x[m.idx[i]];
-            H[i * n + m.idx[i]] = 1;
-        }
-        return { h, H };
+        const control = c && this.options.inputs[c.input].control!;
+        this.filter.predict(
+            s,
+            dt,
+            control && {
+                idx: c.idx,
+                u: c.u,
+                timeConstant: control.timeConstant,
+                accelerationLimit: control.accelerationLimit,
+                processNoise: c.idx.map((i) => control.processNoise?.[this.motionModel.variables[i]] ?? 0),
+            },
+        );
     }
 
     private correct(s: ObjectState, m: Measurement): Outcome {
-        const model = this.motionModel;
-        const n = model.size;
-        const k = m.idx.length;
-        const { h, H: Hd } = this.observe(s.x, m);
-        const y = new Array<number>(k);
-        for (let i = 0; i < k; i++) {
-            const d = m.z[i] - h[i];
-            y[i] = i >= m.w && model.angular[m.idx[i]] ? wrapAngle(d) : d;
-        }
-        const H = new DenseMatrix(k, n, Hd);
-        const P = new DenseMatrix(n, n, s.P);
-        const PHt = P.multiply(H.transpose()); // n x k
-        const S = H.multiply(PHt).add(new DenseMatrix(k, k, m.R));
-        const L = S.cholesky();
-        if (!L) return 'not-positive-definite';
-        const Siy = L.choleskySolve(y);
-        let d2 = 0;
-        for (let i = 0; i < k; i++) d2 += y[i] * Siy[i];
-        if (Math.sqrt(d2) > m.threshold) return 'rejected';
-        // K = P H' S^-1 (n x k): row i solves S k_i = (P H')_i
-        const K = new DenseMatrix(n, k);
-        const row = new Array<number>(k);
-        for (let i = 0; i < n; i++) {
-            for (let j = 0; j < k; j++) row[j] = PHt.data[i * k + j];
-            const ki = L.choleskySolve(row);
-            for (let j = 0; j < k; j++) K.data[i * k + j] = ki[j];
-        }
-        const x = s.x;
-        for (let i = 0; i < n; i++) {
-            let dx = 0;
-            for (let j = 0; j < k; j++) dx += K.data[i * k + j] * y[j];
-            x[i] += dx;
-        }
-        this.wrap(x);
-        // Joseph form: P = (I - K H) P (I - K H)' + K R K'
-        const A = DenseMatrix.identity(n).add(K.multiply(H).scale(-1));
-        const APA = A.multiply(P).multiply(A.transpose());
-        const KRK = K.multiply(new DenseMatrix(k, k, m.R)).multiply(K.transpose());
-        s.P = symmetric(APA.add(KRK).data, n);
-        return 'accepted';
+        return this.filter.correct(s, m);
     }
 
     private wrap(x: number[]): void {
-        const angular = this.motionModel.angular;
-        for (let i = 0; i < x.length; i++) if (angular[i]) x[i] = wrapAngle(x[i]);
+        wrapState(this.motionModel, x);
     }
 
     /** Finite state, positive finite variances below maxVariance, and a Cholesky factor. */
@@ -942,58 +863,9 @@ function accuracyInMetres(p: AbsolutePosition): number[] {
     return [v, v, v];
 }
 
-function entryLength(h: number[], off: number, n: number): number {
-    const k = h[off + 2];
-    return 5 + 2 * k + k * k + n + n * n;
-}
-
-function encodeEntry(h: number[], m: Measurement, s: { t: number; x: number[]; P: number[] }, n: number): void {
-    const k = m.idx.length;
-    h.push(s.t, m.seq, k, m.w);
-    for (let i = 0; i < k; i++) h.push(m.idx[i]);
-    for (let i = 0; i < k; i++) h.push(m.z[i]);
-    for (let i = 0; i < k * k; i++) h.push(m.R[i]);
-    h.push(m.threshold === Infinity ? -1 : m.threshold);
-    for (let i = 0; i < n; i++) h.push(s.x[i]);
-    for (let i = 0; i < n * n; i++) h.push(s.P[i]);
-}
-
-function decodeHistory(h: number[], n: number): HistoryEntry[] {
-    const out: HistoryEntry[] = [];
-    let o = 0;
-    while (o < h.length) {
-        const t = h[o];
-        const seq = h[o + 1];
-        const k = h[o + 2];
-        const w = h[o + 3];
-        let p = o + 4;
-        const idx = h.slice(p, (p += k));
-        const z = h.slice(p, (p += k));
-        const R = h.slice(p, (p += k * k));
-        const thr = h[p++];
-        const x = h.slice(p, (p += n));
-        const P = h.slice(p, (p += n * n));
-        // the measurement's own time is the entry's time (the state is at it after the update)
-        out.push({ m: { t, seq, w, idx, z, R, threshold: thr < 0 ? Infinity : thr }, t, x, P });
-        o = p;
-    }
-    return out;
-}
-
 function diagonal(values: number[]): number[] {
     const n = values.length;
     const P = new Array<number>(n * n).fill(0);
     for (let i = 0; i < n; i++) P[i * n + i] = values[i];
-    return P;
-}
-
-function symmetric(data: ArrayLike<number>, n: number): number[] {
-    const P = Array.from(data);
-    for (let i = 0; i < n; i++)
-        for (let j = i + 1; j < n; j++) {
-            const v = (P[i * n + j] + P[j * n + i]) / 2;
-            P[i * n + j] = v;
-            P[j * n + i] = v;
-        }
     return P;
 }

@@ -5,3 +5,4 @@ export * from './MotionModel3D';
 export * from './EstimatorInput';
 export * from './StateEstimationNode';
 import './estimateShape';
+export type { UnscentedOptions } from './UnscentedKalmanFilter';
