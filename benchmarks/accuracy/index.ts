@@ -45,6 +45,7 @@ import {
     FingerprintingNode,
     ModelBuilder,
     PathLossCalibration,
+    Multilateration,
     MultilaterationNode,
     Node,
     Orientation,
@@ -251,57 +252,26 @@ function tracker(filter: (o: DataObject) => boolean, sigma?: number): Node<any, 
 }
 
 /**
- * Where multilateration gave no fresh position (colinear or degenerate references), a weighted
- * centroid of the heard references (weights 1/d^2 of their ranges), with an accuracy that covers
- * the spread: the weighted RMS distance from the centroid to the positions the ranges allow
- * (|c - a|^2 + d^2 per reference: a circle of radius d around it), combined with their weighted
- * mean range accuracy. Frames without any range pass on unchanged. `kinds` records per
- * frame uid how it was positioned: 'full' (>= 3 ranges), 'fallback' (MultilaterationNode's
- * fallback for 1 or 2 ranges), 'centroid' or 'none'.
+ * Records per frame uid how MultilaterationNode positioned it: 'full' (>= 3 ranges that fix a
+ * position), 'fallback' (its fallback for 1 or 2 ranges), 'centroid' (its weighted centroid of
+ * colinear references, option `degenerate`) or 'none' (no range, or no fresh position).
  */
-function rangingFallback(kinds: Map<string, string>, anchors: Map<string, Absolute2DPosition>): Node<any, any> {
+function rangingKinds(kinds: Map<string, string>, anchors: Map<string, Absolute2DPosition>): Node<any, any> {
     return new CallbackNode((frame: DataFrame) => {
         const o = frame.source!;
         const ranges = o
             .getRelativePositions()
             .filter((r) => r instanceof RelativeDistance && anchors.has(r.referenceObjectUID)) as RelativeDistance[];
         const p = o.getPosition();
-        if (p && p.timestamp === frame.createdTimestamp) {
-            kinds.set(frame.uid, ranges.length >= 3 ? 'full' : 'fallback');
-            return frame;
+        if (!p || p.timestamp !== frame.createdTimestamp || ranges.length === 0) kinds.set(frame.uid, 'none');
+        else if (ranges.length < 3) kinds.set(frame.uid, 'fallback');
+        else {
+            const points = ranges.map((r) => {
+                const a = anchors.get(r.referenceObjectUID)!;
+                return { x: a.x, y: a.y, z: 0 };
+            });
+            kinds.set(frame.uid, Multilateration.geometryConditioning(points, 2) < 0.01 ? 'centroid' : 'full');
         }
-        if (ranges.length === 0) {
-            kinds.set(frame.uid, 'none');
-            return frame;
-        }
-        let sw = 0,
-            x = 0,
-            y = 0,
-            sigma = 0;
-        const w = ranges.map((r) => 1 / Math.max(r.referenceValue as number, 0.1) ** 2);
-        ranges.forEach((r, i) => {
-            const a = anchors.get(r.referenceObjectUID)!;
-            sw += w[i];
-            x += w[i] * a.x;
-            y += w[i] * a.y;
-            sigma += w[i] * r.accuracy.valueOf();
-        });
-        x /= sw;
-        y /= sw;
-        sigma /= sw;
-        // the RMS distance from the centroid to the positions each range allows (uniformly around its anchor): |c - a|^2 + d^2
-        const c = new Absolute2DPosition(x, y);
-        const spread = Math.sqrt(
-            ranges.reduce(
-                (t, r, i) => t + w[i] * (anchors.get(r.referenceObjectUID)!.distanceTo(c) ** 2 + (r.referenceValue as number) ** 2),
-                0,
-            ) / sw,
-        );
-        const position = new Absolute2DPosition(x, y);
-        position.timestamp = frame.createdTimestamp;
-        position.accuracy = Math.hypot(spread, sigma);
-        o.setPosition(position);
-        kinds.set(frame.uid, 'centroid');
         return frame;
     });
 }
@@ -571,7 +541,7 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
                 [
                     new RelativeRSSIProcessing({ rssiStdDev: rssiSigma }),
                     new MultilaterationNode({ bounds }),
-                    rangingFallback(new Map(), anchorPositions),
+                    rangingKinds(new Map(), anchorPositions),
                 ],
                 folds ? {} : { setup: storeAnchors(list) },
             ),
@@ -673,12 +643,15 @@ async function baronti(root: string): Promise<{ results: Record<string, Stats>; 
     const ranging = () => [
         new RelativeRSSIProcessing({ rssiStdDev }),
         new MultilaterationNode({ bounds }),
-        rangingFallback(kinds, anchorPositions),
+        rangingKinds(kinds, anchorPositions),
     ];
     results['baronti2018 RSSI ranging + multilateration (walk; before: unconstrained per-anchor fit, no centroid)'] = errorsOf(
         await run(
             walkFrames(),
-            [new RelativeRSSIProcessing({ rssiStdDev: unconstrained.rssiStdDev }), new MultilaterationNode({ bounds })],
+            [
+                new RelativeRSSIProcessing({ rssiStdDev: unconstrained.rssiStdDev }),
+                new MultilaterationNode({ bounds, degenerate: 'unchanged' }),
+            ],
             {
                 setup: storeAnchors(unconstrained.list),
             },

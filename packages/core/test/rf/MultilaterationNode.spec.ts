@@ -551,15 +551,37 @@ describe('MultilaterationNode', () => {
             expect(warnings.filter((w) => /usable references/.test(w))).to.have.length(1);
         });
 
-        it('colinear references (rank-deficient geometry) in 2D, coplanar ones in 3D', async () => {
-            const line = [0, 1, 2, 3].map((i) => beacon(`l${i}`, new Absolute2DPosition(2 * i, i)));
+        it('colinear references (rank-deficient geometry) in 2D: their weighted centroid with an accuracy that covers the ranges', async () => {
+            // references at x = -1, 0, 1 on the x axis, the phone at (0, 2): ranges sqrt(5), 2, sqrt(5), each with an accuracy of 0.5 m
+            const line = [-1, 0, 1].map((x, i) => beacon(`l${i}`, new Absolute2DPosition(x, 0)));
             const { push, warnings } = await harness(new MultilaterationNode());
             for (let i = 0; i < 2; i++) {
-                const out = (await push(rangedFrame(new Absolute2DPosition(3, 4), line)))!;
-                expect(out.source!.getPosition()).to.equal(undefined);
+                const p = (await push(
+                    rangedFrame(
+                        new Absolute2DPosition(0, 2),
+                        line,
+                        () => 0,
+                        () => 0.5,
+                    ),
+                ))!.source!.getPosition()!;
+                // weights 1/d^2 = 1/5, 1/4, 1/5: the centroid is (0, 0); the spread sum w (|c - a|^2 + d^2) / sum w = (2 (1/5)(1 + 5) + (1/4) 4) / (13/20) = 68/13
+                expect(p.x).to.be.closeTo(0, 1e-12);
+                expect(p.y).to.be.closeTo(0, 1e-12);
+                expect(p.accuracy.valueOf()).to.be.closeTo(Math.sqrt(68 / 13 + 0.25), 1e-12);
+                // honest: the phone is 2 m away, within one accuracy (2.34 m)
+                expect(p.distanceTo(new Absolute2DPosition(0, 2))).to.be.below(p.accuracy.valueOf());
             }
-            expect(warnings).to.have.length(1);
-            expect(warnings[0]).to.match(/colinear/);
+            expect(warnings).to.have.length(2);
+            expect(warnings[0]).to.match(/colinear.*weighted centroid/);
+            expect(warnings[1]).to.match(/do not fix a position: the weighted centroid/);
+            // degenerate: 'unchanged' passes such frames on without a position
+            const strict = await harness(new MultilaterationNode({ degenerate: 'unchanged' }));
+            expect((await strict.push(rangedFrame(new Absolute2DPosition(0, 2), line)))!.source!.getPosition()).to.equal(undefined);
+            expect(strict.warnings).to.have.length(1);
+            expect(strict.warnings[0]).to.match(/colinear.*frame passed on unchanged/);
+        });
+
+        it('coplanar references in 3D: the centroid on their plane; solved in 2D they fix the position', async () => {
             const plane = [
                 [0, 0],
                 [10, 0],
@@ -567,7 +589,11 @@ describe('MultilaterationNode', () => {
                 [10, 10],
             ].map(([x, y], i) => beacon(`p${i}`, new Absolute3DPosition(x, y, 3)));
             const ceiling = await harness(new MultilaterationNode());
-            expect((await ceiling.push(rangedFrame(new Absolute3DPosition(3, 4, 1), plane)))!.source!.getPosition()).to.equal(undefined);
+            const c = (await ceiling.push(
+                rangedFrame(new Absolute3DPosition(3, 4, 1), plane),
+            ))!.source!.getPosition() as Absolute3DPosition;
+            expect(c.z).to.be.closeTo(3, 1e-12);
+            expect(c.distanceTo(new Absolute3DPosition(3, 4, 1))).to.be.below(c.accuracy.valueOf());
             expect(ceiling.warnings[0]).to.match(/coplanar.*dimensions: 2/);
             // the documented fix: solve in 2D
             const flat = await harness(new MultilaterationNode({ dimensions: 2 }));

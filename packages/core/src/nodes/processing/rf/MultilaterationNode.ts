@@ -69,6 +69,16 @@ export interface MultilaterationOptions extends RelativePositionProcessingOption
      */
     degeneracyThreshold?: number;
     /**
+     * What a frame whose references do not fix a position gets (colinear or coplanar references,
+     * see {@link degeneracyThreshold}, or no finite solution): `'centroid'` (default), the
+     * weighted centroid of its references (weights 1/d², d the range, at least 0.1 m) with an
+     * accuracy that covers what the ranges leave open (the weighted RMS distance from the
+     * centroid to the circles or spheres of the ranges, combined with the ranges' mean
+     * accuracy), so every frame with a range gets a position with an honest accuracy; or
+     * `'unchanged'`: the frame passes on unchanged. Both with a warning.
+     */
+    degenerate?: 'centroid' | 'unchanged';
+    /**
      * The search box, as its two opposite corners (any absolute positions of the references'
      * kind). The solution never leaves it. Default: the references' bounding box grown by the
      * largest range used.
@@ -104,9 +114,11 @@ export interface MultilaterationOptions extends RelativePositionProcessingOption
  *
  * **Bad input** never produces a NaN position, never throws, and never blocks: ranges that are
  * NaN, infinite or negative and references that are unknown or have no position are ignored;
- * with fewer usable references than `minReferences`, colinear/coplanar references (rank-deficient
- * geometry), or geographical and cartesian references mixed, the frame is passed on unchanged.
- * Each cause is logged once per node as a warning through the model's logger.
+ * with fewer usable references than `minReferences`, or geographical and cartesian references
+ * mixed, the frame is passed on unchanged. Colinear/coplanar references (rank-deficient
+ * geometry) give the references' weighted centroid with an accuracy that covers the ranges
+ * (option `degenerate`; `'unchanged'` passes such frames on unchanged). Each cause is logged
+ * once per node as a warning through the model's logger.
  *
  * @example
  * ```ts
@@ -213,7 +225,7 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         let solution: { point: LocalPoint; rms: number } | undefined;
         for (;;) {
             solution = this.solve(measurements, dims, local);
-            if (!solution) return object; // warned in solve
+            if (!solution) return o.degenerate === 'unchanged' ? object : this.centroid(object, measurements, dims, local); // warned in solve
             const threshold = o.outlierThreshold ?? Infinity;
             if (!(threshold < Infinity) || measurements.length <= minimum) break;
             const residuals = Multilateration.normalizedResiduals(measurements, solution.point).map(Math.abs);
@@ -249,6 +261,38 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
                 `${what[solution.kind]}, with an accuracy of ${solution.accuracy.toPrecision(3)} m`,
         );
         return this.setSolution(object, point, solution.accuracy, measurements, dims, local);
+    }
+
+    /**
+     * References that do not fix a position: their weighted centroid (weights 1/d²), with the
+     * weighted RMS distance from it to the positions each range allows (|c - a|² + d² per
+     * reference: a circle or sphere of radius d around it) combined with the ranges' weighted
+     * mean accuracy as the accuracy.
+     */
+    protected centroid(object: DataObject, measurements: Measurement[], dims: 2 | 3, local: LocalCoordinateFrame): DataObject {
+        const w = measurements.map((m) => 1 / Math.max(m.range, 0.1) ** 2);
+        const sw = w.reduce((a, b) => a + b, 0);
+        const point = { x: 0, y: 0, z: 0 };
+        let sigma = 0;
+        measurements.forEach((m, i) => {
+            point.x += (w[i] * m.x) / sw;
+            point.y += (w[i] * m.y) / sw;
+            point.z += (w[i] * m.z) / sw;
+            sigma += (w[i] * m.sigma) / sw;
+        });
+        if (dims === 2) point.z = local.surface(point.x, point.y).z;
+        const spread = Math.sqrt(
+            measurements.reduce((t, m, i) => {
+                const dz = dims === 3 ? m.z - point.z : 0;
+                return t + w[i] * ((m.x - point.x) ** 2 + (m.y - point.y) ** 2 + dz ** 2 + m.range ** 2);
+            }, 0) / sw,
+        );
+        const accuracy = Math.hypot(spread, sigma);
+        this.warnOnce(
+            'centroid',
+            `object "${object.uid}": its references do not fix a position: the weighted centroid of the references, with an accuracy of ${accuracy.toPrecision(3)} m`,
+        );
+        return this.setSolution(object, point, accuracy, measurements, dims, local);
     }
 
     /** A (position) accuracy in metres, or undefined when it is not a length. */
@@ -299,7 +343,7 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         if (!linear) {
             this.warnOnce(
                 'degenerate-geometry',
-                `the references are ${dims === 2 ? 'colinear' : 'coplanar'} (conditioning ${conditioning.toExponential(2)}): frame passed on unchanged` +
+                `the references are ${dims === 2 ? 'colinear' : 'coplanar'} (conditioning ${conditioning.toExponential(2)}): ${o.degenerate === 'unchanged' ? 'frame passed on unchanged' : 'their weighted centroid'}` +
                     (dims === 3 ? ' (references at one height need dimensions: 2)' : ''),
             );
             return undefined;
@@ -323,7 +367,10 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         });
         const p = result.point;
         if (!Number.isFinite(p.x) || !Number.isFinite(p.y) || !Number.isFinite(p.z)) {
-            this.warnOnce('no-solution', 'the solver did not find a finite position: frame passed on unchanged');
+            this.warnOnce(
+                'no-solution',
+                `the solver did not find a finite position: ${o.degenerate === 'unchanged' ? 'frame passed on unchanged' : 'the weighted centroid of the references'}`,
+            );
             return undefined;
         }
         return result;
