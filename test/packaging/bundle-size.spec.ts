@@ -8,7 +8,8 @@ import { formatReport, sizeReport } from './sizeReport';
  * `openhps-core-rf.min.js` (src/web/rf.ts), which has a budget of its own.
  */
 export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
-export const RF_BUDGET = { minified: 40 * 1024, gzip: 13 * 1024 };
+/** 13.5 KB gzipped since MultilaterationNode's weighted-centroid fallback for colinear references joined it (issue 18). */
+export const RF_BUDGET = { minified: 40 * 1024, gzip: 13.5 * 1024 };
 /**
  * The Web Worker add-on. 32 KB since the worker-side modules (WorkerTimeService,
  * WorkerDataServiceDriver, ServiceProxy: what only a worker runs) moved out of the core bundle into
