@@ -350,8 +350,9 @@ describe('StateEstimationNode', () => {
         const e = Math.exp(-0.2 / 0.5);
         expect(s.t).to.equal(200);
         expect(Math.abs(s.state.vx - (1 - e))).to.be.lessThan(1e-12);
-        // the velocity at the step's start (0) moves the position: none
-        expect(Math.abs(s.state.x - 1)).to.be.lessThan(1e-12);
+        // the position moves with the step's mean velocity: half of the law's step before the
+        // motion model's transition (1 - exp(-0.1 / 0.5)), half after it
+        expect(Math.abs(s.state.x - (1 + 0.2 * (1 - Math.exp(-0.1 / 0.5))))).to.be.lessThan(1e-12);
         // P_vx = e^2 P0 + (q + qc) dt
         expect(Math.abs(s.covariance[3][3] - (e * e * 0.01 + (q + qc) * 0.2))).to.be.lessThan(1e-12);
         // with an acceleration limit of 1 m/s^2 the step is 0.2 m/s (the first-order step, 0.33, is limited); Jacobian 1
@@ -368,10 +369,90 @@ describe('StateEstimationNode', () => {
         );
         const l = (await lim.node.getState('obj'))!;
         expect(Math.abs(l.state.vx - 0.2)).to.be.lessThan(1e-12);
+        // a constant acceleration of 1 m/s^2 over 0.2 s moves the position by a dt^2 / 2 = 0.02 m
+        expect(Math.abs(l.state.x - 1.02)).to.be.lessThan(1e-12);
         expect(Math.abs(l.covariance[3][3] - (0.01 + q * 0.2))).to.be.lessThan(1e-12);
         expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['x'], control: { timeConstant: 1 } }] })).to.throw(InvalidValueError, 'cannot be commanded');
         expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['vx'], control: { timeConstant: 0 } }] })).to.throw(InvalidValueError, 'timeConstant');
         for (const x of [r, lim]) await x.model.destroy();
+    });
+
+    it('a re-predicted interval uses the command that was in force over it, not the newest one (to 1e-12)', async () => {
+        // vx commanded to 1 m/s at 0 and to 0 at 1000; a late yaw measurement at 500 re-predicts
+        // from the position at 0: over [0, 500] under the command of 0 (v = 1 - exp(-dt / tau))
+        const r = await run(
+            {
+                initialCovariance: { vx: 0.01 },
+                model: new MotionModel2D({ processNoise: { vx: 0.02 } }),
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['vx'], time: 'frame', control: { timeConstant: 0.5 } },
+                    { source: 'c', measure: ['yaw'], noise: { yaw: 0.01 } },
+                ],
+            },
+            [xy('a', 0, 1, 2), { source: 'b', t: 0, vx: 1 }, { source: 'b', t: 1000, vx: 0 }, { source: 'c', t: 500, yaw: 0 }],
+            ['a', 'b', 'c'],
+        );
+        const s = (await r.node.getState('obj'))!;
+        expect(s.t).to.equal(500);
+        expect(Math.abs(s.state.vx - (1 - Math.exp(-1)))).to.be.lessThan(1e-12);
+        // one step of 0.5 s: the position moves with the velocity after the first half step
+        expect(Math.abs(s.state.x - (1 + 0.5 * (1 - Math.exp(-0.5))))).to.be.lessThan(1e-12);
+        expect(r.node.reordered).to.equal(1);
+        await r.model.destroy();
+    });
+
+    it('a commanded yaw is a set point: the yaw rate turns the yaw toward it at most at the limit, then with the time constant (to 1e-12)', async () => {
+        const tau = 0.05;
+        const limit = Math.PI; // rad/s
+        const q = 1e-4; // the model's yaw process noise, rad^2 per s
+        const r = await run(
+            {
+                initialState: { vx: 1 },
+                initialCovariance: { yaw: 1e-4, vyaw: 0.01 },
+                model: new MotionModel2D({ processNoise: { x: 0, y: 0, yaw: q, vx: 0, vy: 0, vyaw: 1 }, midpoint: true }),
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['yaw'], time: 'frame', control: { timeConstant: tau, accelerationLimit: limit } },
+                ],
+            },
+            [xy('a', 0, 0, 0), { source: 'b', t: 0, yaw: Math.PI / 2 }, { source: 'b', t: 200, yaw: Math.PI / 2 }],
+        );
+        // 0.2 s at the limit: the yaw turns by 0.2 pi at pi rad/s, on the arc of the midpoint yaw
+        const s = (await r.node.getState('obj'))!;
+        expect(Math.abs(s.state.yaw - 0.2 * Math.PI)).to.be.lessThan(1e-12);
+        expect(Math.abs(s.state.vyaw - Math.PI)).to.be.lessThan(1e-12);
+        expect(Math.abs(s.state.x - 0.2 * Math.cos(0.1 * Math.PI))).to.be.lessThan(1e-12);
+        expect(Math.abs(s.state.y - 0.2 * Math.sin(0.1 * Math.PI))).to.be.lessThan(1e-12);
+        // the rate is the law's, not a state of its own: the yaw's variance only grows by its process noise
+        expect(Math.abs(s.covariance[2][2] - (1e-4 + q * 0.2))).to.be.lessThan(1e-12);
+        // closer than the limit allows in a step: the first-order law, d = (u - yaw) (1 - exp(-dt / tau))
+        const near = await run(
+            {
+                initialCovariance: { yaw: 1e-4 },
+                model: new MotionModel2D({ processNoise: { yaw: q } }),
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['yaw'], time: 'frame', control: { timeConstant: tau, accelerationLimit: limit } },
+                ],
+            },
+            [xy('a', 0, 0, 0), { source: 'b', t: 0, yaw: 0.1 }, { source: 'b', t: 100, yaw: 0.1 }],
+        );
+        const n = (await near.node.getState('obj'))!;
+        const e = Math.exp(-0.1 / tau);
+        expect(Math.abs(n.state.yaw - 0.1 * (1 - e))).to.be.lessThan(1e-12);
+        expect(Math.abs(n.state.vyaw - (0.1 * (1 - e)) / 0.1)).to.be.lessThan(1e-12);
+        expect(Math.abs(n.covariance[2][2] - (e * e * 1e-4 + q * 0.1))).to.be.lessThan(1e-12);
+        // the shortest way round: from 0 to -3 rad turns clockwise
+        const cw = await run(
+            { inputs: [{ source: 'a', measure: ['x', 'y'] }, { source: 'b', measure: ['yaw'], time: 'frame', control: { timeConstant: tau, accelerationLimit: limit } }] },
+            [xy('a', 0, 0, 0), { source: 'b', t: 0, yaw: -3 }, { source: 'b', t: 100, yaw: -3 }],
+        );
+        expect(Math.abs((await cw.node.getState('obj'))!.state.yaw + 0.1 * Math.PI)).to.be.lessThan(1e-12);
+        expect(
+            () => new StateEstimationNode({ model: new MotionModel2D(), inputs: [{ source: 'b', measure: ['pitch'], control: { timeConstant: 1 } }] }),
+        ).to.throw(InvalidValueError, 'is not held by the motion model');
+        for (const x of [r, near, cw]) await x.model.destroy();
     });
 
     it('in differential mode, tracks a constant velocity without lagging by an interval', async () => {

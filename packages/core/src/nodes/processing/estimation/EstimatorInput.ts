@@ -60,30 +60,40 @@ export interface EstimatorInput {
     /**
      * Use this input as a control input of the prediction instead of a measurement
      * (robot_localization's `use_control`): the velocities it names in `measure` (vx, vy, vz,
-     * vroll, vpitch, vyaw, read from the position's velocity) are the commanded ones, in force
-     * from the input's time until the next command. See {@link EstimatorControl}.
+     * vroll, vpitch, vyaw, read from the position's velocity) or angles (roll, pitch, yaw, read
+     * from its orientation: set points) are the commanded ones, in force from the input's time
+     * until this input's next command. See {@link EstimatorControl}.
      */
     control?: EstimatorControl;
 }
 
 /**
- * How a commanded velocity drives the prediction of a {@link StateEstimationNode}. Over a
- * prediction step of dt seconds, each commanded body velocity v (after the motion model's
- * transition) moves toward its command u by `d = (u - v) (1 - exp(-dt / timeConstant))`, limited
- * to `|d| <= accelerationLimit * dt` when a limit is given: `v' = v + d`. Its Jacobian entry is
- * `exp(-dt / timeConstant)` (1 while the limit holds), and `processNoise[v] * dt` is added to
- * the variance of v on top of the motion model's. A command applies from the state's time on;
- * intervals re-predicted for a late measurement use the newest command.
+ * How a command drives the prediction of a {@link StateEstimationNode}. Over a prediction step of
+ * dt seconds, each commanded body velocity v moves toward its command u by
+ * `d = (u - v) (1 - exp(-dt / timeConstant))`, limited to `|d| <= accelerationLimit * dt` when a
+ * limit is given: half of the step before the motion model's transition and half after it, so
+ * that the position moves with the step's mean velocity (exact for a limited, constant
+ * acceleration); its Jacobian entry is `exp(-dt / timeConstant)` (1 while the limit holds). A
+ * commanded angle a (a set point) moves the same way, by `d = wrap(u - a) (1 - exp(-dt /
+ * timeConstant))` the shortest way round, at most `accelerationLimit * dt` (the largest turn
+ * rate, rad/s): its rate (vyaw for yaw, which the motion model must hold) is set to d / dt for
+ * the step, so that the transition turns by d (on the arc of a midpoint step). `processNoise[v] *
+ * dt` is added to the variance of the commanded variable on top of the motion model's. A command
+ * is in force from its time until the same input's next one (several control inputs may be in
+ * force at once); the commands are kept as long as the history, so that an interval re-predicted
+ * for a late measurement uses the commands that were in force over it.
  *
  * @example
  * ```ts
  * const command: EstimatorInput = { source: 'input', measure: ['vx'], time: 'frame', control: { timeConstant: 0.3, processNoise: { vx: 0.01 } } };
+ * // a commanded heading, turned to at most 360 deg/s
+ * const heading: EstimatorInput = { source: 'input', measure: ['yaw'], time: 'frame', control: { timeConstant: 0.02, accelerationLimit: 2 * Math.PI } };
  * ```
  */
 export interface EstimatorControl {
     /** Time constant of the first-order response to a command, seconds (> 0). */
     timeConstant: number;
-    /** Largest change of a commanded velocity per second (m/s^2 or rad/s^2, > 0). Default none. */
+    /** Largest change per second of a commanded velocity (m/s^2 or rad/s^2) or angle (rad/s), > 0. Default none. */
     accelerationLimit?: number;
     /** Extra process noise of the commanded variables, unit^2 per second (>= 0). Default 0. */
     processNoise?: Partial<Record<StateVariable, number>>;

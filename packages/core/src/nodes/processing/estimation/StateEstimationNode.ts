@@ -111,6 +111,13 @@ interface HistoryEntry {
     P: number[];
 }
 
+interface Command {
+    input: number;
+    t: number;
+    idx: number[];
+    u: number[];
+}
+
 interface Reference {
     t: number;
     vars: StateVariable[];
@@ -133,15 +140,19 @@ interface ObjectState {
     /** False while only differential references are known (nothing to estimate from yet). */
     initialised: boolean;
     references: Record<string, Reference>;
-    /** The command in force (a control input's velocities): input index, state indices, values. */
-    control?: { input: number; idx: number[]; u: number[] };
+    /**
+     * The control inputs' commands, in time order: input index, time, state indices, values. Each
+     * is in force from its time until the same input's next one; they are kept as long as the
+     * history, so that a re-predicted interval uses the commands in force over it.
+     */
+    commands?: Command[];
 }
 
 type Outcome = 'accepted' | 'rejected' | 'not-positive-definite';
 
 const POSITION_VARS: StateVariable[] = ['x', 'y', 'z'];
 const ANGLE_VARS: StateVariable[] = ['roll', 'pitch', 'yaw'];
-const CONTROL_VARS: StateVariable[] = ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'];
+const CONTROL_VARS: StateVariable[] = ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw', 'roll', 'pitch', 'yaw'];
 const RATE_OF: Partial<Record<StateVariable, StateVariable>> = {
     x: 'vx',
     y: 'vy',
@@ -278,8 +289,12 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 throw new InvalidValueError(`${name}.control.timeConstant must be a finite number of seconds > 0, got ${c.timeConstant}`);
             if (c.accelerationLimit !== undefined && !(c.accelerationLimit > 0))
                 throw new InvalidValueError(`${name}.control.accelerationLimit must be > 0, got ${c.accelerationLimit}`);
-            for (const v of input.measure)
-                if (!CONTROL_VARS.includes(v)) throw new InvalidValueError(`${name}.measure: "${v}" cannot be commanded (only velocities)`);
+            for (const v of input.measure) {
+                if (!CONTROL_VARS.includes(v))
+                    throw new InvalidValueError(`${name}.measure: "${v}" cannot be commanded (only velocities and angles)`);
+                if (ANGLE_VARS.includes(v) && !model.has(RATE_OF[v]!))
+                    throw new InvalidValueError(`${name}.measure: a commanded "${v}" needs its rate ${RATE_OF[v]} in the motion model`);
+            }
             for (const [v, q] of Object.entries(c.processNoise ?? {}))
                 if (!input.measure.includes(v as StateVariable) || !(q! >= 0) || !Number.isFinite(q))
                     throw new InvalidValueError(`${name}.control.processNoise.${v} must be a finite number >= 0 of a commanded variable`);
@@ -379,14 +394,12 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         // a differential input's first measurement: only the reference is kept
         if (!m) return state ?? this.emptyState(t, references);
         if (!state || !state.initialised) {
-            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references, state?.control);
+            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references, state?.commands);
             // a differential input's velocity holds from the start of its interval: initialise
             // there, then predict to now
             m.t = this.previousReference;
-            const s = this.initialise(m, references, state?.control);
-            const dt = this.seconds(t - s.t);
-            if (dt > 0) this.predict(s, dt);
-            s.t = t;
+            const s = this.initialise(m, references, state?.commands);
+            this.predictTo(s, t);
             return s;
         }
         if (input.differential) {
@@ -399,11 +412,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 m.t = start;
                 const next = this.insert(state, m, frame, objectUID, false);
                 // and on to now: the state is at the newest measurement's time
-                const dt = this.seconds(t - next.t);
-                if (dt > 0) {
-                    this.predict(next, dt);
-                    next.t = t;
-                }
+                this.predictTo(next, t);
                 return next;
             }
         }
@@ -412,7 +421,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
 
     /**
      * A control input's command: predict the state to the command's time under the previous
-     * command (when it is newer than the state), then put the new one in force.
+     * commands (when it is newer than the state), then put the new one in force from its time.
      */
     private command(
         state: ObjectState | undefined,
@@ -424,8 +433,18 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     ): ObjectState | undefined {
         const input = this.options.inputs[inputIndex];
         const u: number[] = [];
+        let ypr: { yaw: number; pitch: number; roll: number } | undefined;
         for (const v of input.measure) {
-            const value = v.startsWith('v') && v.length === 2 ? position.velocity.linear[v[1] as 'x' | 'y' | 'z'] : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
+            let value: number | undefined;
+            if (ANGLE_VARS.includes(v)) {
+                // a commanded angle: the position's orientation (radians)
+                ypr ??= position.orientation?.toYawPitchRoll(AngleUnit.RADIAN);
+                value = ypr?.[v as 'yaw' | 'pitch' | 'roll'];
+            } else
+                value =
+                    v.startsWith('v') && v.length === 2
+                        ? position.velocity.linear[v[1] as 'x' | 'y' | 'z']
+                        : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
             if (typeof value !== 'number' || !Number.isFinite(value) || !Number.isFinite(t)) {
                 this.drop(frame, objectUID, t, 'invalid-value', `invalid-value in a command for ${objectUID} from inputs[${inputIndex}]`, true);
                 return state;
@@ -433,11 +452,21 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             u.push(value);
         }
         const s = state ?? this.emptyState(t, {});
-        if (s.initialised && t > s.t) {
-            this.predict(s, this.seconds(t - s.t));
-            s.t = t;
-        } else if (!s.initialised && t > s.t) s.t = t;
-        s.control = { input: inputIndex, idx: input.measure.map((v) => this.motionModel.indexOf(v)), u };
+        if (s.initialised) this.predictTo(s, t);
+        else if (t > s.t) s.t = t;
+        const commands = (s.commands ??= []);
+        let at = commands.length;
+        while (at > 0 && commands[at - 1].t > t) at--;
+        commands.splice(at, 0, { input: inputIndex, t, idx: input.measure.map((v) => this.motionModel.indexOf(v)), u });
+        // keep the commands of the history: per input the newest at or before its start, and every later one
+        const cutoff = s.t - this.model!.timeService.toUnit(this.historyLength, TimeUnit.SECOND);
+        const seen = new Set<number>();
+        for (let i = commands.length - 1; i >= 0; i--) {
+            const c = commands[i];
+            if (c.t > cutoff) continue;
+            if (seen.has(c.input)) commands.splice(i, 1);
+            else seen.add(c.input);
+        }
         return s;
     }
 
@@ -578,10 +607,10 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     }
 
     /** A new state from a first measurement: measured variables take its values and covariance. */
-    private initialise(m: Measurement, references: Record<string, Reference>, control?: ObjectState['control']): ObjectState {
+    private initialise(m: Measurement, references: Record<string, Reference>, commands?: Command[]): ObjectState {
         const s = this.emptyState(m.t, references);
         s.initialised = true;
-        if (control) s.control = control;
+        if (commands) s.commands = commands;
         const n = this.motionModel.size;
         const k = m.idx.length;
         for (let i = 0; i < k; i++) {
@@ -661,7 +690,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 `StateEstimationNode ${this.name}: state of ${objectUID} diverged; reset from the measurement at ${m.t}`,
             );
             this.emit('reset', objectUID, 'diverged');
-            return this.initialise(m, s.references, s.control);
+            return this.initialise(m, s.references, s.commands);
         }
         // prune: keep the newest entry at or before the cutoff as the anchor for late measurements
         const newCutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
@@ -700,37 +729,113 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
 
     /** Predict to the measurement's time, then correct (unless rejected). */
     private apply(s: ObjectState, m: Measurement): Outcome {
-        const dt = this.seconds(m.t - s.t);
-        if (dt > 0) this.predict(s, dt);
-        if (m.t > s.t) s.t = m.t;
+        this.predictTo(s, m.t);
         return this.correct(s, m);
     }
 
-    private predict(s: ObjectState, dt: number): void {
+    /**
+     * Predict the state from its time to t (nothing when t is not later): in steps split at the
+     * times of the commands, each step under the commands in force at its start.
+     */
+    private predictTo(s: ObjectState, t: number): void {
+        if (!(t > s.t)) return;
+        const commands = s.commands;
+        if (!commands || commands.length === 0) {
+            this.predict(s, this.seconds(t - s.t));
+            s.t = t;
+            return;
+        }
+        // the commands are in time order: those at or before the state's time are in force (the
+        // newest per input); a newer one (known before its time came) starts a step of its own
+        let next = 0;
+        while (next < commands.length && commands[next].t <= s.t) next++;
+        while (s.t < t) {
+            const end = next < commands.length && commands[next].t < t ? commands[next].t : t;
+            const active: Command[] = [];
+            const seen = new Set<number>();
+            for (let i = next - 1; i >= 0; i--)
+                if (!seen.has(commands[i].input)) {
+                    seen.add(commands[i].input);
+                    active.push(commands[i]);
+                }
+            this.predict(s, this.seconds(end - s.t), active);
+            s.t = end;
+            while (next < commands.length && commands[next].t <= s.t) next++;
+        }
+    }
+
+    /**
+     * One prediction step of dt seconds under the given commands (EstimatorControl's law): a
+     * commanded angle sets its rate for the step (so that the motion model turns by the step of
+     * the law, its midpoint rotation included), a commanded velocity takes half of its step before
+     * the motion model's transition and half after it (so that the position moves with the step's
+     * mean velocity). The Jacobian is the product of the three maps.
+     */
+    private predict(s: ObjectState, dt: number, commands: Command[] = []): void {
         const model = this.motionModel;
         const n = model.size;
-        const F = model.jacobian(s.x, dt);
-        s.x = model.transition(s.x, dt);
         const q = model.processNoise.map((v) => v * dt);
-        const c = s.control;
-        if (c) {
-            // the commanded velocities move toward their command (EstimatorControl's law)
+        // the maps before and after the transition: rows of the identity scaled (velocities) or
+        // replaced (the rate of a commanded angle)
+        const preScale: [number, number][] = [];
+        const preRows: [number, number[]][] = [];
+        const after: [number, number, NonNullable<EstimatorInput['control']>][] = [];
+        for (const c of commands) {
             const opts = this.options.inputs[c.input].control!;
-            const decay = Math.exp(-dt / opts.timeConstant);
-            const limit = opts.accelerationLimit !== undefined ? opts.accelerationLimit * dt : Infinity;
             c.idx.forEach((i, j) => {
-                const d = (c.u[j] - s.x[i]) * (1 - decay);
-                const limited = Math.abs(d) > limit;
-                s.x[i] += limited ? Math.sign(d) * limit : d;
-                if (!limited) for (let k = 0; k < n; k++) F.data[i * n + k] *= decay;
-                q[i] += (opts.processNoise?.[model.variables[i]] ?? 0) * dt;
+                const v = model.variables[i];
+                q[i] += (opts.processNoise?.[v] ?? 0) * dt;
+                if (model.angular[i]) {
+                    // an angle set point: the angle moves by d = wrap(u - a) (1 - exp(-dt / tau)),
+                    // at most accelerationLimit dt, through its rate d / dt over the step
+                    const r = model.indexOf(RATE_OF[v]!);
+                    const decay = Math.exp(-dt / opts.timeConstant);
+                    const limit = opts.accelerationLimit !== undefined ? opts.accelerationLimit * dt : Infinity;
+                    const d = wrapAngle(c.u[j] - s.x[i]) * (1 - decay);
+                    const limited = Math.abs(d) > limit;
+                    s.x[r] = (limited ? Math.sign(d) * limit : d) / dt;
+                    const row = new Array<number>(n).fill(0);
+                    if (!limited) row[i] = -(1 - decay) / dt;
+                    preRows.push([r, row]);
+                } else {
+                    preScale.push([i, this.halfStep(s.x, i, c.u[j], dt / 2, opts)]);
+                    after.push([i, c.u[j], opts]);
+                }
             });
+        }
+        const F = model.jacobian(s.x, dt);
+        const f = F.data;
+        if (preScale.length > 0 || preRows.length > 0) {
+            // F pre: pre's row k scales (or replaces) how column k of F enters
+            const col = (k: number) => Array.from({ length: n }, (_, i) => f[i * n + k]);
+            const rows = preRows.map(([r, row]) => ({ r, row, c: col(r) }));
+            for (const [k, g] of preScale) for (let i = 0; i < n; i++) f[i * n + k] *= g;
+            for (const { r, row, c } of rows) {
+                for (let i = 0; i < n; i++) f[i * n + r] -= c[i];
+                for (let k = 0; k < n; k++) if (row[k] !== 0) for (let i = 0; i < n; i++) f[i * n + k] += c[i] * row[k];
+            }
+        }
+        s.x = model.transition(s.x, dt);
+        // post F: the second half steps scale rows of F
+        for (const [i, u, opts] of after) {
+            const g = this.halfStep(s.x, i, u, dt / 2, opts);
+            for (let k = 0; k < n; k++) f[i * n + k] *= g;
         }
         this.wrap(s.x);
         const P = new DenseMatrix(n, n, s.P);
         const out = F.multiply(P).multiply(F.transpose());
         for (let i = 0; i < n; i++) out.data[i * n + i] += q[i];
         s.P = symmetric(out.data, n);
+    }
+
+    /** One half of a commanded velocity's law over `half` seconds (x[i] moves toward u); returns its Jacobian entry. */
+    private halfStep(x: number[], i: number, u: number, half: number, opts: NonNullable<EstimatorInput['control']>): number {
+        const decay = Math.exp(-half / opts.timeConstant);
+        const limit = opts.accelerationLimit !== undefined ? opts.accelerationLimit * half : Infinity;
+        const d = (u - x[i]) * (1 - decay);
+        const limited = Math.abs(d) > limit;
+        x[i] += limited ? Math.sign(d) * limit : d;
+        return limited ? 1 : decay;
     }
 
     /** The predicted measurement h(x) and its Jacobian H (k x n, row-major). */
@@ -870,11 +975,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const service = this.model!.findDataService<NodeDataService>(NodeData)!;
         const s = await service.findData<ObjectState>(this.uid, object.uid);
         if (!s || !s.initialised) return object;
-        const dt = this.seconds(frame.createdTimestamp - s.t);
-        if (dt > 0) {
-            this.predict(s, dt);
-            s.t = frame.createdTimestamp;
-        }
+        this.predictTo(s, frame.createdTimestamp);
         object.position = this.motionModel.has('z') ? new Absolute3DPosition(0, 0, 0) : new Absolute2DPosition(0, 0);
         return this.write(object, s);
     }
@@ -891,8 +992,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             const frame = last.frame.clone();
             const object = frame.getObjectByUID(uid);
             if (!object?.position) continue;
-            const dt = this.seconds(now - s.t);
-            if (dt > 0) this.predict(s, dt);
+            this.predictTo(s, now);
             s.t = now;
             this.write(object, s);
             frame.createdTimestamp = now;
