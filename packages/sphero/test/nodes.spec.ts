@@ -72,4 +72,29 @@ describe('Sphero nodes on virtual time', () => {
         await model.destroy();
         await driver.close();
     });
+
+    it('SpheroInputSource with announce also pushes the new command when a roll starts', async () => {
+        const frames = async (announce: boolean) => {
+            const time = new VirtualTimeService();
+            const input = new SpheroInputSource({ updateInterval: 50, announce });
+            const out: { t: number; speed: number; yaw: number }[] = [];
+            const model: Model = await ModelBuilder.create()
+                .addService(time)
+                .from(input)
+                .to(new CallbackSinkNode((f) => {
+                    const p = (f as DataFrame).source!.position!;
+                    out.push({ t: (f as DataFrame).createdTimestamp, speed: p.velocity.linear.x, yaw: p.orientation!.toEuler().yaw });
+                }))
+                .build();
+            const done = input.roll(150, 90, 100); // heading 90: yaw -90 degrees
+            await time.advance(200);
+            await done;
+            await model.destroy();
+            return out.map((o) => `${o.t - out[0].t}:${o.speed.toFixed(3)}@${Math.round((o.yaw * 180) / Math.PI)}`);
+        };
+        // without: the first frame closes the previous command (at rest), the command comes 50 ms later
+        expect(await frames(false)).to.deep.equal(['0:0.000@90', '50:0.588@0', '100:0.588@0']);
+        // with: the new command at its start as well
+        expect(await frames(true)).to.deep.equal(['0:0.000@90', '0:0.588@0', '50:0.588@0', '100:0.588@0']);
+    });
 });

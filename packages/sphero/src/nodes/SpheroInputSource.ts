@@ -31,6 +31,12 @@ export interface SpheroInputSourceOptions extends SourceNodeOptions {
     referenceSpace?: ReferenceSpace;
     /** Accuracy of the first position when none is known, in cm. Default 1. */
     accuracy?: number;
+    /**
+     * Also push a frame when a roll starts, carrying the new command (the other frames carry the
+     * command in force since the previous frame): for consumers that take a frame's command as in
+     * force from its time on, such as a StateEstimationNode control input. Default false.
+     */
+    announce?: boolean;
 }
 
 /**
@@ -40,6 +46,9 @@ export interface SpheroInputSourceOptions extends SourceNodeOptions {
  * times the top speed as forward velocity. Each frame carries the command that was in force
  * since the previous one (the first frame of a roll closes the previous command, the last one
  * closes this roll), so a `VelocityProcessingNode` after it integrates exactly what was commanded.
+ * With `announce` a roll also pushes its own command at its start, for consumers that take a
+ * frame's command as in force from the frame's time on (a StateEstimationNode control input):
+ * without it they would learn of each command one `updateInterval` late.
  *
  * @example
  * ```ts
@@ -77,6 +86,7 @@ export class SpheroInputSource extends SourceNode<DataFrame> {
         // close the interval of the previous command, then switch
         await this.pushNow();
         this.command = { speed, heading };
+        if (this.options.announce) await this.pushNow();
         this.stopTicks = time.setInterval(() => this.pushNow(), this.options.updateInterval ?? 50, TimeUnit.MILLISECOND);
         const driving = this.options.driver ? this.options.driver.roll(speed, heading, duration) : Promise.resolve();
         await Promise.all([driving, new Promise<void>((r) => time.setTimeout(r, duration, TimeUnit.MILLISECOND))]);
