@@ -219,14 +219,16 @@ export async function runReplay(
     const track: Track = [];
     const sink: SinkNode = fusion === 'merge' ? trackSink(track) : estimatorTrackSink(track);
     const sensor = new SpheroSensorSource({ driver: new ReplayDriver(time, recording.sensor), intervalMs: 100, referenceSpace: space });
-    const input = new SpheroInputSource({ referenceSpace: space, updateInterval: 50 });
+    // the estimator's control inputs take a frame's command as in force from the frame's time on:
+    // they need each command's frame at its start (the merge keeps the paper's frames)
+    const input = new SpheroInputSource({ referenceSpace: space, updateInterval: 50, announce: fusion === 'estimator' });
     const video = GraphBuilder.create()
         .from(new DetectionReplaySource(detections, blind ? (d) => inBlindSpot(blind, d) : undefined))
         .to('video');
     const parts = { time, referenceSpace: global, video, sensor, input, sink, sources };
     const model: Model = fusion === 'merge' ? await buildDemoModel(parts) : await buildEstimatorModel(parts, config);
     const driving = (async () => {
-        if (!sources.includes('input') || (fusion === 'estimator' && !(config ?? DEFAULT_CONFIG).input && !(config ?? DEFAULT_CONFIG).lateral && !(config ?? DEFAULT_CONFIG).control)) return; // the input control is not an input of the estimator
+        if (!sources.includes('input') || (fusion === 'estimator' && !(config ?? DEFAULT_CONFIG).input && !(config ?? DEFAULT_CONFIG).lateral && !(config ?? DEFAULT_CONFIG).control && !(config ?? DEFAULT_CONFIG).heading)) return; // the input control is not an input of the estimator
         for (const { t, command } of recording.commands) {
             if (t > time.now()) await new Promise<void>((r) => time.setTimeout(r, t - time.now(), TimeUnit.MILLISECOND));
             await input.roll(command.speed, command.heading, command.duration);

@@ -34,6 +34,12 @@ export interface EstimatorConfig {
      * time constant (s), an optional acceleration limit (m/s^2) and their own process noise ((m/s)^2/s).
      */
     control?: { timeConstant: number; accelerationLimit?: number; processNoise?: number; lateral?: boolean } | false;
+    /**
+     * The input control's commanded heading (the frame's yaw) as a control input of the
+     * prediction: a set point that the yaw approaches with a time constant (s) at most at
+     * `rateLimit` (rad/s: the toy turns at 360 deg/s), through the yaw rate; `processNoise` rad^2/s.
+     */
+    heading?: { timeConstant: number; rateLimit?: number; processNoise?: number } | false;
     /** Initial variances (m^2, rad^2, (m/s)^2, ...): the toy starts at START, aimed along +X, at rest. */
     initialCovariance: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
     /** Rotate each prediction step by its midpoint yaw (MotionModel2D's `midpoint`). */
@@ -79,6 +85,17 @@ export const UNTUNED_CONFIG: EstimatorConfig = {
  *   noise 0.0005 m^2/s^3, beside the gated measurement; `tune.ts` candidate controlSlowest2, the
  *   best of the control candidates on the training seeds): 1.90 cm without video (worst seed 1.99
  *   instead of 2.23), the all-sources ratio and the blind spots unchanged.
+ * - the commanded heading as a control input as well (a set point turned to at the toy's
+ *   360 deg/s, time constant 5 ms; `tune.ts` candidate headingFast), with the input control's
+ *   frames announced at each command's start: without video 0.36 cm (worst seed 0.43) instead
+ *   of 1.87, all sources 0.25x, blind spots 1.49 / 1.63 cm. The 1.9 cm without video were the
+ *   turns: the IMU samples come every 100 ms and the input's frames 50 ms after each command,
+ *   so the estimator learnt of a turn 0 to 100 ms after it began and rolled straight meanwhile
+ *   (0.1 to 0.9 cm per turn, depending on the turn's phase against the samples, 49 turns that
+ *   add up without an absolute source); along the legs it drifted by 0.03 cm/s. Without the
+ *   announced frames (each command known 50 ms late) the heading is worse than none: 1.92 cm
+ *   without video, 0.69x with all sources. (The 1.87 cm of the step before: controlSlowest2
+ *   with the announced frames and the estimator's commands kept in time order.)
  * Not better: the locator's noise at 1 or 2 cm instead of 5 mm (no change), no locator (17 cm
  * without video: it carries the turns), a tighter lateral constraint or yaw rate.
  */
@@ -90,6 +107,7 @@ export const DEFAULT_CONFIG: EstimatorConfig = {
     yawRate: { noise: 0.05 },
     input: { noise: 0.005, rejectionThreshold: 3 },
     control: { timeConstant: 2.5, processNoise: 0.0005 },
+    heading: { timeConstant: 0.005, rateLimit: 2 * Math.PI },
     lateral: { noise: 0.01 },
     initialCovariance: { x: 1e-4, y: 1e-4, yaw: 1e-3, vx: 1e-6, vy: 1e-6, vyaw: 1e-6 },
     midpoint: true,
@@ -122,6 +140,15 @@ export function estimatorInputs(sources: SourceName[], config: EstimatorConfig =
             control: { timeConstant: c.timeConstant, accelerationLimit: c.accelerationLimit, processNoise: c.lateral ? { vx: q, vy: q } : { vx: q } },
         });
     }
+    if (sources.includes('input') && config.heading) {
+        const h = config.heading;
+        inputs.push({
+            source: 'input',
+            measure: ['yaw'],
+            time: 'frame',
+            control: { timeConstant: h.timeConstant, accelerationLimit: h.rateLimit, processNoise: { yaw: h.processNoise ?? 0 } },
+        });
+    }
     if (sources.includes('input') && config.input) inputs.push({ source: 'input', measure: ['vx'], time: 'frame', noise: { vx: config.input.noise }, rejectionThreshold: config.input.rejectionThreshold });
     if (sources.includes('input') && config.lateral) inputs.push({ source: 'input', measure: ['vy'], time: 'frame', noise: { vy: config.lateral.noise } });
     return inputs;
@@ -146,7 +173,7 @@ export async function buildEstimatorModel(parts: DemoModelParts, config: Estimat
         builder.addShape(GraphBuilder.create().from(parts.sensor).to('sensor'));
         inlets.push('sensor');
     }
-    if (parts.input && sources.includes('input') && (config.input || config.lateral || config.control)) {
+    if (parts.input && sources.includes('input') && (config.input || config.lateral || config.control || config.heading)) {
         builder.addShape(GraphBuilder.create().from(parts.input).to('input'));
         inlets.push('input');
     }

@@ -27,26 +27,48 @@ import type { Detection } from './replay';
 
 const DIR = process.env.TUNE_DIR ?? '/tmp/openhps-tune';
 
+/** The default before the commanded heading (the candidates up to controlOnlyFast were tried on it). */
+const BEFORE_HEADING: EstimatorConfig = { ...DEFAULT_CONFIG, heading: false };
+
 /** Named candidate configurations. */
 export const CANDIDATES: Record<string, EstimatorConfig> = {
     untuned: UNTUNED_CONFIG,
     default: DEFAULT_CONFIG,
     // the default before the control input
-    gatedOnly: { ...DEFAULT_CONFIG, control: undefined },
+    gatedOnly: { ...BEFORE_HEADING, control: undefined },
     // the commanded speed as a control input of the prediction (beside or instead of the gated
     // measurement). Training seeds 100-109, mean without video (default 1.95 cm, worst seed 2.23):
     // controlBeside 2.10, controlOnly 5.07, controlSlow 1.96, controlSlower 1.93, controlSlowest
     // 1.91 (worst seed 2.00), controlOnlyFast 7.74; the all-sources ratio and blind-spot maxima
     // are unchanged (0.312x, 1.51 / 2.13 cm) for the slow ones, worse for the others;
-    // controlSlowest2 1.90 (worst 1.99), the best on the training seeds: DEFAULT_CONFIG uses it
-    // (the candidates below spread over the default, so they carry its control input too).
-    controlBeside: { ...DEFAULT_CONFIG, control: { timeConstant: 0.15, processNoise: 0.01 } },
-    controlOnly: { ...DEFAULT_CONFIG, input: false, control: { timeConstant: 0.15, processNoise: 0.01 } },
-    controlSlow: { ...DEFAULT_CONFIG, control: { timeConstant: 0.3, processNoise: 0.01 } },
-    controlSlower: { ...DEFAULT_CONFIG, control: { timeConstant: 0.6, processNoise: 0.002 } },
-    controlSlowest: { ...DEFAULT_CONFIG, control: { timeConstant: 1.2, processNoise: 0.001 } },
-    controlSlowest2: { ...DEFAULT_CONFIG, control: { timeConstant: 2.5, processNoise: 0.0005 } },
-    controlOnlyFast: { ...DEFAULT_CONFIG, input: false, control: { timeConstant: 0.08, processNoise: 0.02 } },
+    // controlSlowest2 1.90 (worst 1.99), the best on the training seeds (these numbers are from
+    // before the input control's frames were announced at each command's start, which brought
+    // controlSlowest2 to 1.87 cm).
+    controlBeside: { ...BEFORE_HEADING, control: { timeConstant: 0.15, processNoise: 0.01 } },
+    controlOnly: { ...BEFORE_HEADING, input: false, control: { timeConstant: 0.15, processNoise: 0.01 } },
+    controlSlow: { ...BEFORE_HEADING, control: { timeConstant: 0.3, processNoise: 0.01 } },
+    controlSlower: { ...BEFORE_HEADING, control: { timeConstant: 0.6, processNoise: 0.002 } },
+    controlSlowest: { ...BEFORE_HEADING, control: { timeConstant: 1.2, processNoise: 0.001 } },
+    controlSlowest2: { ...BEFORE_HEADING, control: { timeConstant: 2.5, processNoise: 0.0005 } },
+    controlOnlyFast: { ...BEFORE_HEADING, input: false, control: { timeConstant: 0.08, processNoise: 0.02 } },
+    // the commanded heading as a control input too (a set point; the input control's frames
+    // announced at each command's start). Training seeds 100-109 (controlSlowest2 with the
+    // announced frames: 1.87 cm without video, 0.312x all sources, blind spots 1.51 / 2.13 cm):
+    // heading 0.39 cm without video (0.251x, 1.49 / 1.70 cm); headingFast 0.36 (worst seed 0.43,
+    // 0.250x, 1.49 / 1.63 cm): DEFAULT_CONFIG uses it; headingSlow 0.52 (0.285x, 1.48 / 2.07);
+    // headingNoLimit 3.83 (1.83x, 6.9 / 6.8 cm, recovery 1980 ms: the toy turns at 360 deg/s, not
+    // at once); headingNoise (a yaw process noise of 0.01 rad^2/s) 0.42 (0.254x, 1.50 / 1.69); headingAccel (the speed's control at the toy's 2 m/s^2
+    // as well, beside the gated measurement) 2.38 (0.236x, 1.48 / 2.34); headingAccelOnly (the
+    // same without the gated measurement) 1.69 (0.266x, 1.51 / 1.75). headingFast without the
+    // announced frames (each command known 50 ms late): 1.92 cm without video, 0.690x with all
+    // sources, blind spots 2.59 / 2.57 cm (a turn followed 50 ms late is worse than none).
+    heading: { ...BEFORE_HEADING, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI } },
+    headingFast: { ...BEFORE_HEADING, heading: { timeConstant: 0.005, rateLimit: 2 * Math.PI } },
+    headingSlow: { ...BEFORE_HEADING, heading: { timeConstant: 0.05, rateLimit: 2 * Math.PI } },
+    headingNoLimit: { ...BEFORE_HEADING, heading: { timeConstant: 0.05 } },
+    headingNoise: { ...BEFORE_HEADING, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI, processNoise: 0.01 } },
+    headingAccel: { ...BEFORE_HEADING, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI }, control: { timeConstant: 0.02, accelerationLimit: 2, processNoise: 0.0005 } },
+    headingAccelOnly: { ...BEFORE_HEADING, input: false, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI }, control: { timeConstant: 0.02, accelerationLimit: 2, processNoise: 0.0005 } },
 };
 
 interface Cached {
