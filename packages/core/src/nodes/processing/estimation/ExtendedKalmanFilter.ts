@@ -2,12 +2,13 @@ import { DenseMatrix } from '../../../math/linalg/DenseMatrix';
 import { MotionModel } from './MotionModel';
 import { rotationZYX } from './MotionModel3D';
 import {
-    FilterControl,
+    FilterCommand,
     FilterMeasurement,
     FilterOutcome,
     FilterState,
     StateFilter,
-    applyControl,
+    angleStep,
+    halfStep,
     innovation,
     predictMeasurement,
     symmetric,
@@ -24,17 +25,42 @@ import {
 export class ExtendedKalmanFilter implements StateFilter {
     constructor(private readonly model: MotionModel) {}
 
-    public predict(s: FilterState, dt: number, control?: FilterControl): void {
+    /**
+     * One step under the commands (see {@link FilterCommand}): the Jacobian is the product of the
+     * commands' map before the transition (velocities' first half steps scale their columns; a
+     * commanded angle's rate is replaced by its law, a function of the angle), the motion
+     * model's, and the velocities' second half steps (which scale their rows).
+     */
+    public predict(s: FilterState, dt: number, commands: readonly FilterCommand[] = []): void {
         const model = this.model;
         const n = model.size;
-        const F = model.jacobian(s.x, dt);
-        s.x = model.transition(s.x, dt);
         const q = model.processNoise.map((v) => v * dt);
-        if (control) {
-            const factors = applyControl(s.x, dt, control, q);
-            control.idx.forEach((i, j) => {
-                if (factors[j] !== 1) for (let k = 0; k < n; k++) F.data[i * n + k] *= factors[j];
-            });
+        const preScale: [number, number][] = [];
+        const preRows: [number, number, number][] = [];
+        for (const c of commands) {
+            q[c.i] += c.processNoise * dt;
+            if (c.rate !== undefined) preRows.push([c.rate, c.i, angleStep(s.x, c, dt)]);
+            else preScale.push([c.i, halfStep(s.x, c, dt / 2)]);
+        }
+        const F = model.jacobian(s.x, dt);
+        const f = F.data;
+        if (preScale.length > 0 || preRows.length > 0) {
+            // F * pre: pre scales column k (a velocity), or replaces the rate r's column by
+            // d(rate)/d(angle) in the angle's column
+            const col = (k: number) => Array.from({ length: n }, (_, i) => f[i * n + k]);
+            const rows = preRows.map(([r, a, g]) => ({ r, a, g, c: col(r) }));
+            for (const [k, g] of preScale) for (let i = 0; i < n; i++) f[i * n + k] *= g;
+            for (const { r, a, g, c } of rows) {
+                for (let i = 0; i < n; i++) f[i * n + r] -= c[i];
+                if (g !== 0) for (let i = 0; i < n; i++) f[i * n + a] += c[i] * g;
+            }
+        }
+        s.x = model.transition(s.x, dt);
+        // the second half steps scale rows of F
+        for (const c of commands) {
+            if (c.rate !== undefined) continue;
+            const g = halfStep(s.x, c, dt / 2);
+            for (let k = 0; k < n; k++) f[c.i * n + k] *= g;
         }
         wrapState(model, s.x);
         const P = new DenseMatrix(n, n, s.P);

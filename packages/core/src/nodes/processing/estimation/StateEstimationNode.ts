@@ -21,7 +21,7 @@ import { MotionModel2D } from './MotionModel2D';
 import { rotationZYX } from './MotionModel3D';
 import { ExtendedKalmanFilter } from './ExtendedKalmanFilter';
 import { UnscentedKalmanFilter, UnscentedOptions } from './UnscentedKalmanFilter';
-import { FilterOutcome, StateFilter, wrapState } from './StateFilter';
+import { FilterCommand, FilterOutcome, StateFilter, wrapState } from './StateFilter';
 import { Measurement, decodeHistory, encodeEntry, entryLength } from './EstimatorHistory';
 import { EstimatorInput } from './EstimatorInput';
 import { STATE_VARIABLES, StateVariable, wrapAngle } from './StateVariable';
@@ -103,6 +103,13 @@ export interface EstimatorDrop {
     message: string;
 }
 
+interface Command {
+    input: number;
+    t: number;
+    idx: number[];
+    u: number[];
+}
+
 interface Reference {
     t: number;
     vars: StateVariable[];
@@ -125,15 +132,19 @@ interface ObjectState {
     /** False while only differential references are known (nothing to estimate from yet). */
     initialised: boolean;
     references: Record<string, Reference>;
-    /** The command in force (a control input's velocities): input index, state indices, values. */
-    control?: { input: number; idx: number[]; u: number[] };
+    /**
+     * The control inputs' commands, in time order: input index, time, state indices, values. Each
+     * is in force from its time until the same input's next one; they are kept as long as the
+     * history, so that a re-predicted interval uses the commands in force over it.
+     */
+    commands?: Command[];
 }
 
 type Outcome = FilterOutcome;
 
 const POSITION_VARS: StateVariable[] = ['x', 'y', 'z'];
 const ANGLE_VARS: StateVariable[] = ['roll', 'pitch', 'yaw'];
-const CONTROL_VARS: StateVariable[] = ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'];
+const CONTROL_VARS: StateVariable[] = ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw', 'roll', 'pitch', 'yaw'];
 const RATE_OF: Partial<Record<StateVariable, StateVariable>> = {
     x: 'vx',
     y: 'vy',
@@ -283,8 +294,12 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 throw new InvalidValueError(`${name}.control.timeConstant must be a finite number of seconds > 0, got ${c.timeConstant}`);
             if (c.accelerationLimit !== undefined && !(c.accelerationLimit > 0))
                 throw new InvalidValueError(`${name}.control.accelerationLimit must be > 0, got ${c.accelerationLimit}`);
-            for (const v of input.measure)
-                if (!CONTROL_VARS.includes(v)) throw new InvalidValueError(`${name}.measure: "${v}" cannot be commanded (only velocities)`);
+            for (const v of input.measure) {
+                if (!CONTROL_VARS.includes(v))
+                    throw new InvalidValueError(`${name}.measure: "${v}" cannot be commanded (only velocities and angles)`);
+                if (ANGLE_VARS.includes(v) && !model.has(RATE_OF[v]!))
+                    throw new InvalidValueError(`${name}.measure: a commanded "${v}" needs its rate ${RATE_OF[v]} in the motion model`);
+            }
             for (const [v, q] of Object.entries(c.processNoise ?? {}))
                 if (!input.measure.includes(v as StateVariable) || !(q! >= 0) || !Number.isFinite(q))
                     throw new InvalidValueError(`${name}.control.processNoise.${v} must be a finite number >= 0 of a commanded variable`);
@@ -384,14 +399,12 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         // a differential input's first measurement: only the reference is kept
         if (!m) return state ?? this.emptyState(t, references);
         if (!state || !state.initialised) {
-            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references, state?.control);
+            if (!input.differential || this.previousReference === undefined) return this.initialise(m, references, state?.commands);
             // a differential input's velocity holds from the start of its interval: initialise
             // there, then predict to now
             m.t = this.previousReference;
-            const s = this.initialise(m, references, state?.control);
-            const dt = this.seconds(t - s.t);
-            if (dt > 0) this.predict(s, dt);
-            s.t = t;
+            const s = this.initialise(m, references, state?.commands);
+            this.predictTo(s, t);
             return s;
         }
         if (input.differential) {
@@ -404,11 +417,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 m.t = start;
                 const next = this.insert(state, m, frame, objectUID, false);
                 // and on to now: the state is at the newest measurement's time
-                const dt = this.seconds(t - next.t);
-                if (dt > 0) {
-                    this.predict(next, dt);
-                    next.t = t;
-                }
+                this.predictTo(next, t);
                 return next;
             }
         }
@@ -417,7 +426,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
 
     /**
      * A control input's command: predict the state to the command's time under the previous
-     * command (when it is newer than the state), then put the new one in force.
+     * commands (when it is newer than the state), then put the new one in force from its time.
      */
     private command(
         state: ObjectState | undefined,
@@ -429,11 +438,18 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     ): ObjectState | undefined {
         const input = this.options.inputs[inputIndex];
         const u: number[] = [];
+        let ypr: { yaw: number; pitch: number; roll: number } | undefined;
         for (const v of input.measure) {
-            const value =
-                v.startsWith('v') && v.length === 2
-                    ? position.velocity.linear[v[1] as 'x' | 'y' | 'z']
-                    : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
+            let value: number | undefined;
+            if (ANGLE_VARS.includes(v)) {
+                // a commanded angle: the position's orientation (radians)
+                ypr ??= position.orientation?.toYawPitchRoll(AngleUnit.RADIAN);
+                value = ypr?.[v as 'yaw' | 'pitch' | 'roll'];
+            } else
+                value =
+                    v.startsWith('v') && v.length === 2
+                        ? position.velocity.linear[v[1] as 'x' | 'y' | 'z']
+                        : position.velocity.angular[v === 'vroll' ? 'x' : v === 'vpitch' ? 'y' : 'z'];
             if (typeof value !== 'number' || !Number.isFinite(value) || !Number.isFinite(t)) {
                 this.drop(
                     frame,
@@ -448,11 +464,21 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             u.push(value);
         }
         const s = state ?? this.emptyState(t, {});
-        if (s.initialised && t > s.t) {
-            this.predict(s, this.seconds(t - s.t));
-            s.t = t;
-        } else if (!s.initialised && t > s.t) s.t = t;
-        s.control = { input: inputIndex, idx: input.measure.map((v) => this.motionModel.indexOf(v)), u };
+        if (s.initialised) this.predictTo(s, t);
+        else if (t > s.t) s.t = t;
+        const commands = (s.commands ??= []);
+        let at = commands.length;
+        while (at > 0 && commands[at - 1].t > t) at--;
+        commands.splice(at, 0, { input: inputIndex, t, idx: input.measure.map((v) => this.motionModel.indexOf(v)), u });
+        // keep the commands of the history: per input the newest at or before its start, and every later one
+        const cutoff = s.t - this.model!.timeService.toUnit(this.historyLength, TimeUnit.SECOND);
+        const seen = new Set<number>();
+        for (let i = commands.length - 1; i >= 0; i--) {
+            const c = commands[i];
+            if (c.t > cutoff) continue;
+            if (seen.has(c.input)) commands.splice(i, 1);
+            else seen.add(c.input);
+        }
         return s;
     }
 
@@ -593,10 +619,10 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     }
 
     /** A new state from a first measurement: measured variables take its values and covariance. */
-    private initialise(m: Measurement, references: Record<string, Reference>, control?: ObjectState['control']): ObjectState {
+    private initialise(m: Measurement, references: Record<string, Reference>, commands?: Command[]): ObjectState {
         const s = this.emptyState(m.t, references);
         s.initialised = true;
-        if (control) s.control = control;
+        if (commands) s.commands = commands;
         const n = this.motionModel.size;
         const k = m.idx.length;
         for (let i = 0; i < k; i++) {
@@ -676,7 +702,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
                 `StateEstimationNode ${this.name}: state of ${objectUID} diverged; reset from the measurement at ${m.t}`,
             );
             this.emit('reset', objectUID, 'diverged');
-            return this.initialise(m, s.references, s.control);
+            return this.initialise(m, s.references, s.commands);
         }
         // prune: keep the newest entry at or before the cutoff as the anchor for late measurements
         const newCutoff = s.t - unit.toUnit(this.historyLength, TimeUnit.SECOND);
@@ -715,26 +741,64 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
 
     /** Predict to the measurement's time, then correct (unless rejected). */
     private apply(s: ObjectState, m: Measurement): Outcome {
-        const dt = this.seconds(m.t - s.t);
-        if (dt > 0) this.predict(s, dt);
-        if (m.t > s.t) s.t = m.t;
+        this.predictTo(s, m.t);
         return this.correct(s, m);
     }
 
-    private predict(s: ObjectState, dt: number): void {
-        const c = s.control;
-        const control = c && this.options.inputs[c.input].control!;
-        this.filter.predict(
-            s,
-            dt,
-            control && {
-                idx: c.idx,
-                u: c.u,
-                timeConstant: control.timeConstant,
-                accelerationLimit: control.accelerationLimit,
-                processNoise: c.idx.map((i) => control.processNoise?.[this.motionModel.variables[i]] ?? 0),
-            },
-        );
+    /**
+     * Predict the state from its time to t (nothing when t is not later): in steps split at the
+     * times of the commands, each step under the commands in force at its start.
+     */
+    private predictTo(s: ObjectState, t: number): void {
+        if (!(t > s.t)) return;
+        const commands = s.commands;
+        if (!commands || commands.length === 0) {
+            this.predict(s, this.seconds(t - s.t));
+            s.t = t;
+            return;
+        }
+        // the commands are in time order: those at or before the state's time are in force (the
+        // newest per input); a newer one (known before its time came) starts a step of its own
+        let next = 0;
+        while (next < commands.length && commands[next].t <= s.t) next++;
+        while (s.t < t) {
+            const end = next < commands.length && commands[next].t < t ? commands[next].t : t;
+            const active: Command[] = [];
+            const seen = new Set<number>();
+            for (let i = next - 1; i >= 0; i--)
+                if (!seen.has(commands[i].input)) {
+                    seen.add(commands[i].input);
+                    active.push(commands[i]);
+                }
+            this.predict(s, this.seconds(end - s.t), active);
+            s.t = end;
+            while (next < commands.length && commands[next].t <= s.t) next++;
+        }
+    }
+
+    /**
+     * One prediction step of dt seconds under the given commands (EstimatorControl's law), by the
+     * filter: a commanded angle sets its rate for the step, a commanded velocity takes half of its
+     * step before the motion model's transition and half after it.
+     */
+    private predict(s: ObjectState, dt: number, commands: Command[] = []): void {
+        const model = this.motionModel;
+        const list: FilterCommand[] = [];
+        for (const c of commands) {
+            const opts = this.options.inputs[c.input].control!;
+            c.idx.forEach((i, j) => {
+                const v = model.variables[i];
+                list.push({
+                    i,
+                    u: c.u[j],
+                    timeConstant: opts.timeConstant,
+                    accelerationLimit: opts.accelerationLimit,
+                    processNoise: opts.processNoise?.[v] ?? 0,
+                    rate: model.angular[i] ? model.indexOf(RATE_OF[v]!) : undefined,
+                });
+            });
+        }
+        this.filter.predict(s, dt, list);
     }
 
     private correct(s: ObjectState, m: Measurement): Outcome {
@@ -791,11 +855,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const service = this.model!.findDataService<NodeDataService>(NodeData)!;
         const s = await service.findData<ObjectState>(this.uid, object.uid);
         if (!s || !s.initialised) return object;
-        const dt = this.seconds(frame.createdTimestamp - s.t);
-        if (dt > 0) {
-            this.predict(s, dt);
-            s.t = frame.createdTimestamp;
-        }
+        this.predictTo(s, frame.createdTimestamp);
         object.position = this.motionModel.has('z') ? new Absolute3DPosition(0, 0, 0) : new Absolute2DPosition(0, 0);
         return this.write(object, s);
     }
@@ -812,8 +872,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             const frame = last.frame.clone();
             const object = frame.getObjectByUID(uid);
             if (!object?.position) continue;
-            const dt = this.seconds(now - s.t);
-            if (dt > 0) this.predict(s, dt);
+            this.predictTo(s, now);
             s.t = now;
             this.write(object, s);
             frame.createdTimestamp = now;

@@ -27,17 +27,19 @@ export interface FilterState {
 }
 
 /**
- * A control input in force during a prediction (robot_localization's `use_control`): the state
- * variables `idx` move toward the commanded `u` with a first-order time constant (s) and an
- * optional acceleration limit (unit/s per s); `processNoise` (per idx, unit^2/s) is added.
+ * One commanded state variable during a prediction (robot_localization's `use_control`, see
+ * EstimatorControl): variable `i` moves toward the command `u` with a first-order time constant
+ * (s), by at most `accelerationLimit` per second; `processNoise` (unit^2/s) is added to its
+ * variance. A commanded angle (`rate` is the index of its rate) sets that rate for the step.
  * @internal
  */
-export interface FilterControl {
-    idx: number[];
-    u: number[];
+export interface FilterCommand {
+    i: number;
+    u: number;
     timeConstant: number;
     accelerationLimit?: number;
-    processNoise: number[];
+    processNoise: number;
+    rate?: number;
 }
 
 /** What a correction did. @internal */
@@ -49,8 +51,8 @@ export type FilterOutcome = 'accepted' | 'rejected' | 'not-positive-definite';
  * @internal
  */
 export interface StateFilter {
-    /** Predict the state `dt` seconds ahead (with the control in force, if any). */
-    predict(s: FilterState, dt: number, control?: FilterControl): void;
+    /** Predict the state `dt` seconds ahead under the commands in force (none by default). */
+    predict(s: FilterState, dt: number, commands?: FilterCommand[]): void;
     /** Correct the state with a measurement, unless it is beyond its threshold. */
     correct(s: FilterState, m: FilterMeasurement): FilterOutcome;
 }
@@ -110,20 +112,50 @@ export function innovation(model: MotionModel, m: FilterMeasurement, h: readonly
 }
 
 /**
- * Apply the control law to a predicted state in place: each commanded variable moves toward its
- * command, `u + (v - u) exp(-dt / tau)`, by at most `accelerationLimit * dt`. Adds the control's
- * process noise to `q` when given. Returns, per commanded variable, the derivative of the new
- * value with respect to the old (exp(-dt / tau), or 1 where the limit applied).
+ * One half of a commanded velocity's law over `half` seconds, in place: x[i] moves toward u by
+ * `(u - x[i]) (1 - exp(-half / tau))`, at most `accelerationLimit * half`. Returns the
+ * derivative of the new value with respect to the old (the decay, or 1 where the limit applied).
  * @internal
  */
-export function applyControl(x: number[], dt: number, c: FilterControl, q?: number[]): number[] {
+export function halfStep(x: number[], c: FilterCommand, half: number): number {
+    const decay = Math.exp(-half / c.timeConstant);
+    const limit = c.accelerationLimit !== undefined ? c.accelerationLimit * half : Infinity;
+    const d = (c.u - x[c.i]) * (1 - decay);
+    const limited = Math.abs(d) > limit;
+    x[c.i] += limited ? Math.sign(d) * limit : d;
+    return limited ? 1 : decay;
+}
+
+/**
+ * A commanded angle's step over dt seconds, in place: the angle is to move by
+ * `d = wrap(u - a) (1 - exp(-dt / tau))` (at most `accelerationLimit * dt`, the largest turn
+ * rate), so its rate is set to d / dt for the step. Returns d(rate)/d(angle): -(1 - decay) / dt,
+ * or 0 where the limit applied.
+ * @internal
+ */
+export function angleStep(x: number[], c: FilterCommand, dt: number): number {
     const decay = Math.exp(-dt / c.timeConstant);
     const limit = c.accelerationLimit !== undefined ? c.accelerationLimit * dt : Infinity;
-    return c.idx.map((i, j) => {
-        const d = (c.u[j] - x[i]) * (1 - decay);
-        const limited = Math.abs(d) > limit;
-        x[i] += limited ? Math.sign(d) * limit : d;
-        if (q) q[i] += c.processNoise[j] * dt;
-        return limited ? 1 : decay;
-    });
+    const d = wrapAngle(c.u - x[c.i]) * (1 - decay);
+    const limited = Math.abs(d) > limit;
+    x[c.rate!] = (limited ? Math.sign(d) * limit : d) / dt;
+    return limited ? 0 : -(1 - decay) / dt;
+}
+
+/**
+ * The commands' part before the motion model's transition, in place (angles set their rates,
+ * velocities take their first half step), and after it (the velocities' second half step). Used
+ * by the unscented filter on each sigma point; the extended filter composes their Jacobians.
+ * @internal
+ */
+export function commandsBefore(x: number[], dt: number, commands: readonly FilterCommand[]): void {
+    for (const c of commands) {
+        if (c.rate !== undefined) angleStep(x, c, dt);
+        else halfStep(x, c, dt / 2);
+    }
+}
+
+/** @internal see {@link commandsBefore} */
+export function commandsAfter(x: number[], dt: number, commands: readonly FilterCommand[]): void {
+    for (const c of commands) if (c.rate === undefined) halfStep(x, c, dt / 2);
 }

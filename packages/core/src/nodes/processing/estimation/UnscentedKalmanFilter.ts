@@ -2,13 +2,14 @@ import { DenseMatrix } from '../../../math/linalg/DenseMatrix';
 import { MotionModel } from './MotionModel';
 import { ExtendedKalmanFilter, gain } from './ExtendedKalmanFilter';
 import {
-    FilterControl,
+    FilterCommand,
     FilterMeasurement,
     FilterOutcome,
     FilterState,
     StateFilter,
     angularComponent,
-    applyControl,
+    commandsAfter,
+    commandsBefore,
     innovation,
     predictMeasurement,
     symmetric,
@@ -120,16 +121,17 @@ export class UnscentedKalmanFilter implements StateFilter {
         return out;
     }
 
-    public predict(s: FilterState, dt: number, control?: FilterControl): void {
+    public predict(s: FilterState, dt: number, commands: readonly FilterCommand[] = []): void {
         const model = this.model;
         const n = model.size;
         const points = this.sigmaPoints(s.x, s.P);
-        if (!points) return this.fallback.predict(s, dt, control);
+        if (!points) return this.fallback.predict(s, dt, commands);
         const q = model.processNoise.map((v) => v * dt);
-        if (control) control.idx.forEach((i, j) => (q[i] += control.processNoise[j] * dt));
+        for (const c of commands) q[c.i] += c.processNoise * dt;
         const moved = points.map((p) => {
+            commandsBefore(p, dt, commands);
             const y = model.transition(p, dt);
-            if (control) applyControl(y, dt, control);
+            commandsAfter(y, dt, commands);
             return y;
         });
         const angular = (i: number) => model.angular[i];
