@@ -44,6 +44,8 @@ export interface EstimatorConfig {
     initialCovariance: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
     /** Rotate each prediction step by its midpoint yaw (MotionModel2D's `midpoint`). */
     midpoint?: boolean;
+    /** The filter of the StateEstimationNode: 'ekf' (default) or 'ukf' (the unscented variant). */
+    filter?: 'ekf' | 'ukf';
     /** Process noise of the 2D motion model (MotionModel2D's units: variance per second). */
     processNoise: Partial<Record<'x' | 'y' | 'yaw' | 'vx' | 'vy' | 'vyaw', number>>;
 }
@@ -189,6 +191,7 @@ export async function buildEstimatorModel(parts: DemoModelParts, config: Estimat
                     // the toy starts at START, aimed along +X, to within a centimetre
                     initialState: { x: LengthUnit.CENTIMETER.convert(START.x, LengthUnit.METER), y: LengthUnit.CENTIMETER.convert(START.y, LengthUnit.METER), yaw: 0 },
                     initialCovariance: config.initialCovariance,
+                    filter: config.filter,
                 }),
             )
             .to(parts.sink),

@@ -69,6 +69,10 @@ export const CANDIDATES: Record<string, EstimatorConfig> = {
     headingNoise: { ...BEFORE_HEADING, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI, processNoise: 0.01 } },
     headingAccel: { ...BEFORE_HEADING, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI }, control: { timeConstant: 0.02, accelerationLimit: 2, processNoise: 0.0005 } },
     headingAccelOnly: { ...BEFORE_HEADING, input: false, heading: { timeConstant: 0.02, rateLimit: 2 * Math.PI }, control: { timeConstant: 0.02, accelerationLimit: 2, processNoise: 0.0005 } },
+    // the unscented filter with the default configuration (StateEstimationNode filter: 'ukf'):
+    // training seeds 0.250x all sources (the same), 0.49 cm without video (0.36 with the extended
+    // filter), blind spots 1.49 / 1.71 cm: the default stays the extended filter
+    ukf: { ...DEFAULT_CONFIG, filter: 'ukf' },
 };
 
 interface Cached {
