@@ -190,7 +190,7 @@ export class UUID {
 /** @deprecated use {@link deepClone}. */
 export const cloneDeep = deepClone;
 
-/** Upstream's misspelling of {@link TemperatureUnit.CELSIUS}, as a read-only alias (no unit is registered under it). */
+/** Upstream's misspelling of {@link TemperatureUnit.CELSIUS}, as a read-only alias (`'celcius'` is an alias of the unit, see below). */
 Object.defineProperty(TemperatureUnit, 'CELCIUS', {
     get: () => TemperatureUnit.CELSIUS,
     enumerable: false,
@@ -350,3 +350,11 @@ Object.defineProperty(DataObject.prototype, 'relativePositions', {
         return this.getRelativePositions();
     },
 });
+
+// ---- upstream data, serialisation, position, math and unit compatibility (issue #21, helper upA) ----
+
+// Upstream's spelling 'celcius' names the Celsius scale: an alias within the temperature base
+// name, so `Unit.findByName('celcius')` and `new Unit('celcius', { baseName: 'temperature' })`
+// (upstream's own declaration of it) are TemperatureUnit.CELSIUS. A re-creation without
+// definitions only adds the aliases.
+new TemperatureUnit('celsius', { baseName: 'temperature', aliases: ['celcius', 'degree celcius', 'degrees celcius'] });

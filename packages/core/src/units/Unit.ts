@@ -17,6 +17,13 @@ import {
 
 const PREFIX_TYPES: readonly UnitPrefixType[] = ['decimal', 'binary', 'none'];
 
+/** `value` of `from` in `to` when one of them has a definition (without a prefix) in the other, else undefined. */
+function directConversion(from: Unit, to: Unit, value: number): number | undefined {
+    for (const d of from.definitions) if (d.unit === to && d.prefix === undefined) return (value + d.offset) * d.magnitude;
+    for (const d of to.definitions) if (d.unit === from && d.prefix === undefined) return value / d.magnitude - d.offset;
+    return undefined;
+}
+
 /**
  * A unit of measurement, such as the metre, the second or the degree.
  *
@@ -26,10 +33,11 @@ const PREFIX_TYPES: readonly UnitPrefixType[] = ['decimal', 'binary', 'none'];
  * process-wide table, where {@link Unit.findByName} finds it by name or alias. Units are shared,
  * immutable values: compare them with `===` or {@link Unit.equals}.
  *
- * Creating a unit whose name is already registered is harmless when the definition is the same:
- * `new` then returns the registered unit (with any new aliases added; its prefixes are kept). A
- * conflicting definition (another base name, magnitude, offset, or a base unit where a defined
- * unit is registered) throws a {@link UnitError}. Conversions between units of different base
+ * Creating a unit whose name (or an alias within its base name) is already registered is harmless
+ * when the definition is the same, or when it gives no definitions (it then only names the unit):
+ * `new` returns the registered unit (with any new aliases added; its prefixes are kept). A
+ * conflicting definition (another base name, or definitions that give another magnitude or
+ * offset) throws a {@link UnitError}. Conversions between units of different base
  * names throw a {@link UnitError} too.
  *
  * @example
@@ -168,6 +176,10 @@ export class Unit {
         if (fromOffset === 0 && toOffset === 0) {
             return (value * (this._num * to._den)) / (this._den * to._num);
         }
+        // Offset scales: a unit defined directly on the other converts through that definition
+        // (fewer roundings than through the base: 99 °F is 37.22222222222222 °C, as 335/9 rounds)
+        const direct = directConversion(this, to, value);
+        if (direct !== undefined) return direct;
         return ((value + fromOffset) * (this._num * to._den)) / (this._den * to._num) - toOffset;
     }
 
@@ -309,7 +321,9 @@ export class Unit {
     static registerUnit(unit: Unit): Unit {
         if (unit._name === '') throw new UnitError('Cannot register a unit without a name');
         const reg = unitRegistry();
-        const existing = reg.units.get(unit._name);
+        // A name that is an alias of a unit of the same base name names that unit: aliases
+        // resolve within a base name, so creating it again is a re-creation of that unit.
+        const existing = reg.units.get(unit._name) ?? reg.aliases.get(unit._name)?.find((u) => u._baseName === unit._baseName);
         if (existing === undefined) {
             reg.units.set(unit._name, unit);
             for (const alias of unit._aliases) addAlias(reg, unit, alias);
@@ -330,7 +344,10 @@ export class Unit {
                 throw new UnitError(`Conflicting definition of unit '${unit._name}': it is registered as a unit that is not derived`);
             }
             existing._resolve();
-        } else {
+        } else if (unit._definitions.length > 0 || unit._components !== undefined) {
+            // A re-creation without definitions (a declaration of the name) states no conversion,
+            // so it cannot conflict: conversions are relative, and which unit of a family is its
+            // reference is a representation choice. One with definitions must give the same numbers.
             existing._resolve();
             unit._resolve();
             if (!sameConversion(existing._conversion(), unit._conversion())) {

@@ -122,9 +122,11 @@ describe('compat (upstream 1.x names)', () => {
         expect(UUID.generate().toString()).to.match(/^[0-9a-f-]{36}$/);
     });
 
-    it('TemperatureUnit.CELCIUS is CELSIUS without registering the misspelt name', () => {
+    it("TemperatureUnit.CELCIUS and the alias 'celcius' are CELSIUS (no unit is named 'celcius')", () => {
         expect(TemperatureUnit.CELCIUS).to.equal(TemperatureUnit.CELSIUS);
-        expect(Unit.findByName('celcius')).to.equal(undefined);
+        expect(Unit.findByName('celcius')).to.equal(TemperatureUnit.CELSIUS);
+        expect(Unit.findByName('celcius', 'length')).to.equal(undefined);
+        expect(TemperatureUnit.CELSIUS.name).to.equal('celsius');
     });
 
     it('TemperatureUnit.RANKINE: 491.67 °R is 0 °C, 0 °R is 0 K', () => {

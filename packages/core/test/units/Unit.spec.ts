@@ -262,6 +262,21 @@ describe('units: Unit', () => {
             );
         });
 
+        it('takes a re-creation without definitions, or under an alias of the base name, as the registered unit', () => {
+            // a declaration without definitions states no conversion, so it cannot conflict
+            expect(new TimeUnit('minute', { baseName: 'time' })).to.equal(TimeUnit.MINUTE);
+            expect(TimeUnit.MINUTE.convert(1, 's')).to.equal(60);
+            // 'min' is the minute's alias within 'time': creating it again is the minute
+            expect(new TimeUnit('min', { baseName: 'time', definitions: [{ magnitude: 60, unit: 's' }] })).to.equal(TimeUnit.MINUTE);
+            expect(() => new TimeUnit('min', { baseName: 'time', definitions: [{ magnitude: 61, unit: 's' }] })).to.throw(
+                UnitError,
+                /Conflicting definition of unit 'min'/,
+            );
+            // 'm' in 'time' is the minute, in 'length' the metre
+            expect(new Unit('m', { baseName: 'length' })).to.equal(LengthUnit.METER);
+            expect(new Unit('m', { baseName: 'time' })).to.equal(TimeUnit.MINUTE);
+        });
+
         it('adds the aliases of a harmless re-creation', () => {
             const y = new TimeUnit('test year', { baseName: 'time', definitions: [{ magnitude: 365, unit: 'd' }] });
             new TimeUnit('test year', {
@@ -277,7 +292,6 @@ describe('units: Unit', () => {
             expect(
                 () => new TimeUnit('minute', { baseName: 'time', definitions: [{ magnitude: 61, unit: 's' }] }),
             ).to.throw(UnitError, /minute/);
-            expect(() => new TimeUnit('minute', { baseName: 'time' })).to.throw(UnitError, /minute/);
             expect(() => new LengthUnit('second', { baseName: 'length' })).to.throw(UnitError, /second.*time/);
             expect(
                 () => new TemperatureUnit('celsius', { baseName: 'temperature', definitions: [{ unit: 'kelvin' }] }),
