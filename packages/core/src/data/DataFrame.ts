@@ -46,7 +46,20 @@ export class DataFrame {
     @SerializableMapMember(String, DataObject, { name: 'objects' })
     protected _objects: Map<string, DataObject> = new Map();
 
-    constructor(source?: DataObject) {
+    /**
+     * @param source the object that obtained the data (held by reference, one of {@link getObjects});
+     *  or a frame to copy: the new frame (of this class, e.g. a subclass frame made from a plain
+     *  one) gets its uid, creation time, objects (the same instances) and source, as upstream's
+     *  `new DataFrame(frame)`; use {@link clone} for a deep copy
+     */
+    constructor(source?: DataObject | DataFrame) {
+        if (source instanceof DataFrame) {
+            this.uid = source.uid;
+            this._createdTimestamp = source.createdTimestamp; // read (so stamped) once: both frames keep one time
+            for (const [uid, object] of source._objects) this._objects.set(uid, object);
+            this._sourceUID = source._sourceUID;
+            return;
+        }
         this.uid = generateUUID();
         this._createdTimestamp = TimeService.currentTime();
         if (source) this.source = source;

@@ -7,13 +7,16 @@ import { Euler } from '../math/Euler';
 import { Matrix3 } from '../math/Matrix3';
 import { Matrix4 } from '../math/Matrix4';
 import { AxisAngle } from '../math/AxisAngle';
+import { UnitValue } from '../units/UnitValue';
+import { Unit } from '../units/Unit';
 
 // The math classes extend three.js and cannot carry decorators on inherited fields, so they are
 // registered here. Quaternion and Euler keep their values in underscored fields behind accessors.
 DataSerializer.registerType(Vector2, { name: 'Vector2', members: { x: Number, y: Number } });
 DataSerializer.registerType(Vector3, { name: 'Vector3', members: { x: Number, y: Number, z: Number } });
 DataSerializer.registerType(Vector4, { name: 'Vector4', members: { x: Number, y: Number, z: Number, w: Number } });
-DataSerializer.registerType(AxisAngle, { name: 'AxisAngle', members: { angle: Number } });
+// without an angle in the document, an axis-angle is a rotation vector
+DataSerializer.registerType(AxisAngle, { name: 'AxisAngle', members: { angle: Number }, initializer: () => new AxisAngle(0, 0, 0) });
 DataSerializer.registerType(Quaternion, {
     name: 'Quaternion',
     members: {
@@ -34,3 +37,5 @@ DataSerializer.registerType(Euler, {
 });
 DataSerializer.registerType(Matrix3, { name: 'Matrix3', members: { elements: { kind: 'array', type: Number } } });
 DataSerializer.registerType(Matrix4, { name: 'Matrix4', members: { elements: { kind: 'array', type: Number } } });
+// A number with a unit (the units package cannot import the serializer, which imports it).
+DataSerializer.registerType(UnitValue, { name: 'UnitValue', members: { value: Number, unit: Unit } });

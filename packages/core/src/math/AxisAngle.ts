@@ -4,23 +4,39 @@ import { Quaternion } from './Quaternion';
 import { AngleUnit } from '../units';
 
 /**
- * A rotation as an axis (this vector, normalised) and an angle in radians.
+ * A rotation as an axis (this vector, normalised) and an angle in radians, or, without an angle,
+ * as a rotation vector: its direction is the axis and its length the angle.
  *
  * @example
  * ```ts
  * new AxisAngle(0, 0, 1, 90, AngleUnit.DEGREE).toQuaternion(); // yaw of 90 degrees
+ * new AxisAngle(0, 0, Math.PI / 2).toQuaternion();             // the same, as a rotation vector
+ * new AxisAngle().toQuaternion();                              // no rotation (axis x, angle 0)
  * ```
  */
 export class AxisAngle extends Vector3 {
-    /** Angle in radians. */
-    public angle: number;
+    /** Angle in radians; `undefined` when the vector is a rotation vector. */
+    public angle?: number;
 
-    constructor(x = 1, y = 0, z = 0, angle = 0, unit: AngleUnit = AngleUnit.RADIAN) {
-        super(x, y, z);
-        this.angle = unit === AngleUnit.RADIAN ? angle : unit.convert(angle, AngleUnit.RADIAN);
+    /**
+     * @param x, y, z the axis (any length), or the rotation vector when no angle is given
+     * @param angle the angle in `unit`; omitted: the vector is a rotation vector. Without any
+     *  argument: no rotation, as axis (1, 0, 0) and angle 0
+     * @param unit the angle's unit (default radians)
+     */
+    constructor(x?: number, y?: number, z?: number, angle?: number, unit: AngleUnit = AngleUnit.RADIAN) {
+        const none = x === undefined && y === undefined && z === undefined && angle === undefined;
+        super(none ? 1 : (x ?? 0), y ?? 0, z ?? 0);
+        if (none) this.angle = 0;
+        else if (angle !== undefined) this.angle = unit === AngleUnit.RADIAN ? angle : unit.convert(angle, AngleUnit.RADIAN);
     }
 
-    /** The axis-angle of a quaternion. */
+    /** The rotation angle in radians: {@link angle}, or the length of a rotation vector. */
+    public get rotationAngle(): number {
+        return this.angle ?? this.length();
+    }
+
+    /** The axis-angle of a quaternion: a unit axis and an angle in [0, 2 pi] (axis (1, 0, 0) and angle 0 for no rotation). */
     public static fromQuaternion(q: THREE.Quaternion): AxisAngle {
         const n = q.clone().normalize();
         const angle = 2 * Math.acos(Math.min(1, Math.max(-1, n.w)));
@@ -31,7 +47,7 @@ export class AxisAngle extends Vector3 {
 
     /** This rotation as a quaternion. */
     public toQuaternion(): Quaternion {
-        return Quaternion.fromAxisAngle(this.clone().normalize(), this.angle);
+        return Quaternion.fromAxisAngle(this);
     }
 
     public clone(): this {
@@ -40,7 +56,7 @@ export class AxisAngle extends Vector3 {
 
     public copy(v: THREE.Vector3 | AxisAngle): this {
         super.copy(v);
-        if ((v as AxisAngle).angle !== undefined) this.angle = (v as AxisAngle).angle;
+        if (v instanceof AxisAngle) this.angle = v.angle; // a plain vector has no angle to copy
         return this;
     }
 }

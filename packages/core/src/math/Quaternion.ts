@@ -67,9 +67,15 @@ export class Quaternion extends THREE.Quaternion {
         return new Matrix4().makeRotationFromQuaternion(this);
     }
 
-    /** This rotation as an axis and an angle (radians). */
+    /**
+     * This rotation as a rotation vector (an {@link AxisAngle} without `angle`: its direction is
+     * the axis, its length the angle in radians), the form `fromAxisAngle` reads back exactly. For
+     * a unit axis and a separate angle use `AxisAngle.fromQuaternion(q)`.
+     */
     public toAxisAngle(): AxisAngle {
-        return AxisAngle.fromQuaternion(this);
+        const a = AxisAngle.fromQuaternion(this);
+        const angle = a.angle!;
+        return new AxisAngle(a.x * angle, a.y * angle, a.z * angle);
     }
 
     /** A quaternion from a rotation matrix. */

@@ -14,6 +14,25 @@ import { DeserializationError } from './DeserializationError';
 import { SerializationError } from './SerializationError';
 import { Unit } from '../units';
 
+/**
+ * The `__type` names a unit document may carry: a unit written where no unit type is declared (at
+ * the top level, in untyped data) is `{ name, __type: 'Unit' }`; upstream documents name the
+ * unit's class. Either way the unit is the registered unit of that name.
+ */
+const UNIT_TYPES = new Set([
+    'Unit',
+    'DerivedUnit',
+    'LengthUnit',
+    'AngleUnit',
+    'TimeUnit',
+    'AccelerationUnit',
+    'AngularVelocityUnit',
+    'LinearVelocityUnit',
+    'MagnetismUnit',
+    'PressureUnit',
+    'TemperatureUnit',
+]);
+
 /** Keys that are never read from a document: they could reach an object's prototype. */
 const FORBIDDEN = new Set(['__proto__', 'constructor', 'prototype']);
 
@@ -86,7 +105,8 @@ export interface TypeRegistration<T = any> {
 /**
  * Serialises registered objects (frames, data objects, positions, units, your own classes) to
  * plain JSON and back. Every object whose class differs from the declared type, and every
- * top-level object, carries a `__type` key; units are written by name.
+ * top-level object, carries a `__type` key; units are written by name (`{ name }`, with
+ * `__type: 'Unit'` where no unit type is declared) and read back as the registered unit.
  *
  * Deserialisation is safe for untrusted input: it only constructs registered classes, rejects
  * `__proto__`/`constructor`/`prototype` keys, checks member types, and throws a
@@ -252,7 +272,7 @@ function serializeValue(v: any, declared: Function | undefined, top: boolean, se
     if (t === 'number' || t === 'string' || t === 'boolean') return v;
     if (t === 'bigint') return v.toString();
     if (t === 'function' || t === 'symbol') return undefined;
-    if (v instanceof Unit) return { name: v.name };
+    if (v instanceof Unit) return isUnitType(declared) ? { name: v.name } : { name: v.name, __type: 'Unit' };
     const meta = nearestMetadata(v.constructor);
     if (meta) return serializeObject(v, meta, declared, top, seen);
     if (Array.isArray(v)) return v.map((x) => serializeValue(x, undefined, top, seen));
@@ -277,6 +297,10 @@ function serializeValue(v: any, declared: Function | undefined, top: boolean, se
     }
     seen.delete(v);
     return out;
+}
+
+function isUnitType(declared: Function | undefined): boolean {
+    return declared !== undefined && (declared === Unit || declared.prototype instanceof Unit);
 }
 
 function typeLabel(v: any): string {
@@ -306,11 +330,15 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
         if (t === 'object' && typeof json.__bytes === 'string') return bytesTo(declared, fromBase64(json.__bytes), path);
         throw new DeserializationError(`Expected base64 bytes for ${declared.name}`, path);
     }
-    if (declared && (declared === Unit || declared.prototype instanceof Unit)) {
+    const unitDocument =
+        t === 'object' && typeof json.__type === 'string' && UNIT_TYPES.has(json.__type) && !registry().byName.has(json.__type);
+    if (isUnitType(declared) || (unitDocument && (declared === undefined || declared === Object))) {
         if (t !== 'object' || typeof json.name !== 'string') throw new DeserializationError('Expected a unit { name }', path);
         const unit = Unit.findByName(json.name);
         if (!unit) throw new DeserializationError(`Unknown unit "${json.name}"`, path);
-        if (!(unit instanceof (declared as any))) throw new DeserializationError(`Unit "${json.name}" is not a ${declared.name}`, path);
+        if (declared && !(unit instanceof (declared as any))) {
+            throw new DeserializationError(`Unit "${json.name}" is not a ${declared.name}`, path);
+        }
         return unit;
     }
     if (t !== 'object' && declared && metadataOf(declared)?.deserializer) {
@@ -391,9 +419,10 @@ function deserializeMember(v: any, m: MemberMetadata, path: string): any {
     switch (m.kind) {
         case 'array': {
             if (!Array.isArray(v)) throw new DeserializationError(`Expected an array, got ${typeLabel(v)}`, path);
+            // an undefined entry (possible in an in-memory document, never in JSON) is absent
             const t = resolve(m.type);
-            const arr = new Array(v.length);
-            for (let i = 0; i < v.length; i++) arr[i] = deserializeValue(v[i], t, `${path}[${i}]`);
+            const arr = [];
+            for (let i = 0; i < v.length; i++) if (v[i] !== undefined) arr.push(deserializeValue(v[i], t, `${path}[${i}]`));
             return arr;
         }
         case 'set': {

@@ -1,4 +1,5 @@
 import { Service } from '../services/Service';
+import { InvalidValueError } from '../utils/errors';
 import type { WorkerLink, ServiceDescriptor } from './protocol';
 
 /**
@@ -29,16 +30,30 @@ export class ServiceProxy extends Service {
     [method: string]: any;
 
     /** The names of the proxied methods. */
-    public readonly methods: string[];
-    private _link: WorkerLink;
+    public readonly methods!: string[];
+    private _link!: WorkerLink;
     private _subscribed = new Set<string>();
 
     /**
      * @param link the connection to the main thread
      * @param descriptor the main-thread service: uid, name and methods
      */
-    constructor(link: WorkerLink, descriptor: ServiceDescriptor) {
+    constructor(link: WorkerLink, descriptor: ServiceDescriptor);
+    /**
+     * Upstream OpenHPS 1.x's form: a Proxy handler that forwards to the service
+     * (`new Proxy(service, new ServiceProxy())`); what it returns is that handler, not a ServiceProxy.
+     * @deprecated use the service itself: a WorkerNode gives its workers the model's services.
+     */
+    constructor();
+    constructor(link?: WorkerLink, descriptor?: ServiceDescriptor) {
         super();
+        if (link === undefined && descriptor === undefined) {
+            // eslint-disable-next-line no-constructor-return
+            return forwardingHandler() as unknown as ServiceProxy;
+        }
+        if (link === undefined || descriptor === undefined || typeof descriptor.uid !== 'string') {
+            throw new InvalidValueError('ServiceProxy(link, descriptor) needs the worker link and the descriptor { uid, name, methods } of a service');
+        }
         this._link = link;
         this.uid = descriptor.uid;
         this.name = descriptor.name;
@@ -65,4 +80,14 @@ export class ServiceProxy extends Service {
         }
         return super.on(event, listener);
     }
+}
+
+/** A Proxy handler whose reads go to the target, with the target's methods bound to it. */
+function forwardingHandler(): ProxyHandler<object> {
+    return {
+        get(target: object, property: string | symbol): unknown {
+            const value = Reflect.get(target, property, target);
+            return typeof value === 'function' && value.prototype === undefined ? value.bind(target) : value;
+        },
+    };
 }

@@ -46,9 +46,12 @@ describe('rotation helpers', () => {
     it('Quaternion.toRotationMatrix and toAxisAngle', () => {
         const q = Quaternion.fromAxisAngle(new Vector3(0, 1, 0), 0.5);
         close(q.toRotationMatrix().elements, new Matrix4().makeRotationY(0.5).elements);
-        const aa = q.toAxisAngle();
+        const aa = q.toAxisAngle(); // a rotation vector: the axis scaled by the angle, no angle
         expect(aa).to.be.instanceOf(AxisAngle);
-        close([aa.x, aa.y, aa.z, aa.angle], [0, 1, 0, 0.5]);
+        close([aa.x, aa.y, aa.z], [0, 0.5, 0]);
+        expect(aa.angle).to.equal(undefined);
+        expect(aa.rotationAngle).to.be.closeTo(0.5, 1e-15);
+        close(aa.toQuaternion().toArray(), q.toArray());
     });
 
     it('Matrix4.fromArray takes rows or three.js column-major numbers; round rounds', () => {

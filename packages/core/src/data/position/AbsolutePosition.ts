@@ -143,7 +143,9 @@ export abstract class AbsolutePosition {
 
     public set accuracyUnit(unit: LengthUnit) {
         if (this._accuracy) this._accuracy.unit = unit;
-        else this._accuracy = new Accuracy1D(1, unit);
+        // without an accuracy, the position's own unit is the default accuracy's: nothing to set
+        // (so a deserialised position without an accuracy has none, as the one serialised)
+        else if (unit !== this.unit) this._accuracy = new Accuracy1D(1, unit);
     }
 
     /** Whether an accuracy was set (reading {@link accuracy} creates the default one). */

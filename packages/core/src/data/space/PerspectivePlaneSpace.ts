@@ -134,8 +134,10 @@ export class PerspectivePlaneSpace extends ReferenceSpace {
     }
 
     /** Not settable: nest a {@link ReferenceSpace} for a projective transformation. */
-    public perspective(matrix: THREE.Matrix4 | undefined): this {
-        return this.fixed([matrix]);
+    public perspective(matrix: THREE.Matrix4 | undefined): this;
+    public perspective(left: number, right: number, bottom: number, top: number, near: number, far: number): this;
+    public perspective(...args: unknown[]): this {
+        return this.fixed(args);
     }
 
     private fixed(_args: unknown[]): never {

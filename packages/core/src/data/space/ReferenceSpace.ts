@@ -104,28 +104,65 @@ export class ReferenceSpace extends DataObject {
 
     /**
      * Set the rotation: a quaternion, Euler angles, yaw/pitch/roll (as `Orientation.fromEuler`
-     * takes them), or angles about x, y and z (order XYZ) with a unit.
+     * takes them), or angles about x, y and z (order XYZ unless given) with a unit, as numbers or
+     * as an object `{ x, y, z, order?, unit? }` (default radians).
      *
      * @example
      * ```ts
      * space.rotation({ yaw: 90, unit: AngleUnit.DEGREE }); // a quarter turn about +Z
      * space.rotation(0, 0, Math.PI / 2);                   // the same
+     * space.rotation({ x: 0, y: 0, z: 90, unit: AngleUnit.DEGREE }); // the same, as upstream writes it
      * ```
      * @throws InvalidValueError for anything else, or angles that are not finite numbers
      */
-    public rotation(rotation: THREE.Quaternion | THREE.Euler | YawPitchRoll): this;
+    public rotation(rotation: THREE.Quaternion | THREE.Euler | YawPitchRoll | AxisRotation): this;
     public rotation(x: number, y: number, z: number, unit?: AngleUnit): this;
-    public rotation(a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
+    public rotation(
+        a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll | AxisRotation,
+        y = 0,
+        z = 0,
+        unit: AngleUnit = AngleUnit.RADIAN,
+    ): this {
         if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
         else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
         else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        else if (isAxisRotation(a)) this._rotation.setFromEuler(new Euler(a.x, a.y, a.z, a.order ?? 'XYZ', a.unit ?? AngleUnit.RADIAN));
         else if (isYawPitchRoll(a)) this._rotation.copy(Orientation.fromEuler(a));
         else throw new InvalidValueError(`Invalid rotation ${typeof a === 'object' ? JSON.stringify(a) : [a, y, z]}`);
         return this.changed();
     }
 
-    /** Set a perspective (projective 4x4) transformation applied after the affine part. */
-    public perspective(matrix: THREE.Matrix4 | undefined): this {
+    /**
+     * Set a perspective (projective 4x4) transformation applied after the affine part: a matrix,
+     * or a viewing frustum (its planes at `near` given by left, right, bottom and top, and the
+     * near and far distances, as OpenGL's glFrustum and upstream OpenHPS take them).
+     *
+     * @example
+     * ```ts
+     * space.perspective(-0.5, 0.5, -0.5, 0.5, 2, 10);
+     * ```
+     * @throws InvalidValueError for a matrix that is not invertible, or a frustum with equal
+     *  opposite planes, non-positive distances or far not beyond near
+     */
+    public perspective(matrix: THREE.Matrix4 | undefined): this;
+    public perspective(left: number, right: number, bottom: number, top: number, near: number, far: number): this;
+    public perspective(
+        m: THREE.Matrix4 | number | undefined,
+        right?: number,
+        bottom?: number,
+        top?: number,
+        near?: number,
+        far?: number,
+    ): this {
+        if (typeof m === 'number') {
+            const planes = [m, right, bottom, top, near, far];
+            if (!planes.every((v) => typeof v === 'number' && Number.isFinite(v)) || m === right || bottom === top) {
+                throw new InvalidValueError(`Invalid perspective frustum (${planes.join(', ')})`);
+            }
+            if (!(near! > 0 && far! > near!)) throw new InvalidValueError(`A perspective needs 0 < near < far, not near ${near} and far ${far}`);
+            return this.perspective(new Matrix4().makePerspective(m, right!, top!, bottom!, near!, far!));
+        }
+        const matrix = m;
         if (matrix) {
             if (Math.abs(matrix.determinant()) < 1e-15) throw new InvalidValueError('A perspective matrix must be invertible');
             this._perspective = new Matrix4().copy(matrix);
@@ -272,6 +309,38 @@ export class ReferenceSpace extends DataObject {
         return out;
     }
 
+    /**
+     * Load the parent chain again from a data service, so that changes stored to a parent (or
+     * grandparent) since this space was made apply to its transformations. Each parent is found
+     * by this space's `parentUID`, up to a space without one.
+     *
+     * @example
+     * ```ts
+     * await room.update(model.findDataService(ReferenceSpace));
+     * room.transform(position); // with the building's stored transformation
+     * ```
+     * @param service where the spaces are stored (a DataObjectService of ReferenceSpace)
+     * @returns this space
+     * @throws InvalidValueError when a parent is not in the service, is not a ReferenceSpace, or the chain is cyclic
+     */
+    public async update(service: { findByUID(uid: string): Promise<DataObject | undefined> }): Promise<this> {
+        const seen = new Set<string>([this.uid]);
+        // eslint-disable-next-line @typescript-eslint/no-this-alias
+        let space: ReferenceSpace = this;
+        while (space.parentUID !== undefined) {
+            const uid = space.parentUID;
+            if (seen.has(uid)) throw new InvalidValueError(`Reference space ${this.uid} has a cyclic parent chain (at ${uid})`);
+            seen.add(uid);
+            const parent = await service.findByUID(uid).catch(() => undefined);
+            if (!(parent instanceof ReferenceSpace)) {
+                throw new InvalidValueError(`Parent reference space ${uid} of ${space.uid} is not in the service`);
+            }
+            space.parent = parent;
+            space = parent;
+        }
+        return this;
+    }
+
     /** This space's unit, or the nearest parent's; undefined when no space up the chain has one. */
     public get effectiveUnit(): LengthUnit | undefined {
         // eslint-disable-next-line @typescript-eslint/no-this-alias
@@ -284,6 +353,30 @@ export class ReferenceSpace extends DataObject {
         }
         return undefined;
     }
+}
+
+/** Angles about x, y and z as an object (upstream's form of a rotation). */
+export interface AxisRotation {
+    x: number;
+    y: number;
+    z: number;
+    /** Euler order, default 'XYZ'. */
+    order?: THREE.EulerOrder;
+    /** Angle unit, default radians. */
+    unit?: AngleUnit;
+}
+
+const EULER_ORDERS = ['XYZ', 'YZX', 'ZXY', 'XZY', 'YXZ', 'ZYX'];
+
+/** Whether a value is a `{ x, y, z, order?, unit? }` with finite angles, a valid order and an AngleUnit. */
+function isAxisRotation(v: any): v is AxisRotation {
+    if (v === null || typeof v !== 'object') return false;
+    if (![v.x, v.y, v.z].every(Number.isFinite)) return false;
+    return (
+        Object.keys(v).every((k) => ['x', 'y', 'z', 'order', 'unit'].includes(k)) &&
+        (v.order === undefined || EULER_ORDERS.includes(v.order)) &&
+        (v.unit === undefined || v.unit instanceof AngleUnit)
+    );
 }
 
 /** Whether a value is a `{ yaw, pitch, roll, unit }` with finite angles, an AngleUnit and no other keys. */
