@@ -28,6 +28,14 @@ import { matchesQuery, FilterQuery } from '../services/Query';
 import { deepClone } from '../utils/deepClone';
 import { generateUUID } from '../utils/uuid';
 import { InvalidValueError } from '../utils/errors';
+import { AxisRotation, ReferenceSpace } from '../data/space/ReferenceSpace';
+import { Euler } from '../math/Euler';
+import { Matrix4 } from '../math/Matrix4';
+import { AngleUnit } from '../units/AngleUnit';
+import { SensorValue } from '../data/values/SensorValue';
+import { Accuracy } from '../data/values/Accuracy';
+import { UnitValue } from '../units/UnitValue';
+import { GeographicalPosition } from '../data/position/GeographicalPosition';
 
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
@@ -358,3 +366,150 @@ Object.defineProperty(DataObject.prototype, 'relativePositions', {
 // (upstream's own declaration of it) are TemperatureUnit.CELSIUS. A re-creation without
 // definitions only adds the aliases.
 new TemperatureUnit('celsius', { baseName: 'temperature', aliases: ['celcius', 'degree celcius', 'degrees celcius'] });
+
+declare module '../data/space/ReferenceSpace' {
+    interface ReferenceSpace {
+        /**
+         * Load the parent chain again from a data service (each parent by `parentUID`, up to a
+         * space without one), so that changes stored to a parent since this space was made apply
+         * to its transformations. Resolves with this space.
+         *
+         * @example
+         * ```ts
+         * await room.update(model.findDataService(ReferenceSpace));
+         * ```
+         * @throws InvalidValueError when a parent is not in the service or the chain is cyclic
+         */
+        update(service: { findByUID(uid: string): Promise<DataObject | undefined> }): Promise<this>;
+    }
+}
+
+const EULER_ORDERS = ['XYZ', 'YZX', 'ZXY', 'XZY', 'YXZ', 'ZYX'];
+
+/** Whether a value is a `{ x, y, z, order?, unit? }` with finite angles, a valid order and an AngleUnit. */
+function isAxisRotation(v: any): v is AxisRotation {
+    return (
+        v !== null &&
+        typeof v === 'object' &&
+        [v.x, v.y, v.z].every(Number.isFinite) &&
+        Object.keys(v).every((k) => ['x', 'y', 'z', 'order', 'unit'].includes(k)) &&
+        (v.order === undefined || EULER_ORDERS.includes(v.order)) &&
+        (v.unit === undefined || v.unit instanceof AngleUnit)
+    );
+}
+
+// ReferenceSpace.rotation({ x, y, z, order?, unit? }) and perspective(left, right, bottom, top,
+// near, far): upstream's forms (declared on the class, implemented here).
+const spaceRotation = ReferenceSpace.prototype.rotation as (this: ReferenceSpace, ...args: any[]) => ReferenceSpace;
+ReferenceSpace.prototype.rotation = function (this: ReferenceSpace, a: any, ...rest: any[]) {
+    if (isAxisRotation(a)) return spaceRotation.call(this, new Euler(a.x, a.y, a.z, a.order ?? 'XYZ', a.unit ?? AngleUnit.RADIAN));
+    return spaceRotation.call(this, a, ...rest);
+} as any;
+
+const spacePerspective = ReferenceSpace.prototype.perspective as (this: ReferenceSpace, ...args: any[]) => ReferenceSpace;
+ReferenceSpace.prototype.perspective = function (this: ReferenceSpace, m: any, ...planes: number[]) {
+    if (typeof m !== 'number') return spacePerspective.call(this, m);
+    const [right, bottom, top, near, far] = planes;
+    const all = [m, ...planes];
+    if (all.length !== 6 || !all.every(Number.isFinite) || m === right || bottom === top) {
+        throw new InvalidValueError(`Invalid perspective frustum (${all.join(', ')})`);
+    }
+    if (!(near > 0 && far > near)) throw new InvalidValueError(`A perspective needs 0 < near < far, not near ${near} and far ${far}`);
+    return spacePerspective.call(this, new Matrix4().makePerspective(m, right, top, bottom, near, far));
+} as any;
+
+ReferenceSpace.prototype.update = async function <T extends ReferenceSpace>(
+    this: T,
+    service: { findByUID(uid: string): Promise<DataObject | undefined> },
+): Promise<T> {
+    const seen = new Set<string>([this.uid]);
+    // eslint-disable-next-line @typescript-eslint/no-this-alias
+    let space: ReferenceSpace = this;
+    while (space.parentUID !== undefined) {
+        const uid = space.parentUID;
+        if (seen.has(uid)) throw new InvalidValueError(`Reference space ${this.uid} has a cyclic parent chain (at ${uid})`);
+        seen.add(uid);
+        const parent = await service.findByUID(uid).catch(() => undefined);
+        if (!(parent instanceof ReferenceSpace))
+            throw new InvalidValueError(`Parent reference space ${uid} of ${space.uid} is not in the service`);
+        space.parent = parent;
+        space = parent;
+    }
+    return this;
+};
+
+declare module '../data/position/GeographicalPosition' {
+    interface GeographicalPosition {
+        /** The longitude in degrees (upstream reads a geographical position as x, y, z); not serialised. @deprecated use `longitude`. */
+        x: number;
+        /** The latitude in degrees; not serialised. @deprecated use `latitude`. */
+        y: number;
+        /** The altitude in the position's unit; not serialised. @deprecated use `altitude`. */
+        z: number;
+    }
+}
+
+for (const [axis, name] of [
+    ['x', 'longitude'],
+    ['y', 'latitude'],
+    ['z', 'altitude'],
+] as const) {
+    Object.defineProperty(GeographicalPosition.prototype, axis, {
+        configurable: true,
+        get(this: GeographicalPosition): number {
+            return this[name];
+        },
+        set(this: GeographicalPosition, value: number) {
+            this[name] = value;
+        },
+    });
+}
+
+declare module '../data/object/DataObject' {
+    interface DataObject {
+        /**
+         * A deep copy as an instance of another DataObject class (a subclass or a superclass, e.g.
+         * a plain object turned into a sensor object), with this object's data and, for members
+         * this object does not have, the type's defaults.
+         * @throws InvalidValueError when `type` is not a DataObject class
+         */
+        clone<T extends DataObject>(type: new () => T): T;
+        /** A deep copy with the same uid. */
+        clone(): this;
+    }
+}
+
+const objectClone = DataObject.prototype.clone;
+DataObject.prototype.clone = function (this: DataObject, type?: new () => DataObject) {
+    const copy = (objectClone as () => DataObject).call(this);
+    if (type === undefined) return copy;
+    if (typeof type !== 'function' || !(type.prototype instanceof DataObject || type === DataObject)) {
+        throw new InvalidValueError(`DataObject.clone(type) needs a DataObject class, got ${(type as any)?.name ?? String(type)}`);
+    }
+    return Object.assign(new type(), copy);
+} as typeof objectClone;
+
+// Upstream sensor values carry an accuracy: `velocity.setAccuracy(new Accuracy2D(1, 1, unit))`.
+declare module '../data/values/SensorValue' {
+    interface SensorValue {
+        /** How accurate the reading is (e.g. an `Accuracy1D` in the value's unit); none by default. */
+        accuracy?: Accuracy;
+        /**
+         * Set the accuracy of the reading; returns this for chaining.
+         * @example
+         * ```ts
+         * LinearVelocity.fromArray([1, 0, 0]).setAccuracy(new Accuracy1D(0.05, LinearVelocityUnit.METER_PER_SECOND));
+         * ```
+         */
+        setAccuracy(accuracy: Accuracy | undefined): this;
+    }
+}
+
+SensorValue.prototype.setAccuracy = function <T extends SensorValue>(this: T, accuracy: Accuracy | undefined): T {
+    this.accuracy = accuracy;
+    return this;
+};
+DataSerializer.registerType(SensorValue, { name: 'SensorValue', members: { x: Number, y: Number, z: Number, accuracy: Accuracy } });
+
+// A number with a unit (upstream serialises UnitValue).
+DataSerializer.registerType(UnitValue, { name: 'UnitValue', members: { value: Number, unit: Unit } });

@@ -24,7 +24,7 @@ import { SensorObject } from './object/SensorObject';
 export class DataFrame {
     /** Unique identifier, so frames processed in parallel can be merged later. */
     @SerializableMember({ type: String })
-    public uid: string;
+    public uid!: string;
     /** @internal the creation time, undefined until it is given, stamped or read */
     public _createdTimestamp?: number;
     /**
@@ -49,15 +49,14 @@ export class DataFrame {
     /**
      * @param source the object that obtained the data (held by reference, one of {@link getObjects});
      *  or a frame to copy: the new frame (of this class, e.g. a subclass frame made from a plain
-     *  one) gets its uid, creation time, objects (the same instances) and source, as upstream's
-     *  `new DataFrame(frame)`; use {@link clone} for a deep copy
+     *  one) gets its uid, creation time, objects (the same instances, in a table of its own),
+     *  source and any other data it has (by reference), as upstream's `new DataFrame(frame)`;
+     *  use {@link clone} for a deep copy
      */
     constructor(source?: DataObject | DataFrame) {
         if (source instanceof DataFrame) {
-            this.uid = source.uid;
-            this._createdTimestamp = source.createdTimestamp; // read (so stamped) once: both frames keep one time
-            for (const [uid, object] of source._objects) this._objects.set(uid, object);
-            this._sourceUID = source._sourceUID;
+            // its time is read (so stamped) once: both frames keep one time
+            Object.assign(this, source, { _objects: new Map(source._objects), _createdTimestamp: source.createdTimestamp });
             return;
         }
         this.uid = generateUUID();

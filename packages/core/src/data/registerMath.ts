@@ -7,8 +7,6 @@ import { Euler } from '../math/Euler';
 import { Matrix3 } from '../math/Matrix3';
 import { Matrix4 } from '../math/Matrix4';
 import { AxisAngle } from '../math/AxisAngle';
-import { UnitValue } from '../units/UnitValue';
-import { Unit } from '../units/Unit';
 
 // The math classes extend three.js and cannot carry decorators on inherited fields, so they are
 // registered here. Quaternion and Euler keep their values in underscored fields behind accessors.
@@ -37,5 +35,3 @@ DataSerializer.registerType(Euler, {
 });
 DataSerializer.registerType(Matrix3, { name: 'Matrix3', members: { elements: { kind: 'array', type: Number } } });
 DataSerializer.registerType(Matrix4, { name: 'Matrix4', members: { elements: { kind: 'array', type: Number } } });
-// A number with a unit (the units package cannot import the serializer, which imports it).
-DataSerializer.registerType(UnitValue, { name: 'UnitValue', members: { value: Number, unit: Unit } });

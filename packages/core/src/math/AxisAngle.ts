@@ -20,20 +20,14 @@ export class AxisAngle extends Vector3 {
 
     /**
      * @param x, y, z the axis (any length), or the rotation vector when no angle is given
-     * @param angle the angle in `unit`; omitted: the vector is a rotation vector. Without any
-     *  argument: no rotation, as axis (1, 0, 0) and angle 0
+     * @param angle the angle in `unit`; omitted: the vector is a rotation vector (its length is
+     *  the angle). Without x: no rotation, as axis (1, 0, 0) and angle 0
      * @param unit the angle's unit (default radians)
      */
-    constructor(x?: number, y?: number, z?: number, angle?: number, unit: AngleUnit = AngleUnit.RADIAN) {
-        const none = x === undefined && y === undefined && z === undefined && angle === undefined;
-        super(none ? 1 : (x ?? 0), y ?? 0, z ?? 0);
-        if (none) this.angle = 0;
-        else if (angle !== undefined) this.angle = unit === AngleUnit.RADIAN ? angle : unit.convert(angle, AngleUnit.RADIAN);
-    }
-
-    /** The rotation angle in radians: {@link angle}, or the length of a rotation vector. */
-    public get rotationAngle(): number {
-        return this.angle ?? this.length();
+    constructor(x?: number, y = 0, z = 0, angle?: number, unit: AngleUnit = AngleUnit.RADIAN) {
+        super(x ?? 1, y, z);
+        if (x === undefined) this.angle = 0;
+        else if (angle !== undefined) this.angle = unit.convert(angle, AngleUnit.RADIAN);
     }
 
     /** The axis-angle of a quaternion: a unit axis and an angle in [0, 2 pi] (axis (1, 0, 0) and angle 0 for no rotation). */

@@ -15,23 +15,11 @@ import { SerializationError } from './SerializationError';
 import { Unit } from '../units';
 
 /**
- * The `__type` names a unit document may carry: a unit written where no unit type is declared (at
- * the top level, in untyped data) is `{ name, __type: 'Unit' }`; upstream documents name the
- * unit's class. Either way the unit is the registered unit of that name.
+ * A unit written where no unit type is declared (at the top level, in untyped data) is
+ * `{ name, __type: 'Unit' }`; upstream documents name the unit's class (`'LengthUnit'`). Any such
+ * name that is not a registered class reads the registered unit of that name.
  */
-const UNIT_TYPES = new Set([
-    'Unit',
-    'DerivedUnit',
-    'LengthUnit',
-    'AngleUnit',
-    'TimeUnit',
-    'AccelerationUnit',
-    'AngularVelocityUnit',
-    'LinearVelocityUnit',
-    'MagnetismUnit',
-    'PressureUnit',
-    'TemperatureUnit',
-]);
+const UNIT_TYPE = /^[A-Za-z]*Unit$/;
 
 /** Keys that are never read from a document: they could reach an object's prototype. */
 const FORBIDDEN = new Set(['__proto__', 'constructor', 'prototype']);
@@ -330,9 +318,7 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
         if (t === 'object' && typeof json.__bytes === 'string') return bytesTo(declared, fromBase64(json.__bytes), path);
         throw new DeserializationError(`Expected base64 bytes for ${declared.name}`, path);
     }
-    const unitDocument =
-        t === 'object' && typeof json.__type === 'string' && UNIT_TYPES.has(json.__type) && !registry().byName.has(json.__type);
-    if (isUnitType(declared) || (unitDocument && (declared === undefined || declared === Object))) {
+    if (isUnitType(declared)) {
         if (t !== 'object' || typeof json.name !== 'string') throw new DeserializationError('Expected a unit { name }', path);
         const unit = Unit.findByName(json.name);
         if (!unit) throw new DeserializationError(`Unknown unit "${json.name}"`, path);
@@ -359,7 +345,11 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
     if (typeName !== undefined) {
         if (typeof typeName !== 'string') throw new DeserializationError('__type must be a string', `${path}.__type`);
         meta = registry().byName.get(typeName);
-        if (!meta) throw new DeserializationError(`Unknown type "${typeName}"`, `${path}.__type`);
+        if (!meta) {
+            // a unit where no type is declared: { name, __type: 'Unit' } (or upstream's 'LengthUnit', ...)
+            if (!declared && UNIT_TYPE.test(typeName)) return deserializeValue(json, Unit, path);
+            throw new DeserializationError(`Unknown type "${typeName}"`, `${path}.__type`);
+        }
         if (declared && declared !== Object && meta.ctor !== declared && !(meta.ctor.prototype instanceof declared)) {
             throw new DeserializationError(`Type "${typeName}" is not a ${nameOf(declared)}`, `${path}.__type`);
         }

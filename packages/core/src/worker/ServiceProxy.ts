@@ -48,11 +48,12 @@ export class ServiceProxy extends Service {
     constructor(link?: WorkerLink, descriptor?: ServiceDescriptor) {
         super();
         if (link === undefined && descriptor === undefined) {
-            // eslint-disable-next-line no-constructor-return
             return forwardingHandler() as unknown as ServiceProxy;
         }
         if (link === undefined || descriptor === undefined || typeof descriptor.uid !== 'string') {
-            throw new InvalidValueError('ServiceProxy(link, descriptor) needs the worker link and the descriptor { uid, name, methods } of a service');
+            throw new InvalidValueError(
+                'ServiceProxy(link, descriptor) needs the worker link and the descriptor { uid, name, methods } of a service',
+            );
         }
         this._link = link;
         this.uid = descriptor.uid;

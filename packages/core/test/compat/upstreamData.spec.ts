@@ -47,7 +47,8 @@ describe('compat: upstream data, serialisation, positions, math and units', () =
             expect(rankine).to.equal(TemperatureUnit.RANKINE);
             // a conflicting one still throws
             expect(
-                () => new Unit('fahrenheit', { baseName: 'temperature', definitions: [{ unit: 'celcius', offset: -30, magnitude: 5 / 9 }] }),
+                () =>
+                    new Unit('fahrenheit', { baseName: 'temperature', definitions: [{ unit: 'celcius', offset: -30, magnitude: 5 / 9 }] }),
             ).to.throw(/Conflicting definition of unit 'fahrenheit'/);
         });
 
@@ -69,7 +70,9 @@ describe('compat: upstream data, serialisation, positions, math and units', () =
                 /Unknown unit "no such unit"/,
             );
             // a member declared as a unit stays { name } (the paper's serialised data object)
-            expect(DataSerializer.serialize(new Absolute2DPosition(1, 2, LengthUnit.CENTIMETER)).unit).to.deep.equal({ name: 'centimeter' });
+            expect(DataSerializer.serialize(new Absolute2DPosition(1, 2, LengthUnit.CENTIMETER)).unit).to.deep.equal({
+                name: 'centimeter',
+            });
         });
 
         it('a UnitValue round-trips', () => {
@@ -189,11 +192,21 @@ describe('compat: upstream data, serialisation, positions, math and units', () =
             const root = await service.insertObject(new ReferenceSpace());
             const floor = await service.insertObject(new ReferenceSpace(root).translation(5, 5));
             const room = await service.insertObject(new ReferenceSpace(floor).translation(2, 2));
-            expect(room.transform(new Absolute3DPosition(0, 0, 0)).toVector3().toArray()).to.deep.equal([7, 7, 0]);
+            expect(
+                room
+                    .transform(new Absolute3DPosition(0, 0, 0))
+                    .toVector3()
+                    .toArray(),
+            ).to.deep.equal([7, 7, 0]);
             const stored = (await service.findByUID(root.uid)) as ReferenceSpace;
             await service.insertObject(stored.translation(3, 3));
             expect(await room.update(service)).to.equal(room);
-            expect(room.transform(new Absolute3DPosition(0, 0, 0)).toVector3().toArray()).to.deep.equal([10, 10, 0]);
+            expect(
+                room
+                    .transform(new Absolute3DPosition(0, 0, 0))
+                    .toVector3()
+                    .toArray(),
+            ).to.deep.equal([10, 10, 0]);
             const orphan = new ReferenceSpace();
             orphan.parentUID = 'missing';
             let error: unknown;
@@ -207,7 +220,7 @@ describe('compat: upstream data, serialisation, positions, math and units', () =
         it('an AxisAngle without an angle is a rotation vector, and toAxisAngle gives one back exactly', () => {
             const v = new AxisAngle(0, 1.6580628, 0.6981317);
             expect(v.angle).to.equal(undefined);
-            expect(v.rotationAngle).to.equal(Math.sqrt(1.6580628 ** 2 + 0.6981317 ** 2));
+            expect(v.length()).to.equal(Math.sqrt(1.6580628 ** 2 + 0.6981317 ** 2)); // the angle
             const q = Quaternion.fromAxisAngle(v);
             expect(q.angleTo(Quaternion.fromAxisAngle([0, 1.6580628, 0.6981317]))).to.equal(0);
             expect(DataSerializer.serialize(q.toAxisAngle())).to.deep.equal({ x: 0, y: 1.6580628, z: 0.6981317, __type: 'AxisAngle' });

@@ -50,7 +50,7 @@ describe('rotation helpers', () => {
         expect(aa).to.be.instanceOf(AxisAngle);
         close([aa.x, aa.y, aa.z], [0, 0.5, 0]);
         expect(aa.angle).to.equal(undefined);
-        expect(aa.rotationAngle).to.be.closeTo(0.5, 1e-15);
+        expect(aa.length()).to.be.closeTo(0.5, 1e-15); // the angle
         close(aa.toQuaternion().toArray(), q.toArray());
     });
 

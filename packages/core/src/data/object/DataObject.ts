@@ -142,26 +142,9 @@ export class DataObject {
         return Array.from(new Set(this._relativePositions.map((r) => r.referenceObjectUID)));
     }
 
-    /**
-     * A deep copy with the same uid; with a type, the copy is an instance of that DataObject class
-     * (a subclass or a superclass, e.g. a plain object turned into a sensor object) with this
-     * object's data and, for members this object does not have, the type's defaults.
-     *
-     * @example
-     * ```ts
-     * const sensor = new DataObject('phone').clone(SensorObject); // a SensorObject 'phone'
-     * ```
-     * @throws InvalidValueError when `type` is not a DataObject class
-     */
-    public clone(): this;
-    public clone<T extends DataObject>(type: new () => T): T;
-    public clone<T extends DataObject>(type?: new () => T): this | T {
-        const copy = deepClone(this);
-        if (type === undefined) return copy;
-        if (typeof type !== 'function' || !(type.prototype instanceof DataObject || (type as unknown) === DataObject)) {
-            throw new InvalidValueError(`DataObject.clone(type) needs a DataObject class, got ${(type as any)?.name ?? String(type)}`);
-        }
-        return Object.assign(new type(), copy);
+    /** A deep copy with the same uid. */
+    public clone(): this {
+        return deepClone(this);
     }
 
 }

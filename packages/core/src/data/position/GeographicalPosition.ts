@@ -112,33 +112,6 @@ export class GeographicalPosition extends AbsolutePosition {
         this.altitude = altitude;
     }
 
-    /** The longitude (degrees) as the first coordinate, as upstream OpenHPS 1.x reads it; not serialised. */
-    public get x(): number {
-        return this.longitude;
-    }
-
-    public set x(longitude: number) {
-        this.longitude = longitude;
-    }
-
-    /** The latitude (degrees) as the second coordinate; not serialised. */
-    public get y(): number {
-        return this.latitude;
-    }
-
-    public set y(latitude: number) {
-        this.latitude = latitude;
-    }
-
-    /** The altitude (in {@link unit}) as the third coordinate; not serialised. */
-    public get z(): number {
-        return this.altitude;
-    }
-
-    public set z(altitude: number) {
-        this.altitude = altitude;
-    }
-
     public get dimensions(): number {
         return 3;
     }

@@ -126,7 +126,6 @@ export class ReferenceSpace extends DataObject {
         if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
         else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
         else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
-        else if (isAxisRotation(a)) this._rotation.setFromEuler(new Euler(a.x, a.y, a.z, a.order ?? 'XYZ', a.unit ?? AngleUnit.RADIAN));
         else if (isYawPitchRoll(a)) this._rotation.copy(Orientation.fromEuler(a));
         else throw new InvalidValueError(`Invalid rotation ${typeof a === 'object' ? JSON.stringify(a) : [a, y, z]}`);
         return this.changed();
@@ -142,27 +141,14 @@ export class ReferenceSpace extends DataObject {
      * space.perspective(-0.5, 0.5, -0.5, 0.5, 2, 10);
      * ```
      * @throws InvalidValueError for a matrix that is not invertible, or a frustum with equal
-     *  opposite planes, non-positive distances or far not beyond near
+     *  opposite planes, non-positive distances or far not beyond near (the frustum and the
+     *  `{ x, y, z }` rotation are upstream 1.x forms: in the browser, load the upstream add-on)
      */
     public perspective(matrix: THREE.Matrix4 | undefined): this;
     public perspective(left: number, right: number, bottom: number, top: number, near: number, far: number): this;
-    public perspective(
-        m: THREE.Matrix4 | number | undefined,
-        right?: number,
-        bottom?: number,
-        top?: number,
-        near?: number,
-        far?: number,
-    ): this {
-        if (typeof m === 'number') {
-            const planes = [m, right, bottom, top, near, far];
-            if (!planes.every((v) => typeof v === 'number' && Number.isFinite(v)) || m === right || bottom === top) {
-                throw new InvalidValueError(`Invalid perspective frustum (${planes.join(', ')})`);
-            }
-            if (!(near! > 0 && far! > near!)) throw new InvalidValueError(`A perspective needs 0 < near < far, not near ${near} and far ${far}`);
-            return this.perspective(new Matrix4().makePerspective(m, right!, top!, bottom!, near!, far!));
-        }
-        const matrix = m;
+    public perspective(m: THREE.Matrix4 | number | undefined): this {
+        // (the frustum form is implemented by the compat module, the browser's upstream add-on)
+        const matrix = m as THREE.Matrix4 | undefined;
         if (matrix) {
             if (Math.abs(matrix.determinant()) < 1e-15) throw new InvalidValueError('A perspective matrix must be invertible');
             this._perspective = new Matrix4().copy(matrix);
@@ -309,38 +295,6 @@ export class ReferenceSpace extends DataObject {
         return out;
     }
 
-    /**
-     * Load the parent chain again from a data service, so that changes stored to a parent (or
-     * grandparent) since this space was made apply to its transformations. Each parent is found
-     * by this space's `parentUID`, up to a space without one.
-     *
-     * @example
-     * ```ts
-     * await room.update(model.findDataService(ReferenceSpace));
-     * room.transform(position); // with the building's stored transformation
-     * ```
-     * @param service where the spaces are stored (a DataObjectService of ReferenceSpace)
-     * @returns this space
-     * @throws InvalidValueError when a parent is not in the service, is not a ReferenceSpace, or the chain is cyclic
-     */
-    public async update(service: { findByUID(uid: string): Promise<DataObject | undefined> }): Promise<this> {
-        const seen = new Set<string>([this.uid]);
-        // eslint-disable-next-line @typescript-eslint/no-this-alias
-        let space: ReferenceSpace = this;
-        while (space.parentUID !== undefined) {
-            const uid = space.parentUID;
-            if (seen.has(uid)) throw new InvalidValueError(`Reference space ${this.uid} has a cyclic parent chain (at ${uid})`);
-            seen.add(uid);
-            const parent = await service.findByUID(uid).catch(() => undefined);
-            if (!(parent instanceof ReferenceSpace)) {
-                throw new InvalidValueError(`Parent reference space ${uid} of ${space.uid} is not in the service`);
-            }
-            space.parent = parent;
-            space = parent;
-        }
-        return this;
-    }
-
     /** This space's unit, or the nearest parent's; undefined when no space up the chain has one. */
     public get effectiveUnit(): LengthUnit | undefined {
         // eslint-disable-next-line @typescript-eslint/no-this-alias
@@ -364,19 +318,6 @@ export interface AxisRotation {
     order?: THREE.EulerOrder;
     /** Angle unit, default radians. */
     unit?: AngleUnit;
-}
-
-const EULER_ORDERS = ['XYZ', 'YZX', 'ZXY', 'XZY', 'YXZ', 'ZYX'];
-
-/** Whether a value is a `{ x, y, z, order?, unit? }` with finite angles, a valid order and an AngleUnit. */
-function isAxisRotation(v: any): v is AxisRotation {
-    if (v === null || typeof v !== 'object') return false;
-    if (![v.x, v.y, v.z].every(Number.isFinite)) return false;
-    return (
-        Object.keys(v).every((k) => ['x', 'y', 'z', 'order', 'unit'].includes(k)) &&
-        (v.order === undefined || EULER_ORDERS.includes(v.order)) &&
-        (v.unit === undefined || v.unit instanceof AngleUnit)
-    );
 }
 
 /** Whether a value is a `{ yaw, pitch, roll, unit }` with finite angles, an AngleUnit and no other keys. */

@@ -1,8 +1,6 @@
 import { Vector3 } from '../../math/Vector3';
 import { Unit } from '../../units/Unit';
 import { UnitError } from '../../units/UnitError';
-import { DataSerializer } from '../../serialization/DataSerializer';
-import { Accuracy } from './Accuracy';
 
 /**
  * A three-axis sensor reading: the base of {@link Acceleration}, {@link AngularVelocity},
@@ -30,22 +28,6 @@ export class SensorValue extends Vector3 {
         return new this(vector.x, vector.y, vector.z);
     }
 
-    /** How accurate the reading is (e.g. an `Accuracy1D` in the value's unit); none by default. */
-    public accuracy?: Accuracy;
-
-    /**
-     * Set the accuracy of the reading; returns this for chaining.
-     *
-     * @example
-     * ```ts
-     * LinearVelocity.fromArray([1, 0, 0]).setAccuracy(new Accuracy1D(0.05, LinearVelocityUnit.METER_PER_SECOND));
-     * ```
-     */
-    public setAccuracy(accuracy: Accuracy | undefined): this {
-        this.accuracy = accuracy;
-        return this;
-    }
-
     /** The unit of the components: always the class's {@link SensorValue.storedUnit}. */
     public get unit(): Unit {
         return (this.constructor as typeof SensorValue).storedUnit;
@@ -65,5 +47,3 @@ export class SensorValue extends Vector3 {
         );
     }
 }
-
-DataSerializer.registerType(SensorValue, { name: 'SensorValue', members: { x: Number, y: Number, z: Number, accuracy: Accuracy } });

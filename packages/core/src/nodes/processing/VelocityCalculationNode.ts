@@ -64,7 +64,7 @@ export class VelocityCalculationNode<In extends DataFrame = DataFrame> extends O
                 if (q && prev.q) {
                     const before = new Quaternion(prev.q[0], prev.q[1], prev.q[2], prev.q[3]);
                     const delta = AxisAngle.fromQuaternion(before.clone().invert().multiply(orientation));
-                    let angle = delta.rotationAngle;
+                    let angle = delta.angle!;
                     if (angle > Math.PI) angle -= 2 * Math.PI;
                     p.velocity.angular = new AngularVelocity().copy(delta.normalize().multiplyScalar(angle / dt));
                 }
