@@ -35,7 +35,6 @@ import { AngleUnit } from '../units/AngleUnit';
 import { SensorValue } from '../data/values/SensorValue';
 import { Accuracy } from '../data/values/Accuracy';
 import { UnitValue } from '../units/UnitValue';
-import { GeographicalPosition } from '../data/position/GeographicalPosition';
 
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
@@ -437,33 +436,6 @@ ReferenceSpace.prototype.update = async function <T extends ReferenceSpace>(
     }
     return this;
 };
-
-declare module '../data/position/GeographicalPosition' {
-    interface GeographicalPosition {
-        /** The longitude in degrees (upstream reads a geographical position as x, y, z); not serialised. @deprecated use `longitude`. */
-        x: number;
-        /** The latitude in degrees; not serialised. @deprecated use `latitude`. */
-        y: number;
-        /** The altitude in the position's unit; not serialised. @deprecated use `altitude`. */
-        z: number;
-    }
-}
-
-for (const [axis, name] of [
-    ['x', 'longitude'],
-    ['y', 'latitude'],
-    ['z', 'altitude'],
-] as const) {
-    Object.defineProperty(GeographicalPosition.prototype, axis, {
-        configurable: true,
-        get(this: GeographicalPosition): number {
-            return this[name];
-        },
-        set(this: GeographicalPosition, value: number) {
-            this[name] = value;
-        },
-    });
-}
 
 declare module '../data/object/DataObject' {
     interface DataObject {

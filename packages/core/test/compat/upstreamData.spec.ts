@@ -152,18 +152,9 @@ describe('compat: upstream data, serialisation, positions, math and units', () =
     });
 
     describe('positions and spaces', () => {
-        it('a geographical position reads x, y, z as longitude, latitude and altitude', () => {
+        it('a geographical position has no x, y, z (they would make the query path position.x ambiguous for SQL)', () => {
             const p = new GeographicalPosition(50.82, 4.39, 12);
-            expect([p.x, p.y, p.z]).to.deep.equal([4.39, 50.82, 12]);
-            p.y = 51;
-            p.x = 5;
-            p.z = 3;
-            expect([p.latitude, p.longitude, p.altitude]).to.deep.equal([51, 5, 3]);
-            expect(DataSerializer.serialize(p)).to.not.have.any.keys('x', 'y', 'z');
-            const back = new GeographicalPosition().fromVector(p.toVector3(LengthUnit.METER), LengthUnit.METER);
-            expect(back.latitude).to.be.closeTo(51, 1e-9);
-            expect(back.longitude).to.be.closeTo(5, 1e-9);
-            expect(back.altitude).to.be.closeTo(3, 1e-6);
+            expect([(p as any).x, (p as any).y, (p as any).z]).to.deep.equal([undefined, undefined, undefined]);
         });
 
         it('a space rotation as { x, y, z, unit } is Euler angles (XYZ, radians by default)', () => {
