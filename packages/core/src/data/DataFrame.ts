@@ -24,7 +24,7 @@ import { SensorObject } from './object/SensorObject';
 export class DataFrame {
     /** Unique identifier, so frames processed in parallel can be merged later. */
     @SerializableMember({ type: String })
-    public uid: string;
+    public uid!: string;
     /** @internal the creation time, undefined until it is given, stamped or read */
     public _createdTimestamp?: number;
     /**
@@ -46,7 +46,19 @@ export class DataFrame {
     @SerializableMapMember(String, DataObject, { name: 'objects' })
     protected _objects: Map<string, DataObject> = new Map();
 
-    constructor(source?: DataObject) {
+    /**
+     * @param source the object that obtained the data (held by reference, one of {@link getObjects});
+     *  or a frame to copy: the new frame (of this class, e.g. a subclass frame made from a plain
+     *  one) gets its uid, creation time, objects (the same instances, in a table of its own),
+     *  source and any other data it has (by reference), as upstream's `new DataFrame(frame)`;
+     *  use {@link clone} for a deep copy
+     */
+    constructor(source?: DataObject | DataFrame) {
+        if (source instanceof DataFrame) {
+            // its time is read (so stamped) once: both frames keep one time
+            Object.assign(this, source, { _objects: new Map(source._objects), _createdTimestamp: source.createdTimestamp });
+            return;
+        }
         this.uid = generateUUID();
         this._createdTimestamp = TimeService.currentTime();
         if (source) this.source = source;

@@ -13,7 +13,8 @@ import { AxisAngle } from '../math/AxisAngle';
 DataSerializer.registerType(Vector2, { name: 'Vector2', members: { x: Number, y: Number } });
 DataSerializer.registerType(Vector3, { name: 'Vector3', members: { x: Number, y: Number, z: Number } });
 DataSerializer.registerType(Vector4, { name: 'Vector4', members: { x: Number, y: Number, z: Number, w: Number } });
-DataSerializer.registerType(AxisAngle, { name: 'AxisAngle', members: { angle: Number } });
+// without an angle in the document, an axis-angle is a rotation vector
+DataSerializer.registerType(AxisAngle, { name: 'AxisAngle', members: { angle: Number }, initializer: () => new AxisAngle(0, 0, 0) });
 DataSerializer.registerType(Quaternion, {
     name: 'Quaternion',
     members: {

@@ -104,18 +104,25 @@ export class ReferenceSpace extends DataObject {
 
     /**
      * Set the rotation: a quaternion, Euler angles, yaw/pitch/roll (as `Orientation.fromEuler`
-     * takes them), or angles about x, y and z (order XYZ) with a unit.
+     * takes them), or angles about x, y and z (order XYZ unless given) with a unit, as numbers or
+     * as an object `{ x, y, z, order?, unit? }` (default radians).
      *
      * @example
      * ```ts
      * space.rotation({ yaw: 90, unit: AngleUnit.DEGREE }); // a quarter turn about +Z
      * space.rotation(0, 0, Math.PI / 2);                   // the same
+     * space.rotation({ x: 0, y: 0, z: 90, unit: AngleUnit.DEGREE }); // the same, as upstream writes it
      * ```
      * @throws InvalidValueError for anything else, or angles that are not finite numbers
      */
-    public rotation(rotation: THREE.Quaternion | THREE.Euler | YawPitchRoll): this;
+    public rotation(rotation: THREE.Quaternion | THREE.Euler | YawPitchRoll | AxisRotation): this;
     public rotation(x: number, y: number, z: number, unit?: AngleUnit): this;
-    public rotation(a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll, y = 0, z = 0, unit: AngleUnit = AngleUnit.RADIAN): this {
+    public rotation(
+        a: number | THREE.Quaternion | THREE.Euler | YawPitchRoll | AxisRotation,
+        y = 0,
+        z = 0,
+        unit: AngleUnit = AngleUnit.RADIAN,
+    ): this {
         if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
         else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
         else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
@@ -124,8 +131,24 @@ export class ReferenceSpace extends DataObject {
         return this.changed();
     }
 
-    /** Set a perspective (projective 4x4) transformation applied after the affine part. */
-    public perspective(matrix: THREE.Matrix4 | undefined): this {
+    /**
+     * Set a perspective (projective 4x4) transformation applied after the affine part: a matrix,
+     * or a viewing frustum (its planes at `near` given by left, right, bottom and top, and the
+     * near and far distances, as OpenGL's glFrustum and upstream OpenHPS take them).
+     *
+     * @example
+     * ```ts
+     * space.perspective(-0.5, 0.5, -0.5, 0.5, 2, 10);
+     * ```
+     * @throws InvalidValueError for a matrix that is not invertible, or a frustum with equal
+     *  opposite planes, non-positive distances or far not beyond near (the frustum and the
+     *  `{ x, y, z }` rotation are upstream 1.x forms: in the browser, load the upstream add-on)
+     */
+    public perspective(matrix: THREE.Matrix4 | undefined): this;
+    public perspective(left: number, right: number, bottom: number, top: number, near: number, far: number): this;
+    public perspective(m: THREE.Matrix4 | number | undefined): this {
+        // (the frustum form is implemented by the compat module, the browser's upstream add-on)
+        const matrix = m as THREE.Matrix4 | undefined;
         if (matrix) {
             if (Math.abs(matrix.determinant()) < 1e-15) throw new InvalidValueError('A perspective matrix must be invertible');
             this._perspective = new Matrix4().copy(matrix);
@@ -284,6 +307,17 @@ export class ReferenceSpace extends DataObject {
         }
         return undefined;
     }
+}
+
+/** Angles about x, y and z as an object (upstream's form of a rotation). */
+export interface AxisRotation {
+    x: number;
+    y: number;
+    z: number;
+    /** Euler order, default 'XYZ'. */
+    order?: THREE.EulerOrder;
+    /** Angle unit, default radians. */
+    unit?: AngleUnit;
 }
 
 /** Whether a value is a `{ yaw, pitch, roll, unit }` with finite angles, an AngleUnit and no other keys. */
