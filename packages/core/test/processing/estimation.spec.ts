@@ -109,6 +109,28 @@ function gaussian(seed: number): () => number {
     return () => Math.sqrt(-2 * Math.log(1 - uniform())) * Math.cos(2 * Math.PI * uniform());
 }
 
+/**
+ * The corrected steady-state covariance of the 1D constant-velocity model (F = [[1, T], [0, 1]],
+ * H = [1, 0], Q = diag(qx, qv) T, measurement variance r): the prediction's [[a, b], [b, c]]
+ * solves b^2 = qv T s, c = a b / (s T) + qv T, a^2 = T b (2 r + a) + qx T s with s = a + r
+ * (a by bisection), and the correction gives xx = a r / s, xv = b r / s, vv = c - b^2 / s.
+ */
+function riccati1D(T: number, r: number, qx: number, qv: number): { xx: number; xv: number; vv: number } {
+    const b = (a: number) => Math.sqrt(qv * T * (a + r));
+    const f = (a: number) => a * a - T * b(a) * (2 * r + a) - qx * T * (a + r);
+    let lo = 0,
+        hi = 10;
+    for (let i = 0; i < 200; i++) {
+        const mid = (lo + hi) / 2;
+        if (f(mid) > 0) hi = mid;
+        else lo = mid;
+    }
+    const a = (lo + hi) / 2;
+    const s = a + r;
+    const c = (a * b(a)) / (s * T) + qv * T;
+    return { xx: (a * r) / s, xv: (b(a) * r) / s, vv: c - (b(a) * b(a)) / s };
+}
+
 const xy = (source: string, t: number, x: number, y: number, accuracy = 0.1): Meas => ({ source, t, x, y, accuracy });
 
 describe('StateEstimationNode', () => {
@@ -117,23 +139,7 @@ describe('StateEstimationNode', () => {
         const r = 0.1 * 0.1; // measurement variance, m^2
         const qx = 0.01; // process noise of x, m^2/s
         const qv = 0.1; // process noise of vx, (m/s)^2/s
-        // Steady state of the prediction covariance [[a, b], [b, c]] for F = [[1, T], [0, 1]],
-        // H = [1, 0], Q = diag(qx, qv) T, s = a + r:
-        //   b^2 = qv T s,  c = a b / (s T) + qv T,  a^2 = T b (2 r + a) + qx T s.
-        const b = (a: number) => Math.sqrt(qv * T * (a + r));
-        const f = (a: number) => a * a - T * b(a) * (2 * r + a) - qx * T * (a + r);
-        let lo = 0,
-            hi = 10;
-        for (let i = 0; i < 200; i++) {
-            const mid = (lo + hi) / 2;
-            if (f(mid) > 0) hi = mid;
-            else lo = mid;
-        }
-        const a = (lo + hi) / 2;
-        const s = a + r;
-        const c = (a * b(a)) / (s * T) + qv * T;
-        // the filter reports the corrected covariance
-        const expected = { xx: (a * r) / s, xv: (b(a) * r) / s, vv: c - (b(a) * b(a)) / s };
+        const expected = riccati1D(T, r, qx, qv);
 
         const measurements: Meas[] = [];
         const noise = gaussian(7);
@@ -372,8 +378,14 @@ describe('StateEstimationNode', () => {
         // a constant acceleration of 1 m/s^2 over 0.2 s moves the position by a dt^2 / 2 = 0.02 m
         expect(Math.abs(l.state.x - 1.02)).to.be.lessThan(1e-12);
         expect(Math.abs(l.covariance[3][3] - (0.01 + q * 0.2))).to.be.lessThan(1e-12);
-        expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['x'], control: { timeConstant: 1 } }] })).to.throw(InvalidValueError, 'cannot be commanded');
-        expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['vx'], control: { timeConstant: 0 } }] })).to.throw(InvalidValueError, 'timeConstant');
+        expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['x'], control: { timeConstant: 1 } }] })).to.throw(
+            InvalidValueError,
+            'cannot be commanded',
+        );
+        expect(() => new StateEstimationNode({ inputs: [{ source: 'b', measure: ['vx'], control: { timeConstant: 0 } }] })).to.throw(
+            InvalidValueError,
+            'timeConstant',
+        );
         for (const x of [r, lim]) await x.model.destroy();
     });
 
@@ -445,12 +457,21 @@ describe('StateEstimationNode', () => {
         expect(Math.abs(n.covariance[2][2] - (e * e * 1e-4 + q * 0.1))).to.be.lessThan(1e-12);
         // the shortest way round: from 0 to -3 rad turns clockwise
         const cw = await run(
-            { inputs: [{ source: 'a', measure: ['x', 'y'] }, { source: 'b', measure: ['yaw'], time: 'frame', control: { timeConstant: tau, accelerationLimit: limit } }] },
+            {
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['yaw'], time: 'frame', control: { timeConstant: tau, accelerationLimit: limit } },
+                ],
+            },
             [xy('a', 0, 0, 0), { source: 'b', t: 0, yaw: -3 }, { source: 'b', t: 100, yaw: -3 }],
         );
         expect(Math.abs((await cw.node.getState('obj'))!.state.yaw + 0.1 * Math.PI)).to.be.lessThan(1e-12);
         expect(
-            () => new StateEstimationNode({ model: new MotionModel2D(), inputs: [{ source: 'b', measure: ['pitch'], control: { timeConstant: 1 } }] }),
+            () =>
+                new StateEstimationNode({
+                    model: new MotionModel2D(),
+                    inputs: [{ source: 'b', measure: ['pitch'], control: { timeConstant: 1 } }],
+                }),
         ).to.throw(InvalidValueError, 'is not held by the motion model');
         for (const x of [r, near, cw]) await x.model.destroy();
     });
@@ -621,29 +642,20 @@ describe('StateEstimationNode', () => {
             const r = 0.01;
             const qx = 0.01;
             const qv = 0.1;
-            // the steady state of the 1D constant-velocity model, as in the test above
-            const b = (a: number) => Math.sqrt(qv * T * (a + r));
-            const f = (a: number) => a * a - T * b(a) * (2 * r + a) - qx * T * (a + r);
-            let lo = 0,
-                hi = 10;
-            for (let i = 0; i < 200; i++) {
-                const mid = (lo + hi) / 2;
-                if (f(mid) > 0) hi = mid;
-                else lo = mid;
-            }
-            const a = (lo + hi) / 2;
-            const sa = a + r;
+            const expected = riccati1D(T, r, qx, qv);
             const noise = gaussian(11);
             const measurements: Meas[] = [];
-            for (let i = 0; i < 600; i++) measurements.push({ source: 'a', t: i * 100, x: 0.3 * i * T + 0.1 * noise(), y: 0, accuracy: 0.1 });
+            for (let i = 0; i < 600; i++)
+                measurements.push({ source: 'a', t: i * 100, x: 0.3 * i * T + 0.1 * noise(), y: 0, accuracy: 0.1 });
             const runs = await Promise.all(
                 (['ekf', 'ukf'] as const).map((filter) =>
                     run({ model: new ConstantVelocity1D(qx, qv), filter, inputs: [{ source: 'a', measure: ['x'] }] }, measurements),
                 ),
             );
             const [ekf, ukf] = await Promise.all(runs.map((r) => r.node.getState('obj')));
-            expect(ukf!.covariance[0][0]).to.be.closeTo((a * r) / sa, 1e-9);
-            expect(ukf!.covariance[0][1]).to.be.closeTo((b(a) * r) / sa, 1e-9);
+            expect(ukf!.covariance[0][0]).to.be.closeTo(expected.xx, 1e-9);
+            expect(ukf!.covariance[0][1]).to.be.closeTo(expected.xv, 1e-9);
+            expect(ukf!.covariance[1][1]).to.be.closeTo(expected.vv, 1e-9);
             // every output of the two filters, not only the last: the same to rounding (the sigma
             // points lie 1e-3 standard deviations from a mean of up to 18 m, which costs digits)
             expect(runs[1].out.length).to.equal(600);

@@ -115,18 +115,9 @@ export class ExtendedKalmanFilter implements StateFilter {
         const S = H.multiply(PHt).add(new DenseMatrix(k, k, m.R));
         const L = S.cholesky();
         if (!L) return 'not-positive-definite';
-        const Siy = L.choleskySolve(y);
-        let d2 = 0;
-        for (let i = 0; i < k; i++) d2 += y[i] * Siy[i];
-        if (Math.sqrt(d2) > m.threshold) return 'rejected';
+        if (!withinThreshold(L, y, m.threshold)) return 'rejected';
         const K = gain(L, PHt, n, k);
-        const x = s.x;
-        for (let i = 0; i < n; i++) {
-            let dx = 0;
-            for (let j = 0; j < k; j++) dx += K.data[i * k + j] * y[j];
-            x[i] += dx;
-        }
-        wrapState(model, x);
+        applyGain(model, s.x, K, y);
         // Joseph form: P = (I - K H) P (I - K H)' + K R K'
         const A = DenseMatrix.identity(n).add(K.multiply(H).scale(-1));
         const APA = A.multiply(P).multiply(A.transpose());
@@ -150,4 +141,27 @@ export function gain(L: DenseMatrix, C: DenseMatrix, n: number, k: number): Dens
         for (let j = 0; j < k; j++) K.data[i * k + j] = ki[j];
     }
     return K;
+}
+
+/**
+ * Whether an innovation y lies within a Mahalanobis threshold of its covariance S, given S's
+ * Cholesky factor L: sqrt(y' S^-1 y) <= threshold.
+ * @internal
+ */
+export function withinThreshold(L: DenseMatrix, y: readonly number[], threshold: number): boolean {
+    const Siy = L.choleskySolve(y);
+    let d2 = 0;
+    for (let i = 0; i < y.length; i++) d2 += y[i] * Siy[i];
+    return !(Math.sqrt(d2) > threshold);
+}
+
+/** The corrected mean, in place: x += K y (K n x k), angles wrapped. @internal */
+export function applyGain(model: MotionModel, x: number[], K: DenseMatrix, y: readonly number[]): void {
+    const k = y.length;
+    for (let i = 0; i < x.length; i++) {
+        let dx = 0;
+        for (let j = 0; j < k; j++) dx += K.data[i * k + j] * y[j];
+        x[i] += dx;
+    }
+    wrapState(model, x);
 }

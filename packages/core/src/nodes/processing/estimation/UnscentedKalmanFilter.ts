@@ -1,6 +1,6 @@
 import { DenseMatrix } from '../../../math/linalg/DenseMatrix';
 import { MotionModel } from './MotionModel';
-import { ExtendedKalmanFilter, gain } from './ExtendedKalmanFilter';
+import { ExtendedKalmanFilter, applyGain, gain, withinThreshold } from './ExtendedKalmanFilter';
 import {
     FilterCommand,
     FilterMeasurement,
@@ -159,19 +159,10 @@ export class UnscentedKalmanFilter implements StateFilter {
         const L = Sym.cholesky();
         if (!L) return 'not-positive-definite';
         const y = innovation(model, m, zhat);
-        const Siy = L.choleskySolve(y);
-        let d2 = 0;
-        for (let i = 0; i < k; i++) d2 += y[i] * Siy[i];
-        if (Math.sqrt(d2) > m.threshold) return 'rejected';
+        if (!withinThreshold(L, y, m.threshold)) return 'rejected';
         const C = new DenseMatrix(n, k, this.outer(dX, dZ));
         const K = gain(L, C, n, k);
-        const x = s.x;
-        for (let i = 0; i < n; i++) {
-            let dx = 0;
-            for (let j = 0; j < k; j++) dx += K.data[i * k + j] * y[j];
-            x[i] += dx;
-        }
-        wrapState(model, x);
+        applyGain(model, s.x, K, y);
         // P = P - K S K'
         const KSK = K.multiply(Sym).multiply(K.transpose());
         const P = new DenseMatrix(n, n, s.P).add(KSK.scale(-1));
