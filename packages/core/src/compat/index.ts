@@ -28,6 +28,11 @@ import { matchesQuery, FilterQuery } from '../services/Query';
 import { deepClone } from '../utils/deepClone';
 import { generateUUID } from '../utils/uuid';
 import { InvalidValueError } from '../utils/errors';
+import { Model } from '../model/Model';
+import { SensorObject } from '../data/object/SensorObject';
+import { ReferenceSpace } from '../data/space/ReferenceSpace';
+import { GraphBuilder } from '../model/GraphBuilder';
+import { ModelBuilder } from '../model/ModelBuilder';
 
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
@@ -350,3 +355,92 @@ Object.defineProperty(DataObject.prototype, 'relativePositions', {
         return this.getRelativePositions();
     },
 });
+
+// ---- upstream node and model patterns (upB: nodes, shapes, services) ----
+
+/**
+ * Upstream's `frame.getSensor(Type, ...args)`: with construction arguments, a sensor the frame
+ * does not have is created with them and added. Without arguments it is the core's look-up.
+ */
+const coreGetSensor = DataFrame.prototype.getSensor;
+DataFrame.prototype.getSensor = function getSensor<T extends SensorObject>(
+    this: DataFrame,
+    type: new (...args: any[]) => T,
+    ...args: any[]
+): T | undefined {
+    const found = coreGetSensor.call(this, type) as T | undefined;
+    if (found !== undefined || args.length === 0) return found;
+    const sensor = new type(...args);
+    this.addSensor(sensor);
+    return sensor;
+};
+
+declare module '../data/DataFrame' {
+    interface DataFrame {
+        /**
+         * The first sensor of a class, or, given construction arguments, a new one added to the frame
+         * when it has none (upstream's form).
+         * @deprecated add sensors explicitly: `frame.getSensor(T) ?? frame.addSensor(new T(...))`
+         */
+        getSensor<T extends SensorObject>(type: new (...args: any[]) => T, ...args: any[]): T | undefined;
+    }
+}
+
+/**
+ * Upstream stops a model by emitting its `destroy` event (`model.emit('destroy')`,
+ * `this.graph.emitAsync('destroy')` from a node). Here that event is the notice that
+ * {@link Model.destroy} sends, so emitting it on a model that is not destroyed yet destroys it
+ * (its nodes stop their timers, its services close).
+ */
+const coreEmit = Model.prototype.emit;
+const coreEmitAsync = Model.prototype.emitAsync;
+Model.prototype.emit = function emit(this: Model, event: string | symbol, ...args: any[]): boolean {
+    if (event === 'destroy' && !this.isDestroyed) {
+        this.destroy().catch((e) => this.logger('error', `destroy failed: ${String(e)}`));
+        return true;
+    }
+    return coreEmit.call(this, event, ...args);
+};
+Model.prototype.emitAsync = function emitAsync(this: Model, event: string | symbol, ...args: any[]): Promise<void> {
+    if (event === 'destroy' && !this.isDestroyed) return this.destroy();
+    return coreEmitAsync.call(this, event, ...args);
+};
+
+/**
+ * Upstream's `frame.addReferenceSpace(space)`: the frame carries the space (as one of its objects),
+ * so a `ReferenceSpaceConversionNode` given the space's uid finds it in the frame.
+ */
+function addReferenceSpace(this: DataFrame, space: ReferenceSpace): DataFrame {
+    if (!(space instanceof ReferenceSpace)) throw new InvalidValueError(`addReferenceSpace needs a ReferenceSpace, got ${String(space)}`);
+    return this.addObject(space);
+}
+Object.defineProperty(DataFrame.prototype, 'addReferenceSpace', { value: addReferenceSpace, writable: true, configurable: true });
+
+declare module '../data/DataFrame' {
+    interface DataFrame {
+        /**
+         * Carry a reference space in the frame (one of its objects).
+         * @deprecated use `frame.addObject(space)`; a conversion node given the uid finds it there
+         */
+        addReferenceSpace(space: ReferenceSpace): DataFrame;
+    }
+}
+
+/**
+ * Upstream's `GraphBuilder.create()...build()`: the shape built on its own, as a model (with the
+ * default services), which another model can use as a node (`.via(graph)`).
+ */
+function buildShape<In extends DataFrame, Out extends DataFrame>(this: GraphBuilder<In, Out>): Promise<Model<In, Out>> {
+    return ModelBuilder.create<In, Out>().addShape(this).build();
+}
+Object.defineProperty(GraphBuilder.prototype, 'build', { value: buildShape, writable: true, configurable: true });
+
+declare module '../model/GraphBuilder' {
+    interface GraphBuilder<In extends DataFrame = DataFrame, Out extends DataFrame = In> {
+        /**
+         * Build the shape as a model of its own, to use as a node (`.via(graph)`).
+         * @deprecated add the shape to a model with `ModelBuilder.addShape(shape)`
+         */
+        build(): Promise<Model<In, Out>>;
+    }
+}

@@ -11,8 +11,10 @@ export interface PushOptions {
 export interface PullOptions {
     /** The uid of the node that forwarded the pull (set by the graph). */
     requestedNode?: string;
-    /** Number of frames asked for (sources may ignore it). */
+    /** Number of frames asked for: a source calls its `onPull` up to this many times. Default 1. */
     count?: number;
+    /** `model.pull({ sourceNode })`: pull only the node with this uid (or name). */
+    sourceNode?: string;
     [key: string]: any;
 }
 

@@ -9,7 +9,7 @@ import { DataService } from '../services/DataService';
 import { TimeService } from '../services/TimeService';
 import { DataSerializer } from '../serialization/DataSerializer';
 import { MemoryBufferNode } from '../nodes/shapes/MemoryBufferNode';
-import { InvalidFrameError, ServiceNotFoundError } from '../utils/errors';
+import { InvalidFrameError, InvalidValueError, ServiceNotFoundError } from '../utils/errors';
 import { nextMacrotask } from '../utils/macrotask';
 
 /** Log levels of a model's logger. */
@@ -286,10 +286,17 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
      * Pull every node that can answer a pull ({@link Node.answersPull}): sources, WorkerNodes
      * whose graphs have sources, then buffers (so a frame a source just pushed into a buffer can
      * be handed out by the same pull). Each node is pulled at most once per model pull, also when
-     * a pull forwarded upstream reaches it again.
+     * a pull forwarded upstream reaches it again. With `{ sourceNode: uid }` only that node is
+     * pulled (an InvalidValueError when the model has no node with that uid or name).
      */
     protected async handlePull(options: PullOptions): Promise<void> {
         const visited = new Set<string>();
+        if (options.sourceNode !== undefined) {
+            const { sourceNode, ...rest } = options;
+            const node = this.findNodeByUID(sourceNode) ?? this.findNodeByName(sourceNode);
+            if (!node) throw new InvalidValueError(`pull({ sourceNode }): no node "${sourceNode}" in this model`);
+            return node.pull({ ...rest, _visited: visited });
+        }
         const answering = this._nodes.filter((n) => n.answersPull);
         const first = answering.filter((n) => !(n instanceof MemoryBufferNode));
         const buffers = answering.filter((n) => n instanceof MemoryBufferNode);

@@ -100,7 +100,7 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
      * then every node (awaiting their `build` listeners), and emit `ready`. Services the model
      * needs and was not given are added: a DataObjectService for DataObject, a DataService for
      * ReferenceSpace (in memory; it holds the global space, so the first counts data objects
-     * only), a NodeDataService and a real-time TimeService.
+     * only), a NodeDataService and a real-time TimeService. A model without nodes is `from().to()`.
      * @throws GraphValidationError for a graph that cannot run
      */
     public async build(): Promise<Model<In, Out>> {
@@ -109,6 +109,7 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
         if (this._logger) model.logger = this._logger;
         if (this._referenceSpace) model.referenceSpace = this._referenceSpace;
         const { nodes, edges } = this._collect();
+        if (nodes.size === 0 && edges.length === 0) edges.push([INLET, OUTLET]); // an empty model passes frames on
 
         // names and uids of the nodes given as instances
         const byName = new Map<string, Node<any, any>>();

@@ -3,6 +3,7 @@ import { NodeOptions, PullOptions, PushOptions } from '../graph/options';
 import { DataFrame } from '../data/DataFrame';
 import { DataObject } from '../data/object/DataObject';
 import { deepClone } from '../utils/deepClone';
+import { InvalidValueError } from '../utils/errors';
 
 /** Options of a {@link SourceNode}. */
 export interface SourceNodeOptions extends NodeOptions {
@@ -17,7 +18,8 @@ export interface SourceNodeOptions extends NodeOptions {
  * A node that produces frames: pull-based (implement {@link onPull}, called for every pull) or
  * push-based (call `this.push(frame)` whenever data arrives; `onPull` resolves `undefined`).
  * Before a frame leaves the source, each of its objects is replaced by a fresh copy merged with
- * the stored version of that object, so no two in-flight frames share an object.
+ * the stored version of that object, so no two in-flight frames share an object. A frame without
+ * a source or objects (`new DataFrame()`, a tick that triggers the nodes after it) passes as it is.
  *
  * @example
  * ```ts
@@ -56,18 +58,15 @@ export abstract class SourceNode<Out extends DataFrame = DataFrame> extends Node
      */
     public abstract onPull(options?: PullOptions): Promise<Out | Out[] | undefined>;
 
+    /** Calls {@link onPull} `options.count` times (default once), stopping at the first "no data". */
     protected async handlePull(options: PullOptions): Promise<void> {
-        const frame = await this.onPull(options);
-        if (frame === undefined || frame === null) return;
-        await this.push(frame as Out | Out[]);
-    }
-
-    protected validateFrame(frame: unknown): string | undefined {
-        const invalid = super.validateFrame(frame);
-        if (invalid) return invalid;
-        const check = (f: DataFrame) => f.source === undefined && this._source === undefined && f.objectCount === 0;
-        if (Array.isArray(frame) ? frame.some(check) : check(frame as DataFrame)) return 'a frame without a source or objects';
-        return undefined;
+        const count = options.count ?? 1;
+        if (!(Number.isInteger(count) && count >= 1)) throw new InvalidValueError(`pull count must be a positive integer, got ${count}`);
+        for (let i = 0; i < count; i++) {
+            const frame = await this.onPull(options);
+            if (frame === undefined || frame === null) return;
+            await this.push(frame as Out | Out[]);
+        }
     }
 
     protected async handlePush(frame: Out | Out[], options: PushOptions): Promise<void> {

@@ -163,7 +163,7 @@ describe('process network: swim lanes', () => {
         await model.destroy();
     });
 
-    it('a source rejects a frame that has neither a source nor objects', async () => {
+    it('a source passes a frame that has neither a source nor objects (a tick) on as it is', async () => {
         class Empty extends SourceNode {
             public async onPull() {
                 return new DataFrame();
@@ -171,7 +171,12 @@ describe('process network: swim lanes', () => {
         }
         const source = new Empty();
         const model = await ModelBuilder.create().from(source).to().build();
-        await expect(source.push(new DataFrame())).to.be.rejectedWith(InvalidFrameError, /without a source/);
+        const seen: number[] = [];
+        model.findAllNodes(SinkNode)[0].on('push', (f: DataFrame) => seen.push(f.objectCount));
+        await source.push(new DataFrame());
+        await model.pull();
+        await model.whenIdle();
+        expect(seen).to.deep.equal([0, 0]);
         await model.destroy();
     });
 

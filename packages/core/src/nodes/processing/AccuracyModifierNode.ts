@@ -5,10 +5,14 @@ import { Accuracy1D } from '../../data/values/Accuracy1D';
 import { Unit } from '../../units';
 import { InvalidValueError } from '../../utils/errors';
 
-const NUMERIC: string[] = ['value', 'factor', 'offset', 'min', 'max'];
-const OTHER: string[] = ['unit', 'uid', 'name', 'concurrency', 'queueSize', 'overflow', 'breaksCycles', 'objectFilter'];
+const NUMERIC: string[] = ['value', 'factor', 'offset', 'min', 'max', 'magnitude', 'defaultValue'];
+const UPSTREAM: string[] = ['magnitude', 'offsetUnit', 'defaultValue'];
+const OTHER: string[] = [...UPSTREAM, 'unit', 'uid', 'name', 'concurrency', 'queueSize', 'overflow', 'breaksCycles', 'objectFilter'];
 
-/** Options of an {@link AccuracyModifierNode}: new = clamp((value ?? old) * factor + offset, min, max). */
+/**
+ * Options of an {@link AccuracyModifierNode}: new = clamp((value ?? old) * factor + offset, min, max).
+ * Upstream 1.x's options are accepted too: `magnitude` (= factor), `offsetUnit`, `defaultValue`.
+ */
 export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
     /** Replace the accuracy by this value (in `unit`). */
     value?: number;
@@ -22,6 +26,12 @@ export interface AccuracyModifierOptions extends ObjectProcessingNodeOptions {
     max?: number;
     /** Unit of value, offset, min and max. Default: the accuracy's own unit. */
     unit?: Unit;
+    /** Upstream 1.x's name of `factor`. */
+    magnitude?: number;
+    /** Upstream 1.x: the unit of `offset` alone (`unit` is the unit of value, offset, min and max). */
+    offsetUnit?: Unit;
+    /** Upstream 1.x: the accuracy of a position that has none (here every position has one, default 1). */
+    defaultValue?: number;
 }
 
 /**
@@ -45,10 +55,12 @@ export class AccuracyModifierNode<In extends DataFrame = DataFrame> extends Obje
             const v = options[k];
             const numeric = NUMERIC.includes(k);
             if (!numeric && !OTHER.includes(k)) throw new InvalidValueError(`AccuracyModifierNode: unknown option "${k}"`);
-            if (v !== undefined && (numeric ? !Number.isFinite(v) : k === 'unit' && !(v instanceof Unit)))
+            if (v !== undefined && (numeric ? !Number.isFinite(v) : (k === 'unit' || k === 'offsetUnit') && !(v instanceof Unit)))
                 throw new InvalidValueError(`AccuracyModifierNode: invalid ${k} ${String(v)}`);
         }
         if (options.min! > options.max!) throw new InvalidValueError('AccuracyModifierNode: min > max');
+        if (options.magnitude !== undefined && options.factor !== undefined)
+            throw new InvalidValueError('AccuracyModifierNode: give factor or magnitude (its upstream name), not both');
     }
 
     public processObject(object: DataObject): DataObject {
@@ -56,9 +68,10 @@ export class AccuracyModifierNode<In extends DataFrame = DataFrame> extends Obje
         if (!p) return object;
         const o = this.options;
         const current = p.accuracy;
-        const unit = o.unit ?? current.unit;
-        let value = o.value ?? current.valueIn(unit);
-        value = value * (o.factor ?? 1) + (o.offset ?? 0);
+        const unit = o.unit ?? current?.unit ?? p.unit;
+        const offset = o.offset === undefined ? 0 : o.offsetUnit ? o.offsetUnit.convert(o.offset, unit) : o.offset;
+        let value = o.value ?? current?.valueIn(unit) ?? o.defaultValue ?? 1;
+        value = value * (o.factor ?? o.magnitude ?? 1) + offset;
         if (o.min !== undefined) value = Math.max(o.min, value);
         if (o.max !== undefined) value = Math.min(o.max, value);
         p.accuracy = new Accuracy1D(Math.max(0, value), unit);
