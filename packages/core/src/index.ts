@@ -80,7 +80,7 @@ export type { ActivityTracker, VirtualTimeServiceOptions } from './services/Virt
 export { MAX_QUERY_DEPTH, getPath, matchesQuery, validateQuery } from './services/Query';
 export type { FieldQuery, FilterQuery } from './services/Query';
 export { DataServiceDriver } from './services/DataServiceDriver';
-export type { FindOptions } from './services/DataServiceDriver';
+export type { FindOptions, DataServiceOptions } from './services/DataServiceDriver';
 export { MemoryDataService } from './services/MemoryDataService';
 export { DataService } from './services/DataService';
 export { DataObjectService } from './services/DataObjectService';

@@ -28,7 +28,8 @@ import { matchesQuery, FilterQuery } from '../services/Query';
 import { deepClone } from '../utils/deepClone';
 import { generateUUID } from '../utils/uuid';
 import { InvalidValueError } from '../utils/errors';
-import { Model } from '../model/Model';
+import { Model, Logger } from '../model/Model';
+import { Service } from '../services/Service';
 import { SensorObject } from '../data/object/SensorObject';
 import { ReferenceSpace } from '../data/space/ReferenceSpace';
 import { GraphBuilder } from '../model/GraphBuilder';
@@ -442,5 +443,29 @@ declare module '../model/GraphBuilder' {
          * @deprecated add the shape to a model with `ModelBuilder.addShape(shape)`
          */
         build(): Promise<Model<In, Out>>;
+    }
+}
+
+/**
+ * Upstream's `service.logger` (a driver's too): the model's logger, or a silent one before the
+ * service joins a model. Assigning `service.logger = fn` gives that service its own.
+ */
+Object.defineProperty(Service.prototype, 'logger', {
+    configurable: true,
+    get(this: Service): Logger {
+        return this.model?.logger ?? (() => undefined);
+    },
+    set(this: Service, logger: Logger) {
+        Object.defineProperty(this, 'logger', { value: logger, writable: true, configurable: true, enumerable: true });
+    },
+});
+
+declare module '../services/Service' {
+    interface Service {
+        /**
+         * The model's logger (silent before the service joins a model).
+         * @deprecated use `this.model?.logger`
+         */
+        logger: Logger;
     }
 }

@@ -5,7 +5,7 @@ import type { Constructor } from '../serialization/metadata';
 
 /**
  * A service that stores values of one data type (data objects, frames, node state,
- * trajectories) through a driver. Emits `insert` (uid, value) and `delete` (uid).
+ * trajectories) through a driver. Emits `insert` (uid, value), `delete` (uid) and `deleteAll` (query).
  *
  * @example
  * ```ts
@@ -21,7 +21,10 @@ export class DataService<I = string, T = any> extends Service {
     constructor(driver: DataServiceDriver<I, T>) {
         super();
         this.driver = driver;
-        this.on('build', () => this.driver.emitAsync('build'));
+        this.on('build', () => {
+            this.driver.model ??= this.model; // a driver reads the model's clock and logger as its service does
+            return this.driver.emitAsync('build');
+        });
         this.on('destroy', () => this.driver.emitAsync('destroy'));
     }
 
@@ -58,9 +61,10 @@ export class DataService<I = string, T = any> extends Service {
         this.emit('delete', uid);
     }
 
-    /** Delete every value (matching a query). */
+    /** Delete every value (matching a query), then emit `deleteAll` (query). */
     public async deleteAll(query?: FilterQuery<T>): Promise<void> {
         await this.driver.deleteAll(query);
+        this.emit('deleteAll', query);
     }
 
     /** Number of values (matching a query). */

@@ -10,6 +10,11 @@ export interface FindOptions {
     sort?: [string, 1 | -1][];
 }
 
+/** Settings of a {@link DataServiceDriver}, read by the driver that defines them. */
+export interface DataServiceOptions {
+    [key: string]: any;
+}
+
 /**
  * The storage behind a {@link DataService}: in memory ({@link MemoryDataService}), SQLite,
  * PostgreSQL... A driver stores values of one data type by identifier. Implement every method
@@ -18,10 +23,13 @@ export interface FindOptions {
 export abstract class DataServiceDriver<I = string, T = any> extends Service {
     /** The class of the values stored. */
     public readonly dataType: Constructor<T>;
+    /** The driver's settings (connection details and the like; each driver documents its own). */
+    protected options: DataServiceOptions;
 
-    constructor(dataType: Constructor<T>) {
+    constructor(dataType: Constructor<T>, options: DataServiceOptions = {}) {
         super();
         this.dataType = dataType;
+        this.options = options;
     }
 
     public abstract findByUID(uid: I): Promise<T | undefined>;

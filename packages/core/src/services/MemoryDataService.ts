@@ -1,4 +1,4 @@
-import { DataServiceDriver, FindOptions } from './DataServiceDriver';
+import { DataServiceDriver, DataServiceOptions, FindOptions } from './DataServiceDriver';
 import { FilterQuery, getPath, matchesQuery, validateQuery } from './Query';
 import { deepClone } from '../utils/deepClone';
 import type { Constructor } from '../serialization/metadata';
@@ -16,8 +16,8 @@ import type { Constructor } from '../serialization/metadata';
 export class MemoryDataService<I = string, T = any> extends DataServiceDriver<I, T> {
     protected _data: Map<I, T> = new Map();
 
-    constructor(dataType: Constructor<T>) {
-        super(dataType);
+    constructor(dataType: Constructor<T>, options?: DataServiceOptions) {
+        super(dataType, options);
     }
 
     public async findByUID(uid: I): Promise<T | undefined> {
