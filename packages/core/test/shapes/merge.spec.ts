@@ -20,6 +20,7 @@ import {
     weightedAverage,
     MergeNode,
     InvalidValueError,
+    RelativeDistance,
 } from '../../src';
 import { positioned } from './helpers';
 
@@ -49,6 +50,27 @@ async function mergeModel(options: any = {}, key?: any): Promise<{ model: Model;
 const push = (model: Model, name: string, frame: DataFrame) => model.findNodeByName(name)!.push(frame);
 
 describe('merge', () => {
+    it('the merged object keeps every contributor\'s relative positions, in slot order; its own wins for one reference', async () => {
+        const { model, out } = await mergeModel({ expected: 3 });
+        const ranged = (time: number, ...ranges: [string, number][]) => {
+            const frame = positioned('obj', 1, 1, 1, time);
+            for (const [beacon, d] of ranges) frame.source!.addRelativePosition(new RelativeDistance(beacon, d));
+            return frame;
+        };
+        await push(model, 'a', ranged(0, ['a', 1], ['c', 9]));
+        await push(model, 'b', ranged(1, ['b', 2]));
+        await push(model, 'c', ranged(2, ['c', 3])); // the newest contributor: the merged object is its copy
+        await model.whenIdle();
+        expect(out).to.have.length(1);
+        const rel = out[0].source!.getRelativePositions() as RelativeDistance[];
+        expect(rel.map((r) => [r.referenceObjectUID, r.referenceValue])).to.deep.equal([
+            ['a', 1],
+            ['c', 3],
+            ['b', 2],
+        ]);
+        await model.destroy();
+    });
+
     it('weighted average: (0,0) accuracy 1 and (4,0) accuracy 3 gives x = 1', async () => {
         const { model, time, out } = await mergeModel({ expected: 2 });
         await push(model, 'a', positioned('obj', 0, 0, 1, 0));

@@ -2,6 +2,7 @@ import { Node } from '../../graph/Node';
 import { NodeOptions, PushOptions } from '../../graph/options';
 import { DataFrame } from '../../data/DataFrame';
 import { DataObject } from '../../data/object/DataObject';
+import type { RelativePosition } from '../../data/position/RelativePosition';
 import { TimeUnit } from '../../units';
 import { InvalidValueError } from '../../utils/errors';
 import { MergeContext, MergeStrategy, mostAccurate, newest, weightedAverage } from './MergeStrategy';
@@ -67,7 +68,9 @@ interface Group {
  * merged object. Contributors are first brought to the newest position's time by their own
  * velocity (`timeAlign`). By default positions (converted to one unit, in slot order), accuracies,
  * velocities and orientations (a proper quaternion average) are averaged with weights
- * 1/accuracy; the merged accuracy is the same weighted mean of the accuracies.
+ * 1/accuracy; the merged accuracy is the same weighted mean of the accuracies. The merged
+ * object keeps the relative positions of every contributor (to beacon a from one frame, to b
+ * from another); of two to the same reference, the merged object's own wins.
  *
  * A key function that throws rejects the push with a NodeError naming the merge.
  *
@@ -211,6 +214,7 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
             if (objects.length < 2) continue;
             if (this.options.timeAlign !== false) this.align(objects);
             const merged = this.strategy(objects, context);
+            keepRelativePositions(merged, objects);
             if (key.startsWith('o:') || out.source?.uid === uid) out.source = merged;
             else out.addObject(merged);
         }
@@ -231,4 +235,22 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
             o.position = moved;
         }
     }
+}
+
+/**
+ * The merged object holds the relative positions of every contributor, in slot order; for one
+ * kind to one reference object, the merged object's own wins, else the first contributor's.
+ */
+function keepRelativePositions(merged: DataObject, objects: DataObject[]): void {
+    const list: RelativePosition[] = [];
+    const put = (r: RelativePosition, replace: boolean) => {
+        const i = list.findIndex((x) => x.referenceObjectUID === r.referenceObjectUID && x.constructor === r.constructor);
+        if (i < 0) list.push(r);
+        else if (replace) list[i] = r;
+    };
+    for (const o of objects) for (const r of o.getRelativePositions()) put(r, false);
+    const own = merged.getRelativePositions();
+    for (const r of own) put(r, true);
+    for (const r of own) merged.removeRelativePositions(r.referenceObjectUID);
+    for (const r of list) merged.addRelativePosition(r);
 }
