@@ -34,6 +34,7 @@ import { SensorObject } from '../data/object/SensorObject';
 import { ReferenceSpace } from '../data/space/ReferenceSpace';
 import { GraphBuilder } from '../model/GraphBuilder';
 import { ModelBuilder } from '../model/ModelBuilder';
+import { ListSourceNode } from '../nodes/sources/ListSourceNode';
 
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
@@ -467,5 +468,27 @@ declare module '../services/Service' {
          * @deprecated use `this.model?.logger`
          */
         logger: Logger;
+    }
+}
+
+/** Upstream's name of a ListSourceNode's list of frames still to hand out (read and assigned). */
+Object.defineProperty(ListSourceNode.prototype, 'inputData', {
+    configurable: true,
+    get(this: ListSourceNode) {
+        return (this as any).frames;
+    },
+    set(this: ListSourceNode, frames: DataFrame[]) {
+        if (!Array.isArray(frames)) throw new InvalidValueError(`ListSourceNode.inputData must be an array of frames, got ${String(frames)}`);
+        (this as any).frames = frames;
+    },
+});
+
+declare module '../nodes/sources/ListSourceNode' {
+    interface ListSourceNode<Out extends DataFrame = DataFrame> {
+        /**
+         * The frames still to hand out, oldest first.
+         * @deprecated use `add(...frames)` and `size`
+         */
+        inputData: Out[];
     }
 }

@@ -287,15 +287,15 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
      * whose graphs have sources, then buffers (so a frame a source just pushed into a buffer can
      * be handed out by the same pull). Each node is pulled at most once per model pull, also when
      * a pull forwarded upstream reaches it again. With `{ sourceNode: uid }` only that node is
-     * pulled (an InvalidValueError when the model has no node with that uid or name).
+     * pulled (an InvalidValueError when the model has no node of that uid or name).
      */
     protected async handlePull(options: PullOptions): Promise<void> {
         const visited = new Set<string>();
         if (options.sourceNode !== undefined) {
-            const { sourceNode, ...rest } = options;
-            const node = this.findNodeByUID(sourceNode) ?? this.findNodeByName(sourceNode);
-            if (!node) throw new InvalidValueError(`pull({ sourceNode }): no node "${sourceNode}" in this model`);
-            return node.pull({ ...rest, _visited: visited });
+            const uid = options.sourceNode;
+            const node = this.findNodeByUID(uid) ?? this.findNodeByName(uid);
+            if (!node) throw new InvalidValueError(`No node "${uid}" to pull`);
+            return node.pull({ ...options, sourceNode: undefined, _visited: visited });
         }
         const answering = this._nodes.filter((n) => n.answersPull);
         const first = answering.filter((n) => !(n instanceof MemoryBufferNode));

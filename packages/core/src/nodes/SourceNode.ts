@@ -12,6 +12,8 @@ export interface SourceNodeOptions extends NodeOptions {
      * so a frame carries the last known position without a feedback loop. Default true.
      */
     persistence?: boolean;
+    /** The object this source produces data for, when it is not given as the first argument. */
+    source?: DataObject;
 }
 
 /**
@@ -41,7 +43,7 @@ export abstract class SourceNode<Out extends DataFrame = DataFrame> extends Node
 
     /** The object this source produces data for (the tracking actor). */
     public get source(): DataObject | undefined {
-        return this._source;
+        return this._source ?? this.options.source;
     }
 
     public set source(object: DataObject | undefined) {
@@ -61,7 +63,7 @@ export abstract class SourceNode<Out extends DataFrame = DataFrame> extends Node
     /** Calls {@link onPull} `options.count` times (default once), stopping at the first "no data". */
     protected async handlePull(options: PullOptions): Promise<void> {
         const count = options.count ?? 1;
-        if (!(Number.isInteger(count) && count >= 1)) throw new InvalidValueError(`pull count must be a positive integer, got ${count}`);
+        if (!(count >= 1)) throw new InvalidValueError(`Invalid pull count ${count}`);
         for (let i = 0; i < count; i++) {
             const frame = await this.onPull(options);
             if (frame === undefined || frame === null) return;
@@ -80,7 +82,7 @@ export abstract class SourceNode<Out extends DataFrame = DataFrame> extends Node
 
     /** Give the frame its source (the node's source when it has none) and merge its objects. */
     protected async prepare(frame: Out): Promise<void> {
-        if (frame.source === undefined && this._source !== undefined) frame.source = this._source;
+        if (frame.source === undefined && this.source !== undefined) frame.source = this.source;
         const objects = frame.getObjects();
         const merge = this.options.persistence !== false;
         const service = merge ? this.model?.findDataService(DataObject) : undefined;

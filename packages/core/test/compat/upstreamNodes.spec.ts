@@ -22,6 +22,8 @@ import {
     NodeError,
     ServiceNotFoundError,
     Model,
+    MultilaterationNode,
+    RelativeDistance,
 } from '../../src';
 
 /** A sink that records the uid of every frame's source. */
@@ -42,7 +44,8 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
             await model.pull({ count: 5 }); // only two left
             await model.whenIdle();
             expect(uids).to.deep.equal(['a', 'b', 'c', 'd', 'e']);
-            await expect(model.pull({ count: 0 })).to.be.rejectedWith(/pull count must be a positive integer, got 0/);
+            await expect(model.pull({ count: 0 })).to.be.rejectedWith(/Invalid pull count 0/);
+            await expect(model.pull({ count: NaN })).to.be.rejectedWith(InvalidValueError, /Invalid pull count NaN/);
             await model.destroy();
         });
 
@@ -60,9 +63,49 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
             await model.pull();
             await model.whenIdle();
             expect(uids.slice(2).sort()).to.deep.equal(['from-1', 'from-2', 'from-named']);
-            await expect(model.pull({ sourceNode: 'nope' })).to.be.rejectedWith(InvalidValueError, /no node "nope"/);
+            await expect(model.pull({ sourceNode: 'nope' })).to.be.rejectedWith(InvalidValueError, /No node "nope" to pull/);
             await model.destroy();
         });
+    });
+
+    it('a source given its object as options.source stamps it on frames without one; inputData is its list', async () => {
+        const { sink, uids } = recorder();
+        const source = new ListSourceNode([new DataFrame(), new DataFrame(new DataObject('own'))]);
+        (source.options as any).source = new DataObject('scans.csv'); // upstream sets it after super()
+        expect(source.source!.uid).to.equal('scans.csv');
+        expect(source.inputData.length).to.equal(2);
+        source.inputData = [new DataFrame(), ...source.inputData];
+        expect(source.size).to.equal(3);
+        expect(() => (source.inputData = 'x' as any)).to.throw(InvalidValueError, /must be an array of frames, got x/);
+        const model = await ModelBuilder.create().from(source).to(sink).build();
+        await model.pull({ count: 3 });
+        await model.whenIdle();
+        expect(uids).to.deep.equal(['scans.csv', 'scans.csv', 'own']);
+        await model.destroy();
+    });
+
+    it('multilateration positions the objects with ranges when the frame\'s source has none (a scanner\'s frame)', async () => {
+        const beacons = ([['A', 0, 0], ['B', 4, 0], ['C', 0, 3]] as const).map(([uid, x, y]) => {
+            const b = new DataObject(uid);
+            b.setPosition(new Absolute2DPosition(x, y));
+            return b;
+        });
+        const tracked = new DataObject('tracked');
+        for (const [uid, d] of [['A', 2.5], ['B', 2.5], ['C', 2.5]] as const) tracked.addRelativePosition(new RelativeDistance(uid, d));
+        const frame = new DataFrame(new DataObject('scanner'));
+        frame.addObject(tracked);
+        for (const b of beacons) frame.addObject(b);
+        let out: DataFrame | undefined;
+        const sink = new CallbackSinkNode((f: DataFrame) => void (out = f));
+        const model = await ModelBuilder.create().from().via(new MultilaterationNode()).to(sink).build();
+        await model.push(frame);
+        await model.whenIdle();
+        const p = out!.getObjectByUID('tracked')!.getPosition() as Absolute2DPosition;
+        expect(p.x).to.be.closeTo(2, 1e-6); // the point 2.5 m from (0,0), (4,0) and (0,3)
+        expect(p.y).to.be.closeTo(1.5, 1e-6);
+        expect(out!.source!.getPosition()).to.equal(undefined);
+        expect(out!.getObjectByUID('A')!.getRelativePositions()).to.have.length(0);
+        await model.destroy();
     });
 
     it('an empty DataFrame pulled from a source reaches the sink (it has no source and no objects)', async () => {
@@ -113,7 +156,7 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
         });
 
         it('factor with magnitude, or an offsetUnit that is not a unit, is an InvalidValueError', () => {
-            expect(() => new AccuracyModifierNode({ factor: 2, magnitude: 2 })).to.throw(InvalidValueError, /factor or magnitude/);
+            expect(() => new AccuracyModifierNode({ factor: 2, magnitude: 2 })).to.throw(InvalidValueError, /factor or magnitude, not both/);
             expect(() => new AccuracyModifierNode({ offset: 2, offsetUnit: 'cm' as any })).to.throw(InvalidValueError, /invalid offsetUnit cm/);
             expect(() => new AccuracyModifierNode({ magnitude: NaN })).to.throw(InvalidValueError, /invalid magnitude NaN/);
         });
@@ -194,7 +237,7 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
             );
             expect(error).to.be.instanceOf(NodeError);
             expect(error.cause).to.be.instanceOf(ServiceNotFoundError);
-            expect(error.cause.message).to.equal(`Reference space "${missing.space.uid}" is neither in the frame nor stored in the model`);
+            expect(error.cause.message).to.equal(`No reference space "${missing.space.uid}"`);
             await missing.model.destroy();
         });
 

@@ -60,7 +60,7 @@ export class AccuracyModifierNode<In extends DataFrame = DataFrame> extends Obje
         }
         if (options.min! > options.max!) throw new InvalidValueError('AccuracyModifierNode: min > max');
         if (options.magnitude !== undefined && options.factor !== undefined)
-            throw new InvalidValueError('AccuracyModifierNode: give factor or magnitude (its upstream name), not both');
+            throw new InvalidValueError('AccuracyModifierNode: factor or magnitude, not both');
     }
 
     public processObject(object: DataObject): DataObject {

@@ -238,19 +238,15 @@ export class MergeNode<In extends DataFrame = DataFrame> extends Node<In, In> {
 }
 
 /**
- * The merged object holds the relative positions of every contributor, in slot order; for one
- * kind to one reference object, the merged object's own wins, else the first contributor's.
+ * The merged object holds the relative positions of every contributor, in the order the
+ * contributors carry them; for one kind to one reference object, the merged object's own wins,
+ * else the first contributor's.
  */
 function keepRelativePositions(merged: DataObject, objects: DataObject[]): void {
-    const list: RelativePosition[] = [];
-    const put = (r: RelativePosition, replace: boolean) => {
-        const i = list.findIndex((x) => x.referenceObjectUID === r.referenceObjectUID && x.constructor === r.constructor);
-        if (i < 0) list.push(r);
-        else if (replace) list[i] = r;
-    };
-    for (const o of objects) for (const r of o.getRelativePositions()) put(r, false);
     const own = merged.getRelativePositions();
-    for (const r of own) put(r, true);
-    for (const r of own) merged.removeRelativePositions(r.referenceObjectUID);
-    for (const r of list) merged.addRelativePosition(r);
+    own.forEach((r) => merged.removeRelativePositions(r.referenceObjectUID));
+    const has = (r: RelativePosition) =>
+        merged.getRelativePositions().some((x) => x.referenceObjectUID === r.referenceObjectUID && x.constructor === r.constructor);
+    objects.forEach((o) => o.getRelativePositions().forEach((r) => has(r) || merged.addRelativePosition(r)));
+    own.forEach((r) => merged.addRelativePosition(r));
 }

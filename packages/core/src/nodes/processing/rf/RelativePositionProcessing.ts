@@ -8,8 +8,8 @@ import { Unit } from '../../../units';
 /** Options shared by the nodes that work on relative positions to reference objects. */
 export interface RelativePositionProcessingOptions extends ObjectProcessingNodeOptions {
     /**
-     * Which objects of a frame to position. Default: only the frame's source
-     * (`(object, frame) => object.uid === frame.source?.uid`).
+     * Which objects of a frame to position. Default: the frame's source; when the source has no
+     * relative positions (a frame from a scanner or a file), the frame's objects that have some.
      */
     objectFilter?: (object: DataObject, frame: DataFrame) => boolean;
     /**
@@ -22,11 +22,19 @@ export interface RelativePositionProcessingOptions extends ObjectProcessingNodeO
 
 type Constructor<T> = abstract new (...args: any[]) => T;
 
+/** The frame's source; when it has no relative positions, the objects that have some (else the source). */
+function defaultObjects(object: DataObject, frame: DataFrame): boolean {
+    const has = (o: DataObject) => o.getRelativePositions().length > 0;
+    const source = frame.source;
+    if (source !== undefined && (has(source) || !frame.getObjects().some(has))) return object.uid === source.uid;
+    return has(object);
+}
+
 /**
  * The base of the positioning nodes that work on an object's relative positions to reference
  * objects (beacons, anchors, landmarks): multilateration, triangulation, RSSI ranging,
  * fingerprinting and cell identification. It provides
- * - the default object filter (the frame's source),
+ * - the default object filter (the frame's source, else the objects with relative positions),
  * - reference lookup: a reference object is taken from the frame when the frame holds it with
  *   a position, else from the model's DataObjectService (`findByUID`), once per frame,
  * - warnings logged once per node and cause through the model's logger.
@@ -53,7 +61,7 @@ export abstract class RelativePositionProcessing<
     private _caches: WeakMap<DataFrame, Map<string, DataObject | null>> = new WeakMap();
 
     constructor(options: RelativePositionProcessingOptions = {}) {
-        super({ ...options, objectFilter: options.objectFilter ?? ((object, frame) => object.uid === frame.source?.uid) });
+        super({ ...options, objectFilter: options.objectFilter ?? defaultObjects });
     }
 
     public async process(frame: In, options?: PushOptions): Promise<In> {
