@@ -27,7 +27,7 @@ import { LinearVelocity } from '../data/values/LinearVelocity';
 import { matchesQuery, FilterQuery } from '../services/Query';
 import { deepClone } from '../utils/deepClone';
 import { generateUUID } from '../utils/uuid';
-import { InvalidValueError } from '../utils/errors';
+import { InvalidValueError, ServiceNotFoundError } from '../utils/errors';
 import { Model, Logger } from '../model/Model';
 import { Service } from '../services/Service';
 import { SensorObject } from '../data/object/SensorObject';
@@ -35,6 +35,9 @@ import { ReferenceSpace } from '../data/space/ReferenceSpace';
 import { GraphBuilder } from '../model/GraphBuilder';
 import { ModelBuilder } from '../model/ModelBuilder';
 import { ListSourceNode } from '../nodes/sources/ListSourceNode';
+import { Node } from '../graph/Node';
+import { NodeData } from '../services/NodeData';
+import { NodeDataService } from '../services/NodeDataService';
 
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
@@ -390,21 +393,25 @@ declare module '../data/DataFrame' {
 
 /**
  * Upstream stops a model by emitting its `destroy` event (`model.emit('destroy')`,
- * `this.graph.emitAsync('destroy')` from a node). Here that event is the notice that
- * {@link Model.destroy} sends, so emitting it on a model that is not destroyed yet destroys it
- * (its nodes stop their timers, its services close).
+ * `this.graph.emitAsync('destroy')` from a node): timers stop, and the pushes and pulls in progress
+ * finish. Here that event is the notice that {@link Model.destroy} sends, so emitting it on a
+ * model that is not destroyed yet destroys the model once no push or pull is in progress
+ * (`emitAsync` resolves then).
  */
 const coreEmit = Model.prototype.emit;
 const coreEmitAsync = Model.prototype.emitAsync;
+function destroyWhenIdle(model: Model): Promise<void> {
+    return model.whenIdle().then(() => model.destroy());
+}
 Model.prototype.emit = function emit(this: Model, event: string | symbol, ...args: any[]): boolean {
     if (event === 'destroy' && !this.isDestroyed) {
-        this.destroy().catch((e) => this.logger('error', `destroy failed: ${String(e)}`));
+        destroyWhenIdle(this).catch((e) => this.logger('error', `destroy failed: ${String(e)}`));
         return true;
     }
     return coreEmit.call(this, event, ...args);
 };
 Model.prototype.emitAsync = function emitAsync(this: Model, event: string | symbol, ...args: any[]): Promise<void> {
-    if (event === 'destroy' && !this.isDestroyed) return this.destroy();
+    if (event === 'destroy' && !this.isDestroyed) return destroyWhenIdle(this);
     return coreEmitAsync.call(this, event, ...args);
 };
 
@@ -490,5 +497,42 @@ declare module '../nodes/sources/ListSourceNode' {
          * @deprecated use `add(...frames)` and `size`
          */
         inputData: Out[];
+    }
+}
+
+/** The model's NodeDataService of a node, or a ServiceNotFoundError naming the node. */
+function nodeDataService(node: Node<any, any>): NodeDataService {
+    const service = node.model?.findDataService(NodeData);
+    if (!(service instanceof NodeDataService)) throw new ServiceNotFoundError(`Node "${node.name}" needs a NodeDataService for its node data`);
+    return service;
+}
+
+/** Upstream's `this.getNodeData(object, defaultData)`: this node's stored data about an object. */
+function getNodeData<T>(this: Node<any, any>, object: DataObject | string, defaultData?: T): Promise<T | undefined> {
+    const uid = typeof object === 'string' ? object : object.uid;
+    return nodeDataService(this)
+        .findData<T>(this.uid, uid)
+        .then((data) => data ?? defaultData);
+}
+
+/** Upstream's `this.setNodeData(object, data)`: store this node's data about an object. */
+function setNodeData<T>(this: Node<any, any>, object: DataObject | string, data: T): Promise<T> {
+    return nodeDataService(this).insertData(this.uid, typeof object === 'string' ? object : object.uid, data);
+}
+Object.defineProperty(Node.prototype, 'getNodeData', { value: getNodeData, writable: true, configurable: true });
+Object.defineProperty(Node.prototype, 'setNodeData', { value: setNodeData, writable: true, configurable: true });
+
+declare module '../graph/Node' {
+    interface Node<In, Out> {
+        /**
+         * This node's stored data about an object (`defaultData` when there is none).
+         * @deprecated use `this.model.findDataService(NodeData).findData(this.uid, object.uid)`
+         */
+        getNodeData<T = any>(object: DataObject | string, defaultData?: T): Promise<T | undefined>;
+        /**
+         * Store this node's data about an object.
+         * @deprecated use `this.model.findDataService(NodeData).insertData(this.uid, object.uid, data)`
+         */
+        setNodeData<T = any>(object: DataObject | string, data: T): Promise<T>;
     }
 }

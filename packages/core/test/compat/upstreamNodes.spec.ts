@@ -22,6 +22,7 @@ import {
     NodeError,
     ServiceNotFoundError,
     Model,
+    NodeData,
     MultilaterationNode,
     RelativeDistance,
 } from '../../src';
@@ -108,6 +109,19 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
         await model.destroy();
     });
 
+    it('node.getNodeData(object, default) / setNodeData(object, data) use the model\'s NodeDataService', async () => {
+        const node = new CallbackNode(() => undefined);
+        const model = await ModelBuilder.create().from().via(node).to().build();
+        const phone = new DataObject('phone');
+        expect(await node.getNodeData(phone, { test: 'abc' })).to.deep.equal({ test: 'abc' });
+        expect(await node.getNodeData('phone')).to.equal(undefined);
+        await node.setNodeData(phone, { count: 3 });
+        expect(await node.getNodeData('phone', { count: 0 })).to.deep.equal({ count: 3 });
+        expect(await model.findDataService(NodeData)!.findData(node.uid, 'phone')).to.deep.equal({ count: 3 });
+        await model.destroy();
+        expect(() => new CallbackNode().getNodeData(phone)).to.throw(ServiceNotFoundError, /needs a NodeDataService for its node data/);
+    });
+
     it('an empty DataFrame pulled from a source reaches the sink (it has no source and no objects)', async () => {
         const { sink, uids } = recorder();
         const model = await ModelBuilder.create().from(new ListSourceNode([new DataFrame()])).to(sink).build();
@@ -174,7 +188,7 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
         expect(frame.objectCount).to.equal(2);
     });
 
-    it("model.emit('destroy') / emitAsync('destroy') destroys the model: its nodes stop, a TimedPull pulls no more", async () => {
+    it("model.emit('destroy') / emitAsync('destroy') destroys the model once idle: its nodes stop, a TimedPull pulls no more", async () => {
         const time = new VirtualTimeService();
         let pulls = 0;
         const model = await ModelBuilder.create()
@@ -191,10 +205,19 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
         await time.advance(1000);
         expect(pulls).to.equal(2);
 
-        const other = await ModelBuilder.create().build();
+        // emit('destroy') right after a pull: the pull's frames still reach the sink, then the model stops
+        const seen: string[] = [];
+        const other = await ModelBuilder.create()
+            .from(new ListSourceNode([new DataFrame(new DataObject('last'))]))
+            .to(new CallbackSinkNode((f: DataFrame) => void seen.push(f.source!.uid)))
+            .build();
+        const destroyed = new Promise((resolve) => other.on('destroy', resolve));
+        void other.pull();
         expect(other.emit('destroy')).to.equal(true);
-        await other.whenIdle();
+        expect(other.isDestroyed).to.equal(false);
+        await destroyed;
         expect(other.isDestroyed).to.equal(true);
+        expect(seen).to.deep.equal(['last']);
     });
 
     describe('ReferenceSpaceConversionNode with a space given by uid', () => {
