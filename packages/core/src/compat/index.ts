@@ -27,7 +27,16 @@ import { LinearVelocity } from '../data/values/LinearVelocity';
 import { matchesQuery, FilterQuery } from '../services/Query';
 import { deepClone } from '../utils/deepClone';
 import { generateUUID } from '../utils/uuid';
-import { InvalidValueError } from '../utils/errors';
+import { InvalidValueError, ServiceNotFoundError } from '../utils/errors';
+import { Model, Logger } from '../model/Model';
+import { Service } from '../services/Service';
+import { SensorObject } from '../data/object/SensorObject';
+import { GraphBuilder } from '../model/GraphBuilder';
+import { ModelBuilder } from '../model/ModelBuilder';
+import { ListSourceNode } from '../nodes/sources/ListSourceNode';
+import { Node } from '../graph/Node';
+import { NodeData } from '../services/NodeData';
+import { NodeDataService } from '../services/NodeDataService';
 import { AxisRotation, ReferenceSpace } from '../data/space/ReferenceSpace';
 import { Euler } from '../math/Euler';
 import { Matrix4 } from '../math/Matrix4';
@@ -485,3 +494,181 @@ DataSerializer.registerType(SensorValue, { name: 'SensorValue', members: { x: Nu
 
 // A number with a unit (upstream serialises UnitValue).
 DataSerializer.registerType(UnitValue, { name: 'UnitValue', members: { value: Number, unit: Unit } });
+
+// ---- upstream node and model patterns (upB: nodes, shapes, services) ----
+
+/**
+ * Upstream's `frame.getSensor(Type, ...args)`: with construction arguments, a sensor the frame
+ * does not have is created with them and added. Without arguments it is the core's look-up.
+ */
+const coreGetSensor = DataFrame.prototype.getSensor;
+DataFrame.prototype.getSensor = function getSensor<T extends SensorObject>(
+    this: DataFrame,
+    type: new (...args: any[]) => T,
+    ...args: any[]
+): T | undefined {
+    const found = coreGetSensor.call(this, type) as T | undefined;
+    if (found !== undefined || args.length === 0) return found;
+    const sensor = new type(...args);
+    this.addSensor(sensor);
+    return sensor;
+};
+
+declare module '../data/DataFrame' {
+    interface DataFrame {
+        /**
+         * The first sensor of a class, or, given construction arguments, a new one added to the frame
+         * when it has none (upstream's form).
+         * @deprecated add sensors explicitly: `frame.getSensor(T) ?? frame.addSensor(new T(...))`
+         */
+        getSensor<T extends SensorObject>(type: new (...args: any[]) => T, ...args: any[]): T | undefined;
+    }
+}
+
+/**
+ * Upstream stops a model by emitting its `destroy` event (`model.emit('destroy')`,
+ * `this.graph.emitAsync('destroy')` from a node): timers stop, and the pushes and pulls in progress
+ * finish. Here that event is the notice that {@link Model.destroy} sends, so emitting it on a
+ * model that is not destroyed yet destroys the model once no push or pull is in progress
+ * (`emitAsync` resolves then).
+ */
+const coreEmit = Model.prototype.emit;
+const coreEmitAsync = Model.prototype.emitAsync;
+function destroyWhenIdle(model: Model): Promise<void> {
+    return model.whenIdle().then(() => model.destroy());
+}
+Model.prototype.emit = function emit(this: Model, event: string | symbol, ...args: any[]): boolean {
+    if (event === 'destroy' && !this.isDestroyed) {
+        destroyWhenIdle(this).catch((e) => this.logger('error', `destroy failed: ${String(e)}`));
+        return true;
+    }
+    return coreEmit.call(this, event, ...args);
+};
+Model.prototype.emitAsync = function emitAsync(this: Model, event: string | symbol, ...args: any[]): Promise<void> {
+    if (event === 'destroy' && !this.isDestroyed) return destroyWhenIdle(this);
+    return coreEmitAsync.call(this, event, ...args);
+};
+
+/**
+ * Upstream's `frame.addReferenceSpace(space)`: the frame carries the space (as one of its objects),
+ * so a `ReferenceSpaceConversionNode` given the space's uid finds it in the frame.
+ */
+function addReferenceSpace(this: DataFrame, space: ReferenceSpace): DataFrame {
+    if (!(space instanceof ReferenceSpace)) throw new InvalidValueError(`addReferenceSpace needs a ReferenceSpace, got ${String(space)}`);
+    return this.addObject(space);
+}
+Object.defineProperty(DataFrame.prototype, 'addReferenceSpace', { value: addReferenceSpace, writable: true, configurable: true });
+
+declare module '../data/DataFrame' {
+    interface DataFrame {
+        /**
+         * Carry a reference space in the frame (one of its objects).
+         * @deprecated use `frame.addObject(space)`; a conversion node given the uid finds it there
+         */
+        addReferenceSpace(space: ReferenceSpace): DataFrame;
+    }
+}
+
+/**
+ * Upstream's `GraphBuilder.create()...build()`: the shape built on its own, as a model (with the
+ * default services), which another model can use as a node (`.via(graph)`).
+ */
+function buildShape<In extends DataFrame, Out extends DataFrame>(this: GraphBuilder<In, Out>): Promise<Model<In, Out>> {
+    return ModelBuilder.create<In, Out>().addShape(this).build();
+}
+Object.defineProperty(GraphBuilder.prototype, 'build', { value: buildShape, writable: true, configurable: true });
+
+declare module '../model/GraphBuilder' {
+    interface GraphBuilder<In extends DataFrame = DataFrame, Out extends DataFrame = In> {
+        /**
+         * Build the shape as a model of its own, to use as a node (`.via(graph)`).
+         * @deprecated add the shape to a model with `ModelBuilder.addShape(shape)`
+         */
+        build(): Promise<Model<In, Out>>;
+    }
+}
+
+/**
+ * Upstream's `service.logger` (a driver's too): the model's logger, or a silent one before the
+ * service joins a model. Assigning `service.logger = fn` gives that service its own.
+ */
+Object.defineProperty(Service.prototype, 'logger', {
+    configurable: true,
+    get(this: Service): Logger {
+        return this.model?.logger ?? (() => undefined);
+    },
+    set(this: Service, logger: Logger) {
+        Object.defineProperty(this, 'logger', { value: logger, writable: true, configurable: true, enumerable: true });
+    },
+});
+
+declare module '../services/Service' {
+    interface Service {
+        /**
+         * The model's logger (silent before the service joins a model).
+         * @deprecated use `this.model?.logger`
+         */
+        logger: Logger;
+    }
+}
+
+/** Upstream's name of a ListSourceNode's list of frames still to hand out (read and assigned). */
+Object.defineProperty(ListSourceNode.prototype, 'inputData', {
+    configurable: true,
+    get(this: ListSourceNode) {
+        return (this as any).frames;
+    },
+    set(this: ListSourceNode, frames: DataFrame[]) {
+        if (!Array.isArray(frames))
+            throw new InvalidValueError(`ListSourceNode.inputData must be an array of frames, got ${String(frames)}`);
+        (this as any).frames = frames;
+    },
+});
+
+declare module '../nodes/sources/ListSourceNode' {
+    interface ListSourceNode<Out extends DataFrame = DataFrame> {
+        /**
+         * The frames still to hand out, oldest first.
+         * @deprecated use `add(...frames)` and `size`
+         */
+        inputData: Out[];
+    }
+}
+
+/** The model's NodeDataService of a node, or a ServiceNotFoundError naming the node. */
+function nodeDataService(node: Node<any, any>): NodeDataService {
+    const service = node.model?.findDataService(NodeData);
+    if (!(service instanceof NodeDataService))
+        throw new ServiceNotFoundError(`Node "${node.name}" needs a NodeDataService for its node data`);
+    return service;
+}
+
+/** Upstream's `this.getNodeData(object, defaultData)`: this node's stored data about an object. */
+function getNodeData<T>(this: Node<any, any>, object: DataObject | string, defaultData?: T): Promise<T | undefined> {
+    const uid = typeof object === 'string' ? object : object.uid;
+    return nodeDataService(this)
+        .findData<T>(this.uid, uid)
+        .then((data) => data ?? defaultData);
+}
+
+/** Upstream's `this.setNodeData(object, data)`: store this node's data about an object. */
+function setNodeData<T>(this: Node<any, any>, object: DataObject | string, data: T): Promise<T> {
+    return nodeDataService(this).insertData(this.uid, typeof object === 'string' ? object : object.uid, data);
+}
+Object.defineProperty(Node.prototype, 'getNodeData', { value: getNodeData, writable: true, configurable: true });
+Object.defineProperty(Node.prototype, 'setNodeData', { value: setNodeData, writable: true, configurable: true });
+
+declare module '../graph/Node' {
+    interface Node<In, Out> {
+        /**
+         * This node's stored data about an object (`defaultData` when there is none).
+         * @deprecated use `this.model.findDataService(NodeData).findData(this.uid, object.uid)`
+         */
+        getNodeData<T = any>(object: DataObject | string, defaultData?: T): Promise<T | undefined>;
+        /**
+         * Store this node's data about an object.
+         * @deprecated use `this.model.findDataService(NodeData).insertData(this.uid, object.uid, data)`
+         */
+        setNodeData<T = any>(object: DataObject | string, data: T): Promise<T>;
+    }
+}

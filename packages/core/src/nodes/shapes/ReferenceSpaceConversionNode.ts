@@ -17,7 +17,7 @@ export interface ReferenceSpaceConversionOptions extends ObjectProcessingNodeOpt
 /**
  * Converts the positions of a frame's objects from a reference space to the global space
  * (`convertFromSpace`) or into it (`convertToSpace`). The space is given as an object or by uid
- * (then looked up in the model's data object service at build).
+ * (then looked up for each positioned object: among the frame's objects, else in the model's store).
  *
  * @example
  * ```ts
@@ -26,27 +26,29 @@ export interface ReferenceSpaceConversionOptions extends ObjectProcessingNodeOpt
  */
 export class ReferenceSpaceConversionNode<In extends DataFrame = DataFrame> extends ObjectProcessingNode<In> {
     declare public options: ReferenceSpaceConversionOptions;
-    protected space?: ReferenceSpace;
+    /** The space, or its uid (then looked up for each object). */
+    protected space: ReferenceSpace | string;
 
     constructor(space: ReferenceSpace | string, options: ReferenceSpaceConversionOptions = {}) {
         super(options);
-        if (typeof space === 'string') {
-            this.on('build', async () => {
-                const found = await this.model!.findDataService(ReferenceSpace)?.findByUID(space);
-                if (!(found instanceof ReferenceSpace))
-                    throw new ServiceNotFoundError(`Reference space "${space}" is not stored in the model`);
-                this.space = found;
-            });
-        } else {
-            this.space = space;
-        }
+        this.space = space;
     }
 
-    public processObject(object: DataObject): DataObject {
+    /**
+     * A space given by uid is the frame's object with that uid (`frame.addReferenceSpace(space)`),
+     * else the one stored in the model; a ServiceNotFoundError when it is neither.
+     */
+    public async processObject(object: DataObject, frame: In): Promise<DataObject> {
         const position = object.position;
-        if (!position || !this.space) return object;
-        if (this.options.direction === 'to') object.position = this.space.transform(position);
-        else object.setPosition(position, this.space);
+        if (!position) return object;
+        let space = this.space;
+        if (typeof space === 'string') {
+            const uid = space;
+            space = frame.getObjectByUID(uid) ?? (await this.model!.findDataService(ReferenceSpace)!.findByUID(uid));
+            if (!(space instanceof ReferenceSpace)) throw new ServiceNotFoundError(`No reference space "${uid}"`);
+        }
+        if (this.options.direction === 'to') object.position = space.transform(position);
+        else object.setPosition(position, space);
         return object;
     }
 }
