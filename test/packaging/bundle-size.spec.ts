@@ -8,8 +8,12 @@ import { formatReport, sizeReport } from './sizeReport';
  * `openhps-core-rf.min.js` (src/web/rf.ts), which has a budget of its own.
  */
 export const BUDGET = { minified: 150 * 1024, gzip: 45 * 1024 };
-/** 13.5 KB gzipped since MultilaterationNode's weighted-centroid fallback for colinear references joined it (issue 18). */
-export const RF_BUDGET = { minified: 40 * 1024, gzip: 13.5 * 1024 };
+/**
+ * 13.5 KB gzipped since MultilaterationNode's weighted-centroid fallback for colinear references
+ * joined it (issue 18); 42 KB / 14 KB since RelativeAngle (angle of arrival, 1.3 KB) moved here
+ * from the core bundle with TriangulationNode, to keep the core within its 150 KB (issue 21).
+ */
+export const RF_BUDGET = { minified: 42 * 1024, gzip: 14 * 1024 };
 /**
  * The Web Worker add-on. 32 KB since the worker-side modules (WorkerTimeService,
  * WorkerDataServiceDriver, ServiceProxy: what only a worker runs) moved out of the core bundle into
@@ -20,9 +24,11 @@ export const WORKER_BUDGET = { minified: 32 * 1024, gzip: 10.5 * 1024 };
  * The fusion add-on (issue 18): the state estimator with its motion models and linear algebra, the
  * filters and IMU processing that the core bundle leaves out, the calibrated camera's
  * PerspectivePlaneSpace and RelativePositionFilter (44 KB since those two joined it), and the
- * unscented Kalman filter beside the extended one (48 KB / 15 KB since it joined: it added 3.3 KB).
+ * unscented Kalman filter beside the extended one (48 KB / 15 KB since it joined: it added 3.3 KB),
+ * and the SMA filter, which left the core bundle with the upstream compatibility of issue 21
+ * (50 KB / 16 KB).
  */
-export const FUSION_BUDGET = { minified: 48 * 1024, gzip: 15 * 1024 };
+export const FUSION_BUDGET = { minified: 50 * 1024, gzip: 16 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);
@@ -68,7 +74,7 @@ describe('@openhps/core browser bundle size', function () {
 
     it('splits the RF positioning algorithms into the add-on, which takes everything else from the core bundle', function () {
         expect(report.sources.filter((s) => /processing\/rf\/|math\/linalg\//.test(s))).to.deep.equal([]);
-        expect(rf.sources.filter((s) => /^src\//.test(s) && !/processing\/rf\/|math\/linalg\/|web\/rf\.ts/.test(s))).to.deep.equal([]);
+        expect(rf.sources.filter((s) => /^src\//.test(s) && !/processing\/rf\/|math\/linalg\/|web\/rf\.ts|position\/RelativeAngle\.ts/.test(s))).to.deep.equal([]);
         expect(rf.sources.filter((s) => /node_modules/.test(s) && !/tslib/.test(s))).to.deep.equal([]);
     });
 
@@ -88,7 +94,7 @@ describe('@openhps/core browser bundle size', function () {
     it(`keeps the state estimator and the filters in the fusion add-on (at most ${FUSION_BUDGET.minified / 1024} KB minified and ${FUSION_BUDGET.gzip / 1024} KB gzipped)`, function () {
         // what src/web/fusion.ts moves out of the core bundle, besides the estimator and its linear algebra
         const moved =
-            /processing\/filters\/((EMA|LP|HP|Kalman|PositionKalman)FilterNode|RelativePositionFilter)\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts|data\/space\/PerspectivePlaneSpace\.ts/;
+            /processing\/filters\/((SMA|EMA|LP|HP|Kalman|PositionKalman)FilterNode|RelativePositionFilter)\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts|data\/space\/PerspectivePlaneSpace\.ts/;
         expect(report.sources.filter((s) => /processing\/estimation\//.test(s) || moved.test(s))).to.deep.equal([]);
         expect(
             fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s) && !moved.test(s)),

@@ -1,7 +1,7 @@
 /**
  * Entry of the browser add-on bundle `dist/web/openhps-core-rf.min.js`: the RF positioning
- * algorithms (multilateration, triangulation, RSSI ranging, fingerprinting, cell identification)
- * and the linear algebra they use. Loaded after `openhps-core.min.js`, it adds its classes to the
+ * algorithms (multilateration, triangulation, RSSI ranging, fingerprinting, cell identification),
+ * the linear algebra they use and the angle-of-arrival measurement (RelativeAngle). Loaded after `openhps-core.min.js`, it adds its classes to the
  * same `OpenHPS` global and uses that bundle's classes, registry and units.
  *
  * @example
@@ -14,3 +14,5 @@
  */
 export * from '../nodes/processing/rf';
 export * from '../math/linalg';
+// angle-of-arrival measurements, which TriangulationNode positions from
+export * from '../data/position/RelativeAngle';
