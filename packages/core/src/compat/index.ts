@@ -659,6 +659,7 @@ Object.defineProperty(Node.prototype, 'getNodeData', { value: getNodeData, writa
 Object.defineProperty(Node.prototype, 'setNodeData', { value: setNodeData, writable: true, configurable: true });
 
 declare module '../graph/Node' {
+    // eslint-disable-next-line @typescript-eslint/no-unused-vars -- declaration merging needs Node's own type parameters
     interface Node<In, Out> {
         /**
          * This node's stored data about an object (`defaultData` when there is none).

@@ -86,7 +86,13 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
 
     public set model(model: Model<any, any> | undefined) {
         this._model = model;
-        if (model && (model as unknown) !== this && !this._pushHandlers && this.constructor !== Node && this.handlePush === Node.prototype.handlePush) {
+        if (
+            model &&
+            (model as unknown) !== this &&
+            !this._pushHandlers &&
+            this.constructor !== Node &&
+            this.handlePush === Node.prototype.handlePush
+        ) {
             this._pushHandlers = this.listeners('push');
             this.removeAllListeners('push');
         }

@@ -176,7 +176,9 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
         let ctor: Function | undefined;
         if (typeof type === 'string') {
             const direct = this._services.find(
-                (s) => s instanceof DataService && (s.uid === type || DataSerializer.typeName(s.dataType) === type || s.dataType.name === type),
+                (s) =>
+                    s instanceof DataService &&
+                    (s.uid === type || DataSerializer.typeName(s.dataType) === type || s.dataType.name === type),
             );
             if (direct) return direct as S;
             ctor = DataSerializer.findTypeByName(type);

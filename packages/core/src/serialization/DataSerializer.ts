@@ -89,7 +89,6 @@ export interface TypeRegistration<T = any> {
     deserializer?: (json: any, params: { fallback: (json: any, type?: Function) => any }) => T | null | undefined;
 }
 
-
 /**
  * Serialises registered objects (frames, data objects, positions, units, your own classes) to
  * plain JSON and back. Every object whose class differs from the declared type, and every
@@ -125,7 +124,16 @@ export class DataSerializer {
         for (const [prop, spec] of Object.entries(registration.members ?? {})) {
             const { key, name, kind, type, keyType, serializer, deserializer, ...options }: Partial<MemberMetadata> & Record<string, any> =
                 typeof spec === 'function' ? { type: spec as TypeReference } : spec;
-            addMember(ctor, { prop, key: key ?? name ?? prop, kind: kind ?? 'value', type, keyType, options: [options], serializer, deserializer });
+            addMember(ctor, {
+                prop,
+                key: key ?? name ?? prop,
+                kind: kind ?? 'value',
+                type,
+                keyType,
+                options: [options],
+                serializer,
+                deserializer,
+            });
         }
         addClass(ctor as Constructor, registration.name, registration);
     }

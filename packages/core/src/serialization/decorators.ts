@@ -128,6 +128,13 @@ export function SerializableMapMember(
     options: Omit<SerializableMemberOptions, 'type'> = {},
 ): PropertyDecorator {
     return (target: any, prop: string | symbol) => {
-        addMember(target.constructor, { ...extras(options), prop: String(prop), key: options.name ?? String(prop), kind: 'map', type: valueType, keyType });
+        addMember(target.constructor, {
+            ...extras(options),
+            prop: String(prop),
+            key: options.name ?? String(prop),
+            kind: 'map',
+            type: valueType,
+            keyType,
+        });
     };
 }

@@ -45,6 +45,7 @@ export class KeyValueDataService<T = any> extends DataService<string, T> {
 }
 
 function checkKey(key: unknown): string {
-    if (typeof key !== 'string' || key === '') throw new InvalidValueError(`KeyValueDataService: the key must be a non-empty string (got ${String(key)})`);
+    if (typeof key !== 'string' || key === '')
+        throw new InvalidValueError(`KeyValueDataService: the key must be a non-empty string (got ${String(key)})`);
     return key;
 }

@@ -6,7 +6,6 @@ import { generateUUID } from '../../utils/uuid';
 import { InvalidValueError } from '../../utils/errors';
 import { deepClone } from '../../utils/deepClone';
 import type { ReferenceSpace } from '../space/ReferenceSpace';
-import type { DataService } from '../../services/DataService';
 
 /**
  * Anything relevant to positioning: a tracked person or asset, a sensor, a landmark, a
@@ -146,5 +145,4 @@ export class DataObject {
     public clone(): this {
         return deepClone(this);
     }
-
 }

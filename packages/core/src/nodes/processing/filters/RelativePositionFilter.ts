@@ -60,7 +60,8 @@ export class RelativePositionFilter<In extends DataFrame = DataFrame> extends Ka
         this.minValue = options.minValue ?? -Infinity;
         this.maxValue = options.maxValue ?? Infinity;
         this.maxTimeDifference = options.maxTimeDifference ?? Infinity;
-        if (typeof type !== 'function') throw new InvalidValueError('RelativePositionFilter needs a RelativePosition class as its first argument');
+        if (typeof type !== 'function')
+            throw new InvalidValueError('RelativePositionFilter needs a RelativePosition class as its first argument');
         if (!(this.minValue <= this.maxValue)) throw new InvalidValueError(`minValue ${this.minValue} is above maxValue ${this.maxValue}`);
         if (!(this.maxTimeDifference >= 0)) throw new InvalidValueError(`maxTimeDifference must be >= 0, got ${this.maxTimeDifference}`);
     }
