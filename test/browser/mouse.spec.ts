@@ -55,8 +55,7 @@ describe('examples/browser in headless Chromium', function () {
                 worker,
             };
         });
-        // the signal filters are in the fusion add-on
-        expect(info).to.include({ type: 'object', modelBuilder: 'function', sma: 'undefined', propertyFilter: 'function', supported: false });
+        expect(info).to.include({ type: 'object', modelBuilder: 'function', sma: 'function', propertyFilter: 'function', supported: false });
         expect(info.worker).to.match(/^WorkerNotSupportedError: WorkerNode is not supported in this environment/);
     });
 
@@ -154,7 +153,7 @@ describe('examples/browser in headless Chromium', function () {
         const before = await page.evaluate(() => typeof (window as any).OpenHPS.StateEstimationNode);
         expect(before).to.equal('undefined');
         await page.addScriptTag({ url: '/openhps-core-fusion.min.js' });
-        expect(await page.evaluate(() => typeof (window as any).OpenHPS.SMAFilterNode)).to.equal('function');
+        expect(await page.evaluate(() => typeof (window as any).OpenHPS.RelativeVelocity)).to.equal('function');
         const result = await page.evaluate(async () => {
             const O = (window as any).OpenHPS;
             const time = new O.VirtualTimeService();

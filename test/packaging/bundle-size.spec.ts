@@ -25,7 +25,7 @@ export const WORKER_BUDGET = { minified: 32 * 1024, gzip: 10.5 * 1024 };
  * filters and IMU processing that the core bundle leaves out, the calibrated camera's
  * PerspectivePlaneSpace and RelativePositionFilter (44 KB since those two joined it), and the
  * unscented Kalman filter beside the extended one (48 KB / 15 KB since it joined: it added 3.3 KB),
- * and the SMA filter, which left the core bundle with the upstream compatibility of issue 21
+ * and RelativeVelocity, which left the core bundle with the upstream compatibility of issue 21
  * (50 KB / 16 KB).
  */
 export const FUSION_BUDGET = { minified: 50 * 1024, gzip: 16 * 1024 };
@@ -94,7 +94,7 @@ describe('@openhps/core browser bundle size', function () {
     it(`keeps the state estimator and the filters in the fusion add-on (at most ${FUSION_BUDGET.minified / 1024} KB minified and ${FUSION_BUDGET.gzip / 1024} KB gzipped)`, function () {
         // what src/web/fusion.ts moves out of the core bundle, besides the estimator and its linear algebra
         const moved =
-            /processing\/filters\/((SMA|EMA|LP|HP|Kalman|PositionKalman)FilterNode|RelativePositionFilter)\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts|data\/space\/PerspectivePlaneSpace\.ts/;
+            /processing\/filters\/((EMA|LP|HP|Kalman|PositionKalman)FilterNode|RelativePositionFilter)\.ts|data\/position\/RelativeVelocity\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts|data\/space\/PerspectivePlaneSpace\.ts/;
         expect(report.sources.filter((s) => /processing\/estimation\//.test(s) || moved.test(s))).to.deep.equal([]);
         expect(
             fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s) && !moved.test(s)),

@@ -37,7 +37,8 @@ export * from '../services/TrajectoryService';
 // the data model, without the IMU sensor objects of data/object/sensors (the fusion add-on)
 import '../data/registerMath';
 export * from '../data/values';
-// the positions, without Pose (the upstream add-on) and RelativeAngle (angle of arrival: the RF add-on, with TriangulationNode)
+// the positions, without Pose (the upstream add-on), RelativeAngle (angle of arrival: the RF add-on,
+// with TriangulationNode) and RelativeVelocity (the fusion add-on)
 export * from '../data/position/AbsolutePosition';
 export * from '../data/position/Absolute2DPosition';
 export * from '../data/position/Absolute3DPosition';
@@ -45,7 +46,6 @@ export * from '../data/position/GeographicalPosition';
 export * from '../data/position/RelativePosition';
 export * from '../data/position/RelativeDistance';
 export * from '../data/position/RelativeRSSI';
-export * from '../data/position/RelativeVelocity';
 export * from '../data/position/Relative2DPosition';
 export * from '../data/position/Relative3DPosition';
 export * from '../data/position/RelativeOrientation';
@@ -55,7 +55,7 @@ export * from '../data/object/SensorObject';
 export * from '../data/space/ReferenceSpace';
 export * from '../data/DataFrame';
 export * from '../graph';
-// the nodes, without the signal filters (SMA, EMA, low-/high-pass, Kalman), AccuracyModifierNode,
+// the nodes, without the EMA, low-/high-pass and Kalman filters, AccuracyModifierNode,
 // VelocityCalculationNode and AccelerationProcessingNode (the fusion add-on) and
 // CalibrationNode (the upstream add-on)
 export * from '../nodes/SourceNode';
@@ -72,6 +72,7 @@ export * from '../nodes/sinks/OutletNode';
 export * from '../nodes/shapes';
 export * from '../nodes/processing/VelocityProcessingNode';
 export * from '../nodes/processing/filters/PropertyFilterNode';
+export * from '../nodes/processing/filters/SMAFilterNode';
 export * from '../model';
 // the worker's public names; the worker-side time service, data-service driver and service proxy
 // are in the worker add-on, which runs them

@@ -1,7 +1,8 @@
 /**
  * Entry of the browser add-on bundle `dist/web/openhps-core-fusion.min.js`: the state estimator
  * (StateEstimationNode, its motion models and the `.estimate()` builder method) and the linear
- * algebra it uses, the signal filters (SMA, EMA, low- and high-pass, Kalman),
+ * algebra it uses, the signal filters but the SMA (EMA, low- and high-pass, Kalman), the relative
+ * velocity measurement (RelativeVelocity),
  * AccuracyModifierNode, the velocity and acceleration processing of IMU data and the IMU sensor
  * objects (Accelerometer, Gyroscope, Magnetometer, orientation and velocity sensors), the calibrated
  * camera's PerspectivePlaneSpace: what fuses
@@ -17,7 +18,7 @@
  * @module
  */
 export * from '../nodes/processing/estimation';
-export * from '../nodes/processing/filters/SMAFilterNode';
+export * from '../data/position/RelativeVelocity';
 export * from '../nodes/processing/filters/EMAFilterNode';
 export * from '../nodes/processing/filters/LPFilterNode';
 export * from '../nodes/processing/filters/HPFilterNode';
