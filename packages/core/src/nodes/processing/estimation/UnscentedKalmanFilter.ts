@@ -137,7 +137,8 @@ export class UnscentedKalmanFilter implements StateFilter {
         const angular = (i: number) => model.angular[i];
         const x = this.mean(moved, angular);
         wrapState(model, x);
-        const P = this.outer(this.deviations(moved, x, angular), this.deviations(moved, x, angular));
+        const d = this.deviations(moved, x, angular);
+        const P = this.outer(d, d);
         for (let i = 0; i < n; i++) P[i * n + i] += q[i];
         s.x = x;
         s.P = symmetric(P, n);
