@@ -88,13 +88,20 @@ export const MergeShape = FrameMergeNode;
 export type MergeShape<In extends DataFrame = DataFrame> = FrameMergeNode<In>;
 
 /**
- * Merges the frames whose source objects have the same uid; `groupFn` names the contributor slot.
+ * Merges the frames that hold objects with the same uid: the objects that `options.objectFilter`
+ * selects (one merge per selected uid), else the frames' source objects; `groupFn` names the
+ * contributor slot.
  *
- * @deprecated use {@link MergeNode} with `objectFilter: (o, frame) => o === frame.source`.
+ * @deprecated use {@link MergeNode} with an `objectFilter` (`(o, frame) => o === frame.source` for the source).
  */
 export class ObjectMergeNode<In extends DataFrame = DataFrame> extends FrameMergeNode<In> {
     constructor(groupFn: (frame: In, options: PushOptions) => unknown = (_f, o) => o.sourceNode, options: MergeShapeOptions = {}) {
         super((frame) => frame.source?.uid, groupFn, options);
+    }
+
+    /** With an `objectFilter`, one group per selected object's uid (MergeNode's own grouping); else the source's uid. */
+    protected groupKeys(frame: In): string[] {
+        return this.options.objectFilter ? MergeNode.prototype['groupKeys'].call(this, frame) : super.groupKeys(frame);
     }
 }
 

@@ -30,6 +30,7 @@ import {
     Model,
     InvalidValueError,
     generateUUID,
+    RelativeDistance,
 } from '../../src';
 import { positioned } from '../shapes/helpers';
 
@@ -87,6 +88,33 @@ describe('compat (upstream 1.x names)', () => {
             expect(out[0].source!.position!.toVector3().toArray()).to.eql([2, 3, 0]);
             await model.destroy();
         }
+    });
+
+    it("ObjectMergeNode with an objectFilter merges the selected objects of frames from different sources (upstream's scanner merge)", async () => {
+        // each beacon's frame has the beacon as source and the phone with one range; the phone is merged
+        const node = new ObjectMergeNode((f: DataFrame) => f.source!.uid, {
+            objectFilter: (o: DataObject, f?: DataFrame) => o.uid !== f!.source!.uid,
+            timeout: 100,
+        });
+        const { model, out } = await mergeModel(node);
+        const scan = (beacon: string, range: number): DataFrame => {
+            const phone = new DataObject('phone');
+            phone.addRelativePosition(new RelativeDistance(beacon, range));
+            const f = new DataFrame(new DataObject(beacon));
+            f.addObject(phone);
+            return f;
+        };
+        await model.findNodeByName('a')!.push(scan('beacon-a', 1.5));
+        expect(out).to.have.length(0);
+        await model.findNodeByName('b')!.push(scan('beacon-b', 2.5));
+        await model.whenIdle();
+        expect(out).to.have.length(1);
+        const phone = out[0].getObjectByUID('phone')!;
+        expect(phone.getRelativePositions().map((r) => [r.referenceObjectUID, r.referenceValue])).to.have.deep.members([
+            ['beacon-a', 1.5],
+            ['beacon-b', 2.5],
+        ]);
+        await model.destroy();
     });
 
     it('FrameMergeNode without a merge key function is a typed error', () => {

@@ -15,6 +15,7 @@ import {
     Multilateration,
     MultilaterationFallback,
     DataSerializer,
+    InvalidValueError,
 } from '../../src';
 import { harness, Random } from './helpers';
 
@@ -67,6 +68,42 @@ describe('MultilaterationNode', () => {
                 expect(p.y).to.be.closeTo(y, 1e-6);
             }
             expect(warnings).to.deep.equal([]);
+        }
+    });
+
+    it("incrementStep (upstream's trilateration): three ranges too short to meet are grown until the closed form lies within the nearest circle", async () => {
+        // a (0,0) range 1, b (4,0) range 2, c (0,4) range 1.5, all grown by t: the radical lines
+        // give x = (13 - 2t) / 8, y = (14.75 - t) / 8, inside the circle of a from t = 1.2 (12 steps)
+        const refs = [
+            beacon('a', new Absolute2DPosition(0, 0)),
+            beacon('b', new Absolute2DPosition(4, 0)),
+            beacon('c', new Absolute2DPosition(0, 4)),
+        ];
+        const frame = () => {
+            const phone = new DataObject('phone');
+            [1, 2, 1.5].forEach((d, i) => phone.addRelativePosition(new RelativeDistance(refs[i].uid, d, LengthUnit.METER)));
+            const f = new DataFrame(phone);
+            refs.forEach((r) => f.addObject(r.clone()));
+            return f;
+        };
+        const { push } = await harness(new MultilaterationNode({ incrementStep: 0.1 }));
+        const p = (await push(frame()))!.source!.getPosition() as Absolute2DPosition;
+        expect(p.x).to.be.closeTo(1.325, 1e-9);
+        expect(p.y).to.be.closeTo(1.69375, 1e-9);
+        // the accuracy is the RMS of the original (not grown) range residuals there
+        const residuals = [Math.hypot(1.325, 1.69375) - 1, Math.hypot(1.325 - 4, 1.69375) - 2, Math.hypot(1.325, 1.69375 - 4) - 1.5];
+        expect(p.accuracy.valueOf()).to.be.closeTo(Math.sqrt(residuals.reduce((s, r) => s + r * r, 0) / 3), 1e-9);
+        // a step of 1 m stops at the first grown closed form inside: t = 2
+        const coarse = (await (
+            await harness(new MultilaterationNode({ incrementStep: 1 }))
+        ).push(frame()))!.source!.getPosition() as Absolute2DPosition;
+        expect(coarse.x).to.be.closeTo((13 - 4) / 8, 1e-9);
+        expect(coarse.y).to.be.closeTo((14.75 - 2) / 8, 1e-9);
+        // without the option the nonlinear solver gives another point
+        const nls = (await (await harness(new MultilaterationNode())).push(frame()))!.source!.getPosition() as Absolute2DPosition;
+        expect(Math.hypot(nls.x - 1.325, nls.y - 1.69375)).to.be.greaterThan(0.05);
+        for (const bad of [0, -0.1, NaN, Infinity, '0.1']) {
+            expect(() => new MultilaterationNode({ incrementStep: bad as number })).to.throw(InvalidValueError, /incrementStep/);
         }
     });
 

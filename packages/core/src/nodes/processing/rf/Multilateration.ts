@@ -173,6 +173,28 @@ export class Multilateration {
         return { point, rms: Multilateration.rms(refs, point), iterations: result.iterations, converged: result.converged };
     }
 
+    /**
+     * Upstream OpenHPS's trilateration of three circles: the closed form ({@link linear}) of the
+     * ranges all grown by `step` metres until its point lies within the circle of the smallest
+     * (grown) range, at most 900 steps; undefined for colinear references.
+     *
+     * @example
+     * ```ts
+     * // ranges too short to meet: grown by 0.1 m until they do
+     * Multilateration.grownClosedForm([a, b, c], 0.1);
+     * ```
+     */
+    public static grownClosedForm(refs: RangeMeasurement[], step: number, planeZ = 0): LocalPoint | undefined {
+        const nearest = refs.reduce((a, b) => (b.range < a.range ? b : a));
+        for (let k = 0; ; k++) {
+            const grown = refs.map((r) => ({ ...r, range: r.range + k * step }));
+            const p = Multilateration.linear(grown, 2, planeZ);
+            if (!p) return undefined;
+            const radius = nearest.range + k * step;
+            if ((p.x - nearest.x) ** 2 + (p.y - nearest.y) ** 2 - radius * radius <= 1e-10 || k === 899) return p;
+        }
+    }
+
     /** Root mean square of the (unweighted) range residuals |p - pᵢ| - rᵢ at a point, in metres. */
     public static rms(refs: RangeMeasurement[], p: LocalPoint): number {
         let s = 0;
