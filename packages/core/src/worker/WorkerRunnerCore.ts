@@ -18,6 +18,7 @@ import { DataObjectService } from '../services/DataObjectService';
 import { DataFrameService } from '../services/DataFrameService';
 import { NodeDataService } from '../services/NodeDataService';
 import { TrajectoryService } from '../services/TrajectoryService';
+import { KeyValueDataService } from '../services/KeyValueDataService';
 import { TimeService } from '../services/TimeService';
 import { Unit, TimeUnit } from '../units';
 import { EventEmitter } from '../utils/EventEmitter';
@@ -50,7 +51,16 @@ const DATA_SERVICE_CLASSES: Record<string, new (driver: any) => DataService<any,
     DataFrameService,
     NodeDataService,
     TrajectoryService,
+    // its constructor takes (uid, driver): the proxy gives the driver alone
+    KeyValueDataService: class extends KeyValueDataService {
+        constructor(driver: any) {
+            super(undefined, driver);
+        }
+    },
 };
+
+/** Stored classes that are not registered with the serializer: plain values (a KeyValueDataService's). */
+const PLAIN_TYPES: Record<string, new (...args: any[]) => any> = { Object, String, Number, Boolean, Array };
 
 /** What the runner needs from its environment. @internal */
 export interface RunnerEnvironment {
@@ -175,9 +185,11 @@ class WorkerRunner {
         if (this.init.proxyServices) {
             for (const d of this.init.services) {
                 if (d.kind === 'data') {
-                    const dataType = d.dataType ? DataSerializer.findTypeByName(d.dataType) : undefined;
+                    const dataType = d.dataType ? (DataSerializer.findTypeByName(d.dataType) ?? PLAIN_TYPES[d.dataType]) : undefined;
                     if (!dataType) continue; // the class is not loaded in this worker: nothing here can be stored in it
-                    if (own.some((s) => s instanceof DataService && s.dataType === dataType)) continue;
+                    // the graph's own store of a class comes first (it was added first); a main store of the
+                    // same class is still found by its uid (a KeyValueDataService beside the worker's own)
+                    if (own.some((s) => s.uid === d.uid)) continue;
                     const Base = DATA_SERVICE_CLASSES[d.base ?? 'DataService'] ?? DataService;
                     const service = proxyDataService(Base as any, this.link, new WorkerDataServiceDriver(this.link, d.uid, dataType));
                     service.uid = d.uid;

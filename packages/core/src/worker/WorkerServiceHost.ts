@@ -40,7 +40,9 @@ export class WorkerServiceHost {
         for (const s of this.model().services) {
             if (s instanceof TimeService || s instanceof DataServiceDriver) continue;
             if (s instanceof DataService) {
-                const base = CORE_DATA_SERVICES.find(([, c]) => s instanceof (c as any))![0];
+                // a key-value store (upstream's KeyValueDataService, in the browser's upstream add-on) by its API
+                const keyValue = typeof (s as any).getValue === 'function' && typeof (s as any).setValue === 'function';
+                const base = keyValue ? 'KeyValueDataService' : CORE_DATA_SERVICES.find(([, c]) => s instanceof (c as any))![0];
                 const dataType = s.dataType ? (DataSerializer.typeName(s.dataType) ?? s.dataType.name) : undefined;
                 out.push({ uid: s.uid, name: s.name, kind: 'data', base, dataType });
             } else {

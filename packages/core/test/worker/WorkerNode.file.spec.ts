@@ -13,6 +13,9 @@ import {
     DataService,
     Service,
     GraphShapeBuilder,
+    KeyValueDataService,
+    NodeData,
+    NodeDataService,
 } from '../../src';
 import { collector, workerModel } from './helpers';
 
@@ -105,6 +108,23 @@ describe("WorkerNode: the paper's threaded graph (a graph declared in its own fi
         expect(stored).to.be.instanceOf(DataObject);
         expect(stored!.displayName).to.equal('stored by a worker');
         expect(insertedOnMain).to.include('seen-phone');
+        await model.destroy();
+    });
+
+    it("a worker model with a key-value store of its own still reaches the main thread's store by its uid", async () => {
+        const settings = new KeyValueDataService('main-settings');
+        const { model, done } = await workerModel(new WorkerNode('fixtures/keyvalue.ts', { poolSize: 1 }), {
+            count: 1,
+            services: [settings],
+        });
+        await settings.setValue('name', 'lab');
+        await model.push(new DataFrame(new DataObject('phone')));
+        const [frame] = await done;
+        expect(JSON.parse(frame.source!.displayName!)).to.deep.equal({ main: 'lab', own: 'phone', kind: true });
+        // the worker's own store stays in the worker; the node data it keyed by the object is on the main thread
+        expect(await settings.getValue('seen')).to.equal(undefined);
+        const nodeData = model.findDataService<NodeDataService>(NodeData)!;
+        expect(await nodeData.findData('settings-node', 'phone')).to.deep.equal({ name: 'lab' });
         await model.destroy();
     });
 
