@@ -318,3 +318,13 @@ export {
     cloneDeep,
 } from './compat';
 export type { DataSerializerMetadataStatics, MergeShapeOptions } from './compat';
+export { RemoteNode, RemoteNodeNotFoundError, RemoteService, RemoteServiceProxy, RemoteSinkNode, RemoteSourceNode } from './compat';
+export type {
+    RemoteNodeOptions,
+    RemotePullOptions,
+    RemotePushOptions,
+    RemoteServiceClass,
+    RemoteServiceOptions,
+    RemoteSinkNodeOptions,
+    RemoteSourceNodeOptions,
+} from './compat';

@@ -673,3 +673,6 @@ declare module '../graph/Node' {
         setNodeData<T = any>(object: DataObject | string, data: T): Promise<T>;
     }
 }
+
+// ---- upstream's abstract remote transport layer (RemoteService and its nodes; helper upR) ----
+export * from './remote';
