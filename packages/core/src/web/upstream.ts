@@ -2,7 +2,7 @@
  * Entry of the browser add-on bundle `dist/web/openhps-core-upstream.min.js`: the upstream 1.x
  * features that stand on their own (change logs, `object.bind(service)`, geographic coordinate systems, scalar sensor
  * readings, Pose), the serialisation registry's introspection (DataSerializerUtils), calibration (CalibrationService, CalibrationNode, fitSimilarity2D), HistorySourceNode,
- * DataFrameService.insertFrame/findByDataObject, the LocationBasedService, KeyValueDataService, RSSI path-loss calibration, the deprecated upstream names (the compat module) and the service-call
+ * DataFrameService.insertFrame/findByDataObject, the LocationBasedService, KeyValueDataService, RSSI path-loss calibration, the deprecated upstream names and upstream's remote transport layer (the compat module) and the service-call
  * rules (`ServiceExposure`, READ_/WRITE_SERVICE_METHODS, error serialisation: the worker add-on
  * carries its own copy). Loaded after
  * `openhps-core.min.js`, it adds its classes to the same `OpenHPS` global. Node.js and bundlers
