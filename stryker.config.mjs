@@ -1,9 +1,11 @@
 // Mutation testing with StrykerJS: `npm run mutate` (packages/core), `npm run mutate -- csv`,
 // `npm run mutate -- all`; see scripts/mutate.js and the README's contributing section.
-// One configuration for every package: scripts/mutate.js sets STRYKER_PACKAGE.
+// One configuration for every package: scripts/mutate.js sets STRYKER_PACKAGE, a package name or
+// "core:worker" (the main-thread side of packages/core/src/worker, see `parts` below).
 import { existsSync } from 'node:fs';
 
-const pkg = process.env.STRYKER_PACKAGE || 'core';
+const target = process.env.STRYKER_PACKAGE || 'core';
+const pkg = target.split(':')[0];
 if (!existsSync(`packages/${pkg}/src`)) throw new Error(`stryker.config.mjs: no package "packages/${pkg}"`);
 
 // Code that runs only inside worker threads or browsers. Stryker switches mutants and counts
@@ -25,6 +27,17 @@ const outOfReach = {
     ],
 };
 
+// The worker specs start worker threads that load the whole core (about 1 s each, two thirds of the
+// core suite's time) and reach most of its main-thread code, so with them every mutant in a data
+// class or the model would cost half a minute. packages/core is therefore two runs: "core" (all
+// but src/worker, without test/worker) and "core:worker" (src/worker against test/worker).
+const parts = {
+    core: { exclude: ['!packages/core/src/worker/**'], ignore: ['packages/core/test/worker/**'] },
+    'core:worker': { sources: 'packages/core/src/worker/**/*.ts', spec: ['packages/core/test/worker/*.spec.ts'] },
+};
+const scope = parts[target] ?? {};
+const report = `reports/stryker/${target.replace(':', '-')}`;
+
 /** @type {import('@stryker-mutator/api/core').PartialStrykerOptions} */
 export default {
     packageManager: 'npm',
@@ -33,18 +46,19 @@ export default {
     tsconfigFile: `scripts/stryker/tsconfig.${pkg}.json`,
     typescriptChecker: { prioritizePerformanceOverAccuracy: true },
     mutate: [
-        `packages/${pkg}/src/**/*.ts`,
+        scope.sources ?? `packages/${pkg}/src/**/*.ts`,
         `!packages/${pkg}/src/**/index.ts`,
         `!packages/${pkg}/src/**/*.d.ts`,
         ...(outOfReach[pkg] ?? []).map((f) => `!packages/${pkg}/src/${f}`),
+        ...(scope.exclude ?? []),
     ],
     mochaOptions: {
         // .mocharc.js decides the spec files from the command line, which is Stryker's here
         // (STRYKER_SPEC narrows the specs while iterating on one file: `--spec <glob>` of scripts/mutate.js)
-        spec: process.env.STRYKER_SPEC ? process.env.STRYKER_SPEC.split(',') : [`packages/${pkg}/test/**/*.spec.ts`],
+        spec: process.env.STRYKER_SPEC ? process.env.STRYKER_SPEC.split(',') : (scope.spec ?? [`packages/${pkg}/test/**/*.spec.ts`]),
         // specs that compile the package with tsc and test the built dist: in the sandbox the
         // sources are instrumented (they do not build), and a dist never carries the active mutant
-        ignore: ['packages/core/test/worker/WorkerNode.process.spec.ts'],
+        ignore: ['packages/core/test/worker/WorkerNode.process.spec.ts', ...(scope.ignore ?? [])],
     },
     // mocha runs inside Stryker's test runner process, so .mocharc.js's `node-option` does not
     // apply: give the runner the export condition that loads sources (packages/*/src) and the
@@ -61,10 +75,10 @@ export default {
     dryRunTimeoutMinutes: 30,
     incremental: true,
     // a run narrowed to some specs keeps its own incremental file, so it never looks like a test removal to the full run
-    incrementalFile: `reports/stryker/${pkg}/${process.env.STRYKER_SPEC ? 'incremental-narrow' : 'incremental'}.json`,
+    incrementalFile: `${report}/${process.env.STRYKER_SPEC ? 'incremental-narrow' : 'incremental'}.json`,
     reporters: ['html', 'json', 'clear-text', 'progress-append-only'],
-    htmlReporter: { fileName: `reports/stryker/${pkg}/index.html` },
-    jsonReporter: { fileName: `reports/stryker/${pkg}/mutation.json` },
+    htmlReporter: { fileName: `${report}/index.html` },
+    jsonReporter: { fileName: `${report}/mutation.json` },
     clearTextReporter: { reportTests: false, reportMutants: false, logTests: false },
     thresholds: { high: 90, low: 85, break: null },
     tempDirName: '.stryker-tmp',

@@ -10,7 +10,11 @@ const fs = require('fs');
 const path = require('path');
 
 const root = path.join(__dirname, '..');
-const all = fs.readdirSync(path.join(root, 'packages')).filter((p) => fs.existsSync(path.join(root, 'packages', p, 'src')));
+// packages/core is mutated in two runs (see stryker.config.mjs): "core" and "core:worker"
+const all = fs
+    .readdirSync(path.join(root, 'packages'))
+    .filter((p) => fs.existsSync(path.join(root, 'packages', p, 'src')))
+    .flatMap((p) => (p === 'core' ? ['core', 'core:worker'] : [p]));
 const args = process.argv.slice(2);
 const names = [];
 while (args.length > 0 && !args[0].startsWith('-')) names.push(args.shift());
