@@ -428,4 +428,41 @@ describe('ThrottleNode without an interval (upstream 1.x form)', () => {
         expect(log).to.eql(['start a', 'end a', 'start b', 'end b', 'start c', 'end c']);
         await model.destroy();
     });
+
+    it("maxQueued bounds the frames waiting behind the one in progress, under the node's overflow policy", async () => {
+        const { ThrottleNode, ModelBuilder, CallbackSinkNode, DataFrame, DataObject, BackpressureError } = await import('../../src');
+        const gates: Array<() => void> = [];
+        const seen: string[] = [];
+        const model = await ModelBuilder.create()
+            .from()
+            .via(new ThrottleNode(undefined, undefined, { maxQueued: 1, overflow: 'reject' }))
+            .to(
+                new CallbackSinkNode(
+                    (f) =>
+                        new Promise<void>((resolve) => {
+                            seen.push((f as any).source.uid);
+                            gates.push(resolve);
+                        }),
+                ),
+            )
+            .build();
+        const a = model.push(new DataFrame(new DataObject('a')));
+        const b = model.push(new DataFrame(new DataObject('b'))); // waits: the one queued frame
+        const c = model.push(new DataFrame(new DataObject('c'))); // refused: the queue of one is full
+        let outcome: any = 'pending';
+        c.then(
+            () => (outcome = 'resolved'),
+            (e) => (outcome = e),
+        );
+        for (let i = 0; i < 3; i++) await new Promise((r) => setImmediate(r));
+        // the model's push rejects with the inlet's NodeError, caused by the node's refusal
+        expect(outcome.cause ?? outcome, String(outcome)).to.be.instanceOf(BackpressureError);
+        while (gates.length > 0 || seen.length < 2) {
+            await new Promise((r) => setImmediate(r));
+            gates.shift()?.();
+        }
+        await Promise.all([a, b]);
+        expect(seen).to.eql(['a', 'b']);
+        await model.destroy();
+    });
 });
