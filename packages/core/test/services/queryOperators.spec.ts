@@ -1,5 +1,14 @@
 import { expect } from 'chai';
-import { matchesQuery, validateQuery, QueryError, DataObject, DataFrame, MemoryDataService, DataObjectService } from '../../src';
+import {
+    matchesQuery,
+    validateQuery,
+    QueryError,
+    DataObject,
+    DataFrame,
+    MemoryDataService,
+    DataObjectService,
+    MAX_QUERY_DEPTH,
+} from '../../src';
 
 describe('query: regular expressions and $elemMatch', () => {
     it('a RegExp value matches strings, also with the g flag on every call', () => {
@@ -38,5 +47,27 @@ describe('query: regular expressions and $elemMatch', () => {
         await service.insert('beacon-2', new DataObject('beacon-2'));
         const found = await service.findAll({ uid: /^beacon-/ });
         expect(found.map((o) => o.uid).sort()).to.eql(['beacon-1', 'beacon-2']);
+    });
+
+    it('$and / $or nest exactly MAX_QUERY_DEPTH levels; one more is a QueryError', () => {
+        const nested = (levels: number, op: '$and' | '$or' = '$and'): any => {
+            let q: any = { n: 1 };
+            for (let i = 0; i < levels; i++) q = { [op]: [q] };
+            return q;
+        };
+        expect(MAX_QUERY_DEPTH).to.equal(32);
+        expect(() => validateQuery(nested(MAX_QUERY_DEPTH))).to.not.throw();
+        expect(matchesQuery({ n: 1 }, nested(MAX_QUERY_DEPTH, '$or'))).to.equal(true);
+        expect(() => validateQuery(nested(MAX_QUERY_DEPTH + 1))).to.throw(QueryError, /^\$and nests deeper than 32 levels$/);
+        expect(() => validateQuery(nested(MAX_QUERY_DEPTH + 1, '$or'))).to.throw(QueryError, /^\$or nests deeper than 32 levels$/);
+        expect(() => validateQuery(nested(10000))).to.throw(QueryError, /nests deeper/);
+    });
+
+    it('$eq compares objects and arrays by value, and null matches neither NaN nor 0', () => {
+        expect(matchesQuery({ v: { a: 1, b: [2] } }, { v: { $eq: { a: 1, b: [2] } } })).to.equal(true);
+        expect(matchesQuery({ v: { a: 1 } }, { v: { $eq: { a: 2 } } })).to.equal(false);
+        expect(matchesQuery({ v: [1, 2] }, { v: { $eq: [1, 2] } })).to.equal(true);
+        expect(matchesQuery({ v: NaN }, { v: { $eq: null } })).to.equal(false);
+        expect(matchesQuery({ v: 0 }, { v: { $eq: null } })).to.equal(false);
     });
 });
