@@ -91,6 +91,7 @@ export { KeyValueDataService } from './services/KeyValueDataService';
 export { NodeData } from './services/NodeData';
 export { NodeDataService } from './services/NodeDataService';
 export { TrajectoryEntry, TrajectoryService } from './services/TrajectoryService';
+export type { TrajectoryServiceOptions } from './services/TrajectoryService';
 export { CalibrationData, CalibrationService } from './services/CalibrationService';
 export { LocationBasedService } from './services/LocationBasedService';
 export type { PositionCallback, PositionOptions, WatchOptions } from './services/LocationBasedService';
@@ -314,6 +315,7 @@ export {
     RelativeLinearVelocity,
     SerializableMemberFunction,
     SourceMergeNode,
+    Trajectory,
     UUID,
     cloneDeep,
 } from './compat';

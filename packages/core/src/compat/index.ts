@@ -45,6 +45,8 @@ import { SensorValue } from '../data/values/SensorValue';
 import { Accuracy } from '../data/values/Accuracy';
 import { UnitValue } from '../units/UnitValue';
 
+export { Trajectory } from './Trajectory';
+
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
     /** Contributors that complete a group (upstream's name of {@link MergeOptions.expected}). */

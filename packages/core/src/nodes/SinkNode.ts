@@ -67,8 +67,12 @@ export abstract class SinkNode<In extends DataFrame = DataFrame> extends Node<In
         const frames = model.findService(DataFrameService);
         if (frames) await frames.insert(frame.uid, frame);
         const trajectories = model.findService(TrajectoryService);
-        if (trajectories) {
-            for (const object of objects) if (object.position) await trajectories.append(object.uid, object.position);
+        const bind = trajectories?.options;
+        if (bind && bind.autoBind !== false) {
+            for (const object of objects) {
+                if (object.position && (!bind.dataService || object instanceof bind.dataService))
+                    await trajectories!.append(object.uid, object.position);
+            }
         }
     }
 }

@@ -1,5 +1,16 @@
 import { expect } from 'chai';
-import { Absolute2DPosition, DataSerializer, TrajectoryEntry, TrajectoryService } from '../../src';
+import {
+    Absolute2DPosition,
+    CallbackSinkNode,
+    DataFrame,
+    DataObject,
+    DataSerializer,
+    ModelBuilder,
+    TrajectoryEntry,
+    TrajectoryService,
+} from '../../src';
+
+class Robot extends DataObject {}
 
 function at(x: number, t: number): Absolute2DPosition {
     const p = new Absolute2DPosition(x, 2 * x);
@@ -11,7 +22,13 @@ describe('TrajectoryService', () => {
     it('returns the positions of one object oldest first, within an inclusive time range', async () => {
         const service = new TrajectoryService();
         // appended out of order, two objects
-        for (const [uid, x, t] of [['a', 3, 300], ['a', 1, 100], ['b', 9, 150], ['a', 2, 200], ['a', 4, 400]] as const) {
+        for (const [uid, x, t] of [
+            ['a', 3, 300],
+            ['a', 1, 100],
+            ['b', 9, 150],
+            ['a', 2, 200],
+            ['a', 4, 400],
+        ] as const) {
             await service.append(uid, at(x, t));
         }
         const xs = (ps: Absolute2DPosition[]) => ps.map((p) => p.x);
@@ -46,5 +63,29 @@ describe('TrajectoryService', () => {
         expect((back.position as Absolute2DPosition).x).to.equal(7);
         const empty = new TrajectoryEntry();
         expect([empty.uid, empty.objectUID, empty.timestamp, empty.position]).to.deep.equal([':0', '', 0, undefined]);
+    });
+
+    it('the sinks append every stored position, none with autoBind false, only those of options.dataService objects', async () => {
+        const run = async (service: TrajectoryService) => {
+            const model = await ModelBuilder.create()
+                .addService(service)
+                .from()
+                .to(new CallbackSinkNode(() => undefined))
+                .build();
+            for (const [uid, Type] of [
+                ['robot', Robot],
+                ['thing', DataObject],
+            ] as const) {
+                const object = new Type(uid);
+                object.setPosition(at(1, 100));
+                await model.push(new DataFrame(object)).completed();
+            }
+            await model.destroy();
+            return (await service.findAll()).map((e) => e.uid).sort();
+        };
+        expect(await run(new TrajectoryService())).to.deep.equal(['robot:100', 'thing:100']);
+        expect(await run(new TrajectoryService(undefined, { autoBind: false }))).to.deep.equal([]);
+        expect(await run(new TrajectoryService(undefined, { dataService: Robot }))).to.deep.equal(['robot:100']);
+        expect(new TrajectoryService().options).to.deep.equal({});
     });
 });
