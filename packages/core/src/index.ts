@@ -303,12 +303,16 @@ export { Humidity, Pressure, Temperature } from './data/values/scalars';
 export { DataSerializerUtils, mergeOptions } from './serialization/DataSerializerUtils';
 export type { MemberMetadataView, ObjectMetadata, TypeDescriptor } from './serialization/DataSerializerUtils';
 export {
+    BuilderGraph,
     DataServiceProxy,
+    Edge,
     FrameCloneNode,
     FrameDelayNode,
     FrameMergeNode,
     MemoryQueryEvaluator,
     MergeShape,
+    MissingFunctionError,
+    ModelSerializer,
     ObjectMergeNode,
     PropertyFilterProcessingNode,
     RelativeAngularVelocity,
@@ -319,4 +323,10 @@ export {
     UUID,
     cloneDeep,
 } from './compat';
-export type { DataSerializerMetadataStatics, MergeShapeOptions } from './compat';
+export type {
+    DataSerializerMetadataStatics,
+    MergeShapeOptions,
+    ModelDeserializationOptions,
+    SerializedModel,
+    SerializedNode,
+} from './compat';

@@ -31,8 +31,6 @@ import { InvalidValueError, ServiceNotFoundError } from '../utils/errors';
 import { Model, Logger } from '../model/Model';
 import { Service } from '../services/Service';
 import { SensorObject } from '../data/object/SensorObject';
-import { GraphBuilder } from '../model/GraphBuilder';
-import { ModelBuilder } from '../model/ModelBuilder';
 import { ListSourceNode } from '../nodes/sources/ListSourceNode';
 import { Node } from '../graph/Node';
 import { NodeData } from '../services/NodeData';
@@ -46,6 +44,10 @@ import { Accuracy } from '../data/values/Accuracy';
 import { UnitValue } from '../units/UnitValue';
 
 export { Trajectory } from './Trajectory';
+export { BuilderGraph, Edge } from './graph';
+export { ModelSerializer } from './ModelSerializer';
+export type { ModelDeserializationOptions, SerializedModel, SerializedNode } from './ModelSerializer';
+export { MissingFunctionError } from './MissingFunctionError';
 
 /** Options of upstream's merge nodes: `maxCount` is the number of contributors that completes a group. */
 export interface MergeShapeOptions extends MergeOptions {
@@ -568,25 +570,6 @@ declare module '../data/DataFrame' {
          * @deprecated use `frame.addObject(space)`; a conversion node given the uid finds it there
          */
         addReferenceSpace(space: ReferenceSpace): DataFrame;
-    }
-}
-
-/**
- * Upstream's `GraphBuilder.create()...build()`: the shape built on its own, as a model (with the
- * default services), which another model can use as a node (`.via(graph)`).
- */
-function buildShape<In extends DataFrame, Out extends DataFrame>(this: GraphBuilder<In, Out>): Promise<Model<In, Out>> {
-    return ModelBuilder.create<In, Out>().addShape(this).build();
-}
-Object.defineProperty(GraphBuilder.prototype, 'build', { value: buildShape, writable: true, configurable: true });
-
-declare module '../model/GraphBuilder' {
-    interface GraphBuilder<In extends DataFrame = DataFrame, Out extends DataFrame = In> {
-        /**
-         * Build the shape as a model of its own, to use as a node (`.via(graph)`).
-         * @deprecated add the shape to a model with `ModelBuilder.addShape(shape)`
-         */
-        build(): Promise<Model<In, Out>>;
     }
 }
 

@@ -55,6 +55,8 @@ export * from '../data/object/SensorObject';
 export * from '../data/space/ReferenceSpace';
 export * from '../data/DataFrame';
 export * from '../graph';
+// the class of an edge, for the upstream add-on's `addEdge(new Edge(from, to))`
+export { Edge } from '../graph/Edge';
 // the nodes, without the EMA, low-/high-pass and Kalman filters, AccuracyModifierNode,
 // VelocityCalculationNode and AccelerationProcessingNode (the fusion add-on) and
 // CalibrationNode (the upstream add-on)
