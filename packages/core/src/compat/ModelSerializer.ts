@@ -350,10 +350,35 @@ export class ModelSerializer {
         model._setGraph(Array.from(all), inlet);
         const built = finishBuild(model, services, all);
         building.set(model, built);
-        built.then(
-            () => building.delete(model),
-            (e) => model.logger('error', `The deserialised model "${model.name}" failed to build: ${(e as Error)?.message ?? e}`, e),
-        );
+        // until the build is done, this model's pushes and pulls wait for it (own methods of the
+        // instance, removed then, so other models' push path is untouched)
+        const push = model.push;
+        const pull = model.pull;
+        Object.defineProperty(model, 'push', {
+            configurable: true,
+            writable: true,
+            value: (frame: In | In[], pushOptions?: PushOptions) => {
+                const uids = (Array.isArray(frame) ? frame : [frame]).map((f) => f?.uid);
+                return PushPromise._of(
+                    built.then(() => push.call(model, frame, pushOptions)),
+                    () => whenCompleted(model, uids, 'model'),
+                );
+            },
+        });
+        Object.defineProperty(model, 'pull', {
+            configurable: true,
+            writable: true,
+            value: (pullOptions?: PullOptions) => built.then(() => pull.call(model, pullOptions)),
+        });
+        const done = () => {
+            building.delete(model);
+            delete (model as any).push;
+            delete (model as any).pull;
+        };
+        built.then(done, (e) => {
+            done();
+            model.logger('error', `The deserialised model "${model.name}" failed to build: ${(e as Error)?.message ?? e}`, e);
+        });
         return model;
     }
 
@@ -388,23 +413,6 @@ async function finishBuild<M extends Model<any, any>>(model: M, services: Servic
     model.emit('ready');
     return model;
 }
-
-const corePush = Model.prototype.push;
-const corePull = Model.prototype.pull;
-/** A push into a model that is still being built after deserialisation waits for the build. */
-Model.prototype.push = function push(this: Model<any, any>, frame: any, options?: PushOptions) {
-    const built = building.get(this);
-    if (!built) return corePush.call(this, frame, options);
-    const uids = (Array.isArray(frame) ? frame : [frame]).map((f: DataFrame) => f?.uid);
-    return PushPromise._of(
-        built.then(() => corePush.call(this, frame, options)),
-        () => whenCompleted(this, uids, 'model'),
-    );
-} as typeof corePush;
-Model.prototype.pull = function pull(this: Model<any, any>, options?: PullOptions) {
-    const built = building.get(this);
-    return built ? built.then(() => corePull.call(this, options)) : corePull.call(this, options);
-} as typeof corePull;
 
 for (const type of [CallbackNode, CallbackSinkNode, CallbackSourceNode, PlaceholderNode, OutletNode, ListSourceNode, LoggingSinkNode]) {
     ModelSerializer.registerNode(type as new () => Node<any, any>);

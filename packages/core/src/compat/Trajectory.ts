@@ -171,6 +171,7 @@ async function entriesOfTrajectory(service: AnyTrajectoryService, uid: string): 
     return candidates.filter((e) => trajectoryOf(e) === uid);
 }
 
+// the methods are set on the prototype (typed loosely: the DataService ones change their value type in trajectory mode)
 const proto: any = TrajectoryService.prototype;
 const base = DataService.prototype;
 

@@ -98,8 +98,10 @@ describe('ModelSerializer (upstream 1.x, issue 21)', () => {
         expect([copy.uid, copy.name, copy.nodes.length, copy.edges.length]).to.deep.equal([model.uid, 'sample', 4, 3]);
         const object = new DataObject('o');
         object.setPosition(new Absolute2DPosition(1, 1));
+        expect(Object.getOwnPropertyNames(copy)).to.include.members(['push', 'pull']); // the waiting push and pull of this instance
         await copy.push(new DataFrame(object)).completed(); // waits for the build
         expect(copy.isBuilt).to.equal(true);
+        expect(Object.getOwnPropertyNames(copy).filter((k) => k === 'push' || k === 'pull')).to.deep.equal([]);
         expect(out.length).to.equal(1);
         expect(out[0].source.displayName).to.equal('again');
         expect((out[0].source.position as Absolute2DPosition).toVector3().toArray()).to.deep.equal([3, 3, 0]);
