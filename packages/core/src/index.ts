@@ -91,6 +91,7 @@ export { KeyValueDataService } from './services/KeyValueDataService';
 export { NodeData } from './services/NodeData';
 export { NodeDataService } from './services/NodeDataService';
 export { TrajectoryEntry, TrajectoryService } from './services/TrajectoryService';
+export type { TrajectoryServiceOptions } from './services/TrajectoryService';
 export { CalibrationData, CalibrationService } from './services/CalibrationService';
 export { LocationBasedService } from './services/LocationBasedService';
 export type { PositionCallback, PositionOptions, WatchOptions } from './services/LocationBasedService';
@@ -302,22 +303,33 @@ export { Humidity, Pressure, Temperature } from './data/values/scalars';
 export { DataSerializerUtils, mergeOptions } from './serialization/DataSerializerUtils';
 export type { MemberMetadataView, ObjectMetadata, TypeDescriptor } from './serialization/DataSerializerUtils';
 export {
+    BuilderGraph,
     DataServiceProxy,
+    Edge,
     FrameCloneNode,
     FrameDelayNode,
     FrameMergeNode,
     MemoryQueryEvaluator,
     MergeShape,
+    MissingFunctionError,
+    ModelSerializer,
     ObjectMergeNode,
     PropertyFilterProcessingNode,
     RelativeAngularVelocity,
     RelativeLinearVelocity,
     SerializableMemberFunction,
     SourceMergeNode,
+    Trajectory,
     UUID,
     cloneDeep,
 } from './compat';
-export type { DataSerializerMetadataStatics, MergeShapeOptions } from './compat';
+export type {
+    DataSerializerMetadataStatics,
+    MergeShapeOptions,
+    ModelDeserializationOptions,
+    SerializedModel,
+    SerializedNode,
+} from './compat';
 export { RemoteNode, RemoteNodeNotFoundError, RemoteService, RemoteServiceProxy, RemoteSinkNode, RemoteSourceNode } from './compat';
 export type {
     RemoteNodeOptions,
