@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { ensureWebBundle, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE, FUSION_MIN_BUNDLE } from './bundle';
+import { ensureWebBundle, RF_MIN_BUNDLE, WORKER_MIN_BUNDLE, FUSION_MIN_BUNDLE, UPSTREAM_MIN_BUNDLE } from './bundle';
 import { formatReport, sizeReport } from './sizeReport';
 
 /**
@@ -29,6 +29,12 @@ export const WORKER_BUDGET = { minified: 32 * 1024, gzip: 10.5 * 1024 };
  * (50 KB / 16 KB).
  */
 export const FUSION_BUDGET = { minified: 50 * 1024, gzip: 16 * 1024 };
+/**
+ * The upstream 1.x compatibility add-on (issue 21): the deprecated names, upstream's data types,
+ * its remote transport layer, trajectories, graph drawing and ModelSerializer. 48.1 KB / 14.6 KB
+ * when this budget was set; a page that does not port upstream code does not load it.
+ */
+export const UPSTREAM_BUDGET = { minified: 52 * 1024, gzip: 16 * 1024 };
 
 describe('@openhps/core browser bundle size', function () {
     this.timeout(300_000);
@@ -36,12 +42,14 @@ describe('@openhps/core browser bundle size', function () {
     let rf: ReturnType<typeof sizeReport>;
     let worker: ReturnType<typeof sizeReport>;
     let fusion: ReturnType<typeof sizeReport>;
+    let upstream: ReturnType<typeof sizeReport>;
 
     before(function () {
         report = sizeReport(ensureWebBundle());
         rf = sizeReport(RF_MIN_BUNDLE);
         worker = sizeReport(WORKER_MIN_BUNDLE);
         fusion = sizeReport(FUSION_MIN_BUNDLE);
+        upstream = sizeReport(UPSTREAM_MIN_BUNDLE);
         // The tree maps as tables, in the test output.
         console.log(formatReport(report).replace(/^/gm, '      '));
         console.log(formatReport(rf).replace(/^/gm, '      '));
@@ -106,5 +114,10 @@ describe('@openhps/core browser bundle size', function () {
     it(`the RF add-on is at most ${RF_BUDGET.minified / 1024} KB minified and ${RF_BUDGET.gzip / 1024} KB gzipped`, function () {
         expect(rf.bytes, `${(rf.bytes / 1024).toFixed(1)} KB`).to.be.at.most(RF_BUDGET.minified);
         expect(rf.gzip, `${(rf.gzip / 1024).toFixed(1)} KB`).to.be.at.most(RF_BUDGET.gzip);
+    });
+
+    it(`the upstream compatibility add-on is at most ${UPSTREAM_BUDGET.minified / 1024} KB minified and ${UPSTREAM_BUDGET.gzip / 1024} KB gzipped`, function () {
+        expect(upstream.bytes, `${(upstream.bytes / 1024).toFixed(1)} KB`).to.be.at.most(UPSTREAM_BUDGET.minified);
+        expect(upstream.gzip, `${(upstream.gzip / 1024).toFixed(1)} KB`).to.be.at.most(UPSTREAM_BUDGET.gzip);
     });
 });

@@ -19,6 +19,7 @@ export const RF_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-rf.min
 export const WORKER_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-worker.min.js');
 /** The minified UMD add-on with the state estimator. */
 export const FUSION_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-fusion.min.js');
+export const UPSTREAM_MIN_BUNDLE = path.join(CORE, 'dist', 'web', 'openhps-core-upstream.min.js');
 
 function newest(dir: string): number {
     let t = 0;

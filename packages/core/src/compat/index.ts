@@ -386,6 +386,25 @@ Object.defineProperty(DataObject.prototype, 'relativePositions', {
 // definitions only adds the aliases.
 new TemperatureUnit('celsius', { baseName: 'temperature', aliases: ['celcius', 'degree celcius', 'degrees celcius'] });
 
+declare module '../services/NodeDataService' {
+    interface NodeDataService {
+        /** The state a node keeps about an object, given the object itself (upstream 1.x's form). */
+        findData<T = any>(nodeUID: string, object: DataObject | string): Promise<T | undefined>;
+        /** Store the state a node keeps about an object, given the object itself (upstream 1.x's form). */
+        insertData<T = any>(nodeUID: string, object: DataObject | string, data: T): Promise<T>;
+        /** Remove a node's state about an object, given the object itself (upstream 1.x's form). */
+        deleteData(nodeUID: string, object?: DataObject | string): Promise<void>;
+    }
+}
+
+// upstream passes the object itself where NodeDataService takes its uid
+for (const method of ['findData', 'insertData', 'deleteData'] as const) {
+    const core = NodeDataService.prototype[method] as (this: NodeDataService, ...args: any[]) => any;
+    (NodeDataService.prototype as any)[method] = function (this: NodeDataService, nodeUID: string, object: unknown, ...rest: unknown[]) {
+        return core.call(this, nodeUID, object instanceof DataObject ? object.uid : object, ...rest);
+    };
+}
+
 declare module '../data/space/ReferenceSpace' {
     interface ReferenceSpace {
         /**

@@ -2,10 +2,6 @@ import { DataService } from './DataService';
 import { DataServiceDriver } from './DataServiceDriver';
 import { MemoryDataService } from './MemoryDataService';
 import { NodeData } from './NodeData';
-import type { DataObject } from '../data/object/DataObject';
-
-/** An object's uid, given the object or its uid. */
-const uidOf = (object: DataObject | string): string => (typeof object === 'string' ? object : object.uid);
 
 /**
  * Per node, per object state: filters (SMA, Kalman) keep each object's history here, so state
@@ -23,22 +19,21 @@ export class NodeDataService extends DataService<string, NodeData> {
         super(driver ?? new MemoryDataService<string, NodeData>(NodeData));
     }
 
-    /** The state a node keeps about an object (the object or its uid), if any. */
-    public async findData<T = any>(nodeUID: string, object: DataObject | string): Promise<T | undefined> {
-        const d = await this.findByUID(`${nodeUID}:${uidOf(object)}`);
+    /** The state a node keeps about an object, if any. */
+    public async findData<T = any>(nodeUID: string, objectUID: string): Promise<T | undefined> {
+        const d = await this.findByUID(`${nodeUID}:${objectUID}`);
         return d?.data as T | undefined;
     }
 
-    /** Store the state a node keeps about an object (the object or its uid). */
-    public async insertData<T = any>(nodeUID: string, object: DataObject | string, data: T): Promise<T> {
-        const objectUID = uidOf(object);
+    /** Store the state a node keeps about an object. */
+    public async insertData<T = any>(nodeUID: string, objectUID: string, data: T): Promise<T> {
         await this.insert(`${nodeUID}:${objectUID}`, new NodeData(nodeUID, objectUID, data));
         return data;
     }
 
-    /** Remove a node's state about one object (the object or its uid), or about every object. */
-    public async deleteData(nodeUID: string, object?: DataObject | string): Promise<void> {
-        if (object !== undefined) await this.delete(`${nodeUID}:${uidOf(object)}`);
+    /** Remove a node's state about one object, or about every object. */
+    public async deleteData(nodeUID: string, objectUID?: string): Promise<void> {
+        if (objectUID !== undefined) await this.delete(`${nodeUID}:${objectUID}`);
         else await this.deleteAll({ nodeUID });
     }
 }

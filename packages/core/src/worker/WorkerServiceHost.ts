@@ -41,8 +41,7 @@ export class WorkerServiceHost {
             if (s instanceof TimeService || s instanceof DataServiceDriver) continue;
             if (s instanceof DataService) {
                 // a key-value store (upstream's KeyValueDataService, in the browser's upstream add-on) by its API
-                const keyValue = typeof (s as any).getValue === 'function' && typeof (s as any).setValue === 'function';
-                const base = keyValue ? 'KeyValueDataService' : CORE_DATA_SERVICES.find(([, c]) => s instanceof (c as any))![0];
+                const base = 'setValue' in s ? 'KeyValueDataService' : CORE_DATA_SERVICES.find(([, c]) => s instanceof (c as any))![0];
                 const dataType = s.dataType ? (DataSerializer.typeName(s.dataType) ?? s.dataType.name) : undefined;
                 out.push({ uid: s.uid, name: s.name, kind: 'data', base, dataType });
             } else {
