@@ -3,6 +3,7 @@
 // One configuration for every package: scripts/mutate.js sets STRYKER_PACKAGE, a package name or
 // "core:worker" (the main-thread side of packages/core/src/worker, see `parts` below).
 import { existsSync } from 'node:fs';
+import { resolve } from 'node:path';
 
 const target = process.env.STRYKER_PACKAGE || 'core';
 const pkg = target.split(':')[0];
@@ -59,6 +60,11 @@ export default {
         // specs that compile the package with tsc and test the built dist: in the sandbox the
         // sources are instrumented (they do not build), and a dist never carries the active mutant
         ignore: ['packages/core/test/worker/WorkerNode.process.spec.ts', ...(scope.ignore ?? [])],
+        // .mocharc.js's hooks with SWC as ts-node's transpiler (TypeScript's when SWC does not load):
+        // a test runner restarts after every timed-out mutant and compiles the sandbox again,
+        // about 3 s with SWC against 10 s
+        // (by its absolute path: examples/ is not copied into the sandbox, and the hook only registers the transpiler)
+        require: [resolve('examples/ts-node-swc.js'), 'reflect-metadata', 'test/setup.ts', 'test/services/index.ts'],
     },
     // mocha runs inside Stryker's test runner process, so .mocharc.js's `node-option` does not
     // apply: give the runner the export condition that loads sources (packages/*/src) and the
