@@ -71,6 +71,56 @@ describe('MultilaterationNode', () => {
         }
     });
 
+    it('geometryConditioning: the singular value ratio of the centred references, the same wherever they are', () => {
+        const at = (pts: number[][], dx = 0, dy = 0, dz = 0) => pts.map(([x, y, z = 0]) => ({ x: x + dx, y: y + dy, z: z + dz }));
+        const triangle = [
+            [0, 0],
+            [4, 0],
+            [0, 2],
+        ];
+        // numpy: svd of the centred (x, y) coordinates, s[-1] / s[0]
+        expect(Multilateration.geometryConditioning(at(triangle), 2)).to.be.closeTo(0.402542673240998, 1e-12);
+        expect(Multilateration.geometryConditioning(at(triangle, 100, -50, 7), 2)).to.be.closeTo(0.402542673240998, 1e-9);
+        const tetra = [
+            [0, 0, 0],
+            [4, 0, 0],
+            [0, 2, 0],
+            [0, 0, 1],
+        ];
+        expect(Multilateration.geometryConditioning(at(tetra), 3)).to.be.closeTo(0.19128397997460425, 1e-12);
+        expect(Multilateration.geometryConditioning(at(tetra, -3, 9, 20), 3)).to.be.closeTo(0.19128397997460425, 1e-9);
+        // in 2D the heights do not count
+        expect(Multilateration.geometryConditioning(at(tetra).slice(0, 3), 2)).to.be.closeTo(0.402542673240998, 1e-12);
+        // colinear, one point four times, too few references
+        expect(
+            Multilateration.geometryConditioning(
+                at(
+                    [
+                        [0, 0],
+                        [1, 1],
+                        [3, 3],
+                    ],
+                    5,
+                    5,
+                ),
+                2,
+            ),
+        ).to.be.below(1e-12);
+        expect(
+            Multilateration.geometryConditioning(
+                at([
+                    [2, 3],
+                    [2, 3],
+                    [2, 3],
+                    [2, 3],
+                ]),
+                2,
+            ),
+        ).to.equal(0);
+        expect(Multilateration.geometryConditioning(at([[2, 3]]), 2)).to.equal(0);
+        expect(Multilateration.geometryConditioning(at(triangle), 3)).to.equal(0);
+    });
+
     it("incrementStep (upstream's trilateration): three ranges too short to meet are grown until the closed form lies within the nearest circle", async () => {
         // a (0,0) range 1, b (4,0) range 2, c (0,4) range 1.5, all grown by t: the radical lines
         // give x = (13 - 2t) / 8, y = (14.75 - t) / 8, inside the circle of a from t = 1.2 (12 steps)
