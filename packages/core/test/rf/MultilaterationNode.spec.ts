@@ -149,6 +149,22 @@ describe('MultilaterationNode', () => {
         ).push(frame()))!.source!.getPosition() as Absolute2DPosition;
         expect(coarse.x).to.be.closeTo((13 - 4) / 8, 1e-9);
         expect(coarse.y).to.be.closeTo((14.75 - 2) / 8, 1e-9);
+        // the same references 10 m east and north: the same point, shifted
+        const shifted = [
+            { x: 10, y: 10, z: 0, range: 1, sigma: 1 },
+            { x: 14, y: 10, z: 0, range: 2, sigma: 1 },
+            { x: 10, y: 14, z: 0, range: 1.5, sigma: 1 },
+        ];
+        const q = Multilateration.grownClosedForm(shifted, 0.1)!;
+        expect(q.x).to.be.closeTo(11.325, 1e-9);
+        expect(q.y).to.be.closeTo(11.69375, 1e-9);
+        // colinear references have no closed form
+        expect(
+            Multilateration.grownClosedForm(
+                shifted.map((r, i) => ({ ...r, y: 10, x: 10 + 2 * i })),
+                0.1,
+            ),
+        ).to.equal(undefined);
         // without the option the nonlinear solver gives another point
         const nls = (await (await harness(new MultilaterationNode())).push(frame()))!.source!.getPosition() as Absolute2DPosition;
         expect(Math.hypot(nls.x - 1.325, nls.y - 1.69375)).to.be.greaterThan(0.05);

@@ -175,8 +175,8 @@ export class Multilateration {
 
     /**
      * Upstream OpenHPS's trilateration of three circles: the closed form ({@link linear}) of the
-     * ranges all grown by `step` metres until its point lies within the circle of the smallest
-     * (grown) range, at most 900 steps; undefined for colinear references.
+     * ranges all grown by `step` metres until its point (the circles' radical centre) lies within
+     * the circles, at most 900 steps; undefined for colinear references.
      *
      * @example
      * ```ts
@@ -185,13 +185,13 @@ export class Multilateration {
      * ```
      */
     public static grownClosedForm(refs: RangeMeasurement[], step: number, planeZ = 0): LocalPoint | undefined {
-        const nearest = refs.reduce((a, b) => (b.range < a.range ? b : a));
         for (let k = 0; ; k++) {
             const grown = refs.map((r) => ({ ...r, range: r.range + k * step }));
             const p = Multilateration.linear(grown, 2, planeZ);
             if (!p) return undefined;
-            const radius = nearest.range + k * step;
-            if ((p.x - nearest.x) ** 2 + (p.y - nearest.y) ** 2 - radius * radius <= 1e-10 || k === 899) return p;
+            // at the radical centre every circle has the same power |p - c|² - r²: within one, within all
+            const c = grown[0];
+            if ((p.x - c.x) ** 2 + (p.y - c.y) ** 2 - c.range * c.range <= 1e-10 || k === 899) return p;
         }
     }
 

@@ -31,8 +31,8 @@ export interface MultilaterationOptions extends RelativePositionProcessingOption
     /**
      * Upstream OpenHPS's trilateration of exactly three references in 2D, in metres: when set,
      * such a frame is solved in closed form (the point where the three circles' radical lines
-     * meet) with every range grown by this step until that point lies within the circle of the
-     * smallest range (at most 900 steps), instead of by `method`. Other counts of references use
+     * meet) with every range grown by this step until that point lies within the circles (at most
+     * 900 steps), instead of by `method`. Other counts of references use
      * `method`. Ranges that are too short (RSSI in a small room) never meet, and growing them
      * all alike moves the point towards where they would; on the liwste2017 data set (250 scans,
      * three beacons) it gives a mean error of 90.1 cm against 87.4 cm for the nonlinear solver.
