@@ -21,7 +21,6 @@ import { DataFrame } from '../data/DataFrame';
 import { Node } from '../graph/Node';
 import { CompletedEvent, NodeOptions, PullOptions, PushOptions } from '../graph/options';
 import { ModelBuilder } from '../model/ModelBuilder';
-import type { Model } from '../model/Model';
 import { SinkNode, SinkNodeOptions } from '../nodes/SinkNode';
 import { SourceNode, SourceNodeOptions } from '../nodes/SourceNode';
 import { DataSerializer } from '../serialization/DataSerializer';
@@ -354,10 +353,26 @@ export class RemoteNode<In extends DataFrame = DataFrame, Out extends DataFrame 
     }
 }
 
-/** The model's private node list: where a remote sink or source adds the remote node it made. */
-function adopt(model: Model<any, any>, node: Node<any, any>): void {
-    (model as unknown as { _nodes: Node<any, any>[] })._nodes.push(node);
-    node.model = model;
+/**
+ * The remote node of a remote sink or source (`host`, uid `<uid>-sink` / `<uid>-source`): made with
+ * the host's options under `uid`, and, when the host builds, linked after (sink) or before (source)
+ * it and added to the model's private node list, then built.
+ */
+function remoteNodeOf<S extends RemoteService>(
+    host: Node<any, any>,
+    uid: string,
+    options: RemoteNodeOptions<S> & { type?: new (options: RemoteNodeOptions<S>, proxyNode?: Node<any, any>) => RemoteNode<any, any, S> },
+    direction: 'to' | 'from',
+): RemoteNode<any, any, S> {
+    const remote = new (options.type ?? RemoteNode)({ ...options, uid, name: undefined }, host) as RemoteNode<any, any, S>;
+    host.once('build', async (builder: ModelBuilder) => {
+        if (direction === 'to') host._link(remote);
+        else remote._link(host);
+        (host.model as unknown as { _nodes: Node<any, any>[] })._nodes.push(remote);
+        remote.model = host.model;
+        await remote.emitAsync('build', builder);
+    });
+    return remote;
 }
 
 /** Options of a {@link RemoteSinkNode}. */
@@ -385,12 +400,7 @@ export class RemoteSinkNode<In extends DataFrame = DataFrame, S extends RemoteSe
     constructor(options: RemoteSinkNodeOptions<S> = {}) {
         const uid = options.uid ?? generateUUID();
         super({ ...options, uid: `${uid}-sink` });
-        this.remoteNode = new (options.type ?? RemoteNode)({ ...options, uid, name: undefined }, this) as RemoteNode<In, In, S>;
-        this.once('build', async (builder: ModelBuilder) => {
-            this._link(this.remoteNode);
-            adopt(this.model!, this.remoteNode);
-            await this.remoteNode.emitAsync('build', builder);
-        });
+        this.remoteNode = remoteNodeOf(this, uid, options, 'to');
     }
 
     /** Send the frame to the remote node. */
@@ -426,12 +436,7 @@ export class RemoteSourceNode<Out extends DataFrame = DataFrame, S extends Remot
     constructor(options: RemoteSourceNodeOptions<S> = {}) {
         const uid = options.uid ?? generateUUID();
         super(options.source, { ...options, uid: `${uid}-source` });
-        this.remoteNode = new (options.type ?? RemoteNode)({ ...options, uid, name: undefined }, this) as RemoteNode<Out, Out, S>;
-        this.once('build', async (builder: ModelBuilder) => {
-            this.remoteNode._link(this);
-            adopt(this.model!, this.remoteNode);
-            await this.remoteNode.emitAsync('build', builder);
-        });
+        this.remoteNode = remoteNodeOf(this, uid, options, 'from');
     }
 
     /** Send the pull to the remote node; its frames arrive as pushes, so this resolves undefined. */
