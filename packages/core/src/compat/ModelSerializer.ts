@@ -388,7 +388,10 @@ export class ModelSerializer {
     }
 }
 
-/** The asynchronous part of a build, as ModelBuilder does it: services, then nodes, then `ready`. */
+/**
+ * The asynchronous part of a build, as ModelBuilder.build does it: services, then nodes, then
+ * `ready`. Keep it in step with ModelBuilder.build (see the note there).
+ */
 async function finishBuild<M extends Model<any, any>>(model: M, services: Service[], all: Set<Node<any, any>>): Promise<M> {
     const time = model.timeService;
     if (time instanceof VirtualTimeService) {

@@ -175,7 +175,9 @@ export class ModelBuilder<In extends DataFrame = DataFrame, Out extends DataFram
             s.model = model;
             model._addService(s);
         }
-        // the model's own clock; the process default is never changed (time belongs to a model)
+        // the model's own clock; the process default is never changed (time belongs to a model).
+        // From here to `ready`, compat/ModelSerializer.ts (finishBuild) repeats these steps for a
+        // deserialised model: keep the two in step (one shared method would not fit the core bundle).
         const time = model.timeService;
         if (time instanceof VirtualTimeService) {
             time.track(model);
