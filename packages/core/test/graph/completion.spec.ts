@@ -11,6 +11,8 @@ import {
     DestroyedError,
     VirtualTimeService,
     TimeUnit,
+    whenCompleted,
+    EventEmitter,
 } from '../../src';
 
 describe('completion: PushPromise.completed() and onceCompleted()', () => {
@@ -119,5 +121,60 @@ describe('LoggingSinkNode', () => {
         expect(logged[0][1]).to.equal(`Frame ${frame.uid} reached log`);
         expect(logged[0][2].__type).to.equal('DataFrame');
         await m.destroy();
+    });
+
+    describe('whenCompleted(emitter, uids) and PushPromise, exactly', () => {
+        const settled = async (p: Promise<unknown>): Promise<string> => {
+            let state = 'pending';
+            p.then(
+                () => (state = 'resolved'),
+                (e: Error) => (state = `rejected: ${e.message}`),
+            );
+            for (let i = 0; i < 3; i++) await new Promise((r) => setImmediate(r));
+            return state;
+        };
+
+        it('resolves once every uid completed, ignores other uids and events without one, and removes its listeners', async () => {
+            const emitter = new EventEmitter();
+            const done = whenCompleted(emitter, ['a', 'b']);
+            emitter.emit('completed', undefined);
+            emitter.emit('completed', { frameUID: 'other' });
+            emitter.emit('completed', { frameUID: 'a' });
+            expect(await settled(done)).to.equal('pending');
+            emitter.emit('completed', { frameUID: 'b' });
+            expect(await settled(done)).to.equal('resolved');
+            expect(emitter.listenerCount('completed')).to.equal(0);
+            expect(emitter.listenerCount('destroy')).to.equal(0);
+            expect(await settled(whenCompleted(new EventEmitter(), []))).to.equal('resolved');
+        });
+
+        it('rejects with a DestroyedError naming what was destroyed and the frames still waiting', async () => {
+            const emitter = new EventEmitter();
+            const done = whenCompleted(emitter, ['a', 'b', 'c'], 'model');
+            emitter.emit('completed', { frameUID: 'b' });
+            emitter.emit('destroy');
+            expect(await settled(done)).to.equal('rejected: The model was destroyed before frame a, c completed');
+            await done.catch((e) => expect(e).to.be.instanceOf(DestroyedError));
+            expect(emitter.listenerCount('completed')).to.equal(0);
+            expect(emitter.listenerCount('destroy')).to.equal(0);
+        });
+
+        it('completed() starts waiting once and returns the same promise; then() gives a plain Promise', async () => {
+            let waits = 0;
+            let finish!: () => void;
+            const p = PushPromise._of(Promise.resolve(), () => {
+                waits++;
+                return new Promise<void>((r) => (finish = r));
+            });
+            const first = p.completed();
+            expect(p.completed()).to.equal(first);
+            expect(waits).to.equal(1);
+            const chained = p.then(() => 1);
+            expect(chained).to.not.be.instanceOf(PushPromise);
+            expect(chained).to.be.instanceOf(Promise);
+            expect(await settled(first)).to.equal('pending');
+            finish();
+            expect(await settled(first)).to.equal('resolved');
+        });
     });
 });
