@@ -1,0 +1,129 @@
+import { expect } from 'chai';
+import {
+    ModelBuilder,
+    CallbackNode,
+    CallbackSinkNode,
+    DataFrame,
+    DataObject,
+    InvalidValueError,
+    InvalidFrameError,
+    BackpressureError,
+    DestroyedError,
+    NodeError,
+} from '../../src';
+
+const turns = async (n = 3) => {
+    for (let i = 0; i < n; i++) await new Promise((r) => setImmediate(r));
+};
+
+describe('Node: setOptions, frame validation and error wrapping, exactly', () => {
+    it('setOptions renames before the build, keeps the uid, and refuses a new uid or a rename once built', async () => {
+        const node = new CallbackNode<DataFrame>(() => undefined, undefined, { uid: 'n1' });
+        expect(node.hasName).to.equal(false);
+        expect(node.setOptions({ uid: 'n1', name: 'first' })).to.equal(node);
+        expect(node.name).to.equal('first');
+        expect(node.hasName).to.equal(true);
+        expect(node.getOptions()).to.include({ uid: 'n1', name: 'first' });
+        expect(() => node.setOptions({ uid: 'n2' })).to.throw(InvalidValueError, 'Node "first": the uid cannot change (got "n2")');
+        const model = await ModelBuilder.create()
+            .withLogger(() => undefined)
+            .from()
+            .via(node)
+            .to()
+            .build();
+        expect(() => node.setOptions({ name: 'second' })).to.throw(
+            InvalidValueError,
+            'Node "first" belongs to a built model: its name cannot change',
+        );
+        expect(() => node.setOptions({ name: 'first' })).to.not.throw();
+        await model.destroy();
+    });
+
+    it('setOptions concurrency, queueSize and overflow apply to the next pushes', async () => {
+        const gates: Array<() => void> = [];
+        const node = new CallbackNode<DataFrame>(() => new Promise<void>((r) => gates.push(r)));
+        const model = await ModelBuilder.create()
+            .withLogger(() => undefined)
+            .from()
+            .via(node)
+            .to(new CallbackSinkNode())
+            .build();
+        node.setOptions({ concurrency: 2, queueSize: 1, overflow: 'reject' });
+        const push = (uid: string) => node.push(new DataFrame(new DataObject(uid)));
+        const a = push('a');
+        const b = push('b');
+        await turns();
+        expect(node.activePushes).to.equal(2); // both run at once
+        expect(node.isAvailable()).to.equal(false);
+        const c = push('c'); // the one queued
+        const d = push('d'); // the queue of one is full: refused
+        await expect(d).to.be.rejectedWith(BackpressureError);
+        while (gates.length > 0 || node.activePushes > 0) {
+            gates.shift()?.();
+            await turns(1);
+        }
+        await Promise.all([a, b, c]);
+        expect(node.activePushes).to.equal(0);
+        expect(node.isAvailable()).to.equal(true);
+        expect(() => node.setOptions({ overflow: 'sometimes' as any })).to.throw(InvalidValueError, /^Node overflow must be one of/);
+        await model.destroy();
+        expect(node.isAvailable()).to.equal(false);
+        await expect(push('e')).to.be.rejectedWith(DestroyedError, /was destroyed/);
+    });
+
+    it('a push of something that is not a frame is an InvalidFrameError that says what it got', async () => {
+        const node = new CallbackNode<DataFrame>(() => undefined, undefined, { name: 'check' });
+        await ModelBuilder.create()
+            .withLogger(() => undefined)
+            .from()
+            .via(node)
+            .to()
+            .build();
+        await expect(node.push(undefined as any)).to.be.rejectedWith(
+            InvalidFrameError,
+            'Node "check" received undefined instead of a DataFrame',
+        );
+        await expect(node.push(null as any)).to.be.rejectedWith(InvalidFrameError, 'Node "check" received null instead of a DataFrame');
+        await expect(node.push([new DataFrame(), 3] as any)).to.be.rejectedWith(
+            InvalidFrameError,
+            /^Node "check" received an array holding a number instead of DataFrames$/,
+        );
+        await expect(node.push({ uid: 'x' } as any)).to.be.rejectedWith(
+            InvalidFrameError,
+            /^Node "check" received .* instead of a DataFrame$/,
+        );
+        await expect(node.push([new DataFrame(), new DataFrame()])).to.be.fulfilled;
+    });
+
+    it('an error while handling a frame is a NodeError naming the node and the frame, with the cause and its stack', async () => {
+        const node = new CallbackNode<DataFrame>(
+            () => {
+                throw new RangeError('boom');
+            },
+            undefined,
+            { name: 'thrower' },
+        );
+        const model = await ModelBuilder.create()
+            .withLogger(() => undefined)
+            .from()
+            .via(node)
+            .to()
+            .build();
+        model.on('error', () => undefined);
+        const frame = new DataFrame();
+        const e = await node.push(frame).then(
+            () => undefined,
+            (err) => err,
+        );
+        expect(e).to.be.instanceOf(NodeError);
+        expect(e.message).to.equal(`Node "thrower" failed on frame ${frame.uid}: boom`);
+        expect(e.cause).to.be.instanceOf(RangeError);
+        expect(e.stack).to.include('\nCaused by: RangeError: boom');
+        const batch = await node.push([new DataFrame(), new DataFrame()]).then(
+            () => undefined,
+            (err) => err,
+        );
+        expect(batch.message).to.equal('Node "thrower" failed on frame (array): boom');
+        await model.destroy();
+    });
+});
