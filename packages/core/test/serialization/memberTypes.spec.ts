@@ -9,6 +9,7 @@ import {
     AngleUnit,
     Unit,
     DataObject,
+    SerializationError,
 } from '../../src';
 
 @SerializableObject({ name: 'MemberTypesProbe' })
@@ -62,5 +63,59 @@ describe('DataSerializer: a document member of the wrong JSON type is a Deserial
         expect(problem({ ...base, values: [1, 'x'] })).to.equal('$.values[1]: Expected a number, got string at $.values[1]');
         const ok = DataSerializer.deserialize<Probe>({ ...base, values: [1, 2] } as any, Probe);
         expect(ok.values).to.deep.equal([1, 2]);
+    });
+});
+
+@SerializableObject({ name: 'PlainDataProbe' })
+class PlainProbe {
+    @SerializableMember() extra?: any;
+    @SerializableArrayMember(DataObject) objects?: DataObject[];
+}
+
+@SerializableObject({ name: 'ProbeSubObject' })
+class SubObject extends DataObject {}
+
+describe('DataSerializer: plain data in an untyped member, and elements of a typed array', () => {
+    it('Maps become objects, Sets arrays, Dates ISO strings, bigints strings; functions are left out', () => {
+        const p = new PlainProbe();
+        const when = new Date(Date.UTC(2026, 11, 21, 3, 0, 0));
+        p.extra = {
+            m: new Map<string, unknown>([
+                ['a', 1],
+                ['b', new Set([2, 3])],
+            ]),
+            when,
+            big: BigInt(12),
+            f: () => 1,
+            n: null,
+        };
+        const json = DataSerializer.serialize(p) as any;
+        expect(json).to.deep.equal({
+            __type: 'PlainDataProbe',
+            extra: { m: { a: 1, b: [2, 3] }, when: '2026-12-21T03:00:00.000Z', big: '12', n: null },
+        });
+    });
+
+    it('a cycle in plain data is a SerializationError; the same object twice is not a cycle', () => {
+        const p = new PlainProbe();
+        const shared = { x: 1 };
+        p.extra = { a: shared, b: shared, list: [shared, shared] };
+        expect((DataSerializer.serialize(p) as any).extra).to.deep.equal({ a: { x: 1 }, b: { x: 1 }, list: [{ x: 1 }, { x: 1 }] });
+        const cyclic: any = { name: 'loop' };
+        cyclic.self = { back: cyclic };
+        p.extra = cyclic;
+        expect(() => DataSerializer.serialize(p)).to.throw(SerializationError, 'Cycle detected while serialising plain data');
+    });
+
+    it('elements of the declared class carry no __type, those of a subclass do', () => {
+        const p = new PlainProbe();
+        p.objects = [new DataObject('plain'), new SubObject('sub')];
+        const json = DataSerializer.serialize(p) as any;
+        expect(json.objects[0].__type).to.equal(undefined);
+        expect(json.objects[0].uid).to.equal('plain');
+        expect(json.objects[1].__type).to.equal('ProbeSubObject');
+        const back = DataSerializer.deserialize<PlainProbe>(json);
+        expect(back.objects![0]).to.be.instanceOf(DataObject).and.not.instanceOf(SubObject);
+        expect(back.objects![1]).to.be.instanceOf(SubObject);
     });
 });
