@@ -107,4 +107,52 @@ describe('linalg: DenseMatrix and LevenbergMarquardt', () => {
         const nan = new LevenbergMarquardt().minimize(1, (x, r) => (r[0] = x[0]), [NaN]);
         expect(nan.iterations).to.equal(0);
     });
+
+    describe('LevenbergMarquardt bounds and stopping, exactly', () => {
+        const shifted = (a: number, b: number) => (x: readonly number[], out: number[]) => {
+            out[0] = x[0] - a;
+            out[1] = x[1] - b;
+        };
+
+        it('an optimum outside the box ends on its corner: one projected step, then a gradient held by both bounds', () => {
+            const r = new LevenbergMarquardt({ lower: [0, 0], upper: [2, 5] }).minimize(2, shifted(3, -1), [1, 1]);
+            expect(r.x).to.deep.equal([2, 0]);
+            expect(r.cost).to.equal(1);
+            expect(r.residuals).to.deep.equal([-1, 1]);
+            expect(r.iterations).to.equal(2);
+            expect(r.converged).to.equal(true);
+        });
+
+        it('a bound that holds one variable leaves the other free', () => {
+            const r = new LevenbergMarquardt({ upper: [2, 10] }).minimize(2, shifted(3, 1), [0, 0]);
+            expect(r.x[0]).to.equal(2);
+            expect(r.x[1]).to.be.closeTo(1, 1e-9);
+            expect(r.cost).to.be.closeTo(0.5, 1e-12);
+            expect(r.converged).to.equal(true);
+        });
+
+        it('a start on a bound whose gradient points inside moves off it', () => {
+            const r = new LevenbergMarquardt({ lower: [0] }).minimize(1, (x, out) => (out[0] = x[0] - 1), [0]);
+            expect(r.x[0]).to.be.closeTo(1, 1e-9);
+            expect(r.converged).to.equal(true);
+        });
+
+        it('at the solution it stops after one iteration with cost 0; maxIterations stops it unconverged', () => {
+            const at = new LevenbergMarquardt().minimize(2, shifted(3, -1), [3, -1]);
+            expect([at.iterations, at.cost, at.converged]).to.deep.equal([1, 0, true]);
+            const rosenbrock = (x: readonly number[], out: number[]) => {
+                out[0] = 10 * (x[1] - x[0] * x[0]);
+                out[1] = 1 - x[0];
+            };
+            const two = new LevenbergMarquardt({ maxIterations: 2 }).minimize(2, rosenbrock, [-1.2, 1]);
+            expect(two.iterations).to.equal(2);
+            expect(two.converged).to.equal(false);
+            expect(two.cost).to.be.below(12.1); // the start's cost: 0.5 * (4.4² + 2.2²)
+            const full = new LevenbergMarquardt().minimize(2, rosenbrock, [-1.2, 1]);
+            expect(full.x[0]).to.be.closeTo(1, 1e-9);
+            expect(full.x[1]).to.be.closeTo(1, 1e-9);
+            expect(full.converged).to.equal(true);
+            expect(full.iterations).to.be.within(3, 100);
+        });
+    });
 });
