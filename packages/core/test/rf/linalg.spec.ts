@@ -155,4 +155,46 @@ describe('linalg: DenseMatrix and LevenbergMarquardt', () => {
             expect(full.iterations).to.be.within(3, 100);
         });
     });
+
+    describe('DenseMatrix construction and least squares, exactly', () => {
+        it('sizes and data lengths are checked with RangeErrors that name them', () => {
+            expect(() => new DenseMatrix(-1, 2)).to.throw(RangeError, 'Invalid matrix size -1x2');
+            expect(() => new DenseMatrix(2, 1.5)).to.throw(RangeError, 'Invalid matrix size 2x1.5');
+            expect(() => new DenseMatrix(NaN, 1)).to.throw(RangeError, 'Invalid matrix size NaNx1');
+            expect(() => new DenseMatrix(2, 2, [1, 2, 3])).to.throw(RangeError, 'Expected 4 entries, got 3');
+            expect(new DenseMatrix(0, 0).data.length).to.equal(0);
+            expect(new DenseMatrix(2, 2, [1, 2, 3, 4]).toArray()).to.deep.equal([
+                [1, 2],
+                [3, 4],
+            ]);
+            expect(DenseMatrix.diagonal([1, 2, 3]).toArray()).to.deep.equal([
+                [1, 0, 0],
+                [0, 2, 0],
+                [0, 0, 3],
+            ]);
+        });
+
+        it('leastSquares: the overdetermined optimum with its residual, and the rank of a deficient system', () => {
+            const full = DenseMatrix.fromArray([
+                [1, 0],
+                [0, 1],
+                [1, 1],
+            ]).leastSquares([1, 2, 4]);
+            // normal equations: [[2, 1], [1, 2]] x = [5, 6]
+            expect(full.rank).to.equal(2);
+            expect(full.x[0]).to.be.closeTo(4 / 3, 1e-12);
+            expect(full.x[1]).to.be.closeTo(7 / 3, 1e-12);
+            expect(full.residualNorm).to.be.closeTo(Math.sqrt(1 / 3), 1e-12);
+            const deficient = DenseMatrix.fromArray([
+                [1, 2],
+                [2, 4],
+                [3, 6],
+            ]).leastSquares([1, 2, 3]);
+            expect(deficient.rank).to.equal(1);
+            expect(deficient.residualNorm).to.be.closeTo(0, 1e-12);
+            expect(deficient.x[0] + 2 * deficient.x[1]).to.be.closeTo(1, 1e-12);
+            expect(DenseMatrix.zeros(3, 2).leastSquares([1, 2, 3])).to.deep.equal({ x: [0, 0], rank: 0, residualNorm: Math.sqrt(14) });
+            expect(() => DenseMatrix.zeros(3, 2).leastSquares([1, 2])).to.throw(RangeError, 'Right-hand side of length 2, expected 3');
+        });
+    });
 });
