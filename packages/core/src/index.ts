@@ -331,6 +331,8 @@ export type {
     SerializedNode,
 } from './compat';
 export { RemoteNode, RemoteNodeNotFoundError, RemoteService, RemoteServiceProxy, RemoteSinkNode, RemoteSourceNode } from './compat';
+export { HAVERSINE, EUCLIDEAN, MANHATTAN, CHEBYSHEV, CANBERRA } from './compat';
+export type { DistanceFn } from './compat';
 export type {
     RemoteNodeOptions,
     RemotePullOptions,
