@@ -333,6 +333,8 @@ export type {
 export { RemoteNode, RemoteNodeNotFoundError, RemoteService, RemoteServiceProxy, RemoteSinkNode, RemoteSourceNode } from './compat';
 export { HAVERSINE, EUCLIDEAN, MANHATTAN, CHEBYSHEV, CANBERRA } from './compat';
 export type { DistanceFn } from './compat';
+export { ActuatorObject, ActuatableObject } from './compat';
+export type { ActuatorCallback } from './compat';
 export type {
     RemoteNodeOptions,
     RemotePullOptions,

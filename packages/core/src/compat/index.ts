@@ -688,3 +688,4 @@ declare module '../graph/Node' {
 // ---- upstream's abstract remote transport layer (RemoteService and its nodes; helper upR) ----
 export * from './remote';
 export * from './distance';
+export * from './ActuatorObject';
