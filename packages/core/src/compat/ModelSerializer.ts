@@ -259,6 +259,10 @@ export class ModelSerializer {
     public static registerNode<T extends Node<any, any>>(type: new (...args: any[]) => T, create?: () => T, name = type.name): void {
         if (typeof type !== 'function' || !(type.prototype instanceof Node))
             throw new InvalidValueError(`ModelSerializer.registerNode needs a Node class, got ${String(type)}`);
+        if (typeof name !== 'string' || name === '')
+            throw new InvalidValueError(
+                'ModelSerializer.registerNode: the class has no name (minified?): give one, registerNode(Type, factory, "Name")',
+            );
         const known = types.get(name);
         if (known && known.type !== type) throw new SerializationError(`Two different node classes are registered as "${name}"`);
         types.set(name, { type, create: create ?? (() => new (type as new () => T)()) });
@@ -417,6 +421,14 @@ async function finishBuild<M extends Model<any, any>>(model: M, services: Servic
     return model;
 }
 
-for (const type of [CallbackNode, CallbackSinkNode, CallbackSourceNode, PlaceholderNode, OutletNode, ListSourceNode, LoggingSinkNode]) {
-    ModelSerializer.registerNode(type as new () => Node<any, any>);
-}
+// by their names as written here: a minified bundle renames the classes themselves
+const builtIn: Array<[Function, string]> = [
+    [CallbackNode, 'CallbackNode'],
+    [CallbackSinkNode, 'CallbackSinkNode'],
+    [CallbackSourceNode, 'CallbackSourceNode'],
+    [PlaceholderNode, 'PlaceholderNode'],
+    [OutletNode, 'OutletNode'],
+    [ListSourceNode, 'ListSourceNode'],
+    [LoggingSinkNode, 'LoggingSinkNode'],
+];
+for (const [type, name] of builtIn) ModelSerializer.registerNode(type as new () => Node<any, any>, undefined, name);

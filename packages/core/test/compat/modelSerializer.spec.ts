@@ -185,6 +185,17 @@ describe('ModelSerializer (upstream 1.x, issue 21)', () => {
         await model.destroy();
     });
 
+    it('registerNode needs a class name (a minified class has none); the built-in nodes are registered under theirs', async () => {
+        const nameless = (() => class extends CallbackNode<DataFrame> {})();
+        expect(nameless.name).to.equal('');
+        expect(() => ModelSerializer.registerNode(nameless)).to.throw(InvalidValueError, /has no name \(minified\?\): give one/);
+        expect(() => ModelSerializer.registerNode(nameless, undefined, 'NamedLater')).to.not.throw();
+        const model = await ModelBuilder.create().from().via(new CallbackNode()).to(new CallbackSinkNode()).build();
+        const types = ModelSerializer.serialize(model).nodes.map((n: any) => n.type);
+        expect(types).to.include.members(['CallbackNode', 'CallbackSinkNode']);
+        await model.destroy();
+    });
+
     it('registerNode: factories for classes that need arguments, one class per name; models are not nested', async () => {
         const node = new NeedsArgsNode({ n: 1 });
         const model = await ModelBuilder.create().from().via(node).to().build();
