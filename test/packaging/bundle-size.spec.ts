@@ -31,8 +31,9 @@ export const WORKER_BUDGET = { minified: 32 * 1024, gzip: 10.5 * 1024 };
 export const FUSION_BUDGET = { minified: 50 * 1024, gzip: 16 * 1024 };
 /**
  * The upstream 1.x compatibility add-on (issue 21): the deprecated names, upstream's data types,
- * its remote transport layer, trajectories, graph drawing and ModelSerializer. 48.1 KB / 14.6 KB
- * when this budget was set; a page that does not port upstream code does not load it.
+ * its remote transport layer, trajectories, graph drawing, ModelSerializer, ActuatorObject and
+ * the distance functions. 50.9 KB / 15.4 KB when this budget was set; a page that does not port
+ * upstream code does not load it.
  */
 export const UPSTREAM_BUDGET = { minified: 52 * 1024, gzip: 16 * 1024 };
 
@@ -82,7 +83,11 @@ describe('@openhps/core browser bundle size', function () {
 
     it('splits the RF positioning algorithms into the add-on, which takes everything else from the core bundle', function () {
         expect(report.sources.filter((s) => /processing\/rf\/|math\/linalg\//.test(s))).to.deep.equal([]);
-        expect(rf.sources.filter((s) => /^src\//.test(s) && !/processing\/rf\/|math\/linalg\/|web\/rf\.ts|position\/RelativeAngle\.ts/.test(s))).to.deep.equal([]);
+        expect(
+            rf.sources.filter(
+                (s) => /^src\//.test(s) && !/processing\/rf\/|math\/linalg\/|web\/rf\.ts|position\/RelativeAngle\.ts/.test(s),
+            ),
+        ).to.deep.equal([]);
         expect(rf.sources.filter((s) => /node_modules/.test(s) && !/tslib/.test(s))).to.deep.equal([]);
     });
 
@@ -105,7 +110,9 @@ describe('@openhps/core browser bundle size', function () {
             /processing\/filters\/((EMA|LP|HP|Kalman|PositionKalman)FilterNode|RelativePositionFilter)\.ts|data\/position\/RelativeVelocity\.ts|processing\/(VelocityCalculation|AccuracyModifier|AccelerationProcessing)Node\.ts|data\/object\/sensors\.ts|data\/space\/PerspectivePlaneSpace\.ts/;
         expect(report.sources.filter((s) => /processing\/estimation\//.test(s) || moved.test(s))).to.deep.equal([]);
         expect(
-            fusion.sources.filter((s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s) && !moved.test(s)),
+            fusion.sources.filter(
+                (s) => /^src\//.test(s) && !/processing\/estimation\/|math\/linalg\/|web\/fusion\.ts/.test(s) && !moved.test(s),
+            ),
         ).to.deep.equal([]);
         expect(fusion.bytes, `${(fusion.bytes / 1024).toFixed(1)} KB`).to.be.at.most(FUSION_BUDGET.minified);
         expect(fusion.gzip, `${(fusion.gzip / 1024).toFixed(1)} KB`).to.be.at.most(FUSION_BUDGET.gzip);
