@@ -1,7 +1,7 @@
 import tseslint from 'typescript-eslint';
 
 export default tseslint.config(
-    { ignores: ['**/dist/**', '**/node_modules/**', 'docs/api/**', 'test/listings/*.listing.ts'] },
+    { ignores: ['**/dist/**', '**/node_modules/**', 'docs/api/**', 'test/listings/*.listing.ts', '.stryker-tmp/**', 'reports/**'] },
     ...tseslint.configs.recommended,
     {
         files: ['**/*.ts'],
