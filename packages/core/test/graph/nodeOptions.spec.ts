@@ -12,6 +12,15 @@ import {
     NodeError,
 } from '../../src';
 
+/** A model from() -> node -> to() that logs nothing (the errors are the subject). */
+const quietModel = (node: CallbackNode<DataFrame>) =>
+    ModelBuilder.create()
+        .withLogger(() => undefined)
+        .from()
+        .via(node)
+        .to()
+        .build();
+
 const turns = async (n = 3) => {
     for (let i = 0; i < n; i++) await new Promise((r) => setImmediate(r));
 };
@@ -25,12 +34,7 @@ describe('Node: setOptions, frame validation and error wrapping, exactly', () =>
         expect(node.hasName).to.equal(true);
         expect(node.getOptions()).to.include({ uid: 'n1', name: 'first' });
         expect(() => node.setOptions({ uid: 'n2' })).to.throw(InvalidValueError, 'Node "first": the uid cannot change (got "n2")');
-        const model = await ModelBuilder.create()
-            .withLogger(() => undefined)
-            .from()
-            .via(node)
-            .to()
-            .build();
+        const model = await quietModel(node);
         expect(() => node.setOptions({ name: 'second' })).to.throw(
             InvalidValueError,
             'Node "first" belongs to a built model: its name cannot change',
@@ -73,12 +77,7 @@ describe('Node: setOptions, frame validation and error wrapping, exactly', () =>
 
     it('a push of something that is not a frame is an InvalidFrameError that says what it got', async () => {
         const node = new CallbackNode<DataFrame>(() => undefined, undefined, { name: 'check' });
-        await ModelBuilder.create()
-            .withLogger(() => undefined)
-            .from()
-            .via(node)
-            .to()
-            .build();
+        await quietModel(node);
         await expect(node.push(undefined as any)).to.be.rejectedWith(
             InvalidFrameError,
             'Node "check" received undefined instead of a DataFrame',
@@ -103,12 +102,7 @@ describe('Node: setOptions, frame validation and error wrapping, exactly', () =>
             undefined,
             { name: 'thrower' },
         );
-        const model = await ModelBuilder.create()
-            .withLogger(() => undefined)
-            .from()
-            .via(node)
-            .to()
-            .build();
+        const model = await quietModel(node);
         model.on('error', () => undefined);
         const frame = new DataFrame();
         const e = await node.push(frame).then(

@@ -43,6 +43,8 @@ describe('linalg: DenseMatrix and LevenbergMarquardt', () => {
             [3, 6],
         ]).leastSquares([1, 2, 3]);
         expect(deficient.rank).to.equal(1);
+        expect(deficient.residualNorm).to.be.closeTo(0, 1e-12);
+        expect(deficient.x[0] + 2 * deficient.x[1]).to.be.closeTo(1, 1e-12);
     });
 
     it('eigen decomposition of a symmetric matrix and singular values', () => {
@@ -174,7 +176,7 @@ describe('linalg: DenseMatrix and LevenbergMarquardt', () => {
             ]);
         });
 
-        it('leastSquares: the overdetermined optimum with its residual, and the rank of a deficient system', () => {
+        it('leastSquares: the overdetermined optimum with its residual, a zero matrix, a wrong length', () => {
             const full = DenseMatrix.fromArray([
                 [1, 0],
                 [0, 1],
@@ -185,14 +187,6 @@ describe('linalg: DenseMatrix and LevenbergMarquardt', () => {
             expect(full.x[0]).to.be.closeTo(4 / 3, 1e-12);
             expect(full.x[1]).to.be.closeTo(7 / 3, 1e-12);
             expect(full.residualNorm).to.be.closeTo(Math.sqrt(1 / 3), 1e-12);
-            const deficient = DenseMatrix.fromArray([
-                [1, 2],
-                [2, 4],
-                [3, 6],
-            ]).leastSquares([1, 2, 3]);
-            expect(deficient.rank).to.equal(1);
-            expect(deficient.residualNorm).to.be.closeTo(0, 1e-12);
-            expect(deficient.x[0] + 2 * deficient.x[1]).to.be.closeTo(1, 1e-12);
             expect(DenseMatrix.zeros(3, 2).leastSquares([1, 2, 3])).to.deep.equal({ x: [0, 0], rank: 0, residualNorm: Math.sqrt(14) });
             expect(() => DenseMatrix.zeros(3, 2).leastSquares([1, 2])).to.throw(RangeError, 'Right-hand side of length 2, expected 3');
         });
