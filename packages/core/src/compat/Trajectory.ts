@@ -144,6 +144,16 @@ function entriesOf(service: AnyTrajectoryService, objectUID?: string): Promise<T
     return service.driver.findAll(objectUID === undefined ? undefined : { objectUID }) as Promise<TrajectoryEntry[]>;
 }
 
+/** The entry of one position of an object in a trajectory (marked with the trajectory's uid when it is not the object's). */
+function entryOf(objectUID: string, position: AbsolutePosition, trajectoryUID: string): TrajectoryEntry {
+    const entry = new TrajectoryEntry(objectUID, position);
+    if (trajectoryUID !== objectUID) {
+        entry.trajectoryUID = trajectoryUID;
+        entry.uid = `${trajectoryUID}:${entry.timestamp}`;
+    }
+    return entry;
+}
+
 /** The trajectory with the latest position. */
 function latest(trajectories: Trajectory[]): Trajectory | undefined {
     let best: Trajectory | undefined;
@@ -178,12 +188,7 @@ const base = DataService.prototype;
 proto.appendPosition = function (this: AnyTrajectoryService, object: DataObject, uid?: string): Promise<TrajectoryEntry> {
     const position = object?.position;
     if (!position) return Promise.reject(new InvalidValueError(`appendPosition: object "${object?.uid}" has no position`));
-    const trajectoryUID = uid ?? (this.options as any).defaultUID?.(object) ?? object.uid;
-    const entry = new TrajectoryEntry(object.uid, position);
-    if (trajectoryUID !== object.uid) {
-        entry.trajectoryUID = trajectoryUID;
-        entry.uid = `${trajectoryUID}:${entry.timestamp}`;
-    }
+    const entry = entryOf(object.uid, position, uid ?? (this.options as any).defaultUID?.(object) ?? object.uid);
     return this.insert(entry.uid, entry);
 };
 
@@ -236,11 +241,7 @@ proto.insert = async function (this: AnyTrajectoryService, uid: string, value: a
     // a whole trajectory replaces the stored one: its entries are written again
     for (const e of await entriesOfTrajectory(this, uid)) await this.driver.delete(e.uid);
     for (const position of value.positions) {
-        const entry = new TrajectoryEntry(value.objectUID, position);
-        if (uid !== value.objectUID) {
-            entry.trajectoryUID = uid;
-            entry.uid = `${uid}:${entry.timestamp}`;
-        }
+        const entry = entryOf(value.objectUID, position, uid);
         await this.driver.insert(entry.uid, entry);
     }
     if (this.listenerCount('insert')) this.emit('insert', uid, value);
