@@ -81,10 +81,14 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
     });
 
     it('maxRange keeps a range of exactly maxRange', async () => {
-        const { push } = await run(new MultilaterationNode({ maxRange: 10, method: 'linear' }));
-        const p = (await push(frameOf(square(), [0, 10, 10]))) as Absolute2DPosition;
-        expect(p.x).to.be.closeTo(0, 1e-9);
-        expect(p.y).to.be.closeTo(0, 1e-9);
+        // the largest range, to c (0, 10), is sqrt(16 + 49): without it two circles would leave two crossings
+        const truth = new Absolute2DPosition(4, 3);
+        const ranges = rangesFrom(truth, square());
+        expect(Math.max(...ranges)).to.equal(ranges[2]);
+        const { push, warnings } = await run(new MultilaterationNode({ maxRange: ranges[2], method: 'linear' }));
+        const p = (await push(frameOf(square(), ranges)))!;
+        expect(p.distanceTo(truth)).to.be.below(1e-9);
+        expect(warnings()).to.deep.equal([]);
     });
 
     it('maxReferences keeps the nearest ranges, wherever they are in the frame; a maximum above the count keeps all', async () => {
@@ -173,7 +177,7 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
             // combined with the weighted mean range accuracy 0.5
             expect(p.accuracy.valueOf()).to.be.closeTo(Math.sqrt(652 / 81 + 0.25), 1e-12);
             expect(warnings()[0]).to.contain('the references are colinear');
-            expect(warnings()[0]).to.not.contain('dimensions: 2');
+            expect(warnings()[0]).to.match(/the references are colinear \(conditioning [^)]*\): their weighted centroid$/);
         });
 
         it('3D, four references on a vertical line: the centroid at z = 13/5, spread² 361/25 from the heights', async () => {
@@ -206,8 +210,9 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
                 beacon('b', new Absolute2DPosition(10, 0)),
                 beacon('c', new Absolute2DPosition(5, 0.05)),
             ];
+            // in the node's order of the references: nearest first (c, then a and b at equal ranges)
             const conditioning = Multilateration.geometryConditioning(
-                flat.map((b) => b.getPosition()!.toVector3()),
+                [flat[2], flat[0], flat[1]].map((b) => b.getPosition()!.toVector3()),
                 2,
             );
             expect(conditioning).to.be.within(1e-4, 0.01);
@@ -224,8 +229,10 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
         });
 
         it('absurd ranges (1e200 m) give no position: the frame passes on unchanged with a warning', async () => {
-            const { push, warnings } = await run(new MultilaterationNode());
+            const node = new ProbeNode();
+            const { push, warnings } = await run(node);
             expect(await push(frameOf(square(), [1e200, 1e200, 1e200]))).to.equal(undefined);
+            expect(node.causes()).to.deep.equal(['centroid', 'degenerate-geometry', 'no-solution']);
             // (the linear solve overflows, so the geometry is reported as degenerate; the centroid is NaN)
             expect(warnings()).to.have.length(3);
             expect(warnings()[2]).to.contain('the solver did not find a finite position: frame passed on unchanged');
@@ -254,12 +261,13 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
                 beacon('d', new Absolute3DPosition(0, 0, 10)),
             ];
             const truth = new Absolute3DPosition(2, 3, 4);
-            const bounds: [AbsolutePosition, AbsolutePosition] = [new Absolute3DPosition(5, 5, 3), new Absolute3DPosition(0, 0, 1)];
+            // x and y held at 1.5, z free within [1, 5]
+            const bounds: [AbsolutePosition, AbsolutePosition] = [new Absolute3DPosition(1.5, 1.5, 5), new Absolute3DPosition(0, 0, 1)];
             const { push } = await run(new MultilaterationNode({ method: 'linear', bounds }));
             const p = (await push(frameOf(four, rangesFrom(truth, four)))) as Absolute3DPosition;
-            expect(p.x).to.be.closeTo(2, 1e-9);
-            expect(p.y).to.be.closeTo(3, 1e-9);
-            expect(p.z).to.be.closeTo(3, 1e-12);
+            expect(p.x).to.be.closeTo(1.5, 1e-12);
+            expect(p.y).to.be.closeTo(1.5, 1e-12);
+            expect(p.z).to.be.closeTo(4, 1e-9);
         });
 
         it('the default box: the references grown by the largest range on every side', async () => {
@@ -276,14 +284,32 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
             expect(p.y).to.be.closeTo(4, 1e-12);
         });
 
+        it('the default box in 3D: spheres of radius 3, 0, 0, 0 meet in (5, 5, 5), clamped to the box [-3, 4]³', async () => {
+            const refs = [
+                beacon('a', new Absolute3DPosition(0, 0, 0)),
+                beacon('b', new Absolute3DPosition(1, 0, 0)),
+                beacon('c', new Absolute3DPosition(0, 1, 0)),
+                beacon('d', new Absolute3DPosition(0, 0, 1)),
+            ];
+            const { push } = await run(new MultilaterationNode({ method: 'linear' }));
+            const p = (await push(frameOf(refs, [3, 0, 0, 0]))) as Absolute3DPosition;
+            expect([p.x, p.y, p.z].map((v) => +v.toFixed(12))).to.deep.equal([4, 4, 4]);
+        });
+
         it('bounds of the other kind (geographical for cartesian references) are ignored with a warning', async () => {
             const truth = new Absolute2DPosition(4, 3);
-            const bounds: [AbsolutePosition, AbsolutePosition] = [new GeographicalPosition(50, 4), new GeographicalPosition(51, 5)];
-            const { push, warnings } = await run(new MultilaterationNode({ bounds }));
-            const p = (await push(frameOf(square(), rangesFrom(truth, square()))))!;
-            expect(p.distanceTo(truth)).to.be.below(1e-6);
-            expect(warnings()).to.have.length(1);
-            expect(warnings()[0]).to.contain('the bounds are of another kind than the references (geographical vs cartesian)');
+            for (const bounds of [
+                [new GeographicalPosition(50, 4), new GeographicalPosition(51, 5)],
+                [new Absolute2DPosition(0, 0), new GeographicalPosition(51, 5)],
+            ] as [AbsolutePosition, AbsolutePosition][]) {
+                const node = new ProbeNode({ bounds });
+                const { push, warnings } = await run(node);
+                const p = (await push(frameOf(square(), rangesFrom(truth, square()))))!;
+                expect(p.distanceTo(truth)).to.be.below(1e-6);
+                expect(warnings()).to.have.length(1);
+                expect(warnings()[0]).to.contain('the bounds are of another kind than the references (geographical vs cartesian)');
+                expect(node.causes()).to.deep.equal(['bounds']);
+            }
         });
 
         it('the fallback is clamped to the bounds as well', async () => {
@@ -312,6 +338,10 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
                 const p = (await (await run(new MultilaterationNode(options))).push(frameOf(four(), ranges)))!;
                 expect(p.distanceTo(linear)).to.be.below(1e-12);
             }
+            // one iteration moves off the linear solution but does not reach the optimum
+            const one = (await (await run(new MultilaterationNode({ maxIterations: 1 }))).push(frameOf(four(), ranges)))!;
+            expect(one.distanceTo(linear)).to.be.above(1e-6);
+            expect(one.distanceTo(full)).to.be.above(1e-6);
         });
 
         it('incrementStep only applies to three references in 2D: four use the nonlinear solver, 3D too', async () => {

@@ -68,6 +68,39 @@ describe('TriangulationNode options and edge cases, exactly', () => {
         expect(node.causes()).to.deep.equal(['unknown-reference']);
     });
 
+    it('angles to unknown references only: too few usable references, not a mix of kinds', async () => {
+        const { push, warnings } = await harness(new TriangulationNode());
+        const robot = new DataObject('robot');
+        robot.addRelativePosition(new RelativeAngle('ghost', 0.5, AngleUnit.RADIAN));
+        expect((await push(new DataFrame(robot)))!.source!.getPosition()).to.equal(undefined);
+        expect(warnings[1]).to.contain('object "robot" has 0 usable angles of arrival, 2 are needed: frame passed on unchanged');
+    });
+
+    it('contradictions: the causes of an ignored bearing and of one that remains', async () => {
+        const refs = () => [beacon('a', 3, 1), beacon('b', 1, 4), beacon('c', -2, 1), beacon('d', 5, 5)];
+        const four = new ProbeNode();
+        await (await harness(four)).push(angleFrame(1, 1, 0.3, refs(), { offset: [0, Math.PI, 0, 0] }));
+        expect(four.causes()).to.deep.equal(['inconsistent-bearing']);
+        for (const [onInconsistent, cause] of [
+            ['accuracy', 'contradiction'],
+            ['unchanged', 'contradiction-unchanged'],
+        ] as const) {
+            const three = new ProbeNode({ onInconsistent });
+            await (await harness(three)).push(angleFrame(1, 1, 0.3, refs().slice(0, 3), { offset: [0, Math.PI, 0] }));
+            expect(three.causes()).to.deep.equal([cause]);
+        }
+    });
+
+    it("method 'linear' with four references: ToTal on the first three (a fourth, wrong bearing does not count)", async () => {
+        const refs = [beacon('a', 3, 1), beacon('b', 1, 4), beacon('c', -2, 1), beacon('d', 5, 5)];
+        const { push } = await harness(new TriangulationNode({ method: 'linear' }));
+        const out = (await push(angleFrame(1, 1, 0.3, refs, { offset: [0, 0, 0, 0.2] })))!;
+        const p = out.source!.getPosition() as Absolute2DPosition;
+        expect(p.x).to.be.closeTo(1, 1e-9);
+        expect(p.y).to.be.closeTo(1, 1e-9);
+        expect(yawOf(out)).to.be.closeTo(0.3, 1e-9);
+    });
+
     it('geographical and cartesian references mixed: unchanged with a warning', async () => {
         const node = new ProbeNode();
         const { push, warnings } = await harness(node);
@@ -132,11 +165,12 @@ describe('TriangulationNode options and edge cases, exactly', () => {
         it('the angle scale times the mean distance when that is larger: known heading, five references, 0.28 m', async () => {
             // references at distance 1 on the axes and one at (0, 10): mean distance 14 / 5 = 2.8; σ 0.1 rad
             // on every angle gives the scale sqrt(5 / (5 / 0.01)) = 0.1; the geometry bound is below 0.1
-            const refs = [beacon('a', 1, 0), beacon('b', 0, 1), beacon('c', -1, 0), beacon('d', 0, -1), beacon('e', 0, 10)];
+            // (all shifted by (2, 1))
+            const refs = [beacon('a', 3, 1), beacon('b', 2, 2), beacon('c', 1, 1), beacon('d', 2, 0), beacon('e', 2, 11)];
             const { push, warnings } = await harness(new TriangulationNode({ estimateHeading: false }));
-            const out = (await push(angleFrame(0, 0, 0.4, refs, { sigma: 0.1, known: 0.4 })))!;
+            const out = (await push(angleFrame(2, 1, 0.4, refs, { sigma: 0.1, known: 0.4 })))!;
             const p = out.source!.getPosition()!;
-            expect(p.toVector3().length()).to.be.below(1e-9);
+            expect(p.toVector3().distanceTo(new Absolute2DPosition(2, 1).toVector3())).to.be.below(1e-9);
             expect(p.accuracy.valueOf()).to.be.closeTo(0.28, 1e-9);
             expect(warnings).to.deep.equal([]);
         });
