@@ -55,6 +55,11 @@ describe('Multilateration and MultilaterationFallback (the static solvers), exac
                 expect([r.point.x, r.point.y, r.point.z]).to.deep.equal([1, 2, 0]);
             }
             expect(Multilateration.nonlinear(refs, 2, { x: 1, y: 2, z: 0 }, { maxIterations: 0 }).iterations).to.equal(0);
+            // one iteration: moved, not converged
+            const one = Multilateration.nonlinear(refs, 2, { x: 1, y: 2, z: 0 }, { maxIterations: 1 });
+            expect(one.iterations).to.equal(1);
+            expect(one.converged).to.equal(false);
+            expect(one.point.x).to.not.equal(1);
         });
 
         it('grownClosedForm stops after 900 steps (k = 899) when the ranges never meet by then', () => {
@@ -86,6 +91,8 @@ describe('Multilateration and MultilaterationFallback (the static solvers), exac
             expect(flat.point).to.deep.equal({ x: 1, y: 2, z: 0 });
             expect(flat.accuracy).to.equal(4.5);
             expect(flat.spread).to.equal(4);
+            // on the plane at z = 1 the reference is 2 m above: sqrt(25 - 4)
+            expect(MultilaterationFallback.solve([m(1, 2, 3, 5, 0.5)], 2, undefined, 1)!.spread).to.be.closeTo(Math.sqrt(21), 1e-12);
             // in 3D the range stays 5
             const space = MultilaterationFallback.solve([m(1, 2, 3, 5, 0.5)], 3)!;
             expect(space.point).to.deep.equal({ x: 1, y: 2, z: 3 });

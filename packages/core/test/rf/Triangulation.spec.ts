@@ -76,6 +76,10 @@ describe('Triangulation (the static solvers), exactly', () => {
                 const pose = Triangulation.refine(refs, start, true, options);
                 expect([pose.x, pose.y, pose.heading]).to.deep.equal([1.2, 0.9, 0.25]);
             }
+            // one iteration moves, but not yet to the pose
+            const one = Triangulation.refine(refs, start, true, { maxIterations: 1 });
+            expect(Math.hypot(one.x - 1.2, one.y - 0.9)).to.be.above(1e-6);
+            expect(Math.hypot(one.x - 1, one.y - 1)).to.be.above(1e-9);
         });
 
         it('radius and headingRadius bound the pose around the start, also with a known heading', () => {
