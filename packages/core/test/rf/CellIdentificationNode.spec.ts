@@ -70,6 +70,14 @@ describe('CellIdentificationNode', () => {
             await push(frame([new RelativeDistance('ghost', 1)]));
             expect(warnings).to.have.length(1);
             expect(warnings[0]).to.contain('"phone" has no distance to a reference with a known position');
+            // one cause per kind of value
+            const node = new (class extends CellIdentificationNode {
+                public causes = () => Array.from(this.warned).sort();
+            })();
+            const both = await harness(node);
+            await both.push(frame([new RelativeDistance('ghost', 1)]));
+            await both.push(frame([new RelativeRSSI('ghost', -60)]));
+            expect(node.causes()).to.deep.equal(['no-reference-distance', 'no-reference-rssi']);
         });
 
         it('a NaN RSSI is skipped even when it comes first', async () => {

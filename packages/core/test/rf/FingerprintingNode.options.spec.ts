@@ -14,6 +14,7 @@ import {
     ModelBuilder,
     Orientation,
     RelativeRSSI,
+    ServiceNotFoundError,
 } from '../../src';
 import { harness } from './helpers';
 
@@ -176,11 +177,17 @@ describe('FingerprintingNode and FingerprintService options, exactly', () => {
         expect(empty.causes()).to.deep.equal(['empty-database']);
     });
 
+    it('processObject without a service (the node never built into a model) throws a ServiceNotFoundError', async () => {
+        const node = new FingerprintingNode();
+        const frame = query({ a: -60 });
+        await expect(node.processObject(frame.source!, frame)).to.be.rejectedWith(ServiceNotFoundError, 'has no FingerprintService');
+    });
+
     describe('FingerprintService', () => {
         it('findNearest: a custom distance gets its own copies of the aligned vectors (query keys first, then the fingerprint-only ones)', async () => {
             const service = await serviceWith(
                 ['p1', new Absolute2DPosition(0, 0), { a: -50, b: -60 }],
-                ['p2', new Absolute2DPosition(1, 0), { c: -70 }],
+                ['p2', new Absolute2DPosition(1, 0), { c: -70, d: -80 }],
             );
             const seen: [number[], number[]][] = [];
             const out = await service.findNearest(new Map([['a', -55]]), {
@@ -196,13 +203,13 @@ describe('FingerprintingNode and FingerprintService options, exactly', () => {
                     [-50, -60],
                 ],
                 [
-                    [-55, -100],
-                    [-100, -70],
+                    [-55, -100, -100],
+                    [-100, -70, -80],
                 ],
             ]);
             expect(out.map((n) => [n.fingerprint.uid, n.distance])).to.deep.equal([
                 ['p1', 2],
-                ['p2', 2],
+                ['p2', 3],
             ]);
         });
 

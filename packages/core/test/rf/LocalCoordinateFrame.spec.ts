@@ -29,7 +29,11 @@ describe('LocalCoordinateFrame, exactly', () => {
     describe('geographical: ENU at the mean latitude, longitude and altitude', () => {
         const a = new GeographicalPosition(50.8, 4.3, 400);
         const b = new GeographicalPosition(50.9, 4.5, 600);
-        const frame = LocalCoordinateFrame.fromPositions([a, b])!;
+        // built in each test (code run while the specs load sees no mutant)
+        let frame: LocalCoordinateFrame;
+        beforeEach(() => {
+            frame = LocalCoordinateFrame.fromPositions([a, b])!;
+        });
 
         it('its origin, never 3D, no place for a cartesian position', () => {
             expect(frame.geographic).to.equal(true);

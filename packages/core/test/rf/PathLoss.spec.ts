@@ -212,6 +212,17 @@ describe('path-loss fits and RSSI ranging, exactly', () => {
             }
         });
 
+        it('a NaN RSSI is skipped with a warning (cause invalid-rssi)', async () => {
+            const node = new (class extends RelativeRSSIProcessing {
+                public causes = () => Array.from(this.warned);
+            })();
+            const { push, warnings } = await harness(node);
+            const out = (await push(rssiFrame(NaN, new DataObject('b').setPosition(new Absolute2DPosition(0, 0)))))!;
+            expect(distanceOf(out)).to.equal(undefined);
+            expect(warnings[0]).to.contain('ignoring an invalid RSSI NaN from "b"');
+            expect(node.causes()).to.deep.equal(['invalid-rssi']);
+        });
+
         it('an RSSI so weak that the distance overflows gives no distance', async () => {
             const { push } = await harness(new RelativeRSSIProcessing());
             const out = (await push(rssiFrame(-1e4, new DataObject('b').setPosition(new Absolute2DPosition(0, 0)))))!;

@@ -74,6 +74,17 @@ describe('RelativePositionProcessing (the base of the RF nodes)', () => {
             expect(out.getObjectByUID('tag')!.getPosition()).to.equal(undefined);
         });
 
+        it('a frame without a source: the objects with relative positions are processed', async () => {
+            const { push } = await harness(new CellIdentificationNode());
+            const phone = new DataObject('phone');
+            phone.addRelativePosition(new RelativeRSSI('a', -60));
+            const frame = new DataFrame();
+            frame.addObject(phone).addObject(beacon('a', 2, 3));
+            const out = (await push(frame))!;
+            const p = out.getObjectByUID('phone')!.getPosition() as Absolute2DPosition;
+            expect([p.x, p.y]).to.deep.equal([2, 3]);
+        });
+
         it('no object with relative positions: the source is processed (and warned about)', async () => {
             const { push, warnings } = await harness(new CellIdentificationNode());
             const frame = new DataFrame(new DataObject('phone'));
