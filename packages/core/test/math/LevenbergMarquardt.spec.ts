@@ -1,0 +1,160 @@
+import { expect } from 'chai';
+import { DenseMatrix, LevenbergMarquardt } from '../../src';
+
+/** r(x) = x - a, whose Jacobian is the identity. */
+const offset =
+    (...a: number[]) =>
+    (x: readonly number[], out: number[]) =>
+        a.forEach((ai, i) => (out[i] = x[i] - ai));
+const identity = (_x: readonly number[], J: DenseMatrix) => {
+    J.fill(0);
+    for (let i = 0; i < J.cols; i++) J.set(i, i, 1);
+};
+
+describe('LevenbergMarquardt, step by step', () => {
+    it('one iteration of r = x - a is the damped Newton step x0 + (a - x0) / (1 + lambda)', () => {
+        // J = I: H = I, A = H + lambda diag(H) = 1.001 I, delta = -(x0 - a) / 1.001
+        const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(2, offset(3, -1), [0, 0], identity);
+        expect(r.iterations).to.equal(1);
+        expect(r.converged).to.equal(false);
+        expect(r.x[0]).to.be.closeTo(3 / 1.001, 1e-15);
+        expect(r.x[1]).to.be.closeTo(-1 / 1.001, 1e-15);
+        // r = x - a = -a * 0.001 / 1.001
+        const f = 0.001 / 1.001;
+        expect(r.residuals[0]).to.be.closeTo(-3 * f, 1e-15);
+        expect(r.residuals[1]).to.be.closeTo(f, 1e-15);
+        expect(r.cost).to.be.closeTo(0.5 * 10 * f * f, 1e-18);
+    });
+
+    it('after a successful step lambda shrinks tenfold: the second step damps by 1 + 1e-4', () => {
+        const r = new LevenbergMarquardt({ maxIterations: 2 }).minimize(2, offset(3, -1), [0, 0], identity);
+        // r2 = r1 * lambda2 / (1 + lambda2) with r1 = -a * 1e-3 / 1.001, lambda2 = 1e-4
+        const f = (0.001 / 1.001) * (1e-4 / 1.0001);
+        expect(r.iterations).to.equal(2);
+        expect(r.residuals[0]).to.be.closeTo(-3 * f, 1e-15);
+        expect(r.residuals[1]).to.be.closeTo(f, 1e-15);
+    });
+
+    it('the Jacobian given is the one used (a Jacobian of 2 I halves the step again)', () => {
+        // J = 2 I: H = 4 I, g = 2 (x0 - a), delta = -2 (x0 - a) / (4 * 1.001)
+        const twice = (_x: readonly number[], J: DenseMatrix) => {
+            J.fill(0);
+            for (let i = 0; i < J.cols; i++) J.set(i, i, 2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(2, offset(3, -1), [0, 0], twice);
+        expect(r.x[0]).to.be.closeTo(3 / 2.002, 1e-15);
+        expect(r.x[1]).to.be.closeTo(-1 / 2.002, 1e-15);
+    });
+
+    it('initialDamping sets the first lambda', () => {
+        const r = new LevenbergMarquardt({ maxIterations: 1, initialDamping: 1 }).minimize(1, offset(4), [0], identity);
+        expect(r.x[0]).to.be.closeTo(2, 1e-15); // 4 / (1 + 1)
+    });
+
+    it('a variable on its upper bound with the gradient pushing out is held; the other takes the constrained step', () => {
+        // r = (x0 + x1 - 3, x0 - 2 x1) from (1, 0) with x0 <= 1: r = (-2, 1), g = J^T r = (-1, -4).
+        // x0 is held (g0 < 0 at its upper bound): H becomes diag(1, 5) and delta = (0, 4 / (5 * 1.001)).
+        // (Without holding it, the full step (0.998..., 0.998...) would leave x1 near 1.)
+        const coupled = (x: readonly number[], out: number[]) => {
+            out[0] = x[0] + x[1] - 3;
+            out[1] = x[0] - 2 * x[1];
+        };
+        const J = (_x: readonly number[], m: DenseMatrix) => {
+            m.set(0, 0, 1).set(0, 1, 1).set(1, 0, 1).set(1, 1, -2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1, upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
+        expect(r.x[0]).to.equal(1);
+        expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-15);
+        // run on, it ends on the constrained optimum: d/dx1 [(x1 - 2)^2 + (1 - 2 x1)^2] = 0 at x1 = 0.8
+        const full = new LevenbergMarquardt({ upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
+        expect(full.x[0]).to.equal(1);
+        expect(full.x[1]).to.be.closeTo(0.8, 1e-12);
+        expect(full.converged).to.equal(true);
+    });
+
+    it('the same on a lower bound, with the gradient pushing below it', () => {
+        // mirrored: x0 -> -x0, r = (-x0 + x1 - 3, -x0 - 2 x1) from (-1, 0) with x0 >= -1: g = (1, -4)
+        const mirrored = (x: readonly number[], out: number[]) => {
+            out[0] = -x[0] + x[1] - 3;
+            out[1] = -x[0] - 2 * x[1];
+        };
+        const J = (_x: readonly number[], m: DenseMatrix) => {
+            m.set(0, 0, -1).set(0, 1, 1).set(1, 0, -1).set(1, 1, -2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1, lower: [-1, -Infinity] }).minimize(2, mirrored, [-1, 0], J);
+        expect(r.x[0]).to.equal(-1);
+        expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-15);
+    });
+
+    it('a bound whose gradient points inside does not hold the variable', () => {
+        // r = (x0 + x1 - 3, x0 - 2 x1) from (0, 0) with x0 >= 0: g = J^T (-3, 0) = (-3, -3) points up, away from the bound
+        const coupled = (x: readonly number[], out: number[]) => {
+            out[0] = x[0] + x[1] - 3;
+            out[1] = x[0] - 2 * x[1];
+        };
+        const r = new LevenbergMarquardt({ lower: [0, 0], upper: [10, 10] }).minimize(2, coupled, [0, 0]);
+        expect(r.x[0]).to.be.closeTo(2, 1e-9);
+        expect(r.x[1]).to.be.closeTo(1, 1e-9);
+    });
+
+    it('a gradient below tolerance * max(1, cost) stops at once, without a step', () => {
+        // r = (x - 4.25, x + 4.75) at x = 0: g = 2x + 0.5 = 0.5, cost = (4.25^2 + 4.75^2) / 2 = 20.3125;
+        // 0.5 <= 0.1 * 20.3125
+        const r = new LevenbergMarquardt({ tolerance: 0.1 }).minimize(
+            2,
+            (x, out) => {
+                out[0] = x[0] - 4.25;
+                out[1] = x[0] + 4.75;
+            },
+            [0],
+        );
+        expect(r.iterations).to.equal(1);
+        expect(r.x).to.deep.equal([0]);
+        expect(r.cost).to.equal(20.3125);
+        expect(r.converged).to.equal(true);
+    });
+
+    it('the residual array has the problem size', () => {
+        // r_i = x - i for i < out.length = 3: optimum x = 1, cost (1 + 0 + 1) / 2
+        const r = new LevenbergMarquardt().minimize(
+            3,
+            (x, out) => {
+                for (let i = 0; i < out.length; i++) out[i] = x[0] - i;
+            },
+            [5],
+        );
+        expect(r.x[0]).to.be.closeTo(1, 1e-9);
+        expect(r.cost).to.be.closeTo(1, 1e-12);
+        expect(r.residuals).to.have.length(3);
+        expect(r.converged).to.equal(true);
+    });
+
+    it('the residuals returned are those at x, after rejected trials on the Rosenbrock valley', () => {
+        const rosenbrock = (x: readonly number[], out: number[]) => {
+            out[0] = 10 * (x[1] - x[0] * x[0]);
+            out[1] = 1 - x[0];
+        };
+        for (const maxIterations of [3, 6, 10]) {
+            const r = new LevenbergMarquardt({ maxIterations, initialDamping: 10 }).minimize(2, rosenbrock, [-1.2, 1]);
+            const at = [0, 0];
+            rosenbrock(r.x, at);
+            expect(r.residuals, `after ${maxIterations}`).to.deep.equal(at);
+            expect(r.cost).to.equal(0.5 * (at[0] ** 2 + at[1] ** 2));
+        }
+    });
+
+    it('a start at the exact solution of a problem with a zero gradient elsewhere stops with cost 0', () => {
+        const r = new LevenbergMarquardt().minimize(1, (x, out) => (out[0] = x[0] * x[0]), [0]);
+        expect([r.iterations, r.cost, r.converged]).to.deep.equal([1, 0, true]);
+    });
+
+    it('the start is projected onto the box', () => {
+        const r = new LevenbergMarquardt({ lower: [0], upper: [1], maxIterations: 0 }).minimize(1, offset(0.5), [-3]);
+        expect(r.x).to.deep.equal([0]);
+        const s = new LevenbergMarquardt({ lower: [0], upper: [1], maxIterations: 0 }).minimize(1, offset(0.5), [7]);
+        expect(s.x).to.deep.equal([1]);
+        expect(s.cost).to.equal(0.125);
+        expect(s.iterations).to.equal(0);
+        expect(s.converged).to.equal(false);
+    });
+});
