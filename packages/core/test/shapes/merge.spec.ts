@@ -50,7 +50,7 @@ async function mergeModel(options: any = {}, key?: any): Promise<{ model: Model;
 const push = (model: Model, name: string, frame: DataFrame) => model.findNodeByName(name)!.push(frame);
 
 describe('merge', () => {
-    it('the merged object keeps every contributor\'s relative positions, in slot order; its own wins for one reference', async () => {
+    it("the merged object keeps every contributor's relative positions, in slot order; its own wins for one reference", async () => {
         const { model, out } = await mergeModel({ expected: 3 });
         const ranged = (time: number, ...ranges: [string, number][]) => {
             const frame = positioned('obj', 1, 1, 1, time);
@@ -147,7 +147,10 @@ describe('merge', () => {
         expect(out).to.have.length(2);
         expect((out[1].source!.position as Absolute2DPosition).x).to.be.closeTo(15, 1e-12);
         await model.destroy();
-        expect(() => new MergeNode(undefined, { sameSlot: 'keep' as any })).to.throw(InvalidValueError, /sameSlot must be 'flush' or 'replace', not "keep"/);
+        expect(() => new MergeNode(undefined, { sameSlot: 'keep' as any })).to.throw(
+            InvalidValueError,
+            /sameSlot must be 'flush' or 'replace', not "keep"/,
+        );
     });
 
     for (const stagger of [0, 5]) {
@@ -157,7 +160,14 @@ describe('merge', () => {
             const merges: string[][] = [];
             const model = await ModelBuilder.create()
                 .addService(time)
-                .addShape(GraphBuilder.create().from('merged').debounce(10).clone({ repack: true }).via(new VelocityProcessingNode()).to('feedback'))
+                .addShape(
+                    GraphBuilder.create()
+                        .from('merged')
+                        .debounce(10)
+                        .clone({ repack: true })
+                        .via(new VelocityProcessingNode())
+                        .to('feedback'),
+                )
                 .addShape(
                     GraphBuilder.create()
                         .from('video', 'input', 'feedback')
@@ -172,9 +182,11 @@ describe('merge', () => {
                             },
                         })
                         .via('merged')
-                        .to(new CallbackSinkNode((f) => {
-                            out.push(f as DataFrame);
-                        })),
+                        .to(
+                            new CallbackSinkNode((f) => {
+                                out.push(f as DataFrame);
+                            }),
+                        ),
                 )
                 .build();
             const pairs: [string, string][] = [];
@@ -191,7 +203,11 @@ describe('merge', () => {
             await model.whenIdle();
             // every pair was fused, each exactly once, each in a frame of its own (the old
             // replacement fused 19 of 20 pairs at 0 ms apart and none at 5 ms apart)
-            for (const [v, i] of pairs) expect(merges.filter((m) => m.includes(v) && m.includes(i)), `pair ${v}`).to.have.length(1);
+            for (const [v, i] of pairs)
+                expect(
+                    merges.filter((m) => m.includes(v) && m.includes(i)),
+                    `pair ${v}`,
+                ).to.have.length(1);
             expect(out).to.have.length(20);
             await model.destroy();
         });
