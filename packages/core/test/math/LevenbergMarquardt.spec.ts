@@ -157,4 +157,123 @@ describe('LevenbergMarquardt, step by step', () => {
         expect(s.iterations).to.equal(0);
         expect(s.converged).to.equal(false);
     });
+
+    describe('bounds with a zero gradient, convergence tests, and the numerical Jacobian', () => {
+        const coupledJ =
+            (sign: number) =>
+            (_x: readonly number[], m: DenseMatrix): void => {
+                m.set(0, 0, sign).set(0, 1, 1).set(1, 0, sign).set(1, 1, -2);
+            };
+
+        it('a variable on its lower bound with a zero gradient is not held', () => {
+            // r = (x0 + x1 - 3, x0 - 2 x1) from (0, -3) with x0 >= 0: r = (-6, 6), g = (0, -18).
+            // Not held, the full system [[2.002, -1], [-1, 5.005]] delta = (0, 18) gives
+            // delta = (18, 2.002 * 18) / (2.002 * 5.005 - 1)
+            const r = new LevenbergMarquardt({ maxIterations: 1, lower: [0, -Infinity] }).minimize(
+                2,
+                (x, out) => {
+                    out[0] = x[0] + x[1] - 3;
+                    out[1] = x[0] - 2 * x[1];
+                },
+                [0, -3],
+                coupledJ(1),
+            );
+            const det = 2.002 * 5.005 - 1;
+            expect(r.x[0]).to.be.closeTo(18 / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+        });
+
+        it('a variable on its upper bound with a zero gradient is not held', () => {
+            // mirrored: r = (-x0 + x1 - 3, -x0 - 2 x1) from (0, -3) with x0 <= 0: g = (0, -18), H = [[2, 1], [1, 5]]
+            const r = new LevenbergMarquardt({ maxIterations: 1, upper: [0, Infinity] }).minimize(
+                2,
+                (x, out) => {
+                    out[0] = -x[0] + x[1] - 3;
+                    out[1] = -x[0] - 2 * x[1];
+                },
+                [0, -3],
+                coupledJ(-1),
+            );
+            const det = 2.002 * 5.005 - 1;
+            expect(r.x[0]).to.be.closeTo(-18 / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+        });
+
+        it('a gradient exactly at tolerance * max(1, cost) stops', () => {
+            // r = x + 4 at x = 0: g = 4, cost = 8, tolerance 0.5: 4 <= 0.5 * 8
+            const r = new LevenbergMarquardt({ tolerance: 0.5 }).minimize(1, offset(-4), [0], identity);
+            expect([r.iterations, r.x[0], r.converged]).to.deep.equal([1, 0, true]);
+        });
+
+        it('a parameter the residuals ignore makes the damped system singular until lambda has grown', () => {
+            // r = x0 - 1: H = diag(1, 0), A = diag(1 + lambda, lambda * 1e-12), singular (below 1e-14 of
+            // its norm) for lambda = 1e-3 and 1e-2; at lambda = 0.1 delta0 = 1 / 1.1
+            const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(
+                1,
+                (x, out) => (out[0] = x[0] - 1),
+                [0, 5],
+                (_x, J) => {
+                    J.set(0, 0, 1).set(0, 1, 0);
+                },
+            );
+            expect(r.x[0]).to.be.closeTo(1 / 1.1, 1e-15);
+            expect(r.x[1]).to.equal(5);
+        });
+
+        it('a step below tolerance * (|x| + tolerance) converges at once', () => {
+            // r = x - 9 from 6, tolerance 0.5: g = -3 is above 0.5 * cost (2.25); the step 3 / 1.001
+            // is below 0.5 * (6 + 0.5) = 3.25 (and above 0.5 * (6 - 0.5)): converged after one iteration
+            const r = new LevenbergMarquardt({ tolerance: 0.5 }).minimize(1, offset(9), [6], identity);
+            expect(r.iterations).to.equal(1);
+            expect(r.converged).to.equal(true);
+            expect(r.x[0]).to.be.closeTo(6 + 3 / 1.001, 1e-12);
+        });
+
+        it('a decrease below tolerance * cost converges at once', () => {
+            // r = (x - 1, x + 1) from 0.1, tolerance 0.1: g = 0.2 > 0.1 * 1.01; the step to
+            // 0.1 * 0.001 / 1.001 lowers the cost from 1.01 to 1 + 1e-8 or so: a decrease of 0.01 <= 0.1 * cost
+            const r = new LevenbergMarquardt({ tolerance: 0.1 }).minimize(
+                2,
+                (x, out) => {
+                    out[0] = x[0] - 1;
+                    out[1] = x[0] + 1;
+                },
+                [0.1],
+                (_x, J) => {
+                    J.set(0, 0, 1).set(1, 0, 1);
+                },
+            );
+            expect(r.iterations).to.equal(1);
+            expect(r.converged).to.equal(true);
+            expect(r.x[0]).to.be.closeTo((0.1 * 0.001) / 1.001, 1e-15);
+        });
+
+        it('the forward-difference step grows with |x|', () => {
+            // r = x^2 - 4e6 from 1000: h = 1e-7 * 1000, J = ((x + h)^2 - x^2) / h = 2000 + h;
+            // one damped step: delta = -r / (J * 1.001) = 3e6 / (2000.0001 * 1.001)
+            const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(1, (x, out) => (out[0] = x[0] * x[0] - 4e6), [1000]);
+            expect(r.x[0]).to.be.closeTo(1000 + 3e6 / (2000.0001 * 1.001), 1e-6);
+        });
+
+        it('to convergence, the residuals returned are those at the x returned', () => {
+            const rosenbrock = (x: readonly number[], out: number[]) => {
+                out[0] = 10 * (x[1] - x[0] * x[0]);
+                out[1] = 1 - x[0];
+            };
+            const inconsistent = (x: readonly number[], out: number[]) => {
+                out[0] = x[0] * x[0] - 1;
+                out[1] = x[0] - 3;
+            };
+            for (const [f, x0] of [
+                [rosenbrock, [-1.2, 1]],
+                [inconsistent, [5]],
+            ] as const) {
+                const r = new LevenbergMarquardt().minimize(2, f, x0);
+                const at = [0, 0];
+                f(r.x, at);
+                expect(r.converged).to.equal(true);
+                expect(r.residuals).to.deep.equal(at);
+            }
+        });
+    });
 });

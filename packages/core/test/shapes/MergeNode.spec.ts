@@ -20,14 +20,18 @@ import {
 import { positioned } from './helpers';
 
 /** A merge of the inlets a and b on virtual time, with the frames it pushed. */
-async function merging(options: MergeOptions = {}, key?: (f: DataFrame, o: any) => unknown) {
-    const time = new VirtualTimeService();
+async function merging(
+    options: MergeOptions = {},
+    key?: (f: DataFrame, o: any) => unknown,
+    inlets = ['a', 'b'],
+    time = new VirtualTimeService(),
+) {
     const out: DataFrame[] = [];
     const model: Model = await ModelBuilder.create()
         .addService(time)
         .addShape(
             GraphBuilder.create()
-                .from('a', 'b')
+                .from(...inlets)
                 .merge(key, options)
                 .to(new CallbackSinkNode((f: DataFrame) => void out.push(f))),
         )
@@ -59,6 +63,59 @@ describe('MergeNode groups and merged frames', () => {
         expect(out).to.have.length(1);
         expect(out[0].uid).to.equal(f.uid);
         expect(x(out[0])).to.be.closeTo(2, 1e-12);
+        await model.destroy();
+    });
+
+    it('grouped by frame uid, different frames are different groups', async () => {
+        const { model, time, out, push } = await merging({ timeout: 10 });
+        await push('a', positioned('obj', 0, 0, 1, 0));
+        await push('b', positioned('obj', 4, 0, 1, 0));
+        await model.whenIdle();
+        expect(out).to.have.length(0); // each waits for the other inlet
+        await time.advance(10);
+        expect(out.map((f) => x(f))).to.deep.equal([0, 4]);
+        await model.destroy();
+    });
+
+    it('grouped by frame uid, every object both carry is merged: the source stays the source', async () => {
+        const { model, out, push } = await merging();
+        const f = positioned('obj', 0, 0, 1, 0);
+        f.addObject(positioned('q', 10, 0, 1, 0).source!);
+        const g = f.clone();
+        (g.source!.position as Absolute2DPosition).x = 2;
+        (g.getObjectByUID('q')!.position as Absolute2DPosition).x = 20;
+        await push('a', f);
+        await push('b', g);
+        await model.whenIdle();
+        expect(out).to.have.length(1);
+        expect(out[0].source!.uid).to.equal('obj');
+        expect((out[0].source!.position as Absolute2DPosition).x).to.be.closeTo(1, 1e-12);
+        expect(x(out[0], 'q')).to.be.closeTo(15, 1e-12);
+        expect(out[0].getObjects().map((o) => o.uid)).to.deep.equal(['obj', 'q']);
+        await model.destroy();
+    });
+
+    it("objects that only an older contributor carries are added; the newest contributor's other objects win", async () => {
+        const { model, out, push } = await merging({ objectFilter: (o) => o.uid === 'obj' });
+        const older = positioned('obj', 0, 0, 1, 0);
+        older.createdTimestamp = 1;
+        const onlyOld = new DataObject('only-old');
+        const sharedOld = new DataObject('shared');
+        sharedOld.displayName = 'old';
+        older.addObject(onlyOld).addObject(sharedOld);
+        const newer = positioned('obj', 2, 0, 1, 0);
+        newer.createdTimestamp = 2;
+        const sharedNew = new DataObject('shared');
+        sharedNew.displayName = 'new';
+        newer.addObject(sharedNew);
+        await push('a', newer); // the newest comes first in slot order
+        await push('b', older);
+        await model.whenIdle();
+        expect(out).to.have.length(1);
+        expect(out[0].uid).to.equal(newer.uid);
+        expect(out[0].getObjectByUID('shared')!.displayName).to.equal('new');
+        expect(out[0].hasObject('only-old')).to.equal(true);
+        expect(out[0].getObjectByUID('only-old')).to.not.equal(onlyOld); // a copy
         await model.destroy();
     });
 
@@ -213,6 +270,23 @@ describe('MergeNode groups and merged frames', () => {
             });
         }
 
+        it('the time difference is what is aligned, with positions timestamped in seconds on a time service in seconds', async () => {
+            // a at t = 10 s moving 1 m/s, b at t = 11 s: a moves 1 m to x = 1 (as in the pair above)
+            const { model, out, push } = await merging(
+                { objectFilter: (o) => o.uid === 'obj' },
+                undefined,
+                ['a', 'b'],
+                new VirtualTimeService({ unit: TimeUnit.SECOND }),
+            );
+            const a = positioned('obj', 0, 0, 1, 10);
+            a.source!.position!.velocity.linear = new LinearVelocity(1, 0, 0);
+            await push('a', a);
+            await push('b', positioned('obj', 2, 0, 1, 11));
+            await model.whenIdle();
+            expect(x(out[0])).to.be.closeTo(3.2 / 2.1, 1e-12);
+            await model.destroy();
+        });
+
         it('accuracyGrowth sets the growth; timeAlign: false merges the positions as they are', async () => {
             const g = await merging({ objectFilter: (o) => o.uid === 'obj', accuracyGrowth: 1 });
             const [a, b] = pair();
@@ -262,6 +336,30 @@ describe('MergeNode groups and merged frames', () => {
         expect(rel.map((r) => [r.constructor.name, r.referenceObjectUID, r.referenceValue])).to.deep.equal([
             ['RelativeDistance', 'beacon', 4],
             ['RelativeAngle', 'beacon', 0.5],
+        ]);
+        await model.destroy();
+    });
+
+    it("the merged object adds contributors' relative positions the first time a kind and reference appear", async () => {
+        // three contributors: a and b both range beacon, a and b differ in kind for lamp; c (the newest,
+        // the merged object) has none of them
+        const { model, out, push } = await merging({ objectFilter: (o) => o.uid === 'obj' }, undefined, ['a', 'b', 'c']);
+        const a = positioned('obj', 0, 0, 1, 0);
+        a.source!.addRelativePosition(new RelativeDistance('beacon', 4));
+        a.source!.addRelativePosition(new RelativeDistance('lamp', 1));
+        const b = positioned('obj', 0, 0, 1, 1);
+        b.source!.addRelativePosition(new RelativeDistance('beacon', 6));
+        b.source!.addRelativePosition(new RelativeAngle('lamp', 0.25));
+        const c = positioned('obj', 0, 0, 1, 2);
+        await push('a', a);
+        await push('b', b);
+        await push('c', c);
+        await model.whenIdle();
+        const rel = out[0].source!.getRelativePositions();
+        expect(rel.map((r) => [r.constructor.name, r.referenceObjectUID, r.referenceValue])).to.deep.equal([
+            ['RelativeDistance', 'beacon', 4],
+            ['RelativeDistance', 'lamp', 1],
+            ['RelativeAngle', 'lamp', 0.25],
         ]);
         await model.destroy();
     });

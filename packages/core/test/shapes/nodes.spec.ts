@@ -142,6 +142,10 @@ describe('shape nodes, one at a time', () => {
             expect(time.pendingTimers).to.equal(0);
         });
 
+        it('flush outside a model pushes nothing and needs no time service', () => {
+            expect(() => new FrameChunkNode(2, 10).flush()).to.not.throw();
+        });
+
         it('an array push larger than the size is cut into chunks of size', async () => {
             const { model, pushes } = await batchModel(new FrameChunkNode(2));
             await model.push(['a', 'b', 'c', 'd', 'e'].map(frame));
@@ -355,6 +359,48 @@ describe('shape nodes, one at a time', () => {
             await settle();
             expect(a).to.deep.equal(['1', '4']);
             finish.forEach((f) => f());
+            await model.whenIdle();
+            await model.destroy();
+        });
+
+        it('balance counts queued pushes as load too', async () => {
+            const seen: string[][] = [[], []];
+            const finish: (() => void)[] = [];
+            // both branches take one push at a time and queue the rest
+            const busy = (i: number) =>
+                new CallbackNode(
+                    (f) => {
+                        seen[i].push(f.source!.uid);
+                        return new Promise<void>((resolve) => finish.push(resolve));
+                    },
+                    undefined,
+                    { concurrency: 1, overflow: 'queue' },
+                );
+            const a = busy(0),
+                b = busy(1);
+            const model = await ModelBuilder.create().from().balance(a, b).to().build();
+            const settle = async () => {
+                for (let i = 0; i < 10; i++) await new Promise((r) => setImmediate(r));
+            };
+            for (const uid of ['1', '2', '3']) {
+                void model.push(frame(uid));
+                await settle();
+            }
+            // 1 to a, 2 to b, 3 to a (both had load 1; a is first from the current position): a has
+            // one running and one queued (load 2), b one running (load 1)
+            expect([a.activePushes, a.queuedPushes, b.activePushes, b.queuedPushes]).to.deep.equal([1, 1, 1, 0]);
+            void model.push(frame('4'));
+            await settle();
+            expect(b.queuedPushes).to.equal(1); // 4 went to the less loaded b
+            expect(a.queuedPushes).to.equal(1);
+            while (finish.length > 0) {
+                finish.shift()!();
+                await settle();
+            }
+            expect(seen).to.deep.equal([
+                ['1', '3'],
+                ['2', '4'],
+            ]);
             await model.whenIdle();
             await model.destroy();
         });
