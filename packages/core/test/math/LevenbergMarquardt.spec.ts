@@ -199,6 +199,27 @@ describe('LevenbergMarquardt, step by step', () => {
             expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
         });
 
+        it('holding a middle variable leaves the coupling of the others intact', () => {
+            // r = (x0 + x2 - 3, x1 - 5, x0 - 1) from 0 with x1 <= 0: g = J^T r = (-4, -5, -3), x1 held.
+            // H = [[2, 0, 1], [0, 1, 0], [1, 0, 1]]; [[2.002, 1], [1, 1.001]] (d0, d2) = (4, 3)
+            const r = new LevenbergMarquardt({ maxIterations: 1, upper: [Infinity, 0, Infinity] }).minimize(
+                3,
+                (x, out) => {
+                    out[0] = x[0] + x[2] - 3;
+                    out[1] = x[1] - 5;
+                    out[2] = x[0] - 1;
+                },
+                [0, 0, 0],
+                (_x, J) => {
+                    J.fill(0).set(0, 0, 1).set(0, 2, 1).set(1, 1, 1).set(2, 0, 1);
+                },
+            );
+            const det = 2.002 * 1.001 - 1;
+            expect(r.x[0]).to.be.closeTo((4 * 1.001 - 3) / det, 1e-12);
+            expect(r.x[1]).to.equal(0);
+            expect(r.x[2]).to.be.closeTo((2.002 * 3 - 4) / det, 1e-12);
+        });
+
         it('a gradient exactly at tolerance * max(1, cost) stops', () => {
             // r = x + 4 at x = 0: g = 4, cost = 8, tolerance 0.5: 4 <= 0.5 * 8
             const r = new LevenbergMarquardt({ tolerance: 0.5 }).minimize(1, offset(-4), [0], identity);

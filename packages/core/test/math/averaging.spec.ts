@@ -68,6 +68,10 @@ describe('averageQuaternions and fitSimilarity2D', () => {
             close(averageQuaternions([q(0, 1, 0, 0), q(1, 0, 0, 0)], [3, 1]).toArray(), [0, 1, 0, 0]);
         });
 
+        it('about the x axis too: rolls of 0 and 90 degrees average to 45', () => {
+            close(averageQuaternions([q(0, 0, 0, 1), q(s45, 0, 0, s45)]).toArray(), [Math.sin(Math.PI / 8), 0, 0, Math.cos(Math.PI / 8)]);
+        });
+
         it('a zero quaternion adds nothing', () => {
             close(averageQuaternions([q(0, 0, s45, s45), q(0, 0, 0, 0)]).toArray(), [0, 0, s45, s45]);
         });

@@ -95,6 +95,41 @@ describe('MergeNode groups and merged frames', () => {
         await model.destroy();
     });
 
+    it('grouped by frame uid, frames without a source object merge their objects', async () => {
+        const { model, out, push } = await merging();
+        const f = new DataFrame();
+        f.addObject(positioned('q', 10, 0, 1, 0).source!);
+        const g = f.clone();
+        (g.getObjectByUID('q')!.position as Absolute2DPosition).x = 20;
+        await push('a', f);
+        await push('b', g);
+        await model.whenIdle();
+        expect(out).to.have.length(1);
+        expect(out[0].source).to.equal(undefined);
+        expect(x(out[0], 'q')).to.be.closeTo(15, 1e-12);
+        await model.destroy();
+    });
+
+    it('outside a model (no time service) positions are aligned in milliseconds', async () => {
+        let aligned: number[] = [];
+        const node = new MergeNode(undefined, {
+            expected: 2,
+            objectFilter: (o) => o.uid === 'obj',
+            strategy: (objects) => {
+                aligned = objects.map((o) => (o.position as Absolute2DPosition).x);
+                return objects[1];
+            },
+        });
+        // a at 0 ms moving 1 m/s, b at 1000 ms: a is brought 1 m forward
+        const a = positioned('obj', 0, 0, 1, 0);
+        a.source!.position!.velocity.linear = new LinearVelocity(1, 0, 0);
+        await node.push(a, { sourceNode: 'a' });
+        await node.push(positioned('obj', 2, 0, 1, 1000), { sourceNode: 'b' });
+        expect(aligned).to.have.length(2);
+        expect(aligned[0]).to.be.closeTo(1, 1e-12);
+        expect(aligned[1]).to.equal(2);
+    });
+
     it("objects that only an older contributor carries are added; the newest contributor's other objects win", async () => {
         const { model, out, push } = await merging({ objectFilter: (o) => o.uid === 'obj' });
         const older = positioned('obj', 0, 0, 1, 0);
