@@ -71,6 +71,14 @@ describe('shape nodes, one at a time', () => {
         expect(() => new TimedPullNode(0.5)).to.not.throw();
     });
 
+    it('the interval nodes can be destroyed before they ever ran in a model', async () => {
+        const sample = new SampleNode(5);
+        const pull = new TimedPullNode(5);
+        await sample.destroy();
+        await pull.destroy();
+        expect([sample.isDestroyed, pull.isDestroyed]).to.deep.equal([true, true]);
+    });
+
     describe('DelayNode', () => {
         it('holds each frame for the delay in its unit; destroying the model cancels what is still held', async () => {
             const { model, time, out } = await virtualModel((s) => s.via(new DelayNode(0.01, TimeUnit.SECOND)));
