@@ -1,0 +1,300 @@
+import { expect } from 'chai';
+import { DenseMatrix, LevenbergMarquardt } from '../../src';
+
+/** r(x) = x - a, whose Jacobian is the identity. */
+const offset =
+    (...a: number[]) =>
+    (x: readonly number[], out: number[]) =>
+        a.forEach((ai, i) => (out[i] = x[i] - ai));
+const identity = (_x: readonly number[], J: DenseMatrix) => {
+    J.fill(0);
+    for (let i = 0; i < J.cols; i++) J.set(i, i, 1);
+};
+
+describe('LevenbergMarquardt, step by step', () => {
+    it('one iteration of r = x - a is the damped Newton step x0 + (a - x0) / (1 + lambda)', () => {
+        // J = I: H = I, A = H + lambda diag(H) = 1.001 I, delta = -(x0 - a) / 1.001
+        const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(2, offset(3, -1), [0, 0], identity);
+        expect(r.iterations).to.equal(1);
+        expect(r.converged).to.equal(false);
+        expect(r.x[0]).to.be.closeTo(3 / 1.001, 1e-15);
+        expect(r.x[1]).to.be.closeTo(-1 / 1.001, 1e-15);
+        // r = x - a = -a * 0.001 / 1.001
+        const f = 0.001 / 1.001;
+        expect(r.residuals[0]).to.be.closeTo(-3 * f, 1e-15);
+        expect(r.residuals[1]).to.be.closeTo(f, 1e-15);
+        expect(r.cost).to.be.closeTo(0.5 * 10 * f * f, 1e-18);
+    });
+
+    it('after a successful step lambda shrinks tenfold: the second step damps by 1 + 1e-4', () => {
+        const r = new LevenbergMarquardt({ maxIterations: 2 }).minimize(2, offset(3, -1), [0, 0], identity);
+        // r2 = r1 * lambda2 / (1 + lambda2) with r1 = -a * 1e-3 / 1.001, lambda2 = 1e-4
+        const f = (0.001 / 1.001) * (1e-4 / 1.0001);
+        expect(r.iterations).to.equal(2);
+        expect(r.residuals[0]).to.be.closeTo(-3 * f, 1e-15);
+        expect(r.residuals[1]).to.be.closeTo(f, 1e-15);
+    });
+
+    it('the Jacobian given is the one used (a Jacobian of 2 I halves the step again)', () => {
+        // J = 2 I: H = 4 I, g = 2 (x0 - a), delta = -2 (x0 - a) / (4 * 1.001)
+        const twice = (_x: readonly number[], J: DenseMatrix) => {
+            J.fill(0);
+            for (let i = 0; i < J.cols; i++) J.set(i, i, 2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(2, offset(3, -1), [0, 0], twice);
+        expect(r.x[0]).to.be.closeTo(3 / 2.002, 1e-15);
+        expect(r.x[1]).to.be.closeTo(-1 / 2.002, 1e-15);
+    });
+
+    it('initialDamping sets the first lambda', () => {
+        const r = new LevenbergMarquardt({ maxIterations: 1, initialDamping: 1 }).minimize(1, offset(4), [0], identity);
+        expect(r.x[0]).to.be.closeTo(2, 1e-15); // 4 / (1 + 1)
+    });
+
+    it('a variable on its upper bound with the gradient pushing out is held; the other takes the constrained step', () => {
+        // r = (x0 + x1 - 3, x0 - 2 x1) from (1, 0) with x0 <= 1: r = (-2, 1), g = J^T r = (-1, -4).
+        // x0 is held (g0 < 0 at its upper bound): H becomes diag(1, 5) and delta = (0, 4 / (5 * 1.001)).
+        // (Without holding it, the full step (0.998..., 0.998...) would leave x1 near 1.)
+        const coupled = (x: readonly number[], out: number[]) => {
+            out[0] = x[0] + x[1] - 3;
+            out[1] = x[0] - 2 * x[1];
+        };
+        const J = (_x: readonly number[], m: DenseMatrix) => {
+            m.set(0, 0, 1).set(0, 1, 1).set(1, 0, 1).set(1, 1, -2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1, upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
+        expect(r.x[0]).to.equal(1);
+        expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-15);
+        // run on, it ends on the constrained optimum: d/dx1 [(x1 - 2)^2 + (1 - 2 x1)^2] = 0 at x1 = 0.8
+        const full = new LevenbergMarquardt({ upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
+        expect(full.x[0]).to.equal(1);
+        expect(full.x[1]).to.be.closeTo(0.8, 1e-12);
+        expect(full.converged).to.equal(true);
+    });
+
+    it('the same on a lower bound, with the gradient pushing below it', () => {
+        // mirrored: x0 -> -x0, r = (-x0 + x1 - 3, -x0 - 2 x1) from (-1, 0) with x0 >= -1: g = (1, -4)
+        const mirrored = (x: readonly number[], out: number[]) => {
+            out[0] = -x[0] + x[1] - 3;
+            out[1] = -x[0] - 2 * x[1];
+        };
+        const J = (_x: readonly number[], m: DenseMatrix) => {
+            m.set(0, 0, -1).set(0, 1, 1).set(1, 0, -1).set(1, 1, -2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1, lower: [-1, -Infinity] }).minimize(2, mirrored, [-1, 0], J);
+        expect(r.x[0]).to.equal(-1);
+        expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-15);
+    });
+
+    it('a bound whose gradient points inside does not hold the variable', () => {
+        // r = (x0 + x1 - 3, x0 - 2 x1) from (0, 0) with x0 >= 0: g = J^T (-3, 0) = (-3, -3) points up, away from the bound
+        const coupled = (x: readonly number[], out: number[]) => {
+            out[0] = x[0] + x[1] - 3;
+            out[1] = x[0] - 2 * x[1];
+        };
+        const r = new LevenbergMarquardt({ lower: [0, 0], upper: [10, 10] }).minimize(2, coupled, [0, 0]);
+        expect(r.x[0]).to.be.closeTo(2, 1e-9);
+        expect(r.x[1]).to.be.closeTo(1, 1e-9);
+    });
+
+    it('a gradient below tolerance * max(1, cost) stops at once, without a step', () => {
+        // r = (x - 4.25, x + 4.75) at x = 0: g = 2x + 0.5 = 0.5, cost = (4.25^2 + 4.75^2) / 2 = 20.3125;
+        // 0.5 <= 0.1 * 20.3125
+        const r = new LevenbergMarquardt({ tolerance: 0.1 }).minimize(
+            2,
+            (x, out) => {
+                out[0] = x[0] - 4.25;
+                out[1] = x[0] + 4.75;
+            },
+            [0],
+        );
+        expect(r.iterations).to.equal(1);
+        expect(r.x).to.deep.equal([0]);
+        expect(r.cost).to.equal(20.3125);
+        expect(r.converged).to.equal(true);
+    });
+
+    it('the residual array has the problem size', () => {
+        // r_i = x - i for i < out.length = 3: optimum x = 1, cost (1 + 0 + 1) / 2
+        const r = new LevenbergMarquardt().minimize(
+            3,
+            (x, out) => {
+                for (let i = 0; i < out.length; i++) out[i] = x[0] - i;
+            },
+            [5],
+        );
+        expect(r.x[0]).to.be.closeTo(1, 1e-9);
+        expect(r.cost).to.be.closeTo(1, 1e-12);
+        expect(r.residuals).to.have.length(3);
+        expect(r.converged).to.equal(true);
+    });
+
+    it('the residuals returned are those at x, after rejected trials on the Rosenbrock valley', () => {
+        const rosenbrock = (x: readonly number[], out: number[]) => {
+            out[0] = 10 * (x[1] - x[0] * x[0]);
+            out[1] = 1 - x[0];
+        };
+        for (const maxIterations of [3, 6, 10]) {
+            const r = new LevenbergMarquardt({ maxIterations, initialDamping: 10 }).minimize(2, rosenbrock, [-1.2, 1]);
+            const at = [0, 0];
+            rosenbrock(r.x, at);
+            expect(r.residuals, `after ${maxIterations}`).to.deep.equal(at);
+            expect(r.cost).to.equal(0.5 * (at[0] ** 2 + at[1] ** 2));
+        }
+    });
+
+    it('a start at the exact solution of a problem with a zero gradient elsewhere stops with cost 0', () => {
+        const r = new LevenbergMarquardt().minimize(1, (x, out) => (out[0] = x[0] * x[0]), [0]);
+        expect([r.iterations, r.cost, r.converged]).to.deep.equal([1, 0, true]);
+    });
+
+    it('the start is projected onto the box', () => {
+        const r = new LevenbergMarquardt({ lower: [0], upper: [1], maxIterations: 0 }).minimize(1, offset(0.5), [-3]);
+        expect(r.x).to.deep.equal([0]);
+        const s = new LevenbergMarquardt({ lower: [0], upper: [1], maxIterations: 0 }).minimize(1, offset(0.5), [7]);
+        expect(s.x).to.deep.equal([1]);
+        expect(s.cost).to.equal(0.125);
+        expect(s.iterations).to.equal(0);
+        expect(s.converged).to.equal(false);
+    });
+
+    describe('bounds with a zero gradient, convergence tests, and the numerical Jacobian', () => {
+        const coupledJ =
+            (sign: number) =>
+            (_x: readonly number[], m: DenseMatrix): void => {
+                m.set(0, 0, sign).set(0, 1, 1).set(1, 0, sign).set(1, 1, -2);
+            };
+
+        it('a variable on its lower bound with a zero gradient is not held', () => {
+            // r = (x0 + x1 - 3, x0 - 2 x1) from (0, -3) with x0 >= 0: r = (-6, 6), g = (0, -18).
+            // Not held, the full system [[2.002, -1], [-1, 5.005]] delta = (0, 18) gives
+            // delta = (18, 2.002 * 18) / (2.002 * 5.005 - 1)
+            const r = new LevenbergMarquardt({ maxIterations: 1, lower: [0, -Infinity] }).minimize(
+                2,
+                (x, out) => {
+                    out[0] = x[0] + x[1] - 3;
+                    out[1] = x[0] - 2 * x[1];
+                },
+                [0, -3],
+                coupledJ(1),
+            );
+            const det = 2.002 * 5.005 - 1;
+            expect(r.x[0]).to.be.closeTo(18 / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+        });
+
+        it('a variable on its upper bound with a zero gradient is not held', () => {
+            // mirrored: r = (-x0 + x1 - 3, -x0 - 2 x1) from (0, -3) with x0 <= 0: g = (0, -18), H = [[2, 1], [1, 5]]
+            const r = new LevenbergMarquardt({ maxIterations: 1, upper: [0, Infinity] }).minimize(
+                2,
+                (x, out) => {
+                    out[0] = -x[0] + x[1] - 3;
+                    out[1] = -x[0] - 2 * x[1];
+                },
+                [0, -3],
+                coupledJ(-1),
+            );
+            const det = 2.002 * 5.005 - 1;
+            expect(r.x[0]).to.be.closeTo(-18 / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+        });
+
+        it('holding a middle variable leaves the coupling of the others intact', () => {
+            // r = (x0 + x2 - 3, x1 - 5, x0 - 1) from 0 with x1 <= 0: g = J^T r = (-4, -5, -3), x1 held.
+            // H = [[2, 0, 1], [0, 1, 0], [1, 0, 1]]; [[2.002, 1], [1, 1.001]] (d0, d2) = (4, 3)
+            const r = new LevenbergMarquardt({ maxIterations: 1, upper: [Infinity, 0, Infinity] }).minimize(
+                3,
+                (x, out) => {
+                    out[0] = x[0] + x[2] - 3;
+                    out[1] = x[1] - 5;
+                    out[2] = x[0] - 1;
+                },
+                [0, 0, 0],
+                (_x, J) => {
+                    J.fill(0).set(0, 0, 1).set(0, 2, 1).set(1, 1, 1).set(2, 0, 1);
+                },
+            );
+            const det = 2.002 * 1.001 - 1;
+            expect(r.x[0]).to.be.closeTo((4 * 1.001 - 3) / det, 1e-12);
+            expect(r.x[1]).to.equal(0);
+            expect(r.x[2]).to.be.closeTo((2.002 * 3 - 4) / det, 1e-12);
+        });
+
+        it('a gradient exactly at tolerance * max(1, cost) stops', () => {
+            // r = x + 4 at x = 0: g = 4, cost = 8, tolerance 0.5: 4 <= 0.5 * 8
+            const r = new LevenbergMarquardt({ tolerance: 0.5 }).minimize(1, offset(-4), [0], identity);
+            expect([r.iterations, r.x[0], r.converged]).to.deep.equal([1, 0, true]);
+        });
+
+        it('a parameter the residuals ignore makes the damped system singular until lambda has grown', () => {
+            // r = x0 - 1: H = diag(1, 0), A = diag(1 + lambda, lambda * 1e-12), singular (below 1e-14 of
+            // its norm) for lambda = 1e-3 and 1e-2; at lambda = 0.1 delta0 = 1 / 1.1
+            const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(
+                1,
+                (x, out) => (out[0] = x[0] - 1),
+                [0, 5],
+                (_x, J) => {
+                    J.set(0, 0, 1).set(0, 1, 0);
+                },
+            );
+            expect(r.x[0]).to.be.closeTo(1 / 1.1, 1e-15);
+            expect(r.x[1]).to.equal(5);
+        });
+
+        it('a step below tolerance * (|x| + tolerance) converges at once', () => {
+            // r = x - 9 from 6, tolerance 0.5: g = -3 is above 0.5 * cost (2.25); the step 3 / 1.001
+            // is below 0.5 * (6 + 0.5) = 3.25 (and above 0.5 * (6 - 0.5)): converged after one iteration
+            const r = new LevenbergMarquardt({ tolerance: 0.5 }).minimize(1, offset(9), [6], identity);
+            expect(r.iterations).to.equal(1);
+            expect(r.converged).to.equal(true);
+            expect(r.x[0]).to.be.closeTo(6 + 3 / 1.001, 1e-12);
+        });
+
+        it('a decrease below tolerance * cost converges at once', () => {
+            // r = (x - 1, x + 1) from 0.1, tolerance 0.1: g = 0.2 > 0.1 * 1.01; the step to
+            // 0.1 * 0.001 / 1.001 lowers the cost from 1.01 to 1 + 1e-8 or so: a decrease of 0.01 <= 0.1 * cost
+            const r = new LevenbergMarquardt({ tolerance: 0.1 }).minimize(
+                2,
+                (x, out) => {
+                    out[0] = x[0] - 1;
+                    out[1] = x[0] + 1;
+                },
+                [0.1],
+                (_x, J) => {
+                    J.set(0, 0, 1).set(1, 0, 1);
+                },
+            );
+            expect(r.iterations).to.equal(1);
+            expect(r.converged).to.equal(true);
+            expect(r.x[0]).to.be.closeTo((0.1 * 0.001) / 1.001, 1e-15);
+        });
+
+        it('the forward-difference step grows with |x|', () => {
+            // r = x^2 - 4e6 from 1000: h = 1e-7 * 1000, J = ((x + h)^2 - x^2) / h = 2000 + h;
+            // one damped step: delta = -r / (J * 1.001) = 3e6 / (2000.0001 * 1.001)
+            const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(1, (x, out) => (out[0] = x[0] * x[0] - 4e6), [1000]);
+            expect(r.x[0]).to.be.closeTo(1000 + 3e6 / (2000.0001 * 1.001), 1e-6);
+        });
+
+        it('to convergence, the residuals returned are those at the x returned', () => {
+            const rosenbrock = (x: readonly number[], out: number[]) => {
+                out[0] = 10 * (x[1] - x[0] * x[0]);
+                out[1] = 1 - x[0];
+            };
+            const inconsistent = (x: readonly number[], out: number[]) => {
+                out[0] = x[0] * x[0] - 1;
+                out[1] = x[0] - 3;
+            };
+            for (const [f, x0] of [
+                [rosenbrock, [-1.2, 1]],
+                [inconsistent, [5]],
+            ] as const) {
+                const r = new LevenbergMarquardt().minimize(2, f, x0);
+                const at = [0, 0];
+                f(r.x, at);
+                expect(r.converged).to.equal(true);
+                expect(r.residuals).to.deep.equal(at);
+            }
+        });
+    });
+});
