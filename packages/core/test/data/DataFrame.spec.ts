@@ -1,6 +1,15 @@
 import { expect } from 'chai';
 import {
-    Absolute2DPosition, DataFrame, DataObject, InvalidValueError, RelativeDistance, RelativeAngle, AngleUnit, LengthUnit, SensorObject,
+    Absolute2DPosition,
+    DataFrame,
+    DataObject,
+    InvalidValueError,
+    RelativeDistance,
+    RelativeAngle,
+    AngleUnit,
+    LengthUnit,
+    SensorObject,
+    VirtualTimeService,
 } from '../../src';
 
 describe('DataFrame and DataObject', () => {
@@ -75,5 +84,49 @@ describe('DataFrame and DataObject', () => {
         const clone = new DataObject('c').setPosition(new Absolute2DPosition(2, 3)).clone();
         expect(clone).to.be.instanceOf(DataObject);
         expect(clone.uid).to.equal('c');
+    });
+    it('stamp gives every missing timestamp (object, position, relative positions) the time and keeps the given ones', () => {
+        // made outside any model: nothing has a timestamp yet
+        const time = new VirtualTimeService({ start: 1500 });
+        const noCreated = new DataObject('a');
+        const stamped = new Absolute2DPosition(0, 0);
+        stamped.timestamp = 7;
+        noCreated.setPosition(stamped);
+        const onlyRelative = new DataObject('b');
+        onlyRelative.createdTimestamp = 3;
+        const relative = new RelativeDistance('a', 2);
+        onlyRelative.addRelativePosition(relative);
+        const frame = new DataFrame();
+        frame.addObject(noCreated).addObject(onlyRelative);
+        frame.stamp(time);
+        expect(frame.createdTimestamp).to.equal(1500);
+        expect(noCreated.createdTimestamp).to.equal(1500);
+        expect(stamped.timestamp).to.equal(7);
+        expect(onlyRelative.createdTimestamp).to.equal(3);
+        expect(relative.timestamp).to.equal(1500);
+    });
+
+    it('addObject and addSensor name what they were given instead', () => {
+        const frame = new DataFrame();
+        expect(() => frame.addObject(null as any)).to.throw(InvalidValueError, 'DataFrame.addObject needs a DataObject, got null');
+        expect(() => frame.addObject('phone' as any)).to.throw(InvalidValueError, 'DataFrame.addObject needs a DataObject, got string');
+        expect(() => frame.addSensor(new DataObject('x') as any)).to.throw(
+            InvalidValueError,
+            'DataFrame.addSensor needs a SensorObject, got DataObject',
+        );
+        expect(() => frame.addSensor(undefined as any)).to.throw(
+            InvalidValueError,
+            'DataFrame.addSensor needs a SensorObject, got undefined',
+        );
+        expect(frame.objectCount).to.equal(0);
+    });
+
+    it('removing the source clears it for good, also when an object with its uid is added later', () => {
+        const frame = new DataFrame(new DataObject('phone'));
+        frame.removeObject('phone');
+        expect(frame.hasSource()).to.equal(false);
+        frame.addObject(new DataObject('phone'));
+        expect(frame.hasSource()).to.equal(false);
+        expect(frame.source).to.equal(undefined);
     });
 });

@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { GeographicalPosition, WGS84_A, WGS84_B, LengthUnit, DataObject } from '../../src';
+import { GeographicalPosition, WGS84_A, WGS84_B, LengthUnit, DataObject, Absolute3DPosition, InvalidValueError } from '../../src';
 
 describe('GeographicalPosition (WGS84)', () => {
     const vub = new GeographicalPosition(50.82075, 4.39234);
@@ -62,5 +62,69 @@ describe('GeographicalPosition (WGS84)', () => {
         const km = vub.toVector3(LengthUnit.KILOMETER);
         expect(km.length()).to.be.closeTo(vub.toECEF().length() / 1000, 1e-9);
         expect(() => new DataObject().setPosition(new GeographicalPosition(95, 0))).to.throw(/Latitude 95/);
+    });
+    it('Vincenty agrees with GeographicLib to 0.1 mm on long, equatorial and near-polar lines', () => {
+        // references: Karney's geodesic (geographiclib-geodesic 2.x, Geodesic.WGS84.Inverse(...).s12)
+        const lines: Array<[number, number, number, number, number]> = [
+            [50.82075, 4.39234, -33.8688, 151.2093, 16739013.15682], // Brussels - Sydney
+            [0, 0, 0.5, 179.5, 19936288.57897], // nearly antipodal
+            [10, 20, -30, -150, 17563259.11837],
+            [89, 0, -89, 1, 19780552.23637], // pole to pole
+            [45, 0, 45, 90, 6690232.93254],
+            [0, 0, 0, 120, 13358338.89519], // along the equator: cos²α = 0
+        ];
+        for (const [lat1, lng1, lat2, lng2, s12] of lines) {
+            const d = new GeographicalPosition(lat1, lng1).vincentyDistanceTo(new GeographicalPosition(lat2, lng2));
+            expect(d, `${lat1},${lng1} -> ${lat2},${lng2}`).to.be.closeTo(s12, 1e-4);
+        }
+    });
+
+    it('Vincenty falls back to the haversine distance for antipodal points on the equator', () => {
+        // the iteration does not converge there; half the mean great circle: π · 6371008.8 m
+        const d = new GeographicalPosition(0, 0).vincentyDistanceTo(new GeographicalPosition(0, 180));
+        expect(d).to.be.closeTo(Math.PI * 6371008.8, 1e-6);
+    });
+
+    it('ECEF at the pole: latitude 90° and the altitude above the semi-minor axis', () => {
+        const p = new GeographicalPosition().fromECEF({ x: 0, y: 0, z: WGS84_B + 100 });
+        expect(p.latitude).to.equal(90);
+        expect(p.altitude).to.be.closeTo(100, 1e-9);
+        const s = new GeographicalPosition().fromECEF({ x: 0, y: 0, z: -WGS84_B - 25 });
+        expect(s.latitude).to.equal(-90);
+        expect(s.altitude).to.be.closeTo(25, 1e-9);
+    });
+
+    it('fromVector reads ECEF in the given unit, and a 2D vector as z = 0', () => {
+        const ecefKm = vub.toECEF().multiplyScalar(1 / 1000);
+        const p = new GeographicalPosition().fromVector(ecefKm, LengthUnit.KILOMETER);
+        expect(p.latitude).to.be.closeTo(vub.latitude, 1e-10);
+        expect(p.longitude).to.be.closeTo(vub.longitude, 1e-10);
+        expect(p.altitude).to.be.closeTo(0, 1e-6);
+        // (A km, 0) on the equator at longitude 0, 0 m altitude
+        const e = new GeographicalPosition().fromVector({ x: WGS84_A / 1000, y: 0 }, LengthUnit.KILOMETER);
+        expect([e.latitude, e.longitude]).to.deep.equal([0, 0]);
+        expect(e.altitude).to.be.closeTo(0, 1e-9);
+    });
+
+    it('the distance to a Cartesian ECEF position is the distance to its geographical form', () => {
+        const ecef = grandPlace.toECEF();
+        const cartesian = new Absolute3DPosition(ecef.x, ecef.y, ecef.z);
+        expect(vub.distanceTo(cartesian)).to.be.closeTo(vub.distanceTo(grandPlace), 1e-6);
+        expect(vub.dimensions).to.equal(3);
+    });
+
+    it('validate rejects non-finite coordinates with an InvalidValueError that names them, and accepts ±90°', () => {
+        for (const [lat, lng, alt] of [
+            [NaN, 0, 0],
+            [0, Infinity, 0],
+            [0, 0, -Infinity],
+        ]) {
+            expect(() => new GeographicalPosition(lat, lng, alt).validate())
+                .to.throw(InvalidValueError)
+                .with.property('message', `GeographicalPosition has a non-finite coordinate (${lat}, ${lng}, ${alt})`);
+        }
+        expect(new GeographicalPosition(90, 0).validate().latitude).to.equal(90);
+        expect(new GeographicalPosition(-90, 0).validate().latitude).to.equal(-90);
+        expect(() => new GeographicalPosition(-90.5, 0).validate()).to.throw(InvalidValueError, 'Latitude -90.5 is outside [-90, 90]');
     });
 });

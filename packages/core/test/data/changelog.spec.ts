@@ -73,6 +73,70 @@ describe('change logs', () => {
         expect(getChangeLog(5)).to.equal(undefined);
         expect(() => createChangeLog(5 as any)).to.throw(InvalidValueError);
     });
+    it('sorts modified, added and deleted properties apart', () => {
+        const o = createChangeLog({ kept: 1, modified: 'a', removed: 'r' } as Record<string, unknown>);
+        o.modified = 'b';
+        o.added = 'x';
+        o.removed = undefined;
+        const log = getChangeLog(o)!;
+        expect(log.getLatestChanges().map((c) => c.property)).to.eql(['modified', 'added', 'removed']);
+        expect(log.getAddedProperties()).to.eql([{ property: 'added', oldValue: undefined, newValue: 'x' }]);
+        expect(log.getDeletedProperties()).to.eql([{ property: 'removed', oldValue: 'r', newValue: undefined }]);
+    });
+
+    it('reads primitives, null and symbol-keyed values through the view as they are', () => {
+        const sym = Symbol('inner');
+        const inner = { deep: 1 };
+        const o = createChangeLog({ n: 5, s: 'text', nothing: null, [sym]: inner } as any);
+        expect(o.n).to.equal(5);
+        expect(o.s).to.equal('text');
+        expect(o.nothing).to.equal(null);
+        expect(o[sym]).to.equal(inner); // not a view: symbol keys are not logged
+        o[sym] = { deep: 2 };
+        expect(getChangeLog(o)!.getLatestChanges()).to.eql([]);
+        expect(o[sym].deep).to.equal(2);
+    });
+
+    it('a write three levels down is logged at every level with its path from there', () => {
+        const o = createChangeLog({ a: { b: { c: 1 } } });
+        const b = o.a.b;
+        o.a.b.c = 2;
+        expect(getChangeLog(o)!.getLatestChanges()).to.eql([{ property: 'a.b.c', oldValue: 1, newValue: 2 }]);
+        expect(getChangeLog(o.a)!.getLatestChanges()).to.eql([{ property: 'b.c', oldValue: 1, newValue: 2 }]);
+        expect(getChangeLog(b)!.getLatestChanges()).to.eql([{ property: 'c', oldValue: 1, newValue: 2 }]);
+    });
+
+    it('a refused write or delete (frozen object) throws and logs nothing', () => {
+        const o = createChangeLog(Object.freeze({ x: 1 }) as { x: number });
+        expect(() => {
+            o.x = 2;
+        }).to.throw(TypeError);
+        expect(() => delete (o as any).x).to.throw(TypeError);
+        expect(o.x).to.equal(1);
+        expect(getChangeLog(o)!.getLatestChanges()).to.eql([]);
+    });
+
+    it('deleting an inherited or an undefined property logs nothing', () => {
+        class WithDefault {
+            public inherited = 'own';
+        }
+        (WithDefault.prototype as any).onPrototype = 'proto';
+        const o = createChangeLog(Object.assign(new WithDefault(), { empty: undefined }) as any);
+        expect(delete o.onPrototype).to.equal(true);
+        expect(o.onPrototype).to.equal('proto');
+        delete o.empty;
+        expect(getChangeLog(o)!.getLatestChanges()).to.eql([]);
+        delete o.inherited;
+        expect(getChangeLog(o)!.getDeletedProperties()).to.eql([{ property: 'inherited', oldValue: 'own', newValue: undefined }]);
+    });
+
+    it('createChangeLog names what it was given instead of an object; getChangeLog of nothing is undefined', () => {
+        expect(() => createChangeLog(null as any)).to.throw(InvalidValueError, 'createChangeLog needs an object, got null');
+        expect(() => createChangeLog('text' as any)).to.throw(InvalidValueError, 'createChangeLog needs an object, got string');
+        expect(getChangeLog(null)).to.equal(undefined);
+        expect(getChangeLog(undefined)).to.equal(undefined);
+        expect(getChangeLog({ [CHANGELOG_METADATA_KEY]: 'not a log' })).to.equal(undefined);
+    });
 });
 
 describe('data object binding', () => {
