@@ -103,4 +103,32 @@ describe('PerspectivePlaneSpace', () => {
         expect(() => plane.calibrate({ camera, height: 300 })).to.throw(InvalidValueError);
         expect(plane.objectHeight).to.equal(2);
     });
+    it('names what is wrong in each refused calibration', () => {
+        const cases: [any, string][] = [
+            [{ camera: { x: 0, y: 0, z: -1 }, height: 0 }, "The camera (z = -1) must be above the floor and the object's plane (0)"],
+            [{ camera: { x: 0, y: 0, z: 0 }, height: -5 }, "The camera (z = 0) must be above the floor and the object's plane (-5)"],
+            [{ camera: { x: 0, y: 0, z: 200 }, height: 200 }, "The camera (z = 200) must be above the floor and the object's plane (200)"],
+            [{ camera: { x: NaN, y: 0, z: 200 }, height: 2 }, 'Invalid camera centre {"x":null,"y":0,"z":200}'],
+            [{ camera: { x: '0', y: 0, z: 200 }, height: 2 }, 'Invalid camera centre {"x":"0","y":0,"z":200}'],
+            [{ height: 2 }, 'Invalid camera centre undefined'],
+            [undefined, 'Invalid camera centre undefined'],
+            [{ camera: { x: 0, y: 0, z: 200 }, height: NaN }, 'Invalid object height NaN'],
+            [{ camera: { x: 0, y: 0, z: 200 }, height: '2' }, 'Invalid object height 2'],
+        ];
+        for (const [options, message] of cases) {
+            expect(() => new PerspectivePlaneSpace().calibrate(options), message).to.throw(InvalidValueError, message);
+        }
+    });
+
+    it('uncalibrated it has no camera and maps points to themselves; calibrated, along the camera ray', () => {
+        const plain = new PerspectivePlaneSpace();
+        expect(plain.camera).to.equal(undefined);
+        expect(plain.toObjectPlane(3, 4)).to.eql({ x: 3, y: 4 });
+        // camera at (100, 50, 200), object plane at 50: f = 1 - 50/200 = 0.75
+        const plane = new PerspectivePlaneSpace(undefined, { camera: { x: 100, y: 50, z: 200 }, height: 50 });
+        expect(plane.toObjectPlane(180, 10)).to.eql({ x: 100 + 80 * 0.75, y: 50 - 40 * 0.75 });
+        const c = plane.camera!;
+        c.x = 0;
+        expect(plane.camera!.x).to.equal(100); // a copy
+    });
 });

@@ -1,8 +1,9 @@
 import { expect } from 'chai';
 import {
     ReferenceSpace, Absolute2DPosition, Absolute3DPosition, DataObject, AngleUnit, LengthUnit, Orientation, Euler, Matrix4,
-    LinearVelocity, AngularVelocity, Vector3, Accuracy1D, InvalidValueError,
+    LinearVelocity, AngularVelocity, Vector3, Accuracy1D, InvalidValueError, GeographicalPosition, Accuracy2D,
 } from '../../src';
+import * as THREE from 'three';
 
 const close = (v: Vector3, x: number, y: number, z: number, eps = 1e-9) => {
     expect(v.x).to.be.closeTo(x, eps);
@@ -189,5 +190,95 @@ describe('positions', () => {
         expect(b.x).to.equal(300);
         expect(c.unit).to.equal(LengthUnit.CENTIMETER);
         close(b.toVector3(LengthUnit.METER), 3, 4, 0, 1e-12);
+    });
+});
+
+describe('ReferenceSpace: arguments, chains and what a transform carries', () => {
+    it('a parent given to the constructor is the parent, by uid too; clearing it clears the uid', () => {
+        const root = new ReferenceSpace(undefined, 'root');
+        const child = new ReferenceSpace(root, 'child');
+        expect([child.parent, child.parentUID]).to.eql([root, 'root']);
+        child.parent = undefined;
+        expect([child.parent, child.parentUID]).to.eql([undefined, undefined]);
+        expect(new ReferenceSpace().parentUID).to.equal(undefined);
+    });
+
+    it('scale, rotation and unit reject what they cannot use with an InvalidValueError naming it', () => {
+        const s = new ReferenceSpace(undefined, 'args');
+        expect(() => s.scale(1, NaN)).to.throw(InvalidValueError, 'Invalid scale (1, NaN, 1)');
+        expect(() => s.scale(1, 1, Infinity)).to.throw(InvalidValueError, 'Invalid scale (1, 1, Infinity)');
+        expect(() => s.rotation(1, NaN, 0)).to.throw(InvalidValueError, 'Invalid rotation 1,NaN,0');
+        expect(() => s.rotation(null as any)).to.throw(InvalidValueError, 'Invalid rotation null');
+        expect(() => s.rotation({ yaw: 90, speed: 1 } as any)).to.throw(InvalidValueError, 'Invalid rotation {"yaw":90,"speed":1}');
+        expect(() => s.rotation({ yaw: 'north' } as any)).to.throw(InvalidValueError);
+        expect(() => s.rotation({ yaw: 90, unit: 'degree' } as any)).to.throw(InvalidValueError);
+        expect(() => s.unit('meter' as any)).to.throw(InvalidValueError, "A reference space's unit must be a LengthUnit, not meter");
+        expect(() => s.unit({ name: 'furlong' } as any)).to.throw(InvalidValueError, "A reference space's unit must be a LengthUnit, not furlong");
+        // nothing was changed by the refused calls
+        expect(s.scaleVector.toArray()).to.eql([1, 1, 1]);
+        expect(s.lengthUnit).to.equal(undefined);
+        s.unit(LengthUnit.CENTIMETER);
+        expect(s.lengthUnit).to.equal(LengthUnit.CENTIMETER);
+    });
+
+    it('a quaternion rotation is normalised; yaw in degrees is a quarter turn', () => {
+        const s = new ReferenceSpace().rotation(new THREE.Quaternion(0, 0, 2, 0) as any);
+        const q = s.rotationQuaternion;
+        expect([q.x, q.y, q.z, q.w]).to.eql([0, 0, 1, 0]);
+        const yaw = new ReferenceSpace().rotation({ yaw: 90, unit: AngleUnit.DEGREE });
+        close(yaw.transform(new Absolute3DPosition(1, 0, 0)).toVector3(), 0, 1, 0);
+    });
+
+    it('the transformation matrix is the chain of local matrices, and matches transform', () => {
+        const root = new ReferenceSpace(undefined, 'tm-root').translation(1, 0, 0);
+        const child = new ReferenceSpace(root, 'tm-child').rotation(0, 0, Math.PI / 2);
+        // (1, 0, 0) -> translated (2, 0, 0) -> rotated (0, 2, 0)
+        close(new Vector3(1, 0, 0).applyMatrix4(child.transformationMatrix), 0, 2, 0);
+        close(child.transform(new Absolute3DPosition(1, 0, 0)).toVector3(), 0, 2, 0);
+    });
+
+    it('perspective(undefined) removes a perspective set before', () => {
+        const s = new ReferenceSpace().translation(1, 2, 3);
+        s.perspective(new Matrix4().makeScale(2, 2, 2));
+        close(s.transform(new Absolute3DPosition(0, 0, 0)).toVector3(), 2, 4, 6);
+        s.perspective(undefined);
+        close(s.transform(new Absolute3DPosition(0, 0, 0)).toVector3(), 1, 2, 3);
+    });
+
+    it('a cyclic parent chain is an InvalidValueError, and effectiveUnit stops at it', () => {
+        const a = new ReferenceSpace(undefined, 'cyc-a');
+        const b = new ReferenceSpace(a, 'cyc-b');
+        a.parent = b;
+        expect(() => a.transform(new Absolute2DPosition(0, 0))).to.throw(InvalidValueError, 'Reference space cyc-a has a cyclic parent chain');
+        expect(a.effectiveUnit).to.equal(undefined);
+        expect(new ReferenceSpace(new ReferenceSpace()).effectiveUnit).to.equal(undefined);
+    });
+
+    it('a geographical position is global: transform returns a copy of it', () => {
+        const s = new ReferenceSpace().translation(100, 100, 0);
+        const geo = new GeographicalPosition(50.8, 4.39, 10);
+        const out = s.transform(geo);
+        expect(out).to.not.equal(geo);
+        expect([out.latitude, out.longitude, out.altitude]).to.eql([50.8, 4.39, 10]);
+    });
+
+    it('the space scale scales the accuracy per axis; a position without accuracy stays without', () => {
+        const s = new ReferenceSpace(undefined, 'acc').scale(2, 3, 0);
+        const p = new Absolute2DPosition(1, 1);
+        p.accuracy = new Accuracy2D(1, 1, LengthUnit.METER);
+        const out = s.transform(p);
+        expect([(out.accuracy as Accuracy2D).x, (out.accuracy as Accuracy2D).y]).to.eql([2, 3]);
+        const back = s.transform(out, { inverse: true });
+        expect([(back.accuracy as Accuracy2D).x, (back.accuracy as Accuracy2D).y]).to.eql([1, 1]);
+        expect(s.transform(new Absolute2DPosition(1, 1)).hasAccuracy).to.equal(false);
+    });
+
+    it('the result names the space it is in: this one forward, the root (or none) back', () => {
+        const root = new ReferenceSpace(undefined, 'uid-root');
+        const child = new ReferenceSpace(root, 'uid-child').translation(1, 0, 0);
+        const p = new Absolute2DPosition(0, 0);
+        expect(child.transform(p).referenceSpaceUID).to.equal('uid-child');
+        expect(child.transform(p, { inverse: true }).referenceSpaceUID).to.equal('uid-root');
+        expect(root.transform(p, { inverse: true }).referenceSpaceUID).to.equal(undefined);
     });
 });
