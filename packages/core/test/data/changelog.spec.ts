@@ -163,3 +163,48 @@ describe('data object binding', () => {
         expect(() => object.bind(undefined as any)).to.throw(InvalidValueError, /data service/);
     });
 });
+
+describe('data object binding: what reaches the service', () => {
+    async function bound(): Promise<{ service: DataObjectService<DataObject>; deleted: string[] }> {
+        const service = new DataObjectService(new MemoryDataService(DataObject));
+        await service.emitAsync('build');
+        const deleted: string[] = [];
+        service.on('delete', (uid: string) => deleted.push(uid));
+        return { service, deleted };
+    }
+
+    it('saving again under the same uid deletes nothing; after a uid change only the old uid is deleted', async () => {
+        const { service, deleted } = await bound();
+        const object = new DataObject('a');
+        const binding = object.bind(service);
+        await binding.save();
+        await binding.save();
+        expect(deleted).to.eql([]);
+        object.uid = 'b';
+        await binding.save();
+        expect(deleted).to.eql(['a']);
+    });
+
+    it('delete removes the uid it was saved under and emits delete with the object', async () => {
+        const { service, deleted } = await bound();
+        const object = new DataObject('a');
+        const binding = object.bind(service);
+        await binding.save();
+        object.uid = 'renamed-not-saved';
+        const events: DataObject[] = [];
+        binding.on('delete', (o: DataObject) => events.push(o));
+        await binding.delete();
+        expect(deleted).to.eql(['a']);
+        expect(events).to.eql([object]);
+        expect(await service.count()).to.equal(0);
+        // never saved: its own uid
+        await new DataObject('never').bind(service).delete();
+        expect(deleted).to.eql(['a', 'never']);
+    });
+
+    it('bind refuses a service without insert or findByUID, naming what it got', () => {
+        const object = new DataObject('a');
+        expect(() => object.bind({ findByUID: () => undefined } as any)).to.throw(InvalidValueError, 'got [object Object]');
+        expect(() => object.bind({ insert: () => undefined } as any)).to.throw(InvalidValueError, /needs a data service/);
+    });
+});

@@ -1,0 +1,54 @@
+import { expect } from 'chai';
+import * as THREE from 'three';
+import { AngleUnit, AngularVelocity, AngularVelocityUnit, InvalidValueError, Orientation, SensorValue, Unit, UnitError } from '../../src';
+
+const components = (q: { x: number; y: number; z: number; w: number }) => [q.x, q.y, q.z, q.w].map((v) => Number(v.toFixed(12)) + 0);
+const threeQ = (x: number, y: number, z: number, order: THREE.EulerOrder) =>
+    components(new THREE.Quaternion().setFromEuler(new THREE.Euler(x, y, z, order)));
+
+describe('orientation and sensor values', () => {
+    it('fromEuler takes arrays and typed arrays as x, y, z in radians (order XYZ)', () => {
+        const expected = threeQ(0.1, 0.2, 0.3, 'XYZ');
+        expect(components(Orientation.fromEuler([0.1, 0.2, 0.3]))).to.eql(expected);
+        expect(components(Orientation.fromEuler(new Float64Array([0.1, 0.2, 0.3])))).to.eql(expected);
+    });
+
+    it('fromEuler takes any one of x, y, z with a unit, and the order from the value, the argument or XYZ', () => {
+        const h = Math.PI / 2;
+        expect(components(Orientation.fromEuler({ x: 90, unit: AngleUnit.DEGREE } as any))).to.eql(threeQ(h, 0, 0, 'XYZ'));
+        expect(components(Orientation.fromEuler({ y: 90, unit: AngleUnit.DEGREE } as any))).to.eql(threeQ(0, h, 0, 'XYZ'));
+        expect(components(Orientation.fromEuler({ z: 90, unit: AngleUnit.DEGREE } as any))).to.eql(threeQ(0, 0, h, 'XYZ'));
+        expect(components(Orientation.fromEuler({ x: h, y: h, z: 0 }, 'ZYX'))).to.eql(threeQ(h, h, 0, 'ZYX'));
+        expect(components(Orientation.fromEuler({ x: h, y: h, z: 0, order: 'YXZ' }, 'ZYX'))).to.eql(threeQ(h, h, 0, 'YXZ'));
+        expect(threeQ(h, h, 0, 'ZYX')).to.not.eql(threeQ(h, h, 0, 'XYZ')); // the orders do differ here
+    });
+
+    it('fromEuler refuses x/y/z mixed with any of yaw, pitch or roll', () => {
+        for (const mixed of [
+            { x: 1, yaw: 1 },
+            { y: 1, pitch: 1 },
+            { z: 1, roll: 1 },
+        ]) {
+            expect(() => Orientation.fromEuler(mixed as any), JSON.stringify(mixed)).to.throw(
+                InvalidValueError,
+                'Orientation.fromEuler takes either { yaw, pitch, roll } or { x, y, z }, not both',
+            );
+        }
+        expect(() => Orientation.fromBearing(NaN)).to.throw(InvalidValueError, 'Orientation.fromBearing needs a finite bearing, got NaN');
+    });
+
+    it('a sensor value keeps its stored unit: the same unit (or one of its name) is accepted, another is a UnitError', () => {
+        const w = new AngularVelocity(0, 0, 1);
+        w.unit = AngularVelocityUnit.RADIAN_PER_SECOND;
+        w.unit = undefined as any;
+        w.unit = { name: 'radian per second' } as any; // e.g. a copy from another bundle
+        expect(w.unit).to.equal(AngularVelocityUnit.RADIAN_PER_SECOND);
+        expect(() => (w.unit = AngularVelocityUnit.DEGREE_PER_SECOND)).to.throw(
+            UnitError,
+            'AngularVelocity stores its components in radian per second; convert a reading in degree per second with AngularVelocity.fromArray(components, unit)',
+        );
+        expect(w.toArray()).to.eql([0, 0, 1]);
+        expect(SensorValue.storedUnit).to.equal(Unit.UNITLESS);
+        expect(new SensorValue(1, 2, 3).unit).to.equal(Unit.UNITLESS);
+    });
+});
