@@ -1,0 +1,308 @@
+import { expect } from 'chai';
+import {
+    Absolute2DPosition,
+    DataSerializer,
+    DataSerializerUtils,
+    DeserializationError,
+    SerializationError,
+    LengthUnit,
+    SerializableMember,
+    SerializableObject,
+    SerializableSetMember,
+    SerializableArrayMember,
+    SerializableMapMember,
+    mergeOptions,
+} from '../../src';
+
+/** The DeserializationError of `fn`, with its message and JSON path. */
+function refusal(fn: () => unknown): { message: string; path: string } {
+    let error: unknown;
+    try {
+        fn();
+    } catch (e) {
+        error = e;
+    }
+    expect(error, 'a DeserializationError').to.be.instanceOf(DeserializationError);
+    const e = error as DeserializationError;
+    return { message: e.message, path: e.path };
+}
+
+@SerializableObject({ name: 'DocSpecBytes' })
+class Bytes {
+    @SerializableMember({ type: Float32Array })
+    public samples?: Float32Array;
+    @SerializableMember({ type: Object })
+    public anything?: unknown;
+}
+
+@SerializableObject({ name: 'DocSpecMembers' })
+class Members {
+    @SerializableMember({ type: Number })
+    public n?: number | null;
+    @SerializableMember({ type: String })
+    public s?: string | null;
+    @SerializableMember({ type: LengthUnit })
+    public unit?: LengthUnit;
+    @SerializableSetMember(Absolute2DPosition)
+    public points?: Set<Absolute2DPosition>;
+    @SerializableArrayMember(Number)
+    public list?: number[];
+    @SerializableMapMember(String, Number)
+    public table?: Map<string, number>;
+    @SerializableMember({ type: Absolute2DPosition })
+    public at?: Absolute2DPosition;
+}
+
+describe('DataSerializer documents in detail', () => {
+    it('typed arrays: base64 where the type is declared, { __bytes, __array } where it is not, exact values back', () => {
+        const b = new Bytes();
+        b.samples = new Float32Array([1.5, -2, 0.25]);
+        b.anything = new Uint16Array([1, 65535]);
+        const json: any = DataSerializer.serialize(b);
+        expect(json.samples).to.equal(Buffer.from(b.samples.buffer).toString('base64'));
+        expect(json.anything).to.eql({
+            __bytes: Buffer.from(new Uint16Array([1, 65535]).buffer).toString('base64'),
+            __array: 'Uint16Array',
+        });
+        const back = DataSerializer.deserialize<Bytes>(JSON.parse(JSON.stringify(json)));
+        expect(Array.from(back.samples!)).to.eql([1.5, -2, 0.25]);
+        expect(back.anything).to.be.instanceOf(Uint16Array);
+        expect(Array.from(back.anything as Uint16Array)).to.eql([1, 65535]);
+        // the declared member also reads the object form
+        const objectForm = DataSerializer.deserialize<Bytes>({
+            __type: 'DocSpecBytes',
+            samples: { __bytes: json.samples, __array: 'Float32Array' },
+        });
+        expect(Array.from(objectForm.samples!)).to.eql([1.5, -2, 0.25]);
+    });
+
+    it('typed arrays without Buffer (the browser path) give the same base64 and bytes', () => {
+        const buffer = globalThis.Buffer;
+        const b = new Bytes();
+        b.samples = new Float32Array([3.5, 1e-3]);
+        const withBuffer = DataSerializer.serialize(b) as any;
+        let without: any;
+        let back: Bytes;
+        (globalThis as any).Buffer = undefined;
+        try {
+            without = DataSerializer.serialize(b);
+            back = DataSerializer.deserialize<Bytes>(without);
+        } finally {
+            (globalThis as any).Buffer = buffer;
+        }
+        expect(without.samples).to.equal(withBuffer.samples);
+        expect(Array.from(back!.samples!)).to.eql(Array.from(b.samples));
+    });
+
+    it('refuses bytes that are not base64 text or not a whole number of elements', () => {
+        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecBytes', samples: 5 }))).to.eql({
+            message: 'Expected base64 bytes for Float32Array at $.samples',
+            path: '$.samples',
+        });
+        const threeBytes = Buffer.from([1, 2, 3]).toString('base64');
+        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecBytes', samples: threeBytes })).message).to.equal(
+            'Byte length 3 is not a multiple of 4 at $.samples',
+        );
+    });
+
+    it('names the member and path of wrong values', () => {
+        const cases: [unknown, string][] = [
+            [{ __type: 'DocSpecMembers', n: null }, 'Expected a number, got null at $.n'],
+            [{ __type: 'DocSpecMembers', n: [1] }, 'Expected a number, got array at $.n'],
+            [{ __type: 'DocSpecMembers', s: 5 }, 'Expected a string, got number at $.s'],
+            [{ __type: 'DocSpecMembers', unit: 'meter' }, 'Expected a unit { name } at $.unit'],
+            [{ __type: 'DocSpecMembers', points: {} }, 'Expected an array, got object at $.points'],
+            [
+                { __type: 'DocSpecMembers', points: [{ x: 1, y: 1 }, 5] },
+                'Expected an object of type Absolute2DPosition, got number at $.points[1]',
+            ],
+            [{ __type: 'DocSpecMembers', list: 'a' }, 'Expected an array, got string at $.list'],
+            [{ __type: 'DocSpecMembers', table: [] }, 'Expected an object, got array at $.table'],
+            [{ __type: 'DocSpecMembers', at: [1, 2] }, 'Expected an object of type Absolute2DPosition, got array at $.at'],
+            [{ __type: 5 }, '__type must be a string at $.__type'],
+            [
+                { __type: 'DocSpecBytes', anything: [{ a: 1 }, { __type: 'NoSuchType' }] },
+                'Unknown type "NoSuchType" at $.anything[1].__type',
+            ],
+            [{ __type: 'DocSpecMembers', table: JSON.parse('{"__proto__": 1}') }, 'Forbidden key "__proto__" at $.table.__proto__'],
+            [
+                { __type: 'DocSpecBytes', anything: JSON.parse('{"a": {"__proto__": 1}}') },
+                'Forbidden key "__proto__" at $.anything.a.__proto__',
+            ],
+        ];
+        for (const [json, message] of cases) expect(refusal(() => DataSerializer.deserialize(json)).message, message).to.equal(message);
+        expect(refusal(() => DataSerializer.parse('{"__type":"DocSpecMembers","n":1e400}')).message).to.equal(
+            'Expected a finite number, got Infinity at $.n',
+        );
+    });
+
+    it('null stays null for other members; an undefined array entry is absent; an explicit __type of the declared class is accepted', () => {
+        const m = DataSerializer.deserialize<Members>({
+            __type: 'DocSpecMembers',
+            s: null,
+            list: [1, undefined, 3],
+            at: { __type: 'Absolute2DPosition', x: 1, y: 2 },
+        });
+        expect(m.s).to.equal(null);
+        expect(m.list).to.eql([1, 3]);
+        expect([m.at!.x, m.at!.y]).to.eql([1, 2]);
+    });
+
+    it('plain data keeps its primitives and arrays; units in undeclared places are read by their __type', () => {
+        const b = DataSerializer.deserialize<Bytes>({
+            __type: 'DocSpecBytes',
+            anything: { n: 1, s: 'x', list: [true, null, { u: { name: 'centimeter', __type: 'LengthUnit' } }] },
+        });
+        expect(b.anything).to.eql({ n: 1, s: 'x', list: [true, null, { u: LengthUnit.CENTIMETER }] });
+        expect((b.anything as any).list[2].u).to.equal(LengthUnit.CENTIMETER);
+    });
+
+    it('members of a declared class are written without __type, in sets too; a subclass keeps its __type', () => {
+        const m = new Members();
+        m.points = new Set([new Absolute2DPosition(1, 2)]);
+        m.table = new Map([['a', 1]]);
+        const json: any = DataSerializer.serialize(m);
+        expect(json.points).to.have.length(1);
+        expect(json.points[0].__type).to.equal(undefined);
+        expect(json.table).to.eql({ a: 1 });
+        const back = DataSerializer.deserialize<Members>(json);
+        expect([...back.points!][0]).to.be.instanceOf(Absolute2DPosition);
+        expect(back.table!.get('a')).to.equal(1);
+    });
+
+    it('custom class and member serialisers get a fallback that writes and reads registered values', () => {
+        class Wrapper {
+            constructor(public inner?: Absolute2DPosition) {}
+        }
+        DataSerializer.registerType(Wrapper, {
+            name: 'DocSpecWrapper',
+            serializer: (w, { fallback }) => ({ inner: fallback(w.inner, Absolute2DPosition), loose: fallback(w.inner) }),
+            deserializer: (json, { fallback }) => new Wrapper(fallback(json.inner, Absolute2DPosition)),
+        });
+        const json: any = DataSerializer.serialize(new Wrapper(new Absolute2DPosition(3, 4)));
+        expect(json.__type).to.equal('DocSpecWrapper');
+        expect(json.inner.__type).to.equal(undefined); // declared: no __type
+        expect(json.loose.__type).to.equal('Absolute2DPosition');
+        const back = DataSerializer.deserialize<Wrapper>(json);
+        expect(back).to.be.instanceOf(Wrapper);
+        expect([back.inner!.x, back.inner!.y]).to.eql([3, 4]);
+
+        class Listed {
+            constructor(public values: number[] = []) {}
+        }
+        DataSerializer.registerType(Listed, { name: 'DocSpecListed', serializer: (l) => l.values, deserializer: (j) => new Listed(j) });
+        expect(DataSerializer.serialize(new Listed([1, 2]))).to.eql([1, 2]); // an array result gets no __type
+
+        class Liar {}
+        DataSerializer.registerType(Liar, { name: 'DocSpecLiar', serializer: () => ({}), deserializer: () => ({ not: 'a Liar' }) as any });
+        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecLiar' }))).to.eql({
+            message: 'Deserializer of DocSpecLiar returned another type at $',
+            path: '$',
+        });
+        class Nothing {}
+        DataSerializer.registerType(Nothing, { name: 'DocSpecNothing', serializer: () => ({}), deserializer: () => null });
+        expect(DataSerializer.deserialize({ __type: 'DocSpecNothing' })).to.equal(null);
+    });
+
+    it('a member serialiser gets the fallback too', () => {
+        @SerializableObject({ name: 'DocSpecMemberFallback' })
+        class Holder {
+            @SerializableMember({
+                serializer: (v, { fallback }) => ({ wrapped: fallback(v, Absolute2DPosition) }),
+                deserializer: (j, { fallback }) => fallback(j.wrapped, Absolute2DPosition),
+            })
+            public at?: Absolute2DPosition;
+        }
+        const h = new Holder();
+        h.at = new Absolute2DPosition(5, 6);
+        const json: any = DataSerializer.serialize(h);
+        expect(json.at.wrapped.__type).to.equal(undefined);
+        expect(json.at.wrapped.x).to.equal(5);
+        const back = DataSerializer.deserialize<Holder>(json);
+        expect(back.at).to.be.instanceOf(Absolute2DPosition);
+        expect(back.at!.y).to.equal(6);
+    });
+
+    it('unregisterType takes only that class out of the name lookup; typeName and isRegistered', () => {
+        // two copies of one module (CJS and ESM) give classes with the same text: they may share a name
+        const copy = () => class {};
+        const First = copy();
+        const Second = copy();
+        DataSerializer.registerType(First, { name: 'DocSpecShared' });
+        DataSerializer.registerType(Second, { name: 'DocSpecShared' }); // the name stays First's
+        expect(DataSerializer.findTypeByName('DocSpecShared')).to.equal(First);
+        DataSerializer.unregisterType(Second);
+        expect(DataSerializer.findTypeByName('DocSpecShared')).to.equal(First);
+        DataSerializer.unregisterType(First);
+        expect(DataSerializer.findTypeByName('DocSpecShared')).to.equal(undefined);
+        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecShared' })).message).to.equal(
+            'Unknown type "DocSpecShared" at $.__type',
+        );
+        expect(DataSerializer.isRegistered(First)).to.equal(true);
+        DataSerializer.unregisterType(class Unknown {}); // ignored
+        class Never {}
+        expect(DataSerializer.typeName(Never)).to.equal(undefined);
+        expect(DataSerializer.isRegistered(Never)).to.equal(false);
+        expect(DataSerializer.typeName(Absolute2DPosition)).to.equal('Absolute2DPosition');
+        expect(() => DataSerializer.registerType(class Other {}, { name: 'Absolute2DPosition' })).to.throw(
+            SerializationError,
+            'Serializable type name "Absolute2DPosition" is already registered by another class',
+        );
+    });
+
+    it('registering a class again under a new name moves it; without a name it keeps its own', () => {
+        class Moving {}
+        DataSerializer.registerType(Moving, { name: 'DocSpecOld' });
+        DataSerializer.registerType(Moving, { name: 'DocSpecNew' });
+        expect(DataSerializer.findTypeByName('DocSpecOld')).to.equal(undefined);
+        expect(DataSerializer.findTypeByName('DocSpecNew')).to.equal(Moving);
+        DataSerializer.registerType(Moving);
+        expect(DataSerializer.typeName(Moving)).to.equal('DocSpecNew');
+        expect(DataSerializer.serialize(new Moving())).to.eql({ __type: 'DocSpecNew' });
+    });
+
+    it('inferred Array, Map and Set members are collections; a member may be renamed', () => {
+        @SerializableObject({ name: 'DocSpecInferred' })
+        class Inferred {
+            @SerializableMember()
+            public list: number[] = [];
+            @SerializableMember()
+            public map: Map<string, number> = new Map();
+            @SerializableMember()
+            public set: Set<string> = new Set();
+            @SerializableMember(Number, { name: 'renamed' })
+            public value = 0;
+        }
+        const i = new Inferred();
+        i.list = [1, 2];
+        i.map = new Map([['k', 3]]);
+        i.set = new Set(['a', 'b']);
+        i.value = 7;
+        const json: any = DataSerializer.serialize(i);
+        expect(json).to.eql({ list: [1, 2], map: { k: 3 }, set: ['a', 'b'], renamed: 7, __type: 'DocSpecInferred' });
+        const back = DataSerializer.deserialize<Inferred>(json);
+        expect(back.map).to.be.instanceOf(Map);
+        expect(back.set).to.be.instanceOf(Set);
+        expect([back.list, [...back.set], back.map.get('k'), back.value]).to.eql([[1, 2], ['a', 'b'], 3, 7]);
+        const opts = DataSerializerUtils.getMetadata(Inferred)!.dataMembers;
+        expect((opts.get('set')!.type() as any).ctor).to.equal(Set);
+        expect((opts.get('map')!.type() as any).ctor).to.equal(Map);
+        expect((opts.get('map')!.type() as any).keyType.ctor).to.equal(String);
+        expect(DataSerializerUtils.getMemberOptions(Inferred, 'renamed')).to.eql({ name: 'renamed' });
+        expect(DataSerializerUtils.getMemberOptions(i, 'value')).to.eql({ name: 'renamed' });
+        expect(DataSerializerUtils.getMemberOptions(class Plain {}, 'x')).to.equal(undefined);
+        expect(DataSerializerUtils.getOwnMetadata(null)).to.equal(undefined);
+        expect(DataSerializerUtils.getMetadata(undefined)).to.equal(undefined);
+    });
+
+    it('mergeOptions skips prototype keys, concatenates arrays (a single value too) and merges plain objects', () => {
+        const merged = mergeOptions(
+            { list: 'a', nested: { keep: 1, over: 1 }, plain: 1 },
+            JSON.parse('{"list": ["b", "a"], "nested": {"over": 2}, "__proto__": {"polluted": true}, "constructor": 1, "prototype": 2}'),
+        );
+        expect(merged).to.eql({ list: ['b', 'a'], nested: { keep: 1, over: 2 }, plain: 1 });
+        expect(Object.getPrototypeOf(merged)).to.equal(Object.prototype);
+        expect(({} as any).polluted).to.equal(undefined);
+        expect(mergeOptions({}, { list: ['x'] })).to.eql({ list: ['x'] });
+    });
+});
