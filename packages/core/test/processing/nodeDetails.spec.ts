@@ -1,0 +1,191 @@
+import { expect } from 'chai';
+import {
+    Absolute2DPosition,
+    Acceleration,
+    Accelerometer,
+    AccuracyModifierNode,
+    AccelerationProcessingNode,
+    AngleUnit,
+    CallbackSinkNode,
+    DataFrame,
+    DataObject,
+    InvalidValueError,
+    LengthUnit,
+    LinearVelocity,
+    Model,
+    ModelBuilder,
+    Node,
+    Orientation,
+    VelocityCalculationNode,
+    VelocityProcessingNode,
+    VirtualTimeService,
+} from '../../src';
+
+/** Push each frame at its own virtual time through `node`; the frames that come out. */
+async function run(node: Node<any, any>, frames: DataFrame[]): Promise<DataFrame[]> {
+    const time = new VirtualTimeService();
+    const out: DataFrame[] = [];
+    const model: Model = await ModelBuilder.create()
+        .addService(time)
+        .from()
+        .via(node)
+        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+        .build();
+    for (const f of frames) {
+        await time.setTime(Math.max(time.now(), f.createdTimestamp));
+        await model.push(f);
+        await model.whenIdle();
+    }
+    await model.destroy();
+    return out;
+}
+
+/** A frame made at `t` (ms) with one object at `position` (its timestamp `positionAt`, default t). */
+function frameAt(t: number, position?: Absolute2DPosition, positionAt = t, uid = 'obj'): DataFrame {
+    const o = new DataObject(uid);
+    if (position) {
+        position.timestamp = positionAt;
+        o.setPosition(position);
+    }
+    const f = new DataFrame(o);
+    f.createdTimestamp = t;
+    return f;
+}
+
+describe('processing nodes in detail', () => {
+    it('AccelerationProcessingNode: an accelerometer object itself, a frame sensor of the object, none, or the wrong parent', async () => {
+        const moving = (uid: string) => {
+            const o = new DataObject(uid);
+            const p = new Absolute2DPosition(0, 0);
+            p.timestamp = 0;
+            o.setPosition(p);
+            return o;
+        };
+        // the accelerometer is the object (no parent): its own position's velocity grows by a·dt
+        const alone = new Accelerometer('imu', Acceleration.fromArray([4, 0, 0]), 100);
+        const p = new Absolute2DPosition(0, 0);
+        p.timestamp = 0;
+        alone.setPosition(p);
+        const f1 = new DataFrame(alone);
+        f1.createdTimestamp = 250;
+        // a robot with an accelerometer for another object: no acceleration for the robot
+        const robot = moving('robot');
+        const other = new Accelerometer('imu2', Acceleration.fromArray([2, 0, 0]), 100);
+        other.parentUID = 'someone-else';
+        const f2 = new DataFrame(robot).addObject(other);
+        f2.createdTimestamp = 500;
+        const out = await run(new AccelerationProcessingNode(), [f1, f2]);
+        expect(out[0].source!.position!.velocity.linear.x).to.equal(1); // 4 m/s² · 0.25 s
+        expect(out[1].getObjectByUID('robot')!.position!.velocity.linear.x).to.equal(0);
+        // an accelerometer with a parent is a sensor of that parent, not an object to move
+        expect(out[1].getObjectByUID('imu2')!.position).to.equal(undefined);
+    });
+
+    it('AccelerationProcessingNode: maxTimeStep caps dt, a position from the future or without one is left alone', async () => {
+        const withSensor = (t: number, positionAt: number | undefined) => {
+            const robot = new DataObject('robot');
+            if (positionAt !== undefined) {
+                const p = new Absolute2DPosition(0, 0);
+                p.timestamp = positionAt;
+                robot.setPosition(p);
+            }
+            const imu = new Accelerometer('imu', Acceleration.fromArray([2, 0, 0]), 100);
+            imu.parentUID = 'robot';
+            const f = new DataFrame(robot).addObject(imu);
+            f.createdTimestamp = t;
+            return f;
+        };
+        const capped = await run(new AccelerationProcessingNode({ maxTimeStep: 0.1 }), [withSensor(3000, 0)]);
+        expect(capped[0].source!.position!.velocity.linear.x).to.be.closeTo(0.2, 1e-12); // 2 · min(3 s, 0.1 s)
+        const defaultCap = await run(new AccelerationProcessingNode(), [withSensor(3000, 0)]);
+        expect(defaultCap[0].source!.position!.velocity.linear.x).to.equal(2); // 2 · min(3 s, 1 s)
+        const future = await run(new AccelerationProcessingNode(), [withSensor(1000, 1500)]);
+        expect(future[0].source!.position!.velocity.linear.x).to.equal(0);
+        const none = await run(new AccelerationProcessingNode(), [withSensor(1000, undefined)]);
+        expect(none[0].source!.position).to.equal(undefined);
+        const given = await run(new AccelerationProcessingNode({ accelerationOf: () => undefined }), [withSensor(1000, 0)]);
+        expect(given[0].source!.position!.velocity.linear.x).to.equal(0);
+    });
+
+    it('VelocityProcessingNode: no time passed or a position from the future is not moved; the step is capped; growth defaults to 0.1', async () => {
+        const moving = () => {
+            const p = new Absolute2DPosition(0, 0);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            return p;
+        };
+        const out = await run(new VelocityProcessingNode({ maxTimeStep: 0.5 }), [
+            frameAt(1000, moving(), 1000),
+            frameAt(2000, moving(), 2500),
+            frameAt(5000, moving(), 3000),
+        ]);
+        expect((out[0].source!.position as Absolute2DPosition).x).to.equal(0);
+        expect((out[1].source!.position as Absolute2DPosition).x).to.equal(0);
+        const capped = out[2].source!.position as Absolute2DPosition;
+        expect(capped.x).to.equal(0.5); // 1 m/s for min(2 s, 0.5 s)
+        expect(capped.timestamp).to.equal(5000);
+        expect(capped.accuracy.valueOf()).to.be.closeTo(1.05, 1e-12); // 1 + 0.1 · 0.5 m
+        expect(VelocityProcessingNode.extrapolate(moving(), 2, 0).x).to.equal(2);
+    });
+
+    it('VelocityCalculationNode: world displacement over dt; too small a step keeps the previous state; a turn past π is the short way', async () => {
+        const at = (x: number, y: number, yawDeg?: number) => {
+            const p = new Absolute2DPosition(x, y);
+            if (yawDeg !== undefined) p.orientation = Orientation.fromEuler({ yaw: yawDeg, unit: AngleUnit.DEGREE });
+            return p;
+        };
+        const out = await run(new VelocityCalculationNode({ minTimeStep: 0.1 }), [
+            frameAt(0, at(1, 2, 170)),
+            frameAt(50, at(9, 9, 170)), // 0.05 s < minTimeStep: ignored, the state stays at t = 0
+            frameAt(500, at(2, 4, -170)), // from (1, 2) at 0 s: (1, 2) m in 0.5 s, turned +20° (not -340°)
+        ]);
+        expect(out[1].source!.position!.velocity.linear.toArray()).to.eql([0, 0, 0]);
+        const v = out[2].source!.position!.velocity;
+        // world velocity (2, 4) m/s, in the body frame of an object facing -170°
+        const yaw = (-170 * Math.PI) / 180;
+        expect(v.linear.x).to.be.closeTo(2 * Math.cos(yaw) + 4 * Math.sin(yaw), 1e-9);
+        expect(v.linear.y).to.be.closeTo(-2 * Math.sin(yaw) + 4 * Math.cos(yaw), 1e-9);
+        expect(v.angular.z).to.be.closeTo((20 * Math.PI) / 180 / 0.5, 1e-9);
+        // without orientations there is no angular velocity, and the body frame is the world frame
+        const plain = await run(new VelocityCalculationNode(), [frameAt(0, at(0, 0)), frameAt(250, at(1, -1))]);
+        expect(plain[1].source!.position!.velocity.linear.toArray()).to.eql([4, -4, 0]);
+        expect(plain[1].source!.position!.velocity.angular.toArray()).to.eql([0, 0, 0]);
+        const half = await run(new VelocityCalculationNode(), [frameAt(0, at(0, 0, 10)), frameAt(250, at(0, 0))]);
+        expect(half[1].source!.position!.velocity.angular.toArray()).to.eql([0, 0, 0]); // one of the two has no orientation
+    });
+
+    it('AccuracyModifierNode validates every option by name', () => {
+        const bad: [object, string][] = [
+            [{ sigma: 1 }, 'AccuracyModifierNode: unknown option "sigma"'],
+            [{ factor: NaN }, 'AccuracyModifierNode: invalid factor NaN'],
+            [{ offset: Infinity }, 'AccuracyModifierNode: invalid offset Infinity'],
+            [{ unit: 'm' }, 'AccuracyModifierNode: invalid unit m'],
+            [{ offsetUnit: 2 }, 'AccuracyModifierNode: invalid offsetUnit 2'],
+            [{ min: 2, max: 1 }, 'AccuracyModifierNode: min > max'],
+            [{ factor: 1, magnitude: 1 }, 'AccuracyModifierNode: factor or magnitude, not both'],
+        ];
+        for (const [options, message] of bad)
+            expect(() => new AccuracyModifierNode(options as any), message).to.throw(InvalidValueError, message);
+        expect(
+            () => new AccuracyModifierNode({ min: 1, max: 1, unit: LengthUnit.METER, name: 'ok', offsetUnit: undefined }),
+        ).to.not.throw();
+    });
+
+    it('AccuracyModifierNode: value, factor, offset in its own unit, then min (and max); objects without a position pass', async () => {
+        const positioned = (accuracy: number) => {
+            const p = new Absolute2DPosition(0, 0);
+            p.accuracy = accuracy;
+            return p;
+        };
+        const modified = async (options: object, accuracy = 2) =>
+            (await run(new AccuracyModifierNode(options), [frameAt(0, positioned(accuracy))]))[0].source!.position!.accuracy;
+        expect((await modified({ factor: 3, offset: 1 })).valueOf()).to.equal(7); // 2 · 3 + 1
+        expect((await modified({ factor: 3, offset: -10, min: 0.5 })).valueOf()).to.equal(0.5); // max(0.5, -4)
+        expect((await modified({ value: 10, max: 4 })).valueOf()).to.equal(4);
+        expect((await modified({ offset: 50, offsetUnit: LengthUnit.CENTIMETER })).valueOf()).to.equal(2.5);
+        const inCm = await modified({ unit: LengthUnit.CENTIMETER, offset: 5 });
+        expect([inCm.valueOf(), inCm.unit]).to.eql([205, LengthUnit.CENTIMETER]);
+        expect((await modified({ offset: -5 })).valueOf()).to.equal(0); // never negative
+        const none = await run(new AccuracyModifierNode({ value: 3 }), [frameAt(0)]);
+        expect(none[0].source!.position).to.equal(undefined);
+    });
+});
