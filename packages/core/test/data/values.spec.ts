@@ -1,6 +1,20 @@
 import { expect } from 'chai';
 import * as THREE from 'three';
-import { AngleUnit, AngularVelocity, AngularVelocityUnit, InvalidValueError, Orientation, SensorValue, Unit, UnitError } from '../../src';
+import {
+    AngleUnit,
+    AngularVelocity,
+    AngularVelocityUnit,
+    DataObject,
+    InvalidValueError,
+    LinearVelocity,
+    LinearVelocityUnit,
+    Magnetism,
+    MagnetismUnit,
+    Orientation,
+    SensorValue,
+    Unit,
+    UnitError,
+} from '../../src';
 
 const components = (q: { x: number; y: number; z: number; w: number }) => [q.x, q.y, q.z, q.w].map((v) => Number(v.toFixed(12)) + 0);
 const threeQ = (x: number, y: number, z: number, order: THREE.EulerOrder) =>
@@ -50,5 +64,21 @@ describe('orientation and sensor values', () => {
         expect(w.toArray()).to.eql([0, 0, 1]);
         expect(SensorValue.storedUnit).to.equal(Unit.UNITLESS);
         expect(new SensorValue(1, 2, 3).unit).to.equal(Unit.UNITLESS);
+    });
+    it('linear velocity, angular velocity and magnetism from arrays in other units, and back', () => {
+        const v = LinearVelocity.fromArray([50, -20, 10], LinearVelocityUnit.CENTIMETER_PER_SECOND);
+        expect(v.toArray().map((c) => Number(c.toFixed(12)))).to.eql([0.5, -0.2, 0.1]);
+        expect(v.toArrayIn(LinearVelocityUnit.CENTIMETER_PER_SECOND).map((c) => Number(c.toFixed(9)))).to.eql([50, -20, 10]);
+        expect(LinearVelocity.fromArray([1, 2]).toArray()).to.eql([1, 2, 0]);
+        const w = new AngularVelocity(Math.PI, -Math.PI / 2, 0);
+        expect(w.toArrayIn(AngularVelocityUnit.DEGREE_PER_SECOND).map((c) => Number(c.toFixed(9)))).to.eql([180, -90, 0]);
+        const b = Magnetism.fromArray([1, 2], MagnetismUnit.TESLA);
+        expect(b.toArray().map((c) => Number(c.toFixed(6)))).to.eql([1e6, 2e6, 0]); // stored in µT
+        expect(Magnetism.fromArray([3, 4, 5]).toArray()).to.eql([3, 4, 5]);
+    });
+
+    it('setPosition without a position is an InvalidValueError', () => {
+        expect(() => new DataObject('a').setPosition(undefined as any)).to.throw(InvalidValueError, 'setPosition() needs a position');
+        expect(() => new DataObject('a').setPosition(null as any)).to.throw(InvalidValueError, 'setPosition() needs a position');
     });
 });
