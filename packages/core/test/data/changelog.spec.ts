@@ -126,6 +126,10 @@ describe('change logs', () => {
         expect(o.onPrototype).to.equal('proto');
         delete o.empty;
         expect(getChangeLog(o)!.getLatestChanges()).to.eql([]);
+        const sym = Symbol('own');
+        o[sym] = 1; // symbol keys are not logged, neither written nor deleted
+        delete o[sym];
+        expect(getChangeLog(o)!.getLatestChanges()).to.eql([]);
         delete o.inherited;
         expect(getChangeLog(o)!.getDeletedProperties()).to.eql([{ property: 'inherited', oldValue: 'own', newValue: undefined }]);
     });
