@@ -60,6 +60,16 @@ export default {
         // specs that compile the package with tsc and test the built dist: in the sandbox the
         // sources are instrumented (they do not build), and a dist never carries the active mutant
         ignore: ['packages/core/test/worker/WorkerNode.process.spec.ts', ...(scope.ignore ?? [])],
+        // tests left out of the initial run (mocha's grep takes "/re/" as a RegExp; the regular suite runs them):
+        // - the listing specs that run a real tsc on a package's sources ("compile(s) with a real tsc",
+        //   packages/csv/test/demo.spec.ts, packages/opencv/test/listings): the sandbox's sources are
+        //   instrumented and do not type-check, so they fail;
+        // - CSV's 200 MB line (packages/csv/test/untrusted.spec.ts): the instrumented parser counts
+        //   coverage at every character and does not finish in the test's 60 s;
+        // - SQLite's unwritable file (packages/storage/test/sqlite-errors.spec.ts): its fixture runs as
+        //   an unprivileged user, who cannot read the sandbox (a 0700 temporary directory); the driver
+        //   runs in that child, where no mutant is active anyway
+        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write))/',
         // .mocharc.js's hooks with SWC as ts-node's transpiler (TypeScript's when SWC does not load):
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s
