@@ -21,7 +21,10 @@ describe('units: UnitValue', () => {
         expect(value.value).to.equal(150);
         expect(new UnitValue(2, TimeUnit.MINUTE).to('s').value).to.equal(120);
         expect(new UnitValue(20, TemperatureUnit.CELSIUS).to('fahrenheit').value).to.be.closeTo(68, 1e-9);
-        expect(() => value.to('no such unit')).to.throw(UnitError);
+        expect(() => value.to('no such unit')).to.throw(UnitError, "Cannot convert 'centimeter' to unknown unit 'no such unit'");
+        // a name is looked up in the base name of the value first: 'm' of a time is the minute
+        expect(new UnitValue(3, TimeUnit.MINUTE).to('m').unit).to.equal(TimeUnit.MINUTE);
+        expect(new UnitValue(1.5, LengthUnit.KILOMETER).to('m').value).to.equal(1500);
         expect(() => value.to('s')).to.throw(UnitError, /centimeter.*second/);
     });
 
