@@ -35,6 +35,17 @@ describe('units: the prefix parser', () => {
         expect(findPrefixed(reg, `Ki${symbol}`)).to.equal(undefined);
     });
 
+    it('tries "Mi" (mebi) before "M" (mega), although mega comes first in the prefix lists', () => {
+        const { findPrefixed } = loadParser();
+        const base = fresh('parsed bytes');
+        const symbol = freshSymbol();
+        const binary = new Unit(fresh('parsed byte'), { baseName: base, aliases: [symbol], prefixes: 'binary' });
+        new Unit(fresh('parsed ibyte'), { baseName: base, aliases: [`i${symbol}`], prefixes: 'decimal' });
+        const mebi = findPrefixed(unitRegistry(), `Mi${symbol}`)!;
+        expect(mebi.name).to.equal(`mebi${binary.name}`);
+        expect(mebi.convert(1, binary)).to.equal(1048576);
+    });
+
     it('creates a prefixed unit on first use within a base name', () => {
         const base = fresh('based widgets');
         const symbol = freshSymbol();
