@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { UnitPrefix } from '../../src/units';
+import { LengthUnit, UnitPrefix } from '../../src/units';
 
 /**
  * A freshly loaded copy of the UnitPrefix module: the built-in prefixes are created when the module
@@ -127,5 +127,16 @@ describe('units: UnitPrefix', () => {
         expect(UnitPrefix.findByName('ki')).to.equal(undefined);
         expect(UnitPrefix.findByName('Milli')).to.equal(undefined);
         expect(UnitPrefix.findByName('')).to.equal(undefined);
+    });
+});
+
+describe('UnitPrefix: exact denominators of the smallest prefixes', () => {
+    it('one metre is exactly 1e18 am, 1e21 zm and 1e24 ym (the literals), and back', () => {
+        // Math.round(1 / 1e-18) is 999999999999999900, one float step below 1e18
+        expect(LengthUnit.METER.convert(1, 'am')).to.equal(1e18);
+        expect(LengthUnit.METER.convert(1, 'zm')).to.equal(1e21);
+        expect(LengthUnit.METER.convert(1, 'ym')).to.equal(1e24);
+        expect(LengthUnit.METER.convert(3, 'fm')).to.equal(3e15);
+        expect((LengthUnit.findByName('am') as LengthUnit).convert(1e18, LengthUnit.METER)).to.equal(1);
     });
 });
