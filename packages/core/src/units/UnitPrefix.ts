@@ -56,9 +56,8 @@ export class UnitPrefix {
         if (magnitude >= 1) {
             this._ratio = [magnitude, 1];
         } else {
-            // a power of ten is written as its literal (Math.round(1 / 1e-18) is one float step below 1e18)
-            const power = Number(`1e${Math.round(-Math.log10(magnitude))}`);
-            const inverse = Math.abs(power * magnitude - 1) < 1e-12 ? power : Math.round(1 / magnitude);
+            // 15 significant digits, not Math.round: 1 / 1e-18 is one float step below 1e18
+            const inverse = Math.round(+(1 / magnitude).toPrecision(15));
             this._ratio = Math.abs(inverse * magnitude - 1) < 1e-12 ? [1, inverse] : [magnitude, 1];
         }
     }
