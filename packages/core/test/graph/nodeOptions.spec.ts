@@ -121,3 +121,53 @@ describe('Node: setOptions, frame validation and error wrapping, exactly', () =>
         await model.destroy();
     });
 });
+
+describe('Node: options that setOptions is not given stay as they were', () => {
+    it('name, concurrency and queueSize survive a setOptions without them; breaksCycles defaults to false', async () => {
+        let open: () => void = () => undefined;
+        const gate = new Promise<void>((resolve) => (open = resolve));
+        const node = new CallbackNode(() => gate, undefined, {
+            name: 'slow',
+            concurrency: 1,
+            queueSize: 1,
+            overflow: 'reject',
+        });
+        expect(node.breaksCycles).to.equal(false);
+        node.setOptions({ breaksCycles: true });
+        expect(node.breaksCycles).to.equal(true);
+        node.setOptions({ uid: node.uid });
+        expect([node.name, node.hasName, node.isAvailable()]).to.eql(['slow', true, true]);
+        const model = await ModelBuilder.create()
+            .withLogger(() => undefined)
+            .from()
+            .via(node)
+            .to(new CallbackSinkNode(() => undefined))
+            .build();
+        const first = node.push(new DataFrame(new DataObject('a')));
+        const second = node.push(new DataFrame(new DataObject('b'))); // queued: queueSize 1
+        expect([node.activePushes, node.queuedPushes, node.isAvailable()]).to.eql([1, 1, false]);
+        await expect(node.push(new DataFrame(new DataObject('c')))).to.be.rejectedWith(BackpressureError);
+        open();
+        await first;
+        await second;
+        expect([node.activePushes, node.queuedPushes]).to.eql([0, 0]);
+        await model.destroy();
+    });
+
+    it('the name setter names the node; input and output nodes follow the edges', async () => {
+        const middle = new CallbackNode();
+        middle.name = 'middle';
+        expect([middle.name, middle.hasName]).to.eql(['middle', true]);
+        const sink = new CallbackSinkNode(() => undefined);
+        const model = await ModelBuilder.create()
+            .withLogger(() => undefined)
+            .from()
+            .via(middle)
+            .to(sink)
+            .build();
+        expect(middle.inputNodes.map((n) => n.constructor.name)).to.have.length(1);
+        expect(middle.outputNodes).to.eql([sink]);
+        expect(sink.inputNodes).to.eql([middle]);
+        await model.destroy();
+    });
+});
