@@ -12,6 +12,7 @@ import {
     RelativeDistance,
     RelativeRSSI,
     SourceNode,
+    VirtualTimeService,
 } from '../../src';
 
 /** A model from `source` through `via` to a sink; what the sink receives, one entry per push (an array push is one entry). */
@@ -164,6 +165,23 @@ describe('source, processing and object-processing nodes', () => {
                 .getObjects()
                 .map((o) => o.uid),
         ).to.eql(['loose-new']);
+        await model.destroy();
+    });
+    it("a frame pushed straight into a node takes the time of the node's model", async () => {
+        const time = new VirtualTimeService({ start: 5000 });
+        const middle = new CallbackNode();
+        const out: DataFrame[] = [];
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from()
+            .via(middle)
+            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+            .build();
+        const frame = new DataFrame(new DataObject('made-outside'));
+        await middle.push(frame);
+        await model.whenIdle();
+        expect(out[0].createdTimestamp).to.equal(5000);
+        expect(out[0].source!.createdTimestamp).to.equal(5000);
         await model.destroy();
     });
 });
