@@ -6,50 +6,25 @@ import {
     AccuracyModifierNode,
     AccelerationProcessingNode,
     AngleUnit,
-    CallbackSinkNode,
     DataFrame,
     DataObject,
     InvalidValueError,
     LengthUnit,
     LinearVelocity,
-    Model,
-    ModelBuilder,
     Node,
     Orientation,
     VelocityCalculationNode,
     VelocityProcessingNode,
-    VirtualTimeService,
 } from '../../src';
+import { frameAt, run } from './helpers';
 
-/** Push each frame at its own virtual time through `node`; the frames that come out. */
-async function run(node: Node<any, any>, frames: DataFrame[]): Promise<DataFrame[]> {
-    const time = new VirtualTimeService();
-    const out: DataFrame[] = [];
-    const model: Model = await ModelBuilder.create()
-        .addService(time)
-        .from()
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    for (const f of frames) {
-        await time.setTime(Math.max(time.now(), f.createdTimestamp));
-        await model.push(f);
-        await model.whenIdle();
-    }
-    await model.destroy();
-    return out;
-}
+/** The frames that come out of `node` (see helpers' run). */
+const outOf = async (node: Node<any, any>, frames: DataFrame[]): Promise<DataFrame[]> => (await run(node, frames)).out;
 
-/** A frame made at `t` (ms) with one object at `position` (its timestamp `positionAt`, default t). */
-function frameAt(t: number, position?: Absolute2DPosition, positionAt = t, uid = 'obj'): DataFrame {
-    const o = new DataObject(uid);
-    if (position) {
-        position.timestamp = positionAt;
-        o.setPosition(position);
-    }
-    const f = new DataFrame(o);
-    f.createdTimestamp = t;
-    return f;
+/** A frame made at `t` (ms) with one object at `position`, which is stamped `positionAt` (default t). */
+function stampedAt(t: number, position?: Absolute2DPosition, positionAt = t): DataFrame {
+    if (position) position.timestamp = positionAt;
+    return frameAt(t, position);
 }
 
 describe('processing nodes in detail', () => {
@@ -74,7 +49,7 @@ describe('processing nodes in detail', () => {
         other.parentUID = 'someone-else';
         const f2 = new DataFrame(robot).addObject(other);
         f2.createdTimestamp = 500;
-        const out = await run(new AccelerationProcessingNode(), [f1, f2]);
+        const out = await outOf(new AccelerationProcessingNode(), [f1, f2]);
         expect(out[0].source!.position!.velocity.linear.x).to.equal(1); // 4 m/s² · 0.25 s
         expect(out[1].getObjectByUID('robot')!.position!.velocity.linear.x).to.equal(0);
         // an accelerometer with a parent is a sensor of that parent, not an object to move
@@ -95,15 +70,15 @@ describe('processing nodes in detail', () => {
             f.createdTimestamp = t;
             return f;
         };
-        const capped = await run(new AccelerationProcessingNode({ maxTimeStep: 0.1 }), [withSensor(3000, 0)]);
+        const capped = await outOf(new AccelerationProcessingNode({ maxTimeStep: 0.1 }), [withSensor(3000, 0)]);
         expect(capped[0].source!.position!.velocity.linear.x).to.be.closeTo(0.2, 1e-12); // 2 · min(3 s, 0.1 s)
-        const defaultCap = await run(new AccelerationProcessingNode(), [withSensor(3000, 0)]);
+        const defaultCap = await outOf(new AccelerationProcessingNode(), [withSensor(3000, 0)]);
         expect(defaultCap[0].source!.position!.velocity.linear.x).to.equal(2); // 2 · min(3 s, 1 s)
-        const future = await run(new AccelerationProcessingNode(), [withSensor(1000, 1500)]);
+        const future = await outOf(new AccelerationProcessingNode(), [withSensor(1000, 1500)]);
         expect(future[0].source!.position!.velocity.linear.x).to.equal(0);
-        const none = await run(new AccelerationProcessingNode(), [withSensor(1000, undefined)]);
+        const none = await outOf(new AccelerationProcessingNode(), [withSensor(1000, undefined)]);
         expect(none[0].source!.position).to.equal(undefined);
-        const given = await run(new AccelerationProcessingNode({ accelerationOf: () => undefined }), [withSensor(1000, 0)]);
+        const given = await outOf(new AccelerationProcessingNode({ accelerationOf: () => undefined }), [withSensor(1000, 0)]);
         expect(given[0].source!.position!.velocity.linear.x).to.equal(0);
     });
 
@@ -113,10 +88,10 @@ describe('processing nodes in detail', () => {
             p.velocity.linear = new LinearVelocity(1, 0, 0);
             return p;
         };
-        const out = await run(new VelocityProcessingNode({ maxTimeStep: 0.5 }), [
-            frameAt(1000, moving(), 1000),
-            frameAt(2000, moving(), 2500),
-            frameAt(5000, moving(), 3000),
+        const out = await outOf(new VelocityProcessingNode({ maxTimeStep: 0.5 }), [
+            stampedAt(1000, moving(), 1000),
+            stampedAt(2000, moving(), 2500),
+            stampedAt(5000, moving(), 3000),
         ]);
         expect((out[0].source!.position as Absolute2DPosition).x).to.equal(0);
         expect((out[1].source!.position as Absolute2DPosition).x).to.equal(0);
@@ -133,10 +108,10 @@ describe('processing nodes in detail', () => {
             if (yawDeg !== undefined) p.orientation = Orientation.fromEuler({ yaw: yawDeg, unit: AngleUnit.DEGREE });
             return p;
         };
-        const out = await run(new VelocityCalculationNode({ minTimeStep: 0.1 }), [
-            frameAt(0, at(1, 2, 170)),
-            frameAt(50, at(9, 9, 170)), // 0.05 s < minTimeStep: ignored, the state stays at t = 0
-            frameAt(500, at(2, 4, -170)), // from (1, 2) at 0 s: (1, 2) m in 0.5 s, turned +20° (not -340°)
+        const out = await outOf(new VelocityCalculationNode({ minTimeStep: 0.1 }), [
+            stampedAt(0, at(1, 2, 170)),
+            stampedAt(50, at(9, 9, 170)), // 0.05 s < minTimeStep: ignored, the state stays at t = 0
+            stampedAt(500, at(2, 4, -170)), // from (1, 2) at 0 s: (1, 2) m in 0.5 s, turned +20° (not -340°)
         ]);
         expect(out[1].source!.position!.velocity.linear.toArray()).to.eql([0, 0, 0]);
         const v = out[2].source!.position!.velocity;
@@ -146,10 +121,10 @@ describe('processing nodes in detail', () => {
         expect(v.linear.y).to.be.closeTo(-2 * Math.sin(yaw) + 4 * Math.cos(yaw), 1e-9);
         expect(v.angular.z).to.be.closeTo((20 * Math.PI) / 180 / 0.5, 1e-9);
         // without orientations there is no angular velocity, and the body frame is the world frame
-        const plain = await run(new VelocityCalculationNode(), [frameAt(0, at(0, 0)), frameAt(250, at(1, -1))]);
+        const plain = await outOf(new VelocityCalculationNode(), [stampedAt(0, at(0, 0)), stampedAt(250, at(1, -1))]);
         expect(plain[1].source!.position!.velocity.linear.toArray()).to.eql([4, -4, 0]);
         expect(plain[1].source!.position!.velocity.angular.toArray()).to.eql([0, 0, 0]);
-        const half = await run(new VelocityCalculationNode(), [frameAt(0, at(0, 0, 10)), frameAt(250, at(0, 0))]);
+        const half = await outOf(new VelocityCalculationNode(), [stampedAt(0, at(0, 0, 10)), stampedAt(250, at(0, 0))]);
         expect(half[1].source!.position!.velocity.angular.toArray()).to.eql([0, 0, 0]); // one of the two has no orientation
     });
 
@@ -177,7 +152,7 @@ describe('processing nodes in detail', () => {
             return p;
         };
         const modified = async (options: object, accuracy = 2) =>
-            (await run(new AccuracyModifierNode(options), [frameAt(0, positioned(accuracy))]))[0].source!.position!.accuracy;
+            (await outOf(new AccuracyModifierNode(options), [stampedAt(0, positioned(accuracy))]))[0].source!.position!.accuracy;
         expect((await modified({ factor: 3, offset: 1 })).valueOf()).to.equal(7); // 2 · 3 + 1
         expect((await modified({ factor: 3, offset: -10, min: 0.5 })).valueOf()).to.equal(0.5); // max(0.5, -4)
         expect((await modified({ value: 10, max: 4 })).valueOf()).to.equal(4);
@@ -185,7 +160,7 @@ describe('processing nodes in detail', () => {
         const inCm = await modified({ unit: LengthUnit.CENTIMETER, offset: 5 });
         expect([inCm.valueOf(), inCm.unit]).to.eql([205, LengthUnit.CENTIMETER]);
         expect((await modified({ offset: -5 })).valueOf()).to.equal(0); // never negative
-        const none = await run(new AccuracyModifierNode({ value: 3 }), [frameAt(0)]);
+        const none = await outOf(new AccuracyModifierNode({ value: 3 }), [stampedAt(0)]);
         expect(none[0].source!.position).to.equal(undefined);
     });
 });

@@ -3,16 +3,13 @@ import {
     Absolute2DPosition,
     Absolute3DPosition,
     AngleUnit,
-    CallbackSinkNode,
     DataFrame,
-    DataObject,
     LengthUnit,
-    ModelBuilder,
     Orientation,
     PositionKalmanFilterNode,
     PositionKalmanFilterOptions,
-    VirtualTimeService,
 } from '../../src';
+import { frameAt, run } from './helpers';
 
 /**
  * The textbook constant-velocity Kalman filter of one axis (state [p, v]; F = [[1, dt], [0, 1]];
@@ -67,29 +64,20 @@ interface Measurement {
     yaw?: number;
 }
 
+/** The node's outputs for the measurements, each a frame of object 'tag' made at its time. */
 async function filter(
     options: PositionKalmanFilterOptions,
     measurements: Measurement[],
 ): Promise<{ out: DataFrame[]; node: PositionKalmanFilterNode }> {
-    const time = new VirtualTimeService();
     const node = new PositionKalmanFilterNode(options);
-    const out: DataFrame[] = [];
-    const model = await ModelBuilder.create()
-        .addService(time)
-        .from()
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    for (const m of measurements) {
-        await time.setTime(m.t);
+    const frames = measurements.map((m) => {
         const p = m.z.length === 2 ? new Absolute2DPosition(m.z[0], m.z[1]) : new Absolute3DPosition(m.z[0], m.z[1], m.z[2]);
         p.timestamp = m.t;
         p.accuracy = m.sigma;
         if (m.yaw !== undefined) p.orientation = Orientation.fromEuler({ yaw: m.yaw, unit: AngleUnit.DEGREE });
-        await model.push(new DataFrame(new DataObject('tag').setPosition(p)));
-        await model.whenIdle();
-    }
-    await model.destroy();
+        return frameAt(m.t, p, 'tag');
+    });
+    const { out } = await run(node, frames);
     return { out, node };
 }
 

@@ -1,29 +1,10 @@
 import { expect } from 'chai';
 import {
-    DataFrame, DataObject, Absolute2DPosition, Absolute3DPosition, LinearVelocity, AngularVelocity, Orientation, AngleUnit, LengthUnit,
+    DataFrame, DataObject, Absolute2DPosition, LinearVelocity, AngularVelocity, Orientation, AngleUnit, LengthUnit,
     VelocityProcessingNode, VelocityCalculationNode, SMAFilterNode, EMAFilterNode, LPFilterNode, HPFilterNode, KalmanFilterNode,
-    PositionKalmanFilterNode, AccuracyModifierNode, InvalidValueError, TimeUnit, ModelBuilder, CallbackSinkNode, VirtualTimeService, Node, Model,
+    PositionKalmanFilterNode, AccuracyModifierNode, InvalidValueError, TimeUnit, ModelBuilder, CallbackSinkNode, VirtualTimeService,
 } from '../../src';
-
-async function run(node: Node<any, any>, frames: DataFrame[], time = new VirtualTimeService()): Promise<{ out: DataFrame[]; model: Model }> {
-    const out: DataFrame[] = [];
-    const model = await ModelBuilder.create().addService(time).from().via(node).to(new CallbackSinkNode((f) => { out.push(f as DataFrame); })).build();
-    for (const f of frames) {
-        await time.setTime(Math.max(time.now(), f.createdTimestamp));
-        await model.push(f);
-        await model.whenIdle();
-    }
-    await model.destroy();
-    return { out, model };
-}
-
-function frameAt(t: number, position?: Absolute2DPosition | Absolute3DPosition, uid = 'obj'): DataFrame {
-    const o = new DataObject(uid);
-    if (position) o.setPosition(position);
-    const f = new DataFrame(o);
-    f.createdTimestamp = t;
-    return f;
-}
+import { frameAt, run } from './helpers';
 
 describe('VelocityProcessingNode (dead reckoning)', () => {
     it('1 m/s for 1 s with a heading of 90 degrees moves +1 along y', async () => {
