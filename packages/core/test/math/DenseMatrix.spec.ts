@@ -265,6 +265,10 @@ describe('DenseMatrix', () => {
             expect(L.get(1, 0)).to.equal(1);
             expect(L.get(0, 1)).to.equal(0);
             expect(L.get(1, 1)).to.be.closeTo(Math.SQRT2, 1e-15);
+            // [[4, 2], [2, 3]] (1, 1) = (6, 5)
+            const x = L.choleskySolve([6, 5]);
+            expect(x[0]).to.be.closeTo(1, 1e-15);
+            expect(x[1]).to.be.closeTo(1, 1e-15);
         });
 
         it('a 4x4 factor whose entries are all read from the right places', () => {

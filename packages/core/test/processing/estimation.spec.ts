@@ -24,7 +24,6 @@ import {
     DataSerializer,
     NodeData,
     NodeDataService,
-    DenseMatrix,
     Accuracy1D,
 } from '../../src';
 
@@ -916,24 +915,5 @@ describe('StateEstimationNode', () => {
             expect((q.accuracy as any).z).to.be.lessThan(0.05);
             await model.destroy();
         });
-    });
-
-    it('DenseMatrix.cholesky factors positive definite matrices and refuses others', () => {
-        const L = DenseMatrix.fromArray([
-            [4, 2],
-            [2, 3],
-        ]).cholesky()!;
-        expect(L.get(0, 0)).to.equal(2);
-        expect(L.get(1, 0)).to.equal(1);
-        expect(L.get(1, 1)).to.be.closeTo(Math.SQRT2, 1e-15);
-        const x = L.choleskySolve([6, 5]);
-        expect(x[0]).to.be.closeTo(1, 1e-15);
-        expect(x[1]).to.be.closeTo(1, 1e-15);
-        expect(
-            DenseMatrix.fromArray([
-                [1, 2],
-                [2, 1],
-            ]).cholesky(),
-        ).to.equal(undefined);
     });
 });
