@@ -56,7 +56,7 @@ export class UnitPrefix {
         if (magnitude >= 1) {
             this._ratio = [magnitude, 1];
         } else {
-            // 15 significant digits, not Math.round: 1 / 1e-18 is one float step below 1e18
+            // to 15 significant digits before rounding: 1 / 1e-18 is one float step below 1e18, and Math.round alone keeps that
             const inverse = Math.round(+(1 / magnitude).toPrecision(15));
             this._ratio = Math.abs(inverse * magnitude - 1) < 1e-12 ? [1, inverse] : [magnitude, 1];
         }
