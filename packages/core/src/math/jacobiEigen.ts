@@ -12,9 +12,15 @@ export function jacobiEigenInPlace(a: Float64Array, n: number): Float64Array {
     const v = new Float64Array(n * n);
     for (let i = 0; i < n; i++) v[i * n + i] = 1;
     for (let sweep = 0; sweep < 100; sweep++) {
+        // stop when the off-diagonal part is negligible next to the diagonal (relative, so that a
+        // matrix of tiny entries is not taken as diagonal already)
         let off = 0;
-        for (let i = 0; i < n; i++) for (let j = i + 1; j < n; j++) off += a[i * n + j] ** 2;
-        if (off < 1e-30) break;
+        let diag = 0;
+        for (let i = 0; i < n; i++) {
+            diag += a[i * n + i] ** 2;
+            for (let j = i + 1; j < n; j++) off += a[i * n + j] ** 2;
+        }
+        if (off <= 1e-30 * diag) break;
         for (let p = 0; p < n; p++) {
             for (let q = p + 1; q < n; q++) {
                 const apq = a[p * n + q];

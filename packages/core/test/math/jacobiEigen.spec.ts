@@ -76,4 +76,16 @@ describe('jacobiEigenInPlace', () => {
         expect(Math.abs(v[4])).to.be.closeTo(Math.SQRT1_2, 1e-15);
         expect(v[7]).to.be.closeTo(-v[4], 1e-15);
     });
+
+    it('stops relative to the matrix: [[2, 1], [1, 2]] scaled by 1e-16 or 1e10 gives 1 and 3 scaled the same', () => {
+        // an absolute stop (sum of squared off-diagonal entries < 1e-30) takes the 1e-16 matrix as
+        // diagonal already (its off-diagonal square is 1e-32) and returns 2e-16 twice
+        for (const scale of [1e-16, 1e-10, 1, 1e10]) {
+            const a = Float64Array.from([2, 1, 1, 2].map((x) => x * scale));
+            const v = jacobiEigenInPlace(a, 2);
+            expect([a[0], a[3]].map((x) => +(x / scale).toFixed(12)).sort(), `scale ${scale}`).to.deep.equal([1, 3]);
+            expect(Math.abs(a[1] / scale)).to.be.below(1e-15);
+            expect(Math.abs(v[0])).to.be.closeTo(Math.SQRT1_2, 1e-15);
+        }
+    });
 });
