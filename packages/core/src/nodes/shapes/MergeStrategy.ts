@@ -57,7 +57,6 @@ export const weightedAverage: MergeStrategy = (objects) => {
     if (list.length < 2) return list.length === 1 ? list[0] : result;
     const first = list[0].position!;
     const unit = first.unit;
-    const weights: number[] = [];
     const sum = new Vector3();
     const linear = new Vector3();
     const angular = new Vector3();
@@ -70,7 +69,6 @@ export const weightedAverage: MergeStrategy = (objects) => {
         const p = o.position!;
         const acc = Math.max(p.accuracy.valueIn(unit as any), 1e-12);
         const w = 1 / acc;
-        weights.push(w);
         wsum += w;
         accSum += w * acc;
         sum.add(p.toVector3(unit).multiplyScalar(w));
