@@ -141,6 +141,23 @@ describe('SQLiteDataServiceDriver: what its errors say (code, message, table, ui
         expect(d.database!.pragma('busy_timeout', { simple: true })).to.equal(250);
     });
 
+    it('a busyTimeout that is not a whole number of milliseconds from 0 to 2^31 - 1 is refused by name', async () => {
+        for (const [t, shown] of [
+            [-5, '-5'],
+            [1.5, '1.5'],
+            [NaN, 'NaN'],
+            [Infinity, 'Infinity'],
+            [2 ** 31, '2147483648'],
+            ['100' as any, '"100"'],
+        ] as [number, string][]) {
+            const e = await storageError(driver({ busyTimeout: t }).open(), 'SCHEMA');
+            expect(e.message).to.equal(`Invalid busyTimeout ${shown}: a whole number of milliseconds from 0 to 2147483647`);
+        }
+        const d = driver({ busyTimeout: 0 });
+        await d.open();
+        expect(d.database!.pragma('busy_timeout', { simple: true })).to.equal(0);
+    });
+
     describe('the error codes of better-sqlite3 (as its SqliteError carries them)', () => {
         // most of these cannot be provoked from a test (a moved database, a virtual table, an
         // authoriser), so the mapping is given errors of the shape better-sqlite3 throws

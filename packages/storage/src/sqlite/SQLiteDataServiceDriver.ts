@@ -90,10 +90,16 @@ export class SQLiteDataServiceDriver<I = string, T = any> extends SQLDataService
     protected async _open(): Promise<void> {
         const o = this.options;
         const readonly = o.readonly ?? false;
+        const busy = o.busyTimeout ?? 5000;
+        // better-sqlite3 checks `timeout` too, but its message names its own option, not this one
+        if (!Number.isInteger(busy) || busy < 0 || busy > 2147483647)
+            throw new StorageError(
+                'SCHEMA',
+                `Invalid busyTimeout ${typeof busy === 'string' ? JSON.stringify(busy) : busy}: a whole number of milliseconds from 0 to 2147483647`,
+            );
         let db: Database.Database | undefined;
         try {
-            db = o.database ?? new Database(o.file, { readonly, fileMustExist: readonly, timeout: o.busyTimeout ?? 5000 });
-            if (!o.database && o.busyTimeout !== undefined) db.pragma(`busy_timeout = ${Math.max(0, Math.floor(o.busyTimeout))}`);
+            db = o.database ?? new Database(o.file, { readonly, fileMustExist: readonly, timeout: busy });
             const sync = o.synchronous ?? 'NORMAL';
             if (!['OFF', 'NORMAL', 'FULL', 'EXTRA'].includes(sync))
                 throw new StorageError('SCHEMA', `Invalid synchronous mode ${JSON.stringify(sync)}`);
