@@ -1,6 +1,7 @@
 import { expect } from 'chai';
 import {
     Absolute2DPosition,
+    Absolute3DPosition,
     Acceleration,
     Accelerometer,
     AccuracyModifierNode,
@@ -22,7 +23,7 @@ import { frameAt, run } from './helpers';
 const outOf = async (node: Node<any, any>, frames: DataFrame[]): Promise<DataFrame[]> => (await run(node, frames)).out;
 
 /** A frame made at `t` (ms) with one object at `position`, which is stamped `positionAt` (default t). */
-function stampedAt(t: number, position?: Absolute2DPosition, positionAt = t): DataFrame {
+function stampedAt(t: number, position?: Absolute2DPosition | Absolute3DPosition, positionAt = t): DataFrame {
     if (position) position.timestamp = positionAt;
     return frameAt(t, position);
 }
@@ -82,6 +83,35 @@ describe('processing nodes in detail', () => {
         expect(given[0].source!.position!.velocity.linear.x).to.equal(0);
     });
 
+    it('AccelerationProcessingNode: an accelerometer with a parent is not moved, any other object with a parent is', async () => {
+        const at0 = (o: DataObject) => {
+            const p = new Absolute2DPosition(0, 0);
+            p.timestamp = 0;
+            return o.setPosition(p);
+        };
+        // a robot that is itself part of a fleet, with its accelerometer (which has a position of its own)
+        const robot = at0(new DataObject('robot'));
+        robot.parentUID = 'fleet';
+        const imu = at0(new Accelerometer('imu', Acceleration.fromArray([2, 0, 0]), 100)) as Accelerometer;
+        imu.parentUID = 'robot';
+        const f = new DataFrame(robot).addObject(imu);
+        f.createdTimestamp = 500;
+        const out = await outOf(new AccelerationProcessingNode(), [f]);
+        expect(out[0].getObjectByUID('robot')!.position!.velocity.linear.x).to.equal(1); // 2 m/s² · 0.5 s
+        expect(out[0].getObjectByUID('imu')!.position!.velocity.linear.x).to.equal(0);
+    });
+
+    it("AccelerationProcessingNode: a frame made at the position's own time adds nothing, not even a non-finite acceleration", async () => {
+        const robot = new DataObject('robot');
+        const p = new Absolute2DPosition(0, 0);
+        p.timestamp = 1000;
+        robot.setPosition(p);
+        const f = new DataFrame(robot);
+        f.createdTimestamp = 1000;
+        const out = await outOf(new AccelerationProcessingNode({ accelerationOf: () => Acceleration.fromArray([Infinity, 0, 0]) }), [f]);
+        expect(out[0].source!.position!.velocity.linear.toArray()).to.eql([0, 0, 0]); // not Infinity · 0 = NaN
+    });
+
     it('VelocityProcessingNode: no time passed or a position from the future is not moved; the step is capped; growth defaults to 0.1', async () => {
         const moving = () => {
             const p = new Absolute2DPosition(0, 0);
@@ -100,6 +130,30 @@ describe('processing nodes in detail', () => {
         expect(capped.timestamp).to.equal(5000);
         expect(capped.accuracy.valueOf()).to.be.closeTo(1.05, 1e-12); // 1 + 0.1 · 0.5 m
         expect(VelocityProcessingNode.extrapolate(moving(), 2, 0).x).to.equal(2);
+    });
+
+    it("VelocityProcessingNode: a position from the future or from the frame's own time is left as it is (the same object, its timestamp)", async () => {
+        const moving = (positionAt: number) => {
+            const p = new Absolute2DPosition(0, 0);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            p.timestamp = positionAt;
+            return p;
+        };
+        const future = moving(2500);
+        const now = moving(2000);
+        const out = await outOf(new VelocityProcessingNode(), [frameAt(2000, future), frameAt(2000, now)]);
+        expect(out[0].source!.position).to.equal(future);
+        expect(out[0].source!.position!.timestamp).to.equal(2500);
+        expect(out[1].source!.position).to.equal(now);
+    });
+
+    it('VelocityProcessingNode: the accuracy grows by accuracyGrowth per metre travelled', async () => {
+        const p = new Absolute2DPosition(0, 0);
+        p.velocity.linear = new LinearVelocity(2, 0, 0);
+        p.accuracy = 1;
+        const out = await outOf(new VelocityProcessingNode({ accuracyGrowth: 0.5 }), [stampedAt(1000, p, 0)]);
+        expect((out[0].source!.position as Absolute2DPosition).x).to.equal(2);
+        expect(out[0].source!.position!.accuracy.valueOf()).to.equal(2); // 1 + 0.5 · 2 m
     });
 
     it('VelocityCalculationNode: world displacement over dt; too small a step keeps the previous state; a turn past π is the short way', async () => {
@@ -126,6 +180,30 @@ describe('processing nodes in detail', () => {
         expect(plain[1].source!.position!.velocity.angular.toArray()).to.eql([0, 0, 0]);
         const half = await outOf(new VelocityCalculationNode(), [stampedAt(0, at(0, 0, 10)), stampedAt(250, at(0, 0))]);
         expect(half[1].source!.position!.velocity.angular.toArray()).to.eql([0, 0, 0]); // one of the two has no orientation
+    });
+
+    it('VelocityCalculationNode: dt from timestamps that do not start at 0, the z axis, a step of exactly minTimeStep, a half turn', async () => {
+        const at = (t: number, x: number, y: number, z: number, orientation?: Orientation) => {
+            const p = new Absolute3DPosition(x, y, z);
+            if (orientation) p.orientation = orientation;
+            return stampedAt(t, p);
+        };
+        const out = await outOf(new VelocityCalculationNode({ minTimeStep: 0.5 }), [
+            at(1000, 0, 0, 1, new Orientation(0, 0, 0, 1)),
+            at(1500, 1, 0, 2, new Orientation(0, 0, 1, 0)), // 0.5 s later (= minTimeStep), turned by exactly π about z
+        ]);
+        const v = out[1].source!.position!.velocity;
+        // world velocity (2, 0, 2) m/s; the body frame (facing -x after the half turn) sees (-2, 0, 2)
+        expect(v.linear.x).to.be.closeTo(-2, 1e-12);
+        expect(v.linear.y).to.be.closeTo(0, 1e-12);
+        expect(v.linear.z).to.be.closeTo(2, 1e-12);
+        // exactly π is not past π: +π about +z in 0.5 s
+        expect(v.angular.toArray()).to.eql([0, 0, 2 * Math.PI]);
+    });
+
+    it('VelocityCalculationNode: an object without a position passes', async () => {
+        const out = await outOf(new VelocityCalculationNode(), [frameAt(0), frameAt(100)]);
+        expect(out.map((f) => f.source!.position)).to.eql([undefined, undefined]);
     });
 
     it('AccuracyModifierNode validates every option by name', () => {
