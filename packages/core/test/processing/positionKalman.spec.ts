@@ -3,11 +3,18 @@ import {
     Absolute2DPosition,
     Absolute3DPosition,
     AngleUnit,
+    CallbackSinkNode,
     DataFrame,
+    DataObject,
     LengthUnit,
+    ModelBuilder,
+    NodeData,
+    NodeDataService,
     Orientation,
     PositionKalmanFilterNode,
     PositionKalmanFilterOptions,
+    TimeUnit,
+    VirtualTimeService,
 } from '../../src';
 import { frameAt, run } from './helpers';
 
@@ -194,5 +201,180 @@ describe('PositionKalmanFilterNode against the textbook filter', () => {
         expect(out[1].source!.position!.toVector3().toArray()).to.eql([5, 5, 5]);
         expect(out[1].source!.position!.accuracy.valueOf()).to.equal(0.5);
         expect(out[1].source!.position!.unit).to.equal(LengthUnit.METER);
+    });
+});
+
+/** A live model around the node, on a virtual clock; push a measurement of object `uid` made at the clock's time. */
+async function live(options: PositionKalmanFilterOptions, sink: (f: DataFrame) => void = () => undefined) {
+    const time = new VirtualTimeService();
+    const node = new PositionKalmanFilterNode(options);
+    const out: DataFrame[] = [];
+    const model = await ModelBuilder.create()
+        .addService(time)
+        .from()
+        .via(node)
+        .to(
+            new CallbackSinkNode((f) => {
+                out.push(f as DataFrame);
+                sink(f as DataFrame);
+            }),
+        )
+        .build();
+    const push = async (m: Measurement, ...others: DataObject[]) => {
+        const p = new Absolute2DPosition(m.z[0], m.z[1]);
+        p.timestamp = m.t;
+        p.accuracy = m.sigma;
+        const f = frameAt(time.now(), p, 'tag');
+        for (const o of others) f.addObject(o);
+        await model.push(f);
+        await model.whenIdle();
+    };
+    const state = () => model.findDataService<NodeDataService>(NodeData)!.findData<any>(node.uid, 'tag');
+    return { time, node, out, model, push, state };
+}
+
+describe('PositionKalmanFilterNode in detail', () => {
+    it('an object without a position passes; prediction does not make the node break cycles', async () => {
+        const { out } = await run(new PositionKalmanFilterNode(), [frameAt(0)]);
+        expect(out[0].source!.position).to.equal(undefined);
+        expect(new PositionKalmanFilterNode({ predictionInterval: 100 }).breaksCycles).to.equal(false);
+        expect(new PositionKalmanFilterNode().breaksCycles).to.equal(false);
+        expect(new PositionKalmanFilterNode({ breaksCycles: true }).breaksCycles).to.equal(true);
+    });
+
+    it('a squared distance equal to the threshold is accepted', async () => {
+        // two measurements at the same time (no prediction): S = P + R = diag(2, 2), y = (2, 0), d² = 4 / 2 = 2
+        const steps: Measurement[] = [
+            { t: 0, z: [0, 0], sigma: 1 },
+            { t: 0, z: [2, 0], sigma: 1 },
+        ];
+        const { out, node } = await filter({ mahalanobisThreshold: 2 }, steps);
+        expect(node.rejected).to.equal(0);
+        expect(out[1].source!.position!.toVector3().x).to.equal(1); // K = 1 / 2
+    });
+
+    it('a reset after maxRejections starts again with the initial velocity sigma', async () => {
+        const steps: Measurement[] = [
+            { t: 0, z: [0, 0], sigma: 1 },
+            { t: 1000, z: [100, 0], sigma: 1 }, // rejected, and with maxRejections 1 the filter restarts here
+            { t: 2000, z: [101, 0], sigma: 1 },
+        ];
+        const { out, node } = await filter(
+            { mahalanobisThreshold: 9, maxRejections: 1, initialVelocitySigma: 3, processNoise: 0.5 },
+            steps,
+        );
+        expect(node.rejected).to.equal(1);
+        const axes = [new Axis(100, 1, 3), new Axis(0, 1, 3)];
+        for (const a of axes) a.predict(1, 0.5);
+        axes[0].update(101, 1);
+        axes[1].update(0, 1);
+        expect(out[2].source!.position!.toVector3().x).to.be.closeTo(axes[0].p, 1e-12);
+        expect(out[2].source!.position!.accuracy.valueOf()).to.be.closeTo(Math.sqrt((axes[0].P[0][0] + axes[1].P[0][0]) / 2), 1e-12);
+    });
+
+    it('2D velocity without an orientation is the world velocity', async () => {
+        const steps: Measurement[] = [
+            { t: 0, z: [0, 0], sigma: 1 },
+            { t: 1000, z: [1, 2], sigma: 1 },
+        ];
+        const { out } = await filter({ updateVelocity: true, processNoise: 0.5 }, steps);
+        const expected = reference(0.5, 1, steps);
+        const v = out[1].source!.position!.velocity.linear;
+        expect(v.x).to.be.closeTo(expected[1].v[0], 1e-12);
+        expect(v.y).to.be.closeTo(expected[1].v[1], 1e-12);
+        expect(v.z).to.equal(0);
+        expect(expected[1].v[1]).to.be.greaterThan(0.5);
+    });
+
+    it('stores a symmetric 4 x 4 covariance (2D) after updates and rejections', async () => {
+        // P - K H P is symmetric in exact arithmetic only: after the second step its (x, vx) entries
+        // are b - (a / S) b and b - (b / S) a, which differ in the last bit here (a = 13/6, b = 5/4, S = 19/6)
+        const { push, state, model } = await live({ processNoise: 0.5, initialVelocitySigma: 1, mahalanobisThreshold: 9 });
+        const steps: Measurement[] = [
+            { t: 0, z: [0.3, -1.1], sigma: 1 },
+            { t: 1000, z: [0.9, -0.4], sigma: 1 },
+            { t: 1370, z: [1.7, 0.2], sigma: 1.9 },
+            { t: 1910, z: [2.2, 1.3], sigma: 0.45 },
+        ];
+        const shape = (P: number[][]) => P.map((r) => r.length);
+        for (const m of steps) {
+            await push(m);
+            const P = (await state()).P as number[][];
+            expect(shape(P), `after t = ${m.t}`).to.eql([4, 4, 4, 4]);
+            for (let i = 0; i < 4; i++) for (let j = 0; j < 4; j++) expect(P[i][j], `P[${i}][${j}] at t = ${m.t}`).to.equal(P[j][i]);
+        }
+        await push({ t: 2500, z: [80, 0], sigma: 0.1 }); // rejected: the prediction is stored
+        expect(shape((await state()).P)).to.eql([4, 4, 4, 4]);
+        await model.destroy();
+    });
+
+    it('predicts on a grid of predictionInterval in predictionUnit, from the last measurement, with its process noise', async () => {
+        const { time, push, out, state, model } = await live({
+            predictionInterval: 0.1,
+            predictionUnit: TimeUnit.SECOND,
+            processNoise: 0.2,
+        });
+        await time.setTime(50);
+        await push({ t: 50, z: [1, 2], sigma: 1 });
+        await time.advance(250); // ticks at 100 (50 ms after the measurement: too soon), 200 and 300
+        expect(out.map((f) => f.createdTimestamp)).to.eql([50, 200, 300]);
+        // after the prediction at 200 (0.15 s after the measurement): P00 = σ² + dt² σv² + q dt³ / 3
+        const axis = new Axis(1, 1, 1);
+        axis.predict(0.15, 0.2);
+        const predicted = out[1].source!.position!;
+        expect(predicted.timestamp).to.equal(200);
+        expect(predicted.toVector3().toArray()).to.eql([1, 2, 0]); // no velocity estimated yet
+        expect(predicted.accuracy.valueOf()).to.be.closeTo(Math.sqrt(axis.P[0][0]), 1e-12);
+        const stored = (await state()) as { P: number[][]; t: number };
+        axis.predict(0.1, 0.2);
+        expect(stored.t).to.equal(300);
+        expect(stored.P.map((r) => r.length)).to.eql([4, 4, 4, 4]);
+        expect(stored.P[0][0]).to.be.closeTo(axis.P[0][0], 1e-12);
+        expect(stored.P[0][2]).to.be.closeTo(axis.P[0][1], 1e-12);
+        expect(stored.P[2][2]).to.be.closeTo(axis.P[1][1], 1e-12);
+        expect(time.pendingTimers).to.equal(1); // the prediction's interval
+        await model.destroy();
+        expect(time.pendingTimers).to.equal(0); // destroying the model stops it
+    });
+
+    it('prediction skips objects it has no state for and objects gone from the frame, and never predicts backwards', async () => {
+        // 'ignored' is filtered out (no state), 'gone' is removed from the frame by the sink after the measurement
+        const removeGone = (f: DataFrame) => {
+            if (f.getObjectByUID('gone')) f.removeObject('gone');
+        };
+        const time = new VirtualTimeService();
+        const node = new PositionKalmanFilterNode({ predictionInterval: 100, objectFilter: (o) => o.uid !== 'ignored' });
+        const out: DataFrame[] = [];
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from()
+            .via(node)
+            .to(
+                new CallbackSinkNode((f) => {
+                    out.push(f as DataFrame);
+                    removeGone(f as DataFrame);
+                }),
+            )
+            .build();
+        const positioned = (uid: string, x: number, t: number) => {
+            const p = new Absolute2DPosition(x, 0);
+            p.timestamp = t;
+            return new DataObject(uid).setPosition(p);
+        };
+        const frame = new DataFrame(positioned('ignored', 5, 0));
+        frame.addObject(positioned('gone', 7, 0));
+        frame.addObject(positioned('tag', 1, 10000)); // stamped 10 s ahead of the clock
+        frame.createdTimestamp = 0;
+        await model.push(frame);
+        await model.whenIdle();
+        await time.advance(100);
+        expect(out).to.have.length(2);
+        const predicted = out[1];
+        expect(predicted.getObjects().map((o) => o.uid)).to.eql(['ignored', 'tag']);
+        const tag = predicted.getObjectByUID('tag')!.position!;
+        expect(tag.timestamp).to.equal(100);
+        expect(tag.toVector3().x).to.equal(1);
+        expect(tag.accuracy.valueOf()).to.equal(1); // not predicted back from 10 s to 0.1 s
+        await model.destroy();
     });
 });
