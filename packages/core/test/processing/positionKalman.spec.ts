@@ -337,6 +337,18 @@ describe('PositionKalmanFilterNode in detail', () => {
         expect(time.pendingTimers).to.equal(0); // destroying the model stops it
     });
 
+    it('a frame in which the object has no position does not reset its prediction: it is predicted from its last position', async () => {
+        const { time, push, out, model } = await live({ predictionInterval: 100 });
+        await push({ t: 0, z: [3, 4], sigma: 1 });
+        await time.setTime(50);
+        await model.push(frameAt(50, undefined, 'tag'));
+        await model.whenIdle();
+        await time.advance(50); // the tick at 100: 100 ms after the last position
+        expect(out.map((f) => f.createdTimestamp)).to.eql([0, 50, 100]);
+        expect(out[2].source!.position!.toVector3().toArray()).to.eql([3, 4, 0]);
+        await model.destroy();
+    });
+
     it('prediction skips objects it has no state for and objects gone from the frame, and never predicts backwards', async () => {
         // 'ignored' is filtered out (no state), 'gone' is removed from the frame by the sink after the measurement
         const removeGone = (f: DataFrame) => {
