@@ -240,6 +240,9 @@ describe('PositionKalmanFilterNode in detail', () => {
         expect(new PositionKalmanFilterNode({ predictionInterval: 100 }).breaksCycles).to.equal(false);
         expect(new PositionKalmanFilterNode().breaksCycles).to.equal(false);
         expect(new PositionKalmanFilterNode({ breaksCycles: true }).breaksCycles).to.equal(true);
+        // without prediction nothing is remembered: outside a model, a frame whose objects are all filtered out just passes
+        const frame = frameAt(0, new Absolute2DPosition(1, 2));
+        expect(await new PositionKalmanFilterNode({ objectFilter: () => false }).process(frame)).to.equal(frame);
     });
 
     it('a squared distance equal to the threshold is accepted', async () => {
