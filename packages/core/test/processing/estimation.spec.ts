@@ -740,6 +740,53 @@ describe('StateEstimationNode', () => {
     });
 
     describe('bad input', () => {
+        it('a stored state that is not one of this estimator is dropped with a warning and a reset event; the object starts again', async () => {
+            // the NodeDataService may be a database kept from a run with another motion model, or
+            // written by something else: a wrong entry length k in the history sent the pruning
+            // walk into an endless loop, a command's index past the state grew the state array
+            const r = await run({ inputs: [{ source: 'a', measure: ['x', 'y'] }] }, [xy('a', 0, 1, 2), xy('a', 100, 1.1, 2)]);
+            const service = r.model.findDataService<NodeDataService>(NodeData)!;
+            const good = await service.findData(r.node.uid, 'obj');
+            expect(good.x.length).to.equal(6); // x, y, yaw, vx, vy, vyaw
+            const resets: unknown[][] = [];
+            r.node.on('reset', (...args: unknown[]) => resets.push(args));
+            const cases: [(s: any) => any, string][] = [
+                [(s) => void (s.history[2] = NaN), 'the history entry at 0 has k = NaN, w = 0'],
+                [(s) => void (s.history[2] = 7), 'the history entry at 0 has k = 7, w = 0'],
+                [(s) => void (s.history[4] = 6), 'the history entry at 0 names state index 6'],
+                [(s) => void s.history.pop(), `the history entry at ${good.history.length / 2} ends past the history (${good.history.length} > ${good.history.length - 1})`],
+                [(s) => void (s.history[0] = '0'), 'the history holds "0" at 0'],
+                [(s) => void s.x.push(0, 0, 0), 'its state is not 6 numbers'],
+                [(s) => void (s.P = s.P.slice(0, 35)), 'its covariance is not 36 numbers'],
+                [(s) => void (s.commands = [{ input: 0, t: 0, idx: [1e9], u: [1] }]), 'a command is malformed'],
+                [(s) => void (s.commands = [{ input: 1, t: 0, idx: [3], u: [1] }]), 'a command is malformed'],
+                [(s) => void (s.references = { 'input:0': { t: 0, vars: 'x', z: [], r: [] } }), 'a reference is malformed'],
+                [(s) => void delete s.initialised, 'its t, seq or initialised is missing'],
+                [() => 'state', 'it is "state"'],
+            ];
+            let t = 100;
+            for (const [tamper, problem] of cases) {
+                const bad = JSON.parse(JSON.stringify(good));
+                const replaced = tamper(bad);
+                await service.insertData(r.node.uid, 'obj', replaced ?? bad);
+                r.warnings.length = 0;
+                resets.length = 0;
+                t += 100;
+                await r.model.findNodeByName('a')!.push(frame(xy('a', t, 5, 6)));
+                await r.model.whenIdle();
+                expect(r.warnings, problem).to.deep.equal([
+                    `StateEstimationNode ${r.node.name}: the stored state of obj is not a state of this estimator (${problem}); starting again`,
+                ]);
+                expect(resets).to.deep.equal([['obj', 'invalid-state']]);
+                // initialised from this measurement alone
+                const st = (await r.node.getState('obj'))!;
+                expect([st.t, st.state.x, st.state.y, st.covariance[0][0]]).to.deep.equal([t, 5, 6, 0.1 ** 2]);
+                expect(await r.node.getHistoryDepth('obj')).to.equal(1);
+            }
+            expect(r.errors).to.deep.equal([]);
+            await r.model.destroy();
+        });
+
         it('drops NaN and infinite measurements and non-positive accuracies with a warning; never emits NaN', async () => {
             const ms: Meas[] = [
                 xy('a', 0, 0, 0),

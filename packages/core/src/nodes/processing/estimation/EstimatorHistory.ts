@@ -38,6 +38,30 @@ export function encodeEntry(h: number[], m: Measurement, s: { t: number; x: numb
     for (let i = 0; i < n * n; i++) h.push(s.P[i]);
 }
 
+/**
+ * What is wrong with a history read back from a NodeDataService for n state variables (every
+ * entry must fit: `k` and `w` whole numbers with w <= k <= n, state indices below n), or
+ * undefined when it is well formed. A stored history is untrusted: a wrong `k` would send the
+ * estimator's walks over it past its end or into an endless loop. @internal
+ */
+export function historyProblem(h: unknown, n: number): string | undefined {
+    if (!Array.isArray(h)) return 'the history is not an array';
+    let o = 0;
+    while (o < h.length) {
+        const k = h[o + 2];
+        const w = h[o + 3];
+        if (!Number.isInteger(k) || k < 0 || k > n || !Number.isInteger(w) || w < 0 || w > k)
+            return `the history entry at ${o} has k = ${k}, w = ${w}`;
+        const end = o + entryLength(h, o, n);
+        if (end > h.length) return `the history entry at ${o} ends past the history (${end} > ${h.length})`;
+        for (let i = o; i < end; i++) if (typeof h[i] !== 'number') return `the history holds ${JSON.stringify(h[i])} at ${i}`;
+        for (let i = o + 4; i < o + 4 + k; i++)
+            if (!Number.isInteger(h[i]) || h[i] < 0 || h[i] >= n) return `the history entry at ${o} names state index ${h[i]}`;
+        o = end;
+    }
+    return undefined;
+}
+
 /** The entries of a history, oldest first. @internal */
 export function decodeHistory(h: number[], n: number): HistoryEntry[] {
     const out: HistoryEntry[] = [];

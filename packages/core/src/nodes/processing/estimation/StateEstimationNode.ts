@@ -22,7 +22,7 @@ import { rotationZYX } from './MotionModel3D';
 import { ExtendedKalmanFilter } from './ExtendedKalmanFilter';
 import { UnscentedKalmanFilter, UnscentedOptions } from './UnscentedKalmanFilter';
 import { FilterCommand, FilterOutcome, StateFilter, wrapState } from './StateFilter';
-import { Measurement, decodeHistory, encodeEntry, entryLength } from './EstimatorHistory';
+import { Measurement, decodeHistory, encodeEntry, entryLength, historyProblem } from './EstimatorHistory';
 import { EstimatorInput } from './EstimatorInput';
 import { STATE_VARIABLES, StateVariable, wrapAngle } from './StateVariable';
 
@@ -166,7 +166,8 @@ const RATE_OF: Partial<Record<StateVariable, StateVariable>> = {
  * State and covariance live in the model's NodeDataService.
  *
  * Events: `drop` (frame, {@link EstimatorDrop}) for every measurement that is not used, `reset`
- * (objectUID, reason) when the reset policy re-initialises an object.
+ * (objectUID, reason) when the reset policy re-initialises an object (`diverged`) or a state read
+ * back from the NodeDataService is not one of this estimator and is dropped (`invalid-state`).
  *
  * @example
  * ```ts
@@ -350,7 +351,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
             return object;
         }
         const service = this.model!.findDataService<NodeDataService>(NodeData)!;
-        let state = await service.findData<ObjectState>(this.uid, object.uid);
+        let state = await this.stored(object.uid);
         for (const i of matched) state = this.measure(state, i, position, frame, object.uid);
         if (state) await service.insertData(this.uid, object.uid, state);
         if (this.options.predictionInterval !== undefined) this.lastFrames.set(object.uid, { frame, options });
@@ -852,8 +853,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
      * time (not stored), with the accuracy of that prediction; an unknown one passes unchanged.
      */
     private async predictWithout(object: DataObject, frame: In): Promise<DataObject> {
-        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
-        const s = await service.findData<ObjectState>(this.uid, object.uid);
+        const s = await this.stored(object.uid);
         if (!s || !s.initialised) return object;
         this.predictTo(s, frame.createdTimestamp);
         object.position = this.motionModel.has('z') ? new Absolute3DPosition(0, 0, 0) : new Absolute2DPosition(0, 0);
@@ -865,9 +865,8 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         const time = this.model!.timeService;
         const now = time.now();
         const interval = time.toUnit(this.options.predictionInterval!, this.options.predictionUnit ?? TimeUnit.MILLISECOND);
-        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
         for (const [uid, last] of this.lastFrames) {
-            const s = await service.findData<ObjectState>(this.uid, uid);
+            const s = await this.stored(uid);
             if (!s || !s.initialised || now - s.t < interval) continue;
             const frame = last.frame.clone();
             const object = frame.getObjectByUID(uid);
@@ -885,8 +884,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
      * model's variable order) and the time of the state. `undefined` when the object is unknown.
      */
     public async getState(objectUID: string): Promise<{ t: number; state: Record<string, number>; covariance: number[][] } | undefined> {
-        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
-        const s = await service.findData<ObjectState>(this.uid, objectUID);
+        const s = await this.stored(objectUID);
         if (!s || !s.initialised) return undefined;
         const n = this.motionModel.size;
         const state: Record<string, number> = {};
@@ -896,12 +894,60 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
         return { t: s.t, state, covariance };
     }
 
+    /**
+     * An object's state from the NodeDataService, or undefined. A stored state is untrusted (a
+     * database kept from a run with another motion model or inputs, another writer): one that is
+     * not a state of this estimator is dropped with a warning and a `reset` event
+     * (reason `invalid-state`), and the object starts again from its next measurement.
+     */
+    private async stored(objectUID: string): Promise<ObjectState | undefined> {
+        const s = await this.model!.findDataService<NodeDataService>(NodeData)!.findData<ObjectState>(this.uid, objectUID);
+        if (s === undefined || s === null) return undefined;
+        const problem = stateProblem(s, this.motionModel.size, this.options.inputs.length);
+        if (problem === undefined) return s;
+        this.model?.logger(
+            'warn',
+            `StateEstimationNode ${this.name}: the stored state of ${objectUID} is not a state of this estimator (${problem}); starting again`,
+        );
+        this.emit('reset', objectUID, 'invalid-state');
+        return undefined;
+    }
+
     /** How many updates of an object the history holds (for late measurements), or undefined for an unknown object. */
     public async getHistoryDepth(objectUID: string): Promise<number | undefined> {
-        const service = this.model!.findDataService<NodeDataService>(NodeData)!;
-        const s = await service.findData<ObjectState>(this.uid, objectUID);
+        const s = await this.stored(objectUID);
         return s ? decodeHistory(s.history, this.motionModel.size).length : undefined;
     }
+}
+
+const isNumbers = (a: unknown, length?: number): boolean =>
+    Array.isArray(a) && (length === undefined || a.length === length) && a.every((v) => typeof v === 'number');
+
+/** What is wrong with a stored state for n state variables and this many inputs, or undefined. */
+function stateProblem(s: ObjectState, n: number, inputs: number): string | undefined {
+    if (typeof s !== 'object') return `it is ${JSON.stringify(s)}`;
+    if (typeof s.t !== 'number' || typeof s.seq !== 'number' || typeof s.initialised !== 'boolean')
+        return 'its t, seq or initialised is missing';
+    if (!isNumbers(s.x, n)) return `its state is not ${n} numbers`;
+    if (!isNumbers(s.P, n * n)) return `its covariance is not ${n * n} numbers`;
+    if (typeof s.references !== 'object' || s.references === null) return 'its references are missing';
+    for (const r of Object.values(s.references))
+        if (typeof r?.t !== 'number' || !Array.isArray(r.vars) || !isNumbers(r.z) || !isNumbers(r.r)) return 'a reference is malformed';
+    if (s.commands !== undefined) {
+        if (!Array.isArray(s.commands)) return 'its commands are not an array';
+        for (const c of s.commands)
+            if (
+                !Number.isInteger(c?.input) ||
+                c.input < 0 ||
+                c.input >= inputs ||
+                typeof c.t !== 'number' ||
+                !isNumbers(c.idx) ||
+                !c.idx.every((i) => Number.isInteger(i) && i >= 0 && i < n) ||
+                !isNumbers(c.u, c.idx.length)
+            )
+                return 'a command is malformed';
+    }
+    return historyProblem(s.history, n);
 }
 
 function accuracyInMetres(p: AbsolutePosition): number[] {
