@@ -1,5 +1,6 @@
 import { expect } from 'chai';
 import { DenseMatrix, LevenbergMarquardt } from '../../src';
+import { ceiling, ceilingOptimumByScan } from './ceiling';
 
 /** r(x) = x - a, whose Jacobian is the identity. */
 const offset =
@@ -269,6 +270,16 @@ describe('LevenbergMarquardt, step by step', () => {
             expect(r.x[0]).to.be.closeTo((0.1 * 0.001) / 1.001, 1e-15);
         });
 
+        it('no damping lowers the cost (a Jacobian of the wrong sign, tolerance 0): it stops, and says it did not converge', () => {
+            // r = x - 1 from 0 with J = -1: g = J r = 1, every step -g / (1 + lambda) goes away from 1 and raises the cost;
+            // with tolerance 0 no step is small enough to count as converged, so all 30 dampings fail
+            const r = new LevenbergMarquardt({ tolerance: 0 }).minimize(1, offset(1), [0], (_x, J) => void J.set(0, 0, -1));
+            expect(r.x).to.deep.equal([0]);
+            expect(r.cost).to.equal(0.5);
+            expect(r.iterations).to.equal(1);
+            expect(r.converged).to.equal(false);
+        });
+
         it('the forward-difference step grows with |x|', () => {
             // r = x^2 - 4e6 from 1000: h = 1e-7 * 1000, J = ((x + h)^2 - x^2) / h = 2000 + h;
             // one damped step: delta = -r / (J * 1.001) = 3e6 / (2000.0001 * 1.001)
@@ -297,4 +308,33 @@ describe('LevenbergMarquardt, step by step', () => {
             }
         });
     });
+});
+
+describe('LevenbergMarquardt on a direction the residuals hardly see (anchors in one plane, solved in 3D)', () => {
+    const optimum = ceilingOptimumByScan();
+
+    it('the scan finds the optimum on the diagonal x = y in the anchors plane', () => {
+        // the symmetry of the anchors about x = y, and every residual growing with |z|, put it there
+        expect(optimum.p[0]).to.be.closeTo(optimum.p[1], 1e-6);
+        expect(optimum.p[2]).to.be.below(1e-6);
+        expect(optimum.p[0]).to.be.within(3.4, 3.45);
+        expect(optimum.cost).to.be.within(48.52, 48.53);
+    });
+
+    for (const start of [
+        [5, 5, 0],
+        [3, 3, 0.1],
+        [1, 1, 1],
+        [8, 8, 2],
+        [-3, 4, 0.3],
+    ]) {
+        it(`from (${start.join(', ')}) it reaches that optimum and says it converged`, () => {
+            const r = new LevenbergMarquardt().minimize(3, ceiling, start);
+            expect(r.cost - optimum.cost, `cost ${r.cost} at (${r.x.join(', ')}) after ${r.iterations} iterations`).to.be.below(
+                1e-10 * optimum.cost,
+            );
+            for (let i = 0; i < 3; i++) expect(Math.abs(r.x[i]), `x[${i}]`).to.be.closeTo(optimum.p[i], 1e-5);
+            expect(r.converged).to.equal(true);
+        });
+    }
 });

@@ -1,5 +1,6 @@
 import { expect } from 'chai';
 import { Multilateration, MultilaterationFallback } from '../../src';
+import { CEILING, ceilingCost, ceilingOptimumByScan } from '../math/ceiling';
 
 const m = (x: number, y: number, z: number, range: number, sigma = 0.1) => ({ x, y, z, range, sigma });
 
@@ -46,6 +47,25 @@ describe('Multilateration and MultilaterationFallback (the static solvers), exac
             expect(point.y).to.be.closeTo(3, 1e-9);
             expect(point.z).to.be.closeTo(4, 1e-9);
             expect(rms).to.be.below(1e-9);
+        });
+
+        it('nonlinear in 3D with the references at one height (ranges 1 to points 10 m apart) reaches the least-squares optimum from each of four starts', () => {
+            // the everyday ceiling case: the optimum, from a brute-force scan of the cost, lies in the references' plane
+            const optimum = ceilingOptimumByScan();
+            const refs = CEILING.map(([x, y, z]) => m(x, y, z, 1, 1));
+            for (const [x, y, z] of [
+                [3, 3, 0.1],
+                [5, 5, 0.5],
+                [1, 1, 1],
+                [4, 2, 0.01],
+            ]) {
+                const { point, converged, iterations } = Multilateration.nonlinear(refs, 3, { x, y, z });
+                const found = [point.x, point.y, point.z];
+                const at = `from (${x}, ${y}, ${z}): (${found.join(', ')}) after ${iterations} iterations`;
+                expect(ceilingCost(found) - optimum.cost, at).to.be.below(1e-10 * optimum.cost);
+                for (let i = 0; i < 3; i++) expect(Math.abs(found[i]), at).to.be.closeTo(optimum.p[i], 1e-5);
+                expect(converged, at).to.equal(true);
+            }
         });
 
         it('nonlinear: maxIterations 0 or a huge tolerance stop at the start', () => {
