@@ -167,9 +167,9 @@ describe('LevenbergMarquardt, step by step', () => {
             };
 
         it('a variable on its lower bound with a zero gradient is not held', () => {
-            // r = (x0 + x1 - 3, x0 - 2 x1) from (0, -3) with x0 >= 0: r = (-6, 6), g = (0, -18).
-            // Not held, the full system [[2.002, -1], [-1, 5.005]] delta = (0, 18) gives
-            // delta = (18, 2.002 * 18) / (2.002 * 5.005 - 1)
+            // r = (x0 + x1 - 3, x0 - 2 x1) from (0, -3) with x0 >= 0: r = (-6, 6), g = (0, -18), H = [[2, -1], [-1, 5]].
+            // Not held, the full system damped by lambda * 5 (the largest diagonal), [[2.005, -1], [-1, 5.005]] delta = (0, 18),
+            // gives delta = (18, 2.005 * 18) / (2.005 * 5.005 - 1)
             const r = new LevenbergMarquardt({ maxIterations: 1, lower: [0, -Infinity] }).minimize(
                 2,
                 (x, out) => {
@@ -179,13 +179,14 @@ describe('LevenbergMarquardt, step by step', () => {
                 [0, -3],
                 coupledJ(1),
             );
-            const det = 2.002 * 5.005 - 1;
+            const det = 2.005 * 5.005 - 1;
             expect(r.x[0]).to.be.closeTo(18 / det, 1e-12);
-            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.005 * 18) / det, 1e-12);
         });
 
         it('a variable on its upper bound with a zero gradient is not held', () => {
-            // mirrored: r = (-x0 + x1 - 3, -x0 - 2 x1) from (0, -3) with x0 <= 0: g = (0, -18), H = [[2, 1], [1, 5]]
+            // mirrored: r = (-x0 + x1 - 3, -x0 - 2 x1) from (0, -3) with x0 <= 0: g = (0, -18), H = [[2, 1], [1, 5]],
+            // damped by lambda * 5: [[2.005, 1], [1, 5.005]] delta = (0, 18), delta = (-18, 2.005 * 18) / (2.005 * 5.005 - 1)
             const r = new LevenbergMarquardt({ maxIterations: 1, upper: [0, Infinity] }).minimize(
                 2,
                 (x, out) => {
@@ -195,14 +196,15 @@ describe('LevenbergMarquardt, step by step', () => {
                 [0, -3],
                 coupledJ(-1),
             );
-            const det = 2.002 * 5.005 - 1;
+            const det = 2.005 * 5.005 - 1;
             expect(r.x[0]).to.be.closeTo(-18 / det, 1e-12);
-            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.005 * 18) / det, 1e-12);
         });
 
         it('holding a middle variable leaves the coupling of the others intact', () => {
             // r = (x0 + x2 - 3, x1 - 5, x0 - 1) from 0 with x1 <= 0: g = J^T r = (-4, -5, -3), x1 held.
-            // H = [[2, 0, 1], [0, 1, 0], [1, 0, 1]]; [[2.002, 1], [1, 1.001]] (d0, d2) = (4, 3)
+            // H = [[2, 0, 1], [0, 1, 0], [1, 0, 1]]; the free variables are damped by lambda * 2 (the held one's 1 is not
+            // a curvature and does not count): [[2.002, 1], [1, 1.002]] (d0, d2) = (4, 3)
             const r = new LevenbergMarquardt({ maxIterations: 1, upper: [Infinity, 0, Infinity] }).minimize(
                 3,
                 (x, out) => {
@@ -215,8 +217,8 @@ describe('LevenbergMarquardt, step by step', () => {
                     J.fill(0).set(0, 0, 1).set(0, 2, 1).set(1, 1, 1).set(2, 0, 1);
                 },
             );
-            const det = 2.002 * 1.001 - 1;
-            expect(r.x[0]).to.be.closeTo((4 * 1.001 - 3) / det, 1e-12);
+            const det = 2.002 * 1.002 - 1;
+            expect(r.x[0]).to.be.closeTo((4 * 1.002 - 3) / det, 1e-12);
             expect(r.x[1]).to.equal(0);
             expect(r.x[2]).to.be.closeTo((2.002 * 3 - 4) / det, 1e-12);
         });
@@ -227,9 +229,8 @@ describe('LevenbergMarquardt, step by step', () => {
             expect([r.iterations, r.x[0], r.converged]).to.deep.equal([1, 0, true]);
         });
 
-        it('a parameter the residuals ignore makes the damped system singular until lambda has grown', () => {
-            // r = x0 - 1: H = diag(1, 0), A = diag(1 + lambda, lambda * 1e-12), singular (below 1e-14 of
-            // its norm) for lambda = 1e-3 and 1e-2; at lambda = 0.1 delta0 = 1 / 1.1
+        it('a parameter the residuals ignore is damped like the others: the first step is taken at once', () => {
+            // r = x0 - 1: H = diag(1, 0), damped by lambda * 1: A = diag(1.001, 0.001), g = (-1, 0): delta = (1 / 1.001, 0)
             const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(
                 1,
                 (x, out) => (out[0] = x[0] - 1),
@@ -238,8 +239,24 @@ describe('LevenbergMarquardt, step by step', () => {
                     J.set(0, 0, 1).set(0, 1, 0);
                 },
             );
-            expect(r.x[0]).to.be.closeTo(1 / 1.1, 1e-15);
+            expect(r.x[0]).to.be.closeTo(1 / 1.001, 1e-15);
             expect(r.x[1]).to.equal(5);
+        });
+
+        it('a damped system singular to working precision is retried with more damping', () => {
+            // r = x0 + x1 - 2: H = [[1, 1], [1, 1]] (rank 1). With lambda = 1e-15, A = H + 1e-15 I leaves a second pivot
+            // of about 2e-15, below 1e-14 of |A| = 2: singular. Ten times more damping at a time makes it solvable; the step
+            // -A⁻¹g, g = (-2, -2), is 2 / (2 + lambda) along (1, 1): x = (1, 1) to 1e-12
+            const r = new LevenbergMarquardt({ maxIterations: 1, initialDamping: 1e-15 }).minimize(
+                1,
+                (x, out) => (out[0] = x[0] + x[1] - 2),
+                [0, 0],
+                (_x, J) => {
+                    J.set(0, 0, 1).set(0, 1, 1);
+                },
+            );
+            expect(r.x[0]).to.be.closeTo(1, 1e-12);
+            expect(r.x[1]).to.be.closeTo(1, 1e-12);
         });
 
         it('a step below tolerance * (|x| + tolerance) converges at once', () => {

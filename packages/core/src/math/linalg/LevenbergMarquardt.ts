@@ -12,7 +12,10 @@ export interface LevenbergMarquardtOptions {
     /**
      * Convergence tolerance (dimensionless, relative). Stops when the step is below
      * `tolerance * (|x| + tolerance)`, when the cost decreases by less than `tolerance` times
-     * the cost, or when the gradient's largest entry is below `tolerance`. Default 1e-12.
+     * the cost, or when the largest entry of the gradient Jᵀr (of the variables not held by a
+     * bound) is at most `tolerance * max(1, cost)`. The gradient, like the cost, grows with the
+     * square of the residuals' scale (their units, or weights 1/σ), so relative to the cost the
+     * test does not depend on that scale; below a cost of 1 it is absolute. Default 1e-12.
      */
     tolerance?: number;
     /** Initial damping factor lambda (dimensionless). Default 1e-3. */
@@ -35,16 +38,27 @@ export interface LevenbergMarquardtResult {
     residuals: number[];
     /** Iterations done. */
     iterations: number;
-    /** Whether a convergence criterion was met (false: stopped at maxIterations). */
+    /**
+     * Whether a convergence criterion was met (false: stopped at maxIterations, or no damping
+     * found a step that lowers the cost without the step becoming small enough to converge).
+     */
     converged: boolean;
 }
 
 /**
- * Bounded Levenberg-Marquardt minimisation of 0.5 * sum(r_i(x)^2), with Marquardt's diagonal
- * scaling. Each step solves (JᵀJ + λ·diag(JᵀJ)) δ = -Jᵀr; a step that lowers the cost is taken
- * and λ shrinks tenfold, otherwise λ grows tenfold. With bounds, every trial point is projected
- * onto the box, so the result always lies inside it. The work per iteration is bounded and so is
- * the number of iterations: it always terminates.
+ * Bounded Levenberg-Marquardt minimisation of 0.5 * sum(r_i(x)^2). Each step solves
+ * (JᵀJ + λ·m·I) δ = -Jᵀr, m the largest diagonal entry of JᵀJ (over the variables not held by a
+ * bound); a step that lowers the cost is taken and λ shrinks tenfold, otherwise λ grows tenfold.
+ * With bounds, every trial point is projected onto the box, so the result always lies inside it.
+ * The work per iteration is bounded and so is the number of iterations: it always terminates.
+ *
+ * The damping is Levenberg's, isotropic, relative to the largest curvature (like levmar's initial
+ * μ = τ·max (JᵀJ)ᵢᵢ), so the steps do not depend on the scale of the residuals; give the
+ * parameters comparable units. It is not Marquardt's λ·diag(JᵀJ): that leaves a parameter the
+ * residuals hardly depend on almost undamped (a height solved in 3D from references all at one
+ * height, where ∂rᵢ/∂z ≈ 0 but the cost still curves in z), so its Gauss-Newton step stays huge
+ * until λ is so large that no other parameter moves either, and the tiny step then passes for
+ * convergence far from the optimum.
  *
  * Weighted least squares: divide each residual (and its Jacobian row) by its standard deviation.
  *
@@ -128,14 +142,14 @@ export class LevenbergMarquardt {
                 }
                 H.set(i, i, 1);
             }
+            // the damping is isotropic, lambda times the largest curvature of a free variable (see the class doc)
+            let largest = 0;
+            for (let i = 0; i < n; i++) if (!active[i]) largest = Math.max(largest, H.get(i, i));
             let improved = false;
             // try increasing damping until the cost decreases (bounded number of tries)
             for (let attempt = 0; attempt < 30; attempt++) {
                 const A = H.clone();
-                for (let i = 0; i < n; i++) {
-                    const d = H.get(i, i);
-                    A.set(i, i, d + lambda * Math.max(d, 1e-12));
-                }
+                for (let i = 0; i < n; i++) A.set(i, i, H.get(i, i) + lambda * largest);
                 const delta = A.solve(g.map((v) => -v));
                 if (!delta) {
                     lambda *= 10;
@@ -163,10 +177,8 @@ export class LevenbergMarquardt {
                 }
                 lambda *= 10;
             }
-            if (converged || !improved) {
-                converged = true;
-                break;
-            }
+            // no damping lowered the cost and no step was small enough to count as converged: give up, unconverged
+            if (converged || !improved) break;
         }
         return { x, cost, residuals: r, iterations, converged };
     }
