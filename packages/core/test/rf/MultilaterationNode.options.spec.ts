@@ -228,14 +228,30 @@ describe('MultilaterationNode options and edge cases, exactly', () => {
             expect(at.warnings()).to.deep.equal([]);
         });
 
-        it('absurd ranges (1e200 m) give no position: the frame passes on unchanged with a warning', async () => {
+        it('absurd ranges (1e200 m) give no position: the frame passes on unchanged with one warning that says the solve is not finite', async () => {
+            // the references are well spread (a 10 m right angle); it is r² = 1e400 that overflows the linear solve
             const node = new ProbeNode();
             const { push, warnings } = await run(node);
             expect(await push(frameOf(square(), [1e200, 1e200, 1e200]))).to.equal(undefined);
-            expect(node.causes()).to.deep.equal(['centroid', 'degenerate-geometry', 'no-solution']);
-            // (the linear solve overflows, so the geometry is reported as degenerate; the centroid is NaN)
-            expect(warnings()).to.have.length(3);
-            expect(warnings()[2]).to.contain('the solver did not find a finite position: frame passed on unchanged');
+            expect(node.causes()).to.deep.equal(['non-finite-solve']);
+            expect(warnings()).to.have.length(1);
+            expect(warnings()[0]).to.match(
+                /: the linear solve of the ranges is not finite \(largest range 1\.00e\+200 m\): frame passed on unchanged$/,
+            );
+        });
+
+        it('colinear references with absurd ranges: the centroid would have no finite accuracy, so the frame passes on unchanged', async () => {
+            // weights 1/d² = 1e-400 underflow to 0 (and d² overflows): no NaN or infinite accuracy is stated
+            const line = [0, 2, 6].map((t, i) => beacon(`l${i}`, new Absolute2DPosition(t, t)));
+            const node = new ProbeNode();
+            const { push, warnings } = await run(node);
+            expect(await push(frameOf(line, [1e200, 1e200, 1e200]))).to.equal(undefined);
+            expect(node.causes()).to.deep.equal(['degenerate-geometry', 'non-finite-solve']);
+            expect(warnings()[0]).to.match(/the references are colinear \(conditioning [^)]*\): their weighted centroid$/);
+            expect(warnings()).to.have.length(2);
+            expect(warnings()[1]).to.contain(
+                ': object "phone": the weighted centroid of its references has no finite accuracy (largest range 1.00e+200 m): frame passed on unchanged',
+            );
         });
     });
 
