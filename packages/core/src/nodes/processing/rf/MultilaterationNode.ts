@@ -129,8 +129,9 @@ export interface MultilaterationOptions extends RelativePositionProcessingOption
  * with fewer usable references than `minReferences`, or geographical and cartesian references
  * mixed, the frame is passed on unchanged. Colinear/coplanar references (rank-deficient
  * geometry) give the references' weighted centroid with an accuracy that covers the ranges
- * (option `degenerate`; `'unchanged'` passes such frames on unchanged). Each cause is logged
- * once per node as a warning through the model's logger.
+ * (option `degenerate`; `'unchanged'` passes such frames on unchanged); ranges so large that the
+ * solve is not finite (their squares overflow, from about 1e154 m) pass the frame on unchanged.
+ * Each cause is logged once per node as a warning through the model's logger.
  *
  * @example
  * ```ts
@@ -239,9 +240,10 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
             return this.fallback(object, measurements, dims, local);
         }
 
-        let solution: { point: LocalPoint; rms: number } | undefined;
+        let solution: { point: LocalPoint; rms: number } | 'non-finite' | undefined;
         for (;;) {
             solution = this.solve(measurements, dims, local);
+            if (solution === 'non-finite') return object; // warned in solve
             if (!solution) return o.degenerate === 'unchanged' ? object : this.centroid(object, measurements, dims, local); // warned in solve
             const threshold = o.outlierThreshold ?? Infinity;
             if (!(threshold < Infinity) || measurements.length <= minimum) break;
@@ -305,11 +307,23 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
             }, 0) / sw,
         );
         const accuracy = Math.hypot(spread, sigma);
+        if (!Number.isFinite(accuracy)) {
+            this.warnOnce(
+                'non-finite-solve',
+                `object "${object.uid}": the weighted centroid of its references has no finite accuracy (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
+            );
+            return object;
+        }
         this.warnOnce(
             'centroid',
             `object "${object.uid}": its references do not fix a position: the weighted centroid of the references, with an accuracy of ${accuracy.toPrecision(3)} m`,
         );
         return this.setSolution(object, point, accuracy, measurements, dims, local);
+    }
+
+    /** The largest range of the measurements (metres), for warnings. */
+    protected static largestRange(measurements: RangeMeasurement[]): string {
+        return Math.max(...measurements.map((m) => m.range)).toExponential(2);
     }
 
     /** A (position) accuracy in metres, or undefined when it is not a length. */
@@ -347,16 +361,27 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         return object;
     }
 
-    /** One solve over a set of measurements, or undefined (with a warning) for a degenerate geometry. */
+    /**
+     * One solve over a set of measurements; undefined (with a warning) for a degenerate geometry or
+     * no finite nonlinear solution, 'non-finite' (with a warning) when the linear solve of
+     * well-spread references is not finite (ranges so large that their squares overflow).
+     */
     protected solve(
         measurements: RangeMeasurement[],
         dims: 2 | 3,
         local: LocalCoordinateFrame,
-    ): { point: LocalPoint; rms: number } | undefined {
+    ): { point: LocalPoint; rms: number } | 'non-finite' | undefined {
         const o = this.options;
         const conditioning = Multilateration.geometryConditioning(measurements, dims);
-        const linear =
-            conditioning >= (o.degeneracyThreshold ?? 0.01) ? Multilateration.linear(measurements, dims, local.meanZ) : undefined;
+        const spread = conditioning >= (o.degeneracyThreshold ?? 0.01);
+        const linear = spread ? Multilateration.linear(measurements, dims, local.meanZ) : undefined;
+        if (!linear && spread) {
+            this.warnOnce(
+                'non-finite-solve',
+                `the linear solve of the ranges is not finite (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
+            );
+            return 'non-finite';
+        }
         if (!linear) {
             this.warnOnce(
                 'degenerate-geometry',
