@@ -110,11 +110,40 @@ describe('FingerprintingNode and FingerprintService options, exactly', () => {
         expect(p.x).to.equal(10);
     });
 
-    it('a fingerprint without a position is not a neighbour (of the k nearest, the others are used)', async () => {
+    it('a fingerprint without a position is not a neighbour (the k nearest are those with one)', async () => {
         const service = await serviceWith(['nowhere', undefined, { a: -60 }], ['p2', new Absolute2DPosition(10, 0), { a: -70 }]);
         const { push } = await harness(new FingerprintingNode({ k: 2 }), [service]);
         const p = (await push(query({ a: -60 })))!.source!.getPosition() as Absolute2DPosition;
         expect(p.x).to.equal(10);
+    });
+
+    it('with k = 1 a nearer fingerprint without a position does not hide the nearest one with a position', async () => {
+        // 'nowhere' matches the query exactly (distance 0), p2 is 10 dB off: the one neighbour is p2
+        const service = await serviceWith(['nowhere', undefined, { a: -60 }], ['p2', new Absolute2DPosition(10, 0), { a: -70 }]);
+        const node = new ProbeNode({ k: 1 });
+        const { push, warnings } = await harness(node, [service]);
+        const p = (await push(query({ a: -60 })))!.source!.getPosition() as Absolute2DPosition | undefined;
+        expect(warnings).to.deep.equal([]);
+        expect([p!.x, p!.y]).to.deep.equal([10, 0]);
+    });
+
+    it('a database of fingerprints none of which has a position is not called empty', async () => {
+        const service = await serviceWith(['nowhere', undefined, { a: -60 }], ['elsewhere', undefined, { a: -70 }]);
+        const node = new ProbeNode({ k: 1 });
+        const { push, warnings } = await harness(node, [service]);
+        expect((await push(query({ a: -60 })))!.source!.getPosition()).to.equal(undefined);
+        expect(node.causes()).to.deep.equal(['no-candidate']);
+        expect(warnings).to.have.length(1);
+        expect(warnings[0]).to.match(
+            /: none of the 2 fingerprints in the database can be a neighbour \(one needs a position and a feature distance that is a number\): frame passed on unchanged$/,
+        );
+        const filtered = new ProbeNode({ fingerprintFilter: () => false });
+        const second = await harness(filtered, [await serviceWith(['p1', new Absolute2DPosition(0, 0), { a: -60 }])]);
+        await second.push(query({ a: -60 }));
+        expect(second.warnings).to.have.length(1);
+        expect(second.warnings[0]).to.match(
+            /: none of the 1 fingerprints in the database can be a neighbour \(one needs a position, to pass fingerprintFilter and a feature distance that is a number\): frame passed on unchanged$/,
+        );
     });
 
     it('2D fingerprints give an Absolute2DPosition; 3D ones the mean height and a spread that counts it', async () => {
