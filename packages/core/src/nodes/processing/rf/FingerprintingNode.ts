@@ -77,13 +77,14 @@ export interface FingerprintingOptions extends RelativePositionProcessingOptions
  *   into a {@link Fingerprint} by their per-feature mean (option) and stored in the service, so
  *   they persist through its driver. Frames pass on unchanged.
  * - **online** (`mode: 'online'`, the default): weighted k-nearest neighbours. The k fingerprints
- *   nearest in feature space (missing features filled with `missingValue`) give the position:
+ *   with a position nearest in feature space (missing features filled with `missingValue`) give the position:
  *   their mean weighted by 1 / feature distance, or, with `weighted: false`, the plain mean of
  *   the k nearest. The accuracy is the (weighted) RMS spread of the neighbours' positions around
  *   the estimate (left at its default when that is 0). The previous orientation and velocity are kept.
  *
- * Bad input: an empty fingerprint database, an object without features (online), or without a
- * position (offline): the frame passes on unchanged, with one warning per cause.
+ * Bad input: an empty fingerprint database, or one without a fingerprint that can be a neighbour
+ * (with a position, passing `fingerprintFilter`), an object without features (online), or without
+ * a position (offline): the frame passes on unchanged, with one warning per cause.
  *
  * @example
  * ```ts
@@ -193,16 +194,21 @@ export class FingerprintingNode<In extends DataFrame = DataFrame> extends Relati
     ): Promise<DataObject> {
         const o = this.options;
         const filter = o.fingerprintFilter;
-        const neighbours = (
-            await service.findNearest(features, {
-                k: o.k ?? 3,
-                distance: o.distance,
-                missingValue: o.missingValue ?? -100,
-                filter: filter ? (fp) => filter(fp, object, frame) : undefined,
-            })
-        ).filter((n) => n.fingerprint.position !== undefined);
+        // a fingerprint without a position is no neighbour: left out before the k nearest are taken
+        const neighbours = await service.findNearest(features, {
+            k: o.k ?? 3,
+            distance: o.distance,
+            missingValue: o.missingValue ?? -100,
+            filter: (fp) => fp.position !== undefined && (!filter || filter(fp, object, frame)),
+        });
         if (neighbours.length === 0) {
-            this.warnOnce('empty-database', 'the fingerprint database is empty: frame passed on unchanged');
+            const size = await service.size();
+            if (size === 0) this.warnOnce('empty-database', 'the fingerprint database is empty: frame passed on unchanged');
+            else
+                this.warnOnce(
+                    'no-candidate',
+                    `none of the ${size} fingerprints in the database can be a neighbour (one needs a position${filter ? ', to pass fingerprintFilter' : ''} and a feature distance that is a number): frame passed on unchanged`,
+                );
             return object;
         }
         const positions = neighbours.map((n) => n.fingerprint.position!);
