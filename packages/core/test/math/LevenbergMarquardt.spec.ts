@@ -27,13 +27,40 @@ describe('LevenbergMarquardt, step by step', () => {
         expect(r.cost).to.be.closeTo(0.5 * 10 * f * f, 1e-18);
     });
 
-    it('after a successful step lambda shrinks tenfold: the second step damps by 1 + 1e-4', () => {
+    it('after a step the linear model predicted exactly (rho = 1) lambda shrinks threefold: the second step damps by 1 + 1e-3 / 3', () => {
+        // r = x - a is linear, so the decrease is the predicted one: Nielsen's factor max(1/3, 1 - (2 - 1)^3) = 1/3
         const r = new LevenbergMarquardt({ maxIterations: 2 }).minimize(2, offset(3, -1), [0, 0], identity);
-        // r2 = r1 * lambda2 / (1 + lambda2) with r1 = -a * 1e-3 / 1.001, lambda2 = 1e-4
-        const f = (0.001 / 1.001) * (1e-4 / 1.0001);
+        // r2 = r1 * lambda2 / (1 + lambda2) with r1 = -a * 1e-3 / 1.001, lambda2 = 1e-3 / 3
+        const lambda2 = 1e-3 / 3;
+        const f = (0.001 / 1.001) * (lambda2 / (1 + lambda2));
         expect(r.iterations).to.equal(2);
         expect(r.residuals[0]).to.be.closeTo(-3 * f, 1e-15);
         expect(r.residuals[1]).to.be.closeTo(f, 1e-15);
+    });
+
+    it('after a step the model predicted poorly lambda changes by 1 - (2 rho - 1)^3 (Nielsen)', () => {
+        // r = x² - 4 from 1, J = 2x: H = 4, g = -6, delta0 = 6 / (4 * 1.001); the model predicts a decrease of
+        // 6 delta0 - 2 delta0², the cost falls from 4.5 to (x1² - 4)² / 2: rho about 0.44, lambda2 = lambda1 * 1.0016
+        const square = (x: readonly number[], out: number[]) => (out[0] = x[0] * x[0] - 4);
+        const slope = (x: readonly number[], J: DenseMatrix) => void J.set(0, 0, 2 * x[0]);
+        const d0 = 6 / (4 * 1.001);
+        const x1 = 1 + d0;
+        const rho = (4.5 - 0.5 * (x1 * x1 - 4) ** 2) / (6 * d0 - 2 * d0 * d0);
+        const lambda2 = 1e-3 * Math.max(1 / 3, 1 - (2 * rho - 1) ** 3);
+        const x2 = x1 - (2 * x1 * (x1 * x1 - 4)) / (4 * x1 * x1 * (1 + lambda2));
+        const r = new LevenbergMarquardt({ maxIterations: 2 }).minimize(1, square, [1], slope);
+        expect(rho).to.be.within(0.44, 0.45);
+        expect(r.x[0]).to.be.closeTo(x2, 1e-14);
+    });
+
+    it('a step that raises the cost is retried with lambda times 2, then 4, 8, ... (Nielsen)', () => {
+        // r = x² - 4 from 0.1: H = 0.04, g = -0.798, delta = 19.95 / (1 + lambda). lambda 1e-3, 2e-3, 8e-3,
+        // 6.4e-2 and 1.024 overshoot beyond x = 9.9 (cost above 4500, against 7.96); lambda = 1e-3 * 2^15 = 32.768
+        // gives x = 0.1 + 19.95 / 33.768, cost 6.2: taken
+        const square = (x: readonly number[], out: number[]) => (out[0] = x[0] * x[0] - 4);
+        const slope = (x: readonly number[], J: DenseMatrix) => void J.set(0, 0, 2 * x[0]);
+        const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(1, square, [0.1], slope);
+        expect(r.x[0]).to.be.closeTo(0.1 + 0.798 / (0.04 * (1 + 32.768)), 1e-14);
     });
 
     it('the Jacobian given is the one used (a Jacobian of 2 I halves the step again)', () => {
@@ -66,10 +93,12 @@ describe('LevenbergMarquardt, step by step', () => {
         const r = new LevenbergMarquardt({ maxIterations: 1, upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
         expect(r.x[0]).to.equal(1);
         expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-15);
-        // run on, it ends on the constrained optimum: d/dx1 [(x1 - 2)^2 + (1 - 2 x1)^2] = 0 at x1 = 0.8
+        // run on, it ends on the constrained optimum: d/dx1 [(x1 - 2)^2 + (1 - 2 x1)^2] = 0 at x1 = 0.8. It stops when
+        // a step lowers the cost (0.9 there) by at most 1e-12 of it: that step's start was within sqrt(2e-12 * 0.9 / 5)
+        // = 6e-7 of 0.8 (curvature 5), and the step, damped by at most 1 + 1e-3, leaves at most 1e-3 of that: 6e-10
         const full = new LevenbergMarquardt({ upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
         expect(full.x[0]).to.equal(1);
-        expect(full.x[1]).to.be.closeTo(0.8, 1e-12);
+        expect(full.x[1]).to.be.closeTo(0.8, 1e-9);
         expect(full.converged).to.equal(true);
     });
 

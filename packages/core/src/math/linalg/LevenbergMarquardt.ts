@@ -48,7 +48,10 @@ export interface LevenbergMarquardtResult {
 /**
  * Bounded Levenberg-Marquardt minimisation of 0.5 * sum(r_i(x)^2). Each step solves
  * (JᵀJ + λ·m·I) δ = -Jᵀr, m the largest diagonal entry of JᵀJ (over the variables not held by a
- * bound); a step that lowers the cost is taken and λ shrinks tenfold, otherwise λ grows tenfold.
+ * bound). A step that lowers the cost is taken and λ changes by Nielsen's rule: times
+ * max(1/3, 1 - (2ρ - 1)³), ρ the ratio of the decrease to the one the linear model predicts
+ * (a third when the model was right, more damping when it was poor); a step that does not is
+ * retried with λ times ν, ν = 2, 4, 8, ... (doubling after each failure).
  * With bounds, every trial point is projected onto the box, so the result always lies inside it.
  * The work per iteration is bounded and so is the number of iterations: it always terminates.
  *
@@ -58,7 +61,9 @@ export interface LevenbergMarquardtResult {
  * residuals hardly depend on almost undamped (a height solved in 3D from references all at one
  * height, where ∂rᵢ/∂z ≈ 0 but the cost still curves in z), so its Gauss-Newton step stays huge
  * until λ is so large that no other parameter moves either, and the tiny step then passes for
- * convergence far from the optimum.
+ * convergence far from the optimum. Nielsen's rule, unlike a tenfold change each way, does not
+ * make λ swing between too little and too much damping in a curved valley (which made about 6 %
+ * of the accuracy benchmark's position solves stop at 100 iterations).
  *
  * Weighted least squares: divide each residual (and its Jacobian row) by its standard deviation.
  *
@@ -146,13 +151,16 @@ export class LevenbergMarquardt {
             let largest = 0;
             for (let i = 0; i < n; i++) if (!active[i]) largest = Math.max(largest, H.get(i, i));
             let improved = false;
+            // Nielsen's growth: after each failure lambda grows by nu and nu doubles
+            let nu = 2;
             // try increasing damping until the cost decreases (bounded number of tries)
             for (let attempt = 0; attempt < 30; attempt++) {
                 const A = H.clone();
                 for (let i = 0; i < n; i++) A.set(i, i, H.get(i, i) + lambda * largest);
                 const delta = A.solve(g.map((v) => -v));
                 if (!delta) {
-                    lambda *= 10;
+                    lambda *= nu;
+                    nu *= 2;
                     continue;
                 }
                 const trial = this.project(x.map((v, i) => v + delta[i]));
@@ -162,10 +170,16 @@ export class LevenbergMarquardt {
                 const xNorm = Math.sqrt(x.reduce((s, v) => s + v * v, 0));
                 if (Number.isFinite(trialCost) && trialCost < cost) {
                     const decrease = cost - trialCost;
+                    // the decrease the linear model predicts for the step s taken: -g·s - ½ sᵀHs
+                    const s = trial.map((v, i) => v - x[i]);
+                    const Hs = H.multiplyVector(s);
+                    const predicted = -s.reduce((t, si, i) => t + si * (g[i] + 0.5 * Hs[i]), 0);
+                    const rho = predicted > 0 ? decrease / predicted : 1;
+                    // Nielsen's update: shrink by up to 3 when the model predicted well, grow when it did not
+                    lambda = Math.max(lambda * Math.max(1 / 3, 1 - (2 * rho - 1) ** 3), 1e-15);
                     x = trial;
                     r = trialR.slice();
                     cost = trialCost;
-                    lambda = Math.max(lambda / 10, 1e-15);
                     improved = true;
                     if (step <= tolerance * (xNorm + tolerance) || decrease <= tolerance * cost) converged = true;
                     break;
@@ -175,7 +189,8 @@ export class LevenbergMarquardt {
                     converged = true;
                     break;
                 }
-                lambda *= 10;
+                lambda *= nu;
+                nu *= 2;
             }
             // no damping lowered the cost and no step was small enough to count as converged: give up, unconverged
             if (converged || !improved) break;
