@@ -102,6 +102,22 @@ describe('LevenbergMarquardt, step by step', () => {
         expect(full.converged).to.equal(true);
     });
 
+    it('residuals ten times smaller give the same constrained step: the damping follows the free curvature, not the held variable', () => {
+        // the case above with r / 10: g = (-0.01, -0.04), x0 held; the free curvature is 0.05 and the damping
+        // lambda * 0.05, so delta1 = 0.04 / (0.05 * 1.001) = 0.8 / 1.001 as before (the held row's 1 is not a curvature:
+        // damping by lambda * 1 would give 0.04 / 0.051)
+        const coupled = (x: readonly number[], out: number[]) => {
+            out[0] = 0.1 * (x[0] + x[1] - 3);
+            out[1] = 0.1 * (x[0] - 2 * x[1]);
+        };
+        const J = (_x: readonly number[], m: DenseMatrix) => {
+            m.set(0, 0, 0.1).set(0, 1, 0.1).set(1, 0, 0.1).set(1, 1, -0.2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1, upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
+        expect(r.x[0]).to.equal(1);
+        expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-14);
+    });
+
     it('the same on a lower bound, with the gradient pushing below it', () => {
         // mirrored: x0 -> -x0, r = (-x0 + x1 - 3, -x0 - 2 x1) from (-1, 0) with x0 >= -1: g = (1, -4)
         const mirrored = (x: readonly number[], out: number[]) => {
@@ -319,11 +335,27 @@ describe('LevenbergMarquardt, step by step', () => {
         it('no damping lowers the cost (a Jacobian of the wrong sign, tolerance 0): it stops, and says it did not converge', () => {
             // r = x - 1 from 0 with J = -1: g = J r = 1, every step -g / (1 + lambda) goes away from 1 and raises the cost;
             // with tolerance 0 no step is small enough to count as converged, so all 30 dampings fail
-            const r = new LevenbergMarquardt({ tolerance: 0 }).minimize(1, offset(1), [0], (_x, J) => void J.set(0, 0, -1));
+            let evaluations = 0;
+            const counted = (x: readonly number[], out: number[]) => {
+                evaluations++;
+                offset(1)(x, out);
+            };
+            const r = new LevenbergMarquardt({ tolerance: 0 }).minimize(1, counted, [0], (_x, J) => void J.set(0, 0, -1));
+            expect(evaluations).to.equal(31); // the start, then the 30 dampings tried
             expect(r.x).to.deep.equal([0]);
             expect(r.cost).to.equal(0.5);
             expect(r.iterations).to.equal(1);
             expect(r.converged).to.equal(false);
+        });
+
+        it('an iteration that rejects every trial after an accepted step returns the residuals at x, not those of its last trial', () => {
+            // r = x - 1 from 0: the first Jacobian (1) is right and the step to 1 / 1.001 is taken; the later ones (-1)
+            // point uphill, so every trial of the second iteration raises the cost until its step is below the tolerance
+            let calls = 0;
+            const r = new LevenbergMarquardt().minimize(1, offset(1), [0], (_x, J) => void J.set(0, 0, calls++ === 0 ? 1 : -1));
+            expect(r.x[0]).to.be.closeTo(1 / 1.001, 1e-15);
+            expect(r.iterations).to.equal(2);
+            expect(r.residuals).to.deep.equal([r.x[0] - 1]);
         });
 
         it('the forward-difference step grows with |x|', () => {

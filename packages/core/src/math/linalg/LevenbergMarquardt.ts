@@ -51,7 +51,7 @@ export interface LevenbergMarquardtResult {
  * bound). A step that lowers the cost is taken and λ changes by Nielsen's rule: times
  * max(1/3, 1 - (2ρ - 1)³), ρ the ratio of the decrease to the one the linear model predicts
  * (a third when the model was right, more damping when it was poor); a step that does not is
- * retried with λ times ν, ν = 2, 4, 8, ... (doubling after each failure).
+ * retried with λ times ν, ν = 2, 4, 8, ... (doubling after each failure), at most 30 times.
  * With bounds, every trial point is projected onto the box, so the result always lies inside it.
  * The work per iteration is bounded and so is the number of iterations: it always terminates.
  *
@@ -174,7 +174,8 @@ export class LevenbergMarquardt {
                     const s = trial.map((v, i) => v - x[i]);
                     const Hs = H.multiplyVector(s);
                     const predicted = -s.reduce((t, si, i) => t + si * (g[i] + 0.5 * Hs[i]), 0);
-                    const rho = predicted > 0 ? decrease / predicted : 1;
+                    // (a step the model did not expect to lower the cost, possible only when the bounds clipped it, counts as poorly predicted)
+                    const rho = predicted > 0 ? decrease / predicted : 0;
                     // Nielsen's update: shrink by up to 3 when the model predicted well, grow when it did not
                     lambda = Math.max(lambda * Math.max(1 / 3, 1 - (2 * rho - 1) ** 3), 1e-15);
                     x = trial;
