@@ -1,5 +1,6 @@
 import { expect } from 'chai';
 import { DenseMatrix, LevenbergMarquardt } from '../../src';
+import { ceiling, ceilingOptimumByScan } from './ceiling';
 
 /** r(x) = x - a, whose Jacobian is the identity. */
 const offset =
@@ -26,13 +27,40 @@ describe('LevenbergMarquardt, step by step', () => {
         expect(r.cost).to.be.closeTo(0.5 * 10 * f * f, 1e-18);
     });
 
-    it('after a successful step lambda shrinks tenfold: the second step damps by 1 + 1e-4', () => {
+    it('after a step the linear model predicted exactly (rho = 1) lambda shrinks threefold: the second step damps by 1 + 1e-3 / 3', () => {
+        // r = x - a is linear, so the decrease is the predicted one: Nielsen's factor max(1/3, 1 - (2 - 1)^3) = 1/3
         const r = new LevenbergMarquardt({ maxIterations: 2 }).minimize(2, offset(3, -1), [0, 0], identity);
-        // r2 = r1 * lambda2 / (1 + lambda2) with r1 = -a * 1e-3 / 1.001, lambda2 = 1e-4
-        const f = (0.001 / 1.001) * (1e-4 / 1.0001);
+        // r2 = r1 * lambda2 / (1 + lambda2) with r1 = -a * 1e-3 / 1.001, lambda2 = 1e-3 / 3
+        const lambda2 = 1e-3 / 3;
+        const f = (0.001 / 1.001) * (lambda2 / (1 + lambda2));
         expect(r.iterations).to.equal(2);
         expect(r.residuals[0]).to.be.closeTo(-3 * f, 1e-15);
         expect(r.residuals[1]).to.be.closeTo(f, 1e-15);
+    });
+
+    it('after a step the model predicted poorly lambda changes by 1 - (2 rho - 1)^3 (Nielsen)', () => {
+        // r = x² - 4 from 1, J = 2x: H = 4, g = -6, delta0 = 6 / (4 * 1.001); the model predicts a decrease of
+        // 6 delta0 - 2 delta0², the cost falls from 4.5 to (x1² - 4)² / 2: rho about 0.44, lambda2 = lambda1 * 1.0016
+        const square = (x: readonly number[], out: number[]) => (out[0] = x[0] * x[0] - 4);
+        const slope = (x: readonly number[], J: DenseMatrix) => void J.set(0, 0, 2 * x[0]);
+        const d0 = 6 / (4 * 1.001);
+        const x1 = 1 + d0;
+        const rho = (4.5 - 0.5 * (x1 * x1 - 4) ** 2) / (6 * d0 - 2 * d0 * d0);
+        const lambda2 = 1e-3 * Math.max(1 / 3, 1 - (2 * rho - 1) ** 3);
+        const x2 = x1 - (2 * x1 * (x1 * x1 - 4)) / (4 * x1 * x1 * (1 + lambda2));
+        const r = new LevenbergMarquardt({ maxIterations: 2 }).minimize(1, square, [1], slope);
+        expect(rho).to.be.within(0.44, 0.45);
+        expect(r.x[0]).to.be.closeTo(x2, 1e-14);
+    });
+
+    it('a step that raises the cost is retried with lambda times 2, then 4, 8, ... (Nielsen)', () => {
+        // r = x² - 4 from 0.1: H = 0.04, g = -0.798, delta = 19.95 / (1 + lambda). lambda 1e-3, 2e-3, 8e-3,
+        // 6.4e-2 and 1.024 overshoot beyond x = 9.9 (cost above 4500, against 7.96); lambda = 1e-3 * 2^15 = 32.768
+        // gives x = 0.1 + 19.95 / 33.768, cost 6.2: taken
+        const square = (x: readonly number[], out: number[]) => (out[0] = x[0] * x[0] - 4);
+        const slope = (x: readonly number[], J: DenseMatrix) => void J.set(0, 0, 2 * x[0]);
+        const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(1, square, [0.1], slope);
+        expect(r.x[0]).to.be.closeTo(0.1 + 0.798 / (0.04 * (1 + 32.768)), 1e-14);
     });
 
     it('the Jacobian given is the one used (a Jacobian of 2 I halves the step again)', () => {
@@ -65,11 +93,29 @@ describe('LevenbergMarquardt, step by step', () => {
         const r = new LevenbergMarquardt({ maxIterations: 1, upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
         expect(r.x[0]).to.equal(1);
         expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-15);
-        // run on, it ends on the constrained optimum: d/dx1 [(x1 - 2)^2 + (1 - 2 x1)^2] = 0 at x1 = 0.8
+        // run on, it ends on the constrained optimum: d/dx1 [(x1 - 2)^2 + (1 - 2 x1)^2] = 0 at x1 = 0.8. It stops when
+        // a step lowers the cost (0.9 there) by at most 1e-12 of it: that step's start was within sqrt(2e-12 * 0.9 / 5)
+        // = 6e-7 of 0.8 (curvature 5), and the step, damped by at most 1 + 1e-3, leaves at most 1e-3 of that: 6e-10
         const full = new LevenbergMarquardt({ upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
         expect(full.x[0]).to.equal(1);
-        expect(full.x[1]).to.be.closeTo(0.8, 1e-12);
+        expect(full.x[1]).to.be.closeTo(0.8, 1e-9);
         expect(full.converged).to.equal(true);
+    });
+
+    it('residuals ten times smaller give the same constrained step: the damping follows the free curvature, not the held variable', () => {
+        // the case above with r / 10: g = (-0.01, -0.04), x0 held; the free curvature is 0.05 and the damping
+        // lambda * 0.05, so delta1 = 0.04 / (0.05 * 1.001) = 0.8 / 1.001 as before (the held row's 1 is not a curvature:
+        // damping by lambda * 1 would give 0.04 / 0.051)
+        const coupled = (x: readonly number[], out: number[]) => {
+            out[0] = 0.1 * (x[0] + x[1] - 3);
+            out[1] = 0.1 * (x[0] - 2 * x[1]);
+        };
+        const J = (_x: readonly number[], m: DenseMatrix) => {
+            m.set(0, 0, 0.1).set(0, 1, 0.1).set(1, 0, 0.1).set(1, 1, -0.2);
+        };
+        const r = new LevenbergMarquardt({ maxIterations: 1, upper: [1, Infinity] }).minimize(2, coupled, [1, 0], J);
+        expect(r.x[0]).to.equal(1);
+        expect(r.x[1]).to.be.closeTo(0.8 / 1.001, 1e-14);
     });
 
     it('the same on a lower bound, with the gradient pushing below it', () => {
@@ -166,9 +212,9 @@ describe('LevenbergMarquardt, step by step', () => {
             };
 
         it('a variable on its lower bound with a zero gradient is not held', () => {
-            // r = (x0 + x1 - 3, x0 - 2 x1) from (0, -3) with x0 >= 0: r = (-6, 6), g = (0, -18).
-            // Not held, the full system [[2.002, -1], [-1, 5.005]] delta = (0, 18) gives
-            // delta = (18, 2.002 * 18) / (2.002 * 5.005 - 1)
+            // r = (x0 + x1 - 3, x0 - 2 x1) from (0, -3) with x0 >= 0: r = (-6, 6), g = (0, -18), H = [[2, -1], [-1, 5]].
+            // Not held, the full system damped by lambda * 5 (the largest diagonal), [[2.005, -1], [-1, 5.005]] delta = (0, 18),
+            // gives delta = (18, 2.005 * 18) / (2.005 * 5.005 - 1)
             const r = new LevenbergMarquardt({ maxIterations: 1, lower: [0, -Infinity] }).minimize(
                 2,
                 (x, out) => {
@@ -178,13 +224,14 @@ describe('LevenbergMarquardt, step by step', () => {
                 [0, -3],
                 coupledJ(1),
             );
-            const det = 2.002 * 5.005 - 1;
+            const det = 2.005 * 5.005 - 1;
             expect(r.x[0]).to.be.closeTo(18 / det, 1e-12);
-            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.005 * 18) / det, 1e-12);
         });
 
         it('a variable on its upper bound with a zero gradient is not held', () => {
-            // mirrored: r = (-x0 + x1 - 3, -x0 - 2 x1) from (0, -3) with x0 <= 0: g = (0, -18), H = [[2, 1], [1, 5]]
+            // mirrored: r = (-x0 + x1 - 3, -x0 - 2 x1) from (0, -3) with x0 <= 0: g = (0, -18), H = [[2, 1], [1, 5]],
+            // damped by lambda * 5: [[2.005, 1], [1, 5.005]] delta = (0, 18), delta = (-18, 2.005 * 18) / (2.005 * 5.005 - 1)
             const r = new LevenbergMarquardt({ maxIterations: 1, upper: [0, Infinity] }).minimize(
                 2,
                 (x, out) => {
@@ -194,14 +241,15 @@ describe('LevenbergMarquardt, step by step', () => {
                 [0, -3],
                 coupledJ(-1),
             );
-            const det = 2.002 * 5.005 - 1;
+            const det = 2.005 * 5.005 - 1;
             expect(r.x[0]).to.be.closeTo(-18 / det, 1e-12);
-            expect(r.x[1]).to.be.closeTo(-3 + (2.002 * 18) / det, 1e-12);
+            expect(r.x[1]).to.be.closeTo(-3 + (2.005 * 18) / det, 1e-12);
         });
 
         it('holding a middle variable leaves the coupling of the others intact', () => {
             // r = (x0 + x2 - 3, x1 - 5, x0 - 1) from 0 with x1 <= 0: g = J^T r = (-4, -5, -3), x1 held.
-            // H = [[2, 0, 1], [0, 1, 0], [1, 0, 1]]; [[2.002, 1], [1, 1.001]] (d0, d2) = (4, 3)
+            // H = [[2, 0, 1], [0, 1, 0], [1, 0, 1]]; the free variables are damped by lambda * 2 (the held one's 1 is not
+            // a curvature and does not count): [[2.002, 1], [1, 1.002]] (d0, d2) = (4, 3)
             const r = new LevenbergMarquardt({ maxIterations: 1, upper: [Infinity, 0, Infinity] }).minimize(
                 3,
                 (x, out) => {
@@ -214,8 +262,8 @@ describe('LevenbergMarquardt, step by step', () => {
                     J.fill(0).set(0, 0, 1).set(0, 2, 1).set(1, 1, 1).set(2, 0, 1);
                 },
             );
-            const det = 2.002 * 1.001 - 1;
-            expect(r.x[0]).to.be.closeTo((4 * 1.001 - 3) / det, 1e-12);
+            const det = 2.002 * 1.002 - 1;
+            expect(r.x[0]).to.be.closeTo((4 * 1.002 - 3) / det, 1e-12);
             expect(r.x[1]).to.equal(0);
             expect(r.x[2]).to.be.closeTo((2.002 * 3 - 4) / det, 1e-12);
         });
@@ -226,9 +274,8 @@ describe('LevenbergMarquardt, step by step', () => {
             expect([r.iterations, r.x[0], r.converged]).to.deep.equal([1, 0, true]);
         });
 
-        it('a parameter the residuals ignore makes the damped system singular until lambda has grown', () => {
-            // r = x0 - 1: H = diag(1, 0), A = diag(1 + lambda, lambda * 1e-12), singular (below 1e-14 of
-            // its norm) for lambda = 1e-3 and 1e-2; at lambda = 0.1 delta0 = 1 / 1.1
+        it('a parameter the residuals ignore is damped like the others: the first step is taken at once', () => {
+            // r = x0 - 1: H = diag(1, 0), damped by lambda * 1: A = diag(1.001, 0.001), g = (-1, 0): delta = (1 / 1.001, 0)
             const r = new LevenbergMarquardt({ maxIterations: 1 }).minimize(
                 1,
                 (x, out) => (out[0] = x[0] - 1),
@@ -237,8 +284,24 @@ describe('LevenbergMarquardt, step by step', () => {
                     J.set(0, 0, 1).set(0, 1, 0);
                 },
             );
-            expect(r.x[0]).to.be.closeTo(1 / 1.1, 1e-15);
+            expect(r.x[0]).to.be.closeTo(1 / 1.001, 1e-15);
             expect(r.x[1]).to.equal(5);
+        });
+
+        it('a damped system singular to working precision is retried with more damping', () => {
+            // r = x0 + x1 - 2: H = [[1, 1], [1, 1]] (rank 1). With lambda = 1e-15, A = H + 1e-15 I leaves a second pivot
+            // of about 2e-15, below 1e-14 of |A| = 2: singular. Ten times more damping at a time makes it solvable; the step
+            // -A⁻¹g, g = (-2, -2), is 2 / (2 + lambda) along (1, 1): x = (1, 1) to 1e-12
+            const r = new LevenbergMarquardt({ maxIterations: 1, initialDamping: 1e-15 }).minimize(
+                1,
+                (x, out) => (out[0] = x[0] + x[1] - 2),
+                [0, 0],
+                (_x, J) => {
+                    J.set(0, 0, 1).set(0, 1, 1);
+                },
+            );
+            expect(r.x[0]).to.be.closeTo(1, 1e-12);
+            expect(r.x[1]).to.be.closeTo(1, 1e-12);
         });
 
         it('a step below tolerance * (|x| + tolerance) converges at once', () => {
@@ -269,6 +332,32 @@ describe('LevenbergMarquardt, step by step', () => {
             expect(r.x[0]).to.be.closeTo((0.1 * 0.001) / 1.001, 1e-15);
         });
 
+        it('no damping lowers the cost (a Jacobian of the wrong sign, tolerance 0): it stops, and says it did not converge', () => {
+            // r = x - 1 from 0 with J = -1: g = J r = 1, every step -g / (1 + lambda) goes away from 1 and raises the cost;
+            // with tolerance 0 no step is small enough to count as converged, so all 30 dampings fail
+            let evaluations = 0;
+            const counted = (x: readonly number[], out: number[]) => {
+                evaluations++;
+                offset(1)(x, out);
+            };
+            const r = new LevenbergMarquardt({ tolerance: 0 }).minimize(1, counted, [0], (_x, J) => void J.set(0, 0, -1));
+            expect(evaluations).to.equal(31); // the start, then the 30 dampings tried
+            expect(r.x).to.deep.equal([0]);
+            expect(r.cost).to.equal(0.5);
+            expect(r.iterations).to.equal(1);
+            expect(r.converged).to.equal(false);
+        });
+
+        it('an iteration that rejects every trial after an accepted step returns the residuals at x, not those of its last trial', () => {
+            // r = x - 1 from 0: the first Jacobian (1) is right and the step to 1 / 1.001 is taken; the later ones (-1)
+            // point uphill, so every trial of the second iteration raises the cost until its step is below the tolerance
+            let calls = 0;
+            const r = new LevenbergMarquardt().minimize(1, offset(1), [0], (_x, J) => void J.set(0, 0, calls++ === 0 ? 1 : -1));
+            expect(r.x[0]).to.be.closeTo(1 / 1.001, 1e-15);
+            expect(r.iterations).to.equal(2);
+            expect(r.residuals).to.deep.equal([r.x[0] - 1]);
+        });
+
         it('the forward-difference step grows with |x|', () => {
             // r = x^2 - 4e6 from 1000: h = 1e-7 * 1000, J = ((x + h)^2 - x^2) / h = 2000 + h;
             // one damped step: delta = -r / (J * 1.001) = 3e6 / (2000.0001 * 1.001)
@@ -297,4 +386,33 @@ describe('LevenbergMarquardt, step by step', () => {
             }
         });
     });
+});
+
+describe('LevenbergMarquardt on a direction the residuals hardly see (anchors in one plane, solved in 3D)', () => {
+    const optimum = ceilingOptimumByScan();
+
+    it('the scan finds the optimum on the diagonal x = y in the anchors plane', () => {
+        // the symmetry of the anchors about x = y, and every residual growing with |z|, put it there
+        expect(optimum.p[0]).to.be.closeTo(optimum.p[1], 1e-6);
+        expect(optimum.p[2]).to.be.below(1e-6);
+        expect(optimum.p[0]).to.be.within(3.4, 3.45);
+        expect(optimum.cost).to.be.within(48.52, 48.53);
+    });
+
+    for (const start of [
+        [5, 5, 0],
+        [3, 3, 0.1],
+        [1, 1, 1],
+        [8, 8, 2],
+        [-3, 4, 0.3],
+    ]) {
+        it(`from (${start.join(', ')}) it reaches that optimum and says it converged`, () => {
+            const r = new LevenbergMarquardt().minimize(3, ceiling, start);
+            expect(r.cost - optimum.cost, `cost ${r.cost} at (${r.x.join(', ')}) after ${r.iterations} iterations`).to.be.below(
+                1e-10 * optimum.cost,
+            );
+            for (let i = 0; i < 3; i++) expect(Math.abs(r.x[i]), `x[${i}]`).to.be.closeTo(optimum.p[i], 1e-5);
+            expect(r.converged).to.equal(true);
+        });
+    }
 });
