@@ -77,7 +77,8 @@ export interface MultilaterationOptions extends RelativePositionProcessingOption
     /**
      * Geometry rejection threshold (dimensionless): the ratio of the smallest to the largest
      * singular value of the centred reference coordinates. Below it the references are taken as
-     * colinear (2D) or coplanar (3D) and the frame passes on unchanged with a warning. Default 0.01.
+     * colinear (2D) or coplanar (3D), and the frame is handled as {@link degenerate} says (by default
+     * the references' weighted centroid), with a warning. Default 0.01.
      */
     degeneracyThreshold?: number;
     /**
