@@ -244,6 +244,30 @@ describe('StateEstimationNode', () => {
         for (const r of [r1, r2, r3, r4]) await r.model.destroy();
     });
 
+    it('a late measurement re-applies the later ones with their own rejection threshold: the same state as in-order arrival', async () => {
+        // b at 500 ms pulls the object to x = -5; then a at 1000 ms (x = 1, threshold 3 sigma) is
+        // rejected. Arriving after a, b makes a be re-applied: its threshold must still be 3, not
+        // lost on the way through the history (then a would be fused and x pulled towards 1)
+        const options: StateEstimationOptions = {
+            inputs: [
+                { source: 'a', measure: ['x', 'y'], rejectionThreshold: 3 },
+                { source: 'b', measure: ['x', 'y'] },
+            ],
+        };
+        const before = [xy('a', 0, 0, 0, 0.1), xy('a', 100, 0, 0, 0.1)];
+        const b = xy('b', 500, -5, 0, 0.01);
+        const a = xy('a', 1000, 1, 0, 0.1);
+        const r1 = await run(options, [...before, b, a]);
+        const r2 = await run(options, [...before, a, b]);
+        expect(r2.node.reordered).to.equal(1);
+        const s1 = (await r1.node.getState('obj'))!;
+        const s2 = (await r2.node.getState('obj'))!;
+        expect(r1.drops.map((d) => [d.reason, d.timestamp])).to.deep.equal([['rejected', 1000]]); // in order, a is rejected
+        expect(r2.drops).to.deep.equal([]); // out of order it was fused first
+        for (const k of Object.keys(s1.state)) expect(Math.abs(s2.state[k] - s1.state[k]), k).to.be.lessThan(1e-12);
+        for (const r of [r1, r2]) await r.model.destroy();
+    });
+
     it('rejects and counts a measurement 10 sigma off, and accepts one 2 sigma off', async () => {
         const ms: Meas[] = [];
         for (let i = 0; i < 30; i++) ms.push(xy('a', i * 100, 0, 0, 0.1));
