@@ -11,15 +11,34 @@ import {
     PositionUnavailableError,
     ReferenceSpace,
     ServiceNotFoundError,
+    Scheduler,
+    TimeService,
     TimeUnit,
     VirtualTimeService,
 } from '../../src';
 
+/** A scheduler that only records (the model's timers never run by themselves). */
+function manualScheduler() {
+    const calls: Array<{ cb: () => void; delay: number }> = [];
+    const cleared: unknown[] = [];
+    const scheduler: Scheduler = {
+        setTimeout: (cb, delay) => {
+            calls.push({ cb, delay });
+            return calls.length;
+        },
+        clearTimeout: (h) => {
+            cleared.push(h);
+        },
+    };
+    return { calls, cleared, scheduler };
+}
+
 /** A model on virtual time whose source answers each pull with `answer()` (a frame, or nothing). */
-async function build(answer: () => DataFrame | undefined, time = new VirtualTimeService()) {
+async function build(answer: () => DataFrame | undefined, time: TimeService = new VirtualTimeService()) {
     const lbs = new LocationBasedService();
     let pulls = 0;
     const model: Model = await ModelBuilder.create()
+        .withLogger(() => undefined) // the failing pulls are expected
         .addService(time, lbs)
         .from(
             new CallbackSourceNode(
@@ -60,10 +79,13 @@ describe('LocationBasedService.getCurrentPosition', () => {
 
     it('a stored position exactly maximumAge old is used; older, or maximumAge 0, pulls (the clock in seconds)', async () => {
         let x = 0;
-        const { model, lbs, time, pulls } = await build(() => at('phone', ++x), new VirtualTimeService({ unit: TimeUnit.SECOND }));
-        expect(xOf(await lbs.getCurrentPosition(new DataObject('phone')))).to.equal(1); // by instance
+        const { model, lbs, time, pulls } = await build(
+            () => at('phone', ++x),
+            new VirtualTimeService({ unit: TimeUnit.SECOND, start: 100 }),
+        );
+        expect(xOf(await lbs.getCurrentPosition(new DataObject('phone')))).to.equal(1); // by instance, stored at 100 s
         expect(pulls()).to.equal(1);
-        await time.advance(1); // the stored position is 1 s = 1000 ms old
+        await time.advance(1); // now 101 s: the stored position is 1 s = 1000 ms old
         expect(xOf(await lbs.getCurrentPosition('phone', { maximumAge: 1000 }))).to.equal(1);
         expect(pulls()).to.equal(1);
         expect(xOf(await lbs.getCurrentPosition('phone', { maximumAge: 999 }))).to.equal(2);
@@ -125,6 +147,23 @@ describe('LocationBasedService.getCurrentPosition', () => {
         await model.destroy();
     });
 
+    it('without a timeout nothing is scheduled or cancelled on the model clock', async () => {
+        const { calls, cleared, scheduler } = manualScheduler();
+        const { model, lbs, objects } = await build(() => undefined, new TimeService({ clock: () => 0, scheduler }));
+        const pending = lbs.getCurrentPosition('phone');
+        await objects.insert('phone', new DataObject('phone').setPosition(new Absolute2DPosition(3, 0)));
+        expect(xOf(await pending)).to.equal(3);
+        expect(calls).to.deep.equal([]);
+        expect(cleared).to.deep.equal([]);
+        // with one, its timer is cancelled once the position is there
+        const timed = lbs.getCurrentPosition('phone', { timeout: 50 });
+        await objects.insert('phone', new DataObject('phone').setPosition(new Absolute2DPosition(4, 0)));
+        expect(xOf(await timed)).to.equal(4);
+        expect(calls.map((c) => c.delay)).to.deep.equal([50]);
+        expect(cleared).to.deep.equal([1]);
+        await model.destroy();
+    });
+
     it('without a finite timeout there is no timer', async () => {
         const { model, lbs, time, objects } = await build(() => undefined);
         const a = lbs.getCurrentPosition('phone', { timeout: Infinity });
@@ -161,6 +200,9 @@ describe('LocationBasedService.watchPosition', () => {
         const inRoom: number[] = [];
         const a = lbs.watchPosition(new DataObject('tag'), (p) => plain.push(xOf(p)));
         const b = lbs.watchPosition('tag', (p) => inRoom.push(xOf(p)), { referenceSpace: room });
+        // positive and distinct, as the Geolocation API's watch ids
+        expect(a).to.be.greaterThan(0);
+        expect(b).to.be.greaterThan(0);
         expect(a).to.not.equal(b);
         expect(time.pendingTimers).to.equal(0);
         await objects.insert('tag', new DataObject('tag').setPosition(new Absolute2DPosition(1, 0)));
