@@ -359,8 +359,10 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
      * event, or its logger when nobody listens. An error is emitted once: emitting the same error
      * object again, or an error whose `cause` chain holds one already emitted, does nothing.
      */
-    public emitUpstream(event: 'error' | 'completed' | string, payload: unknown): void {
-        if (event === 'error' && !firstReport(payload)) return; // an error is reported once, whichever pushes it rejected
+    public emitUpstream(event: 'error' | 'completed' | string, payload: unknown, _forwarded = false): void {
+        // an error is reported once, whichever pushes it rejected; `_forwarded` (@internal): a nested
+        // model passes on an error it reported already, into the graph around it
+        if (event === 'error' && !_forwarded && !firstReport(payload)) return;
         const seen = new Set<Node<any, any>>();
         const stack: Node<any, any>[] = [this];
         while (stack.length > 0) {

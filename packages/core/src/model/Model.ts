@@ -318,7 +318,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
             this.logger('error', payload instanceof Error ? payload.message : String(payload), payload);
         }
         // a nested model passes events on to the graph around it
-        if (this.inlets.length > 0) for (const inlet of this.inlets) inlet.inputNode.emitUpstream(event, payload);
+        if (this.inlets.length > 0) for (const inlet of this.inlets) inlet.inputNode.emitUpstream(event, payload, true);
     }
 
     /** Whether build() finished. */

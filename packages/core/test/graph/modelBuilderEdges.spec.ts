@@ -10,6 +10,7 @@ import {
     DataService,
     GraphBuilder,
     GraphValidationError,
+    InvalidFrameError,
     InvalidValueError,
     KeyValueDataService,
     LengthUnit,
@@ -441,11 +442,13 @@ describe('defaultLogger', () => {
             const data = { k: 1 };
             defaultLogger('error', 'bad', data);
             defaultLogger('warn', 'careful');
+            defaultLogger('error', 'no data');
             defaultLogger('info', 'fyi');
             defaultLogger('debug', 'details');
             expect(calls).to.deep.equal([
                 ['error', '[openhps] bad', data],
                 ['warn', '[openhps] careful', ''],
+                ['error', '[openhps] no data', ''],
             ]);
         } finally {
             Object.assign(console, { error, warn, log, info, debug });
@@ -510,6 +513,159 @@ describe('GraphShapeBuilder shortcuts', () => {
         ]);
         const conversions = model.findAllNodes(ReferenceSpaceConversionNode);
         expect(conversions.map((n) => n.options.direction)).to.deep.equal(['from', 'to']);
+        await model.destroy();
+    });
+});
+
+describe('Model and ModelBuilder: entries, nesting, pull options and cycle search', () => {
+    it('without from(), a push enters only the nodes nothing feeds; with every node fed it is refused', async () => {
+        const got: string[] = [];
+        const a = named('a');
+        const sink = new CallbackSinkNode((f: DataFrame) => {
+            got.push(f.source!.uid);
+        });
+        const model = await ModelBuilder.create().from(a).to(sink).build();
+        expect(model.findNodeByName('__inlet__')).to.equal(undefined);
+        await model.push(new DataFrame(new DataObject('x')));
+        await model.whenIdle();
+        expect(got).to.deep.equal(['x']);
+        await model.destroy();
+
+        const c = named('c', { breaksCycles: true });
+        const d = named('d');
+        const loop = await ModelBuilder.create().from(c).to(d).from(d).to(c).build();
+        const frame = new DataFrame(new DataObject('y'));
+        const e = await rejection(loop.push(frame));
+        // the model, as a node, wraps what its push threw
+        expect(e.message).to.equal(
+            `Node "${loop.name}" failed on frame ${frame.uid}: This model has no inlet: start a shape with from() to push into the model`,
+        );
+        expect((e as any).cause).to.be.instanceOf(InvalidFrameError);
+        await loop.destroy();
+    });
+
+    it('a model drawn from names only gets no inlet of its own', async () => {
+        const model = await ModelBuilder.create().from('x').to().build();
+        expect(model.findNodeByName('__inlet__')).to.equal(undefined);
+        expect(model.nodes.length).to.equal(2);
+        await model.destroy();
+    });
+
+    it("an unnamed node and a node named after that node's uid can be in one model", async () => {
+        const u = new CallbackNode();
+        const v = named(u.uid);
+        const model = await ModelBuilder.create().from().via(u).to().from().via(v).to().build();
+        expect(model.findNodeByName(u.uid)).to.equal(u); // the uid is the unnamed node's name
+        await model.destroy();
+    });
+
+    it('a cycle behind a branch that leaves it first is still found', async () => {
+        // q's first outlet leads out of the loop (s -> out), its second into it (r -> q)
+        const p = named('p');
+        const q = named('q');
+        const r = named('r');
+        const s = named('s');
+        const e = await rejection(ModelBuilder.create().from().via(p).via(q).via(s).to().from(q).via(r).to(q).build());
+        expect(e).to.be.instanceOf(GraphValidationError);
+        expect(e.message).to.match(/^Endless loop: the cycle "r" -> "q" has no node/);
+    });
+
+    it('pull({ sourceNode }) passes the other options on (count)', async () => {
+        let pulls = 0;
+        const source = new CallbackSourceNode(
+            () => {
+                pulls++;
+                return new DataFrame(new DataObject(`p${pulls}`));
+            },
+            { name: 's' },
+        );
+        const model = await ModelBuilder.create().from(source).to().build();
+        await model.pull({ sourceNode: 's', count: 3 });
+        expect(pulls).to.equal(3);
+        await model.destroy();
+    });
+
+    it('an empty buffer passes a pull upstream, and the source is still pulled once', async () => {
+        let pulls = 0;
+        const model = await ModelBuilder.create()
+            .from(
+                new CallbackSourceNode(() => {
+                    pulls++;
+                    return undefined;
+                }),
+            )
+            .buffer()
+            .to()
+            .build();
+        await model.pull();
+        await model.whenIdle();
+        expect(pulls).to.equal(1);
+        await model.destroy();
+    });
+
+    it('completed events are not logged; errors of a nested model reach the outer one, which logs them', async () => {
+        const logged: unknown[][] = [];
+        const log = (level: string, message: string) => void logged.push([level, message]);
+        const plain = await ModelBuilder.create().withLogger(log).build();
+        await plain.push(new DataFrame(new DataObject('ok')));
+        await plain.whenIdle();
+        expect(logged).to.deep.equal([]);
+        await plain.destroy();
+
+        const innerLogged: unknown[][] = [];
+        const inner = await ModelBuilder.create()
+            .withLogger((level, message) => void innerLogged.push([level, message]))
+            .from()
+            .via(
+                new CallbackNode(
+                    () => {
+                        throw new Error('deep');
+                    },
+                    undefined,
+                    { uid: 'deep-node' },
+                ),
+            )
+            .to()
+            .build();
+        const outer = await ModelBuilder.create().withLogger(log).from().via(inner).to().build();
+        const seen: Error[] = [];
+        const frame = new DataFrame(new DataObject('n'));
+        await outer.push(frame).catch(() => undefined);
+        await outer.whenIdle();
+        expect(innerLogged).to.deep.equal([]);
+        expect(logged).to.deep.equal([['error', `Node "deep-node" failed on frame ${frame.uid}: deep`]]);
+        outer.on('error', (e: Error) => seen.push(e));
+        await outer.push(new DataFrame(new DataObject('m'))).catch(() => undefined);
+        await outer.whenIdle();
+        expect(seen.length).to.equal(1);
+        expect(logged.length).to.equal(1);
+        await outer.destroy();
+    });
+
+    it('completed() of a push rejects when the model is destroyed first, naming the model', async () => {
+        let release: () => void = () => undefined;
+        const model = await ModelBuilder.create()
+            .from()
+            .via(new CallbackNode(() => new Promise<void>((r) => (release = r))))
+            .to()
+            .build();
+        const frame = new DataFrame(new DataObject('slow'));
+        const pushed = model.push(frame);
+        const completed = rejection(pushed.completed());
+        await nextMacrotask();
+        await model.destroy();
+        const e = await completed;
+        expect(e.message).to.equal(`The model was destroyed before frame ${frame.uid} completed`);
+        release();
+        await pushed.catch(() => undefined);
+    });
+
+    it('findDataService of a primitive is undefined, even with a service for its wrapper class', async () => {
+        const model = await ModelBuilder.create()
+            .addService(new KeyValueDataService<number>('counts', new MemoryDataService<string, number>(Number as any)))
+            .build();
+        expect(model.findDataService(5 as any)).to.equal(undefined);
+        expect(model.findDataService('counts')!.uid).to.equal('counts');
         await model.destroy();
     });
 });
