@@ -131,7 +131,14 @@ describe('TimeService: clock, units and schedulers', () => {
         expect(await new TimeService().whenIdle()).to.equal(undefined);
     });
 
-    it('microtime() is a microsecond wall clock', () => {
+    it('microtime() is a microsecond wall clock (where the optional package loads)', () => {
+        try {
+            require('microtime');
+        } catch {
+            // an optional dependency: where it did not install, the error path is what runs
+            expect(() => TimeService.microtime()).to.throw(InvalidValueError, 'needs the optional package "microtime"');
+            return;
+        }
         const before = Date.now() * 1000;
         const svc = TimeService.microtime();
         expect(svc.unit).to.equal(TimeUnit.MICROSECOND);
