@@ -777,8 +777,20 @@ describe('StateEstimationNode', () => {
             const cases: [(s: any) => any, string][] = [
                 [(s) => void (s.history[2] = NaN), 'the history entry at 0 has k = NaN, w = 0'],
                 [(s) => void (s.history[2] = 7), 'the history entry at 0 has k = 7, w = 0'],
+                [(s) => void (s.history[2] = 0), 'the history entry at 0 has k = 0, w = 0'],
+                [(s) => void (s.history[2] = -1), 'the history entry at 0 has k = -1, w = 0'],
+                [(s) => void (s.history[3] = -1), 'the history entry at 0 has k = 2, w = -1'],
+                [(s) => void (s.history[3] = 3), 'the history entry at 0 has k = 2, w = 3'],
                 [(s) => void (s.history[4] = 6), 'the history entry at 0 names state index 6'],
-                [(s) => void s.history.pop(), `the history entry at ${good.history.length / 2} ends past the history (${good.history.length} > ${good.history.length - 1})`],
+                [(s) => void (s.history[4] = -1), 'the history entry at 0 names state index -1'],
+                [(s) => void (s.history[4] = 0.5), 'the history entry at 0 names state index 0.5'],
+                // t, seq, k = 2, w, idx[2], z[2], R[4], then the threshold (-1: none)
+                [(s) => void (s.history[12] = 0), 'the history entry at 0 has the rejection threshold 0'],
+                [(s) => void (s.history = {}), 'the history is not an array'],
+                [
+                    (s) => void s.history.pop(),
+                    `the history entry at ${good.history.length / 2} ends past the history (${good.history.length} > ${good.history.length - 1})`,
+                ],
                 [(s) => void (s.history[0] = '0'), 'the history holds "0" at 0'],
                 [(s) => void s.x.push(0, 0, 0), 'its state is not 6 numbers'],
                 [(s) => void (s.P = s.P.slice(0, 35)), 'its covariance is not 36 numbers'],
@@ -809,6 +821,23 @@ describe('StateEstimationNode', () => {
             }
             expect(r.errors).to.deep.equal([]);
             await r.model.destroy();
+            // a stored state whose entries measure every variable (k = n) and carry a threshold is well formed
+            const all = await run(
+                {
+                    inputs: [
+                        {
+                            source: 'a',
+                            measure: ['x', 'y', 'yaw', 'vx', 'vy', 'vyaw'],
+                            noise: { yaw: 0.01, vx: 0.01, vy: 0.01, vyaw: 0.01 },
+                            rejectionThreshold: 100,
+                        },
+                    ],
+                },
+                [0, 100, 200].map((t) => ({ source: 'a', t, x: t / 100, y: 0, yaw: 0, accuracy: 0.1 })),
+            );
+            expect(all.warnings).to.deep.equal([]);
+            expect(await all.node.getHistoryDepth('obj')).to.equal(3);
+            await all.model.destroy();
         });
 
         it('drops NaN and infinite measurements and non-positive accuracies with a warning; never emits NaN', async () => {

@@ -40,9 +40,10 @@ export function encodeEntry(h: number[], m: Measurement, s: { t: number; x: numb
 
 /**
  * What is wrong with a history read back from a NodeDataService for n state variables (every
- * entry must fit: `k` and `w` whole numbers with w <= k <= n, state indices below n), or
- * undefined when it is well formed. A stored history is untrusted: a wrong `k` would send the
- * estimator's walks over it past its end or into an endless loop. @internal
+ * entry must fit: `k` and `w` whole numbers with w <= k and 1 <= k <= n, state indices below n,
+ * a rejection threshold above 0 or -1 for none), or undefined when it is well formed. A stored
+ * history is untrusted: a wrong `k` would send the estimator's walks over it past its end or
+ * into an endless loop. @internal
  */
 export function historyProblem(h: unknown, n: number): string | undefined {
     if (!Array.isArray(h)) return 'the history is not an array';
@@ -50,13 +51,15 @@ export function historyProblem(h: unknown, n: number): string | undefined {
     while (o < h.length) {
         const k = h[o + 2];
         const w = h[o + 3];
-        if (!Number.isInteger(k) || k < 0 || k > n || !Number.isInteger(w) || w < 0 || w > k)
+        if (!Number.isInteger(k) || k < 1 || k > n || !Number.isInteger(w) || w < 0 || w > k)
             return `the history entry at ${o} has k = ${k}, w = ${w}`;
         const end = o + entryLength(h, o, n);
         if (end > h.length) return `the history entry at ${o} ends past the history (${end} > ${h.length})`;
         for (let i = o; i < end; i++) if (typeof h[i] !== 'number') return `the history holds ${JSON.stringify(h[i])} at ${i}`;
         for (let i = o + 4; i < o + 4 + k; i++)
             if (!Number.isInteger(h[i]) || h[i] < 0 || h[i] >= n) return `the history entry at ${o} names state index ${h[i]}`;
+        const threshold = h[o + 4 + 2 * k + k * k];
+        if (threshold !== -1 && !(threshold > 0)) return `the history entry at ${o} has the rejection threshold ${threshold}`;
         o = end;
     }
     return undefined;
