@@ -534,6 +534,12 @@ describe('estimation filters', () => {
             );
         });
 
+        it('corrects with world-frame velocities in a model with pitch and yaw but no roll', () => {
+            // the missing roll has a non-zero derivative here (d/droll of the y component is sin(yaw) sin(pitch) vy)
+            const model = new YawFirst(['pitch', 'yaw', 'vx', 'vy']);
+            checkVelocityCorrection(model, [0.4, 0.7, 1.2, -0.8], diag([0.3, 0.4, 0.3, 0.2]), 2, [2, 3], [0.9, 0.4], [0.04, 0, 0, 0.04]);
+        });
+
         it('corrects with three world-frame velocities and the yaw in 3D', () => {
             const x = [0, 0, 0, 0.3, -0.4, 0.8, 1.5, -0.7, 0.4, 0, 0, 0];
             const P = diag([1, 1, 1, 0.3, 0.25, 0.2, 0.5, 0.4, 0.3, 1, 1, 1]);
