@@ -87,11 +87,14 @@ function resolve(type: any): Function | undefined {
     return type.prototype === undefined ? type() : type;
 }
 
+/** The class chain, root first: registered classes, and unregistered ones that declare members (as allMembers reads them). */
 function chain(meta: ClassMetadata): ClassMetadata[] {
     const out: ClassMetadata[] = [];
     for (let c: any = meta.ctor; c && c !== Object && c !== Function.prototype; c = Object.getPrototypeOf(c)) {
         const m = metadataOf(c);
+        const pending = typeRegistry().pending.get(c);
         if (m) out.unshift(m);
+        else if (pending) out.unshift({ ctor: c, name: '', own: pending });
     }
     return out;
 }

@@ -144,7 +144,8 @@ export function addClass(ctor: Constructor, name: string | undefined, extras: Cl
     meta.name = name;
     for (const k of ['initializer', 'serializer', 'deserializer'] as const) if (extras[k]) meta[k] = extras[k] as any;
     if (extras.options) (meta.options ??= []).push(extras.options);
-    if (!other) reg.byName.set(name, meta);
+    // (a class registered again under its own name was taken out of the lookup just above)
+    if (!other || other === meta) reg.byName.set(name, meta);
     for (const m of reg.byCtor.values()) m.all = undefined;
     return meta;
 }
