@@ -1,9 +1,27 @@
 import { expect } from 'chai';
 import {
-    DataSerializer, DataObject, DataFrame, Absolute2DPosition, Absolute3DPosition, LengthUnit, LinearVelocity, AngularVelocity,
-    Orientation, DeserializationError, SerializableObject, SerializableMember, SerializableArrayMember, SerializableMapMember,
-    SerializableSetMember, RelativeDistance, ReferenceSpace, GeographicalPosition, Accuracy2D, SensorObject,
+    DataSerializer,
+    DataObject,
+    DataFrame,
+    Absolute2DPosition,
+    Absolute3DPosition,
+    LengthUnit,
+    LinearVelocity,
+    AngularVelocity,
+    Orientation,
+    DeserializationError,
+    SerializableObject,
+    SerializableMember,
+    SerializableArrayMember,
+    SerializableMapMember,
+    SerializableSetMember,
+    RelativeDistance,
+    ReferenceSpace,
+    GeographicalPosition,
+    Accuracy2D,
+    SensorObject,
 } from '../../src';
+import { freshName } from './helpers';
 
 // the paper's listing "Serialised DataObject", verbatim
 const PAPER_JSON = `{
@@ -59,7 +77,7 @@ class TestBeacon extends DataObject {
 }
 
 describe('DataSerializer', () => {
-    it('reads the paper\'s serialised DataObject and writes it back with the same keys', () => {
+    it("reads the paper's serialised DataObject and writes it back with the same keys", () => {
         const object = DataSerializer.parse<DataObject>(PAPER_JSON);
         expect(object).to.be.instanceOf(DataObject);
         expect(object.uid).to.equal('8865727c-7c98-4a8d-a33c-506d2650e59d');
@@ -132,7 +150,7 @@ describe('DataSerializer', () => {
     });
 
     it('round-trips arrays of frames and typed byte arrays exactly', () => {
-        @SerializableObject({ name: 'TestImageFrame' })
+        @SerializableObject({ name: freshName('TestImageFrame') })
         class TestImageFrame extends DataFrame {
             @SerializableMember({ type: Uint8Array })
             public image!: Uint8Array;
@@ -150,7 +168,10 @@ describe('DataSerializer', () => {
         it('rejects an unknown __type and names the path', () => {
             const doc = base();
             doc.position.__type = 'EvilPosition';
-            expect(() => DataSerializer.deserialize(doc)).to.throw(DeserializationError, /Unknown type "EvilPosition" at \$\.position\.__type/);
+            expect(() => DataSerializer.deserialize(doc)).to.throw(
+                DeserializationError,
+                /Unknown type "EvilPosition" at \$\.position\.__type/,
+            );
         });
 
         it('rejects a registered type where it does not fit the declared type', () => {
@@ -162,7 +183,10 @@ describe('DataSerializer', () => {
         it('rejects __proto__, constructor and prototype keys without touching Object.prototype', () => {
             for (const key of ['__proto__', 'constructor', 'prototype']) {
                 const text = PAPER_JSON.replace('"relativePositions":[]', `"relativePositions":[], "${key}": {"polluted": true}`);
-                expect(() => DataSerializer.parse(text)).to.throw(DeserializationError, new RegExp(`Forbidden key "${key}" at \\$\\.${key}`));
+                expect(() => DataSerializer.parse(text)).to.throw(
+                    DeserializationError,
+                    new RegExp(`Forbidden key "${key}" at \\$\\.${key}`),
+                );
             }
             const nested = PAPER_JSON.replace('"x":-4.07093248547983', '"x":-4.07093248547983, "__proto__": {"polluted": true}');
             expect(() => DataSerializer.parse(nested)).to.throw(DeserializationError, /\$\.position\.__proto__/);
@@ -172,10 +196,16 @@ describe('DataSerializer', () => {
         it('rejects a member of the wrong type with its path', () => {
             const doc = base();
             doc.position.velocity.linear.y = 'fast';
-            expect(() => DataSerializer.deserialize(doc)).to.throw(DeserializationError, /Expected a number, got string at \$\.position\.velocity\.linear\.y/);
+            expect(() => DataSerializer.deserialize(doc)).to.throw(
+                DeserializationError,
+                /Expected a number, got string at \$\.position\.velocity\.linear\.y/,
+            );
             const doc2 = base();
             doc2.relativePositions = {};
-            expect(() => DataSerializer.deserialize(doc2)).to.throw(DeserializationError, /Expected an array, got object at \$\.relativePositions/);
+            expect(() => DataSerializer.deserialize(doc2)).to.throw(
+                DeserializationError,
+                /Expected an array, got object at \$\.relativePositions/,
+            );
         });
 
         it('rejects an unknown unit and a truncated document', () => {

@@ -13,6 +13,7 @@ import {
     SerializableMapMember,
     mergeOptions,
 } from '../../src';
+import { freshName } from './helpers';
 
 /** The DeserializationError of `fn`, with its message and JSON path. */
 function refusal(fn: () => unknown): { message: string; path: string } {
@@ -52,6 +53,44 @@ class Members {
     @SerializableMember({ type: Absolute2DPosition })
     public at?: Absolute2DPosition;
 }
+
+@SerializableObject({ name: 'DocSpecRenamedClass' })
+class Renamed {
+    @SerializableMember({ type: Number })
+    public v?: number;
+}
+
+/** Written as a bare number by its registration. */
+class Meters {
+    constructor(public m = 0) {}
+}
+DataSerializer.registerType(Meters, { name: 'DocSpecMeters', serializer: (x) => x.m, deserializer: (j) => new Meters(j) });
+
+/** Written as an object by its registration. */
+class Temperature {
+    constructor(public c = 0) {}
+}
+DataSerializer.registerType(Temperature, {
+    name: 'DocSpecTemperature',
+    serializer: (t) => ({ c: t.c }),
+    deserializer: (j) => new Temperature(j.c),
+});
+
+@SerializableObject({ name: 'DocSpecMore' })
+class More {
+    @SerializableMember({ type: Renamed })
+    public renamed?: Renamed;
+    @SerializableMember({ type: Meters })
+    public length?: Meters;
+    @SerializableMember({ type: Object })
+    public next?: unknown;
+}
+
+/** A member of type Array, registered in code. */
+class Loose {
+    public items?: unknown[];
+}
+DataSerializer.registerType(Loose, { name: 'DocSpecLoose', members: { items: Array } });
 
 describe('DataSerializer documents in detail', () => {
     it('typed arrays: base64 where the type is declared, { __bytes, __array } where it is not, exact values back', () => {
@@ -174,13 +213,14 @@ describe('DataSerializer documents in detail', () => {
         class Wrapper {
             constructor(public inner?: Absolute2DPosition) {}
         }
+        const wrapper = freshName('DocSpecWrapper');
         DataSerializer.registerType(Wrapper, {
-            name: 'DocSpecWrapper',
+            name: wrapper,
             serializer: (w, { fallback }) => ({ inner: fallback(w.inner, Absolute2DPosition), loose: fallback(w.inner) }),
             deserializer: (json, { fallback }) => new Wrapper(fallback(json.inner, Absolute2DPosition)),
         });
         const json: any = DataSerializer.serialize(new Wrapper(new Absolute2DPosition(3, 4)));
-        expect(json.__type).to.equal('DocSpecWrapper');
+        expect(json.__type).to.equal(wrapper);
         expect(json.inner.__type).to.equal(undefined); // declared: no __type
         expect(json.loose.__type).to.equal('Absolute2DPosition');
         const back = DataSerializer.deserialize<Wrapper>(json);
@@ -190,22 +230,28 @@ describe('DataSerializer documents in detail', () => {
         class Listed {
             constructor(public values: number[] = []) {}
         }
-        DataSerializer.registerType(Listed, { name: 'DocSpecListed', serializer: (l) => l.values, deserializer: (j) => new Listed(j) });
+        DataSerializer.registerType(Listed, {
+            name: freshName('DocSpecListed'),
+            serializer: (l) => l.values,
+            deserializer: (j) => new Listed(j),
+        });
         expect(DataSerializer.serialize(new Listed([1, 2]))).to.eql([1, 2]); // an array result gets no __type
 
         class Liar {}
-        DataSerializer.registerType(Liar, { name: 'DocSpecLiar', serializer: () => ({}), deserializer: () => ({ not: 'a Liar' }) as any });
-        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecLiar' }))).to.eql({
-            message: 'Deserializer of DocSpecLiar returned another type at $',
+        const liar = freshName('DocSpecLiar');
+        DataSerializer.registerType(Liar, { name: liar, serializer: () => ({}), deserializer: () => ({ not: 'a Liar' }) as any });
+        expect(refusal(() => DataSerializer.deserialize({ __type: liar }))).to.eql({
+            message: `Deserializer of ${liar} returned another type at $`,
             path: '$',
         });
         class Nothing {}
-        DataSerializer.registerType(Nothing, { name: 'DocSpecNothing', serializer: () => ({}), deserializer: () => null });
-        expect(DataSerializer.deserialize({ __type: 'DocSpecNothing' })).to.equal(null);
+        const nothing = freshName('DocSpecNothing');
+        DataSerializer.registerType(Nothing, { name: nothing, serializer: () => ({}), deserializer: () => null });
+        expect(DataSerializer.deserialize({ __type: nothing })).to.equal(null);
     });
 
     it('a member serialiser gets the fallback too', () => {
-        @SerializableObject({ name: 'DocSpecMemberFallback' })
+        @SerializableObject({ name: freshName('DocSpecMemberFallback') })
         class Holder {
             @SerializableMember({
                 serializer: (v, { fallback }) => ({ wrapped: fallback(v, Absolute2DPosition) }),
@@ -228,16 +274,15 @@ describe('DataSerializer documents in detail', () => {
         const copy = () => class {};
         const First = copy();
         const Second = copy();
-        DataSerializer.registerType(First, { name: 'DocSpecShared' });
-        DataSerializer.registerType(Second, { name: 'DocSpecShared' }); // the name stays First's
-        expect(DataSerializer.findTypeByName('DocSpecShared')).to.equal(First);
+        const shared = freshName('DocSpecShared');
+        DataSerializer.registerType(First, { name: shared });
+        DataSerializer.registerType(Second, { name: shared }); // the name stays First's
+        expect(DataSerializer.findTypeByName(shared)).to.equal(First);
         DataSerializer.unregisterType(Second);
-        expect(DataSerializer.findTypeByName('DocSpecShared')).to.equal(First);
+        expect(DataSerializer.findTypeByName(shared)).to.equal(First);
         DataSerializer.unregisterType(First);
-        expect(DataSerializer.findTypeByName('DocSpecShared')).to.equal(undefined);
-        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecShared' })).message).to.equal(
-            'Unknown type "DocSpecShared" at $.__type',
-        );
+        expect(DataSerializer.findTypeByName(shared)).to.equal(undefined);
+        expect(refusal(() => DataSerializer.deserialize({ __type: shared })).message).to.equal(`Unknown type "${shared}" at $.__type`);
         expect(DataSerializer.isRegistered(First)).to.equal(true);
         DataSerializer.unregisterType(class Unknown {}); // ignored
         class Never {}
@@ -252,17 +297,21 @@ describe('DataSerializer documents in detail', () => {
 
     it('registering a class again under a new name moves it; without a name it keeps its own', () => {
         class Moving {}
-        DataSerializer.registerType(Moving, { name: 'DocSpecOld' });
-        DataSerializer.registerType(Moving, { name: 'DocSpecNew' });
-        expect(DataSerializer.findTypeByName('DocSpecOld')).to.equal(undefined);
-        expect(DataSerializer.findTypeByName('DocSpecNew')).to.equal(Moving);
+        const [before, after] = [freshName('DocSpecOld'), freshName('DocSpecNew')];
+        DataSerializer.registerType(Moving, { name: before });
+        DataSerializer.registerType(Moving, { name: after });
+        expect(DataSerializer.findTypeByName(before)).to.equal(undefined);
+        expect(DataSerializer.findTypeByName(after)).to.equal(Moving);
         DataSerializer.registerType(Moving);
-        expect(DataSerializer.typeName(Moving)).to.equal('DocSpecNew');
-        expect(DataSerializer.serialize(new Moving())).to.eql({ __type: 'DocSpecNew' });
+        expect(DataSerializer.typeName(Moving)).to.equal(after);
+        expect(DataSerializer.findTypeByName(after)).to.equal(Moving);
+        expect(DataSerializer.serialize(new Moving())).to.eql({ __type: after });
+        expect(DataSerializer.deserialize(DataSerializer.serialize(new Moving()))).to.be.instanceOf(Moving);
     });
 
     it('inferred Array, Map and Set members are collections; a member may be renamed', () => {
-        @SerializableObject({ name: 'DocSpecInferred' })
+        const name = freshName('DocSpecInferred');
+        @SerializableObject({ name })
         class Inferred {
             @SerializableMember()
             public list: number[] = [];
@@ -279,11 +328,20 @@ describe('DataSerializer documents in detail', () => {
         i.set = new Set(['a', 'b']);
         i.value = 7;
         const json: any = DataSerializer.serialize(i);
-        expect(json).to.eql({ list: [1, 2], map: { k: 3 }, set: ['a', 'b'], renamed: 7, __type: 'DocSpecInferred' });
+        expect(json).to.eql({ list: [1, 2], map: { k: 3 }, set: ['a', 'b'], renamed: 7, __type: name });
         const back = DataSerializer.deserialize<Inferred>(json);
         expect(back.map).to.be.instanceOf(Map);
         expect(back.set).to.be.instanceOf(Set);
         expect([back.list, [...back.set], back.map.get('k'), back.value]).to.eql([[1, 2], ['a', 'b'], 3, 7]);
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, list: 5 })).message).to.equal(
+            'Expected an array, got number at $.list',
+        );
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, set: 'a' })).message).to.equal(
+            'Expected an array, got string at $.set',
+        );
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, map: [] })).message).to.equal(
+            'Expected an object, got array at $.map',
+        );
         const opts = DataSerializerUtils.getMetadata(Inferred)!.dataMembers;
         expect((opts.get('set')!.type() as any).ctor).to.equal(Set);
         expect((opts.get('map')!.type() as any).ctor).to.equal(Map);
@@ -304,5 +362,85 @@ describe('DataSerializer documents in detail', () => {
         expect(Object.getPrototypeOf(merged)).to.equal(Object.prototype);
         expect(({} as any).polluted).to.equal(undefined);
         expect(mergeOptions({}, { list: ['x'] })).to.eql({ list: ['x'] });
+    });
+});
+
+describe('DataSerializer documents: more values and refusals', () => {
+    it('a cycle through registered objects is a SerializationError naming the class', () => {
+        const m = new More();
+        m.next = { back: m };
+        expect(() => DataSerializer.serialize(m))
+            .to.throw(SerializationError)
+            .with.property('message', 'Cycle detected while serialising DocSpecMore');
+    });
+
+    it('registered values where no type is declared carry their __type: a custom-serialised object, a unit', () => {
+        const b = new Bytes();
+        b.anything = new Temperature(21.5);
+        const json: any = DataSerializer.serialize(b);
+        expect(json.anything).to.eql({ c: 21.5, __type: 'DocSpecTemperature' });
+        const back = DataSerializer.deserialize<Bytes>(json);
+        expect(back.anything).to.be.instanceOf(Temperature);
+        expect((back.anything as Temperature).c).to.equal(21.5);
+
+        b.anything = LengthUnit.CENTIMETER;
+        expect((DataSerializer.serialize(b) as any).anything).to.eql({ name: 'centimeter', __type: 'Unit' });
+        expect(DataSerializer.serialize(LengthUnit.METER)).to.eql({ name: 'meter', __type: 'Unit' });
+        const m = new Members();
+        m.unit = LengthUnit.METER;
+        expect((DataSerializer.serialize(m) as any).unit).to.eql({ name: 'meter' });
+    });
+
+    it('a class its registration writes as a number is read back from the number', () => {
+        const m = new More();
+        m.length = new Meters(2.5);
+        const json: any = DataSerializer.serialize(m);
+        expect(json).to.eql({ length: 2.5, __type: 'DocSpecMore' });
+        const back = DataSerializer.deserialize<More>(json);
+        expect(back.length).to.be.instanceOf(Meters);
+        expect(back.length!.m).to.equal(2.5);
+    });
+
+    it('null for a collection member stays null', () => {
+        const m = DataSerializer.deserialize<Members>({ __type: 'DocSpecMembers', list: null, points: null, table: null });
+        expect([m.list, m.points, m.table]).to.eql([null, null, null]);
+    });
+
+    it('a member of type Array takes any array and nothing else', () => {
+        const l = DataSerializer.deserialize<Loose>({ __type: 'DocSpecLoose', items: [1, 'a', null] });
+        expect(l.items).to.eql([1, 'a', null]);
+        expect(refusal(() => DataSerializer.deserialize({ __type: 'DocSpecLoose', items: 5 })).message).to.equal(
+            'Expected an object of type Array, got number at $.items',
+        );
+    });
+
+    it('in plain data only { __bytes: <string>, __array: <a typed array name> } is bytes', () => {
+        const read = (anything: unknown) => DataSerializer.deserialize<Bytes>({ __type: 'DocSpecBytes', anything }).anything;
+        expect(read({ __bytes: 5, __array: 'Uint8Array' })).to.eql({ __bytes: 5, __array: 'Uint8Array' });
+        expect(read({ __bytes: 'AQI=', __array: ['Uint8Array'] })).to.eql({ __bytes: 'AQI=', __array: ['Uint8Array'] });
+        expect(read({ __bytes: 'AQI=', __array: 'Uint9Array' })).to.eql({ __bytes: 'AQI=', __array: 'Uint9Array' });
+        const bytes = read({ __bytes: 'AQI=', __array: 'Uint8Array' });
+        expect(bytes).to.be.instanceOf(Uint8Array);
+        expect(Array.from(bytes as Uint8Array)).to.eql([1, 2]);
+    });
+
+    it('more refusals, each with its message and path', () => {
+        const cases: [unknown, string][] = [
+            [{ __type: 'DocSpecMembers', list: [1, null] }, 'Expected a number, got null at $.list[1]'],
+            [{ __type: 'DocSpecBytes', samples: {} }, 'Expected base64 bytes for Float32Array at $.samples'],
+            // an in-memory document: a function is not bytes, whatever its properties
+            [
+                { __type: 'DocSpecBytes', samples: Object.assign(() => 0, { __bytes: 'AAAAAA==' }) },
+                'Expected base64 bytes for Float32Array at $.samples',
+            ],
+            // the registered name, not the class name
+            [{ __type: 'DocSpecMore', renamed: 5 }, 'Expected an object of type DocSpecRenamedClass, got number at $.renamed'],
+        ];
+        for (const [json, message] of cases) expect(refusal(() => DataSerializer.deserialize(json)).message, message).to.equal(message);
+        class NotRegistered {}
+        expect(refusal(() => DataSerializer.deserialize({ v: 1 }, NotRegistered))).to.eql({
+            message: 'Type NotRegistered is not registered as serialisable at $',
+            path: '$',
+        });
     });
 });

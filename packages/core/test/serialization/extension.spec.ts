@@ -9,6 +9,7 @@ import {
     SerializableObject,
     SerializationError,
 } from '../../src';
+import { freshName } from './helpers';
 
 // The serialisation-extension API that modules such as an RDF mapper use: merged decorator
 // options, introspection, custom (de)serialisers, unregistering, clashing names.
@@ -93,8 +94,9 @@ describe('serialisation extension API', () => {
 
     it('a custom deserializer that returns another class is a DeserializationError; forbidden keys are still rejected', () => {
         class Bad {}
-        DataSerializer.registerType(Bad, { name: 'ExtBad', deserializer: () => ({ not: 'a Bad' }) as any });
-        expect(() => DataSerializer.deserialize({ __type: 'ExtBad' })).to.throw(DeserializationError, /returned another type/);
+        const bad = freshName('ExtBad');
+        DataSerializer.registerType(Bad, { name: bad, deserializer: () => ({ not: 'a Bad' }) as any });
+        expect(() => DataSerializer.deserialize({ __type: bad })).to.throw(DeserializationError, /returned another type/);
         expect(() => DataSerializer.deserialize(JSON.parse('{"__type":"ExtCelsius","c":1,"__proto__":{"x":1}}'))).to.throw(
             DeserializationError,
             /Forbidden key/,
@@ -156,17 +158,18 @@ describe('serialisation extension API', () => {
     });
 
     it('SerializableMemberFunction: a function is never read from a document; the object keeps its class function', () => {
-        @SerializableObject({ name: 'ExtRule' })
+        const name = freshName('ExtRule');
+        @SerializableObject({ name })
         class Rule {
             @SerializableMemberFunction()
             test = (x: number): boolean => x > 2;
         }
         const json = DataSerializer.serialize(new Rule());
-        expect(json).to.deep.equal({ __type: 'ExtRule' });
+        expect(json).to.deep.equal({ __type: name });
         expect(DataSerializer.deserialize<Rule>(json).test(3)).to.equal(true);
         let evaluated = false;
         (globalThis as any).__extSpecEvaluated = () => (evaluated = true);
-        expect(() => DataSerializer.deserialize({ __type: 'ExtRule', test: '(() => globalThis.__extSpecEvaluated())()' })).to.throw(
+        expect(() => DataSerializer.deserialize({ __type: name, test: '(() => globalThis.__extSpecEvaluated())()' })).to.throw(
             DeserializationError,
         );
         expect(evaluated).to.equal(false);
