@@ -424,6 +424,16 @@ describe('DataSerializer documents: more values and refusals', () => {
         expect(Array.from(bytes as Uint8Array)).to.eql([1, 2]);
     });
 
+    it('where Object is declared, any registered class is accepted, also one whose prototype does not inherit from Object.prototype', () => {
+        function Bare(this: any): void {}
+        Bare.prototype = Object.create(null);
+        const name = freshName('DocSpecBare');
+        DataSerializer.registerType(Bare as any, { name, members: { v: Number } });
+        const m = DataSerializer.deserialize<More>({ __type: 'DocSpecMore', next: { __type: name, v: 4 } });
+        expect(Object.getPrototypeOf(m.next)).to.equal(Bare.prototype);
+        expect((m.next as any).v).to.equal(4);
+    });
+
     it('more refusals, each with its message and path', () => {
         const cases: [unknown, string][] = [
             [{ __type: 'DocSpecMembers', list: [1, null] }, 'Expected a number, got null at $.list[1]'],
