@@ -52,7 +52,14 @@ function toBase64(bytes: Uint8Array): string {
     return btoa(s);
 }
 
-function fromBase64(s: string): Uint8Array {
+/**
+ * Base64 text (the standard alphabet, padding optional). Anything else is refused: Node's Buffer
+ * would skip the invalid characters, a browser's atob throws a DOMException.
+ */
+const BASE64 = /^(?:[A-Za-z0-9+/]{4})*(?:[A-Za-z0-9+/]{2}(?:==)?|[A-Za-z0-9+/]{3}=?)?$/;
+
+function fromBase64(s: string, path: string): Uint8Array {
+    if (!BASE64.test(s)) throw new DeserializationError('Invalid base64 text', path);
     if (typeof Buffer !== 'undefined') {
         const b = Buffer.from(s, 'base64');
         return new Uint8Array(b.buffer, b.byteOffset, b.byteLength);
@@ -322,8 +329,8 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
         return json;
     }
     if (declared && TYPED_ARRAYS[declared.name] === declared) {
-        if (t === 'string') return bytesTo(declared, fromBase64(json), path);
-        if (t === 'object' && typeof json.__bytes === 'string') return bytesTo(declared, fromBase64(json.__bytes), path);
+        if (t === 'string') return bytesTo(declared, fromBase64(json, path), path);
+        if (t === 'object' && typeof json.__bytes === 'string') return bytesTo(declared, fromBase64(json.__bytes, path), path);
         throw new DeserializationError(`Expected base64 bytes for ${declared.name}`, path);
     }
     if (isUnitType(declared)) {
@@ -369,7 +376,7 @@ function deserializeValue(json: any, declared: Function | undefined, path: strin
     }
     if (!meta) {
         if (typeof json.__bytes === 'string' && typeof json.__array === 'string' && TYPED_ARRAYS[json.__array]) {
-            return bytesTo(TYPED_ARRAYS[json.__array], fromBase64(json.__bytes), path);
+            return bytesTo(TYPED_ARRAYS[json.__array], fromBase64(json.__bytes, path), path);
         }
         return plainCopy(json, path);
     }
