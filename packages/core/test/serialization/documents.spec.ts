@@ -84,7 +84,13 @@ class More {
     public length?: Meters;
     @SerializableMember({ type: Object })
     public next?: unknown;
+    @SerializableMember({ type: Temperature })
+    public temperature?: Temperature;
 }
+
+/** Written as null, read as undefined. */
+class Void {}
+DataSerializer.registerType(Void, { name: 'DocSpecVoid', serializer: () => null, deserializer: () => undefined });
 
 /** A member of type Array, registered in code. */
 class Loose {
@@ -401,6 +407,22 @@ describe('DataSerializer documents: more values and refusals', () => {
         expect(back.length!.m).to.equal(2.5);
     });
 
+    it("a custom serialiser's primitive or null result is the document, without __type", () => {
+        expect(DataSerializer.serialize(new Meters(2.5))).to.equal(2.5);
+        expect(DataSerializer.serialize(new Void())).to.equal(null);
+        expect(DataSerializer.deserialize({ __type: 'DocSpecVoid' })).to.equal(undefined);
+    });
+
+    it('null members are written as null, undefined array entries as undefined, symbols are left out', () => {
+        const m = new Members();
+        m.list = [1, undefined as any];
+        m.table = null as any;
+        expect(DataSerializer.serialize(m)).to.eql({ list: [1, undefined], table: null, __type: 'DocSpecMembers' });
+        const b = new Bytes();
+        b.anything = { s: Symbol('s'), n: 1 };
+        expect((DataSerializer.serialize(b) as any).anything).to.eql({ n: 1 });
+    });
+
     it('null for a collection member stays null', () => {
         const m = DataSerializer.deserialize<Members>({ __type: 'DocSpecMembers', list: null, points: null, table: null });
         expect([m.list, m.points, m.table]).to.eql([null, null, null]);
@@ -429,9 +451,38 @@ describe('DataSerializer documents: more values and refusals', () => {
         Bare.prototype = Object.create(null);
         const name = freshName('DocSpecBare');
         DataSerializer.registerType(Bare as any, { name, members: { v: Number } });
-        const m = DataSerializer.deserialize<More>({ __type: 'DocSpecMore', next: { __type: name, v: 4 } });
-        expect(Object.getPrototypeOf(m.next)).to.equal(Bare.prototype);
-        expect((m.next as any).v).to.equal(4);
+        try {
+            const m = DataSerializer.deserialize<More>({ __type: 'DocSpecMore', next: { __type: name, v: 4 } });
+            expect(Object.getPrototypeOf(m.next)).to.equal(Bare.prototype);
+            expect((m.next as any).v).to.equal(4);
+        } finally {
+            // out of the name lookup again: the fuzz spec writes documents of every known type
+            // and expects objects whose prototype names a registered constructor
+            DataSerializer.unregisterType(Bare);
+        }
+    });
+
+    it('bytes are base64 text (padding optional), in Node as without Buffer (the browser path)', () => {
+        const buffer = globalThis.Buffer;
+        const read = (): unknown[] => [
+            refusal(() => DataSerializer.deserialize({ __type: 'DocSpecBytes', samples: '!!!!' })).message,
+            refusal(() => DataSerializer.deserialize({ __type: 'DocSpecBytes', anything: { __bytes: 'A', __array: 'Uint8Array' } }))
+                .message,
+            Array.from(
+                DataSerializer.deserialize<Bytes>({ __type: 'DocSpecBytes', anything: { __bytes: 'AQI', __array: 'Uint8Array' } })
+                    .anything as Uint8Array,
+            ),
+        ];
+        const expected = ['Invalid base64 text at $.samples', 'Invalid base64 text at $.anything', [1, 2]];
+        expect(read()).to.eql(expected);
+        (globalThis as any).Buffer = undefined;
+        let without: unknown[];
+        try {
+            without = read();
+        } finally {
+            (globalThis as any).Buffer = buffer;
+        }
+        expect(without).to.eql(expected);
     });
 
     it('more refusals, each with its message and path', () => {
@@ -445,6 +496,15 @@ describe('DataSerializer documents: more values and refusals', () => {
             ],
             // the registered name, not the class name
             [{ __type: 'DocSpecMore', renamed: 5 }, 'Expected an object of type DocSpecRenamedClass, got number at $.renamed'],
+            // a function named like a unit is no unit
+            [{ __type: 'DocSpecMembers', unit: function meter() {} }, 'Expected a unit { name } at $.unit'],
+            // a class with its own deserializer is checked for forbidden keys first
+            [
+                { __type: 'DocSpecMore', temperature: JSON.parse('{"c": 1, "__proto__": {"x": 1}}') },
+                'Forbidden key "__proto__" at $.temperature.__proto__',
+            ],
+            [{ __type: 'DocSpecMembers', table: 5 }, 'Expected an object, got number at $.table'],
+            [{ __type: 'DocSpecMembers', table: { a: 'x' } }, 'Expected a number, got string at $.table.a'],
         ];
         for (const [json, message] of cases) expect(refusal(() => DataSerializer.deserialize(json)).message, message).to.equal(message);
         class NotRegistered {}

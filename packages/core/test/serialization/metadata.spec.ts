@@ -110,8 +110,9 @@ describe('serialisation registry: classes', () => {
             @SerializableMember()
             public b?: string;
         }
+        class Empty extends Middle {}
         @SerializableObject({ name: bottom, rdf: { type: ['t:Bottom'] } })
-        class Bottom extends Middle {
+        class Bottom extends Empty {
             @SerializableMember()
             public c?: boolean;
         }
@@ -211,6 +212,8 @@ describe('serialisation registry: classes', () => {
         function Loose(): void {}
         Object.setPrototypeOf(Loose, null);
         expect(DataSerializerUtils.getMetadata(Loose)).to.equal(undefined);
+        expect(DataSerializer.serialize(new (Loose as any)())).to.eql({});
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, v: 'x' }))).to.equal('Expected a number, got string at $.v');
         expect(DataSerializerUtils.getRootMetadata(Loose)).to.equal(undefined);
         // an object whose "constructor" is not a function (a parsed document)
         expect(DataSerializerUtils.getMetadata(JSON.parse('{"constructor": {}}'))).to.equal(undefined);
@@ -230,6 +233,8 @@ describe('DataSerializerUtils', () => {
             public names?: Map<number, string>;
             @SerializableMember({ type: () => Owned })
             public next?: Owned;
+            @SerializableSetMember(String, { name: 'l' })
+            public labels?: Set<string>;
         }
         class Sub extends Owned {}
         expect(DataSerializerUtils.getMetadata(Sub)!.name).to.equal(name);
@@ -242,6 +247,42 @@ describe('DataSerializerUtils', () => {
         expect(members.get('tags')!.type()).to.eql({ ctor: Set, elementType: { ctor: Number } });
         expect(members.get('names')!.type()).to.eql({ ctor: Map, keyType: { ctor: Number }, valueType: { ctor: String } });
         expect(members.get('next')!.type()).to.eql({ ctor: Owned });
+        expect(members.get('l')!.key).to.equal('labels');
+
+        const o = DataSerializer.deserialize<Owned>({ __type: name, names: { '1': 'one' }, next: { id: 'b' }, l: ['x'] });
+        expect(o.names!.get(1)).to.equal('one');
+        expect(o.next).to.be.instanceOf(Owned);
+        expect(o.next!.id).to.equal('b');
+        expect([...o.labels!]).to.eql(['x']);
+        expect(DataSerializer.serialize(o)).to.eql({ names: { '1': 'one' }, next: { id: 'b' }, l: ['x'], __type: name });
+    });
+
+    it('members registered in code: a type, or member metadata with a JSON key (key or name), a kind and options', () => {
+        class Coded {
+            public a?: number;
+            public b?: number;
+            public c?: number;
+            public list?: number[];
+        }
+        const name = freshName('MetaSpecCoded');
+        DataSerializer.registerType(Coded, {
+            name,
+            members: {
+                a: Number,
+                b: { type: Number, key: 'bk' },
+                c: { type: Number, name: 'cn', rdf: 'ex:c' },
+                list: { kind: 'array', type: Number },
+            },
+        });
+        const x = DataSerializer.deserialize<Coded>({ __type: name, a: 1, bk: 2, cn: 3, list: [4] });
+        expect([x.a, x.b, x.c, x.list]).to.eql([1, 2, 3, [4]]);
+        expect(DataSerializer.serialize(x)).to.eql({ a: 1, bk: 2, cn: 3, list: [4], __type: name });
+        expect(DataSerializerUtils.getMemberOptions(Coded, 'c')).to.eql({ rdf: 'ex:c' });
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, a: 'x' }))).to.equal('Expected a number, got string at $.a');
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, a: null }))).to.equal('Expected a number, got null at $.a');
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, list: ['x'] }))).to.equal(
+            'Expected a number, got string at $.list[0]',
+        );
     });
 
     it('a member registered in code without a type is of type Object', () => {
