@@ -348,6 +348,9 @@ describe('DataSerializer documents in detail', () => {
         expect(refusal(() => DataSerializer.deserialize({ __type: name, map: [] })).message).to.equal(
             'Expected an object, got array at $.map',
         );
+        expect(refusal(() => DataSerializer.deserialize({ __type: name, renamed: null })).message).to.equal(
+            'Expected a number, got null at $.renamed',
+        );
         const opts = DataSerializerUtils.getMetadata(Inferred)!.dataMembers;
         expect((opts.get('set')!.type() as any).ctor).to.equal(Set);
         expect((opts.get('map')!.type() as any).ctor).to.equal(Map);

@@ -235,6 +235,8 @@ describe('DataSerializerUtils', () => {
             public next?: Owned;
             @SerializableSetMember(String, { name: 'l' })
             public labels?: Set<string>;
+            @SerializableArrayMember(Number, { name: 'vs' })
+            public values?: number[];
         }
         class Sub extends Owned {}
         expect(DataSerializerUtils.getMetadata(Sub)!.name).to.equal(name);
@@ -249,12 +251,13 @@ describe('DataSerializerUtils', () => {
         expect(members.get('next')!.type()).to.eql({ ctor: Owned });
         expect(members.get('l')!.key).to.equal('labels');
 
-        const o = DataSerializer.deserialize<Owned>({ __type: name, names: { '1': 'one' }, next: { id: 'b' }, l: ['x'] });
+        const o = DataSerializer.deserialize<Owned>({ __type: name, names: { '1': 'one' }, next: { id: 'b' }, l: ['x'], vs: [2] });
         expect(o.names!.get(1)).to.equal('one');
         expect(o.next).to.be.instanceOf(Owned);
         expect(o.next!.id).to.equal('b');
         expect([...o.labels!]).to.eql(['x']);
-        expect(DataSerializer.serialize(o)).to.eql({ names: { '1': 'one' }, next: { id: 'b' }, l: ['x'], __type: name });
+        expect(o.values).to.eql([2]);
+        expect(DataSerializer.serialize(o)).to.eql({ names: { '1': 'one' }, next: { id: 'b' }, l: ['x'], vs: [2], __type: name });
     });
 
     it('members registered in code: a type, or member metadata with a JSON key (key or name), a kind and options', () => {
