@@ -30,16 +30,24 @@ class ScaleNode extends ProcessingNode<DataFrame> {
     }
 }
 
-/** A node class that cannot be created without arguments. */
-class NeedsArgsNode extends ProcessingNode<DataFrame> {
-    constructor(public readonly required: { n: number }) {
-        super();
-        if (!required) throw new Error('required');
-    }
+/**
+ * A node class that cannot be created without arguments, under a name no earlier run used: the
+ * node registry is process-wide, and Stryker runs the specs again in the same process.
+ */
+let classes = 0;
+function needsArgsClass() {
+    class NeedsArgsNode extends ProcessingNode<DataFrame> {
+        constructor(public readonly required: { n: number }) {
+            super();
+            if (!required) throw new Error('required');
+        }
 
-    public process(frame: DataFrame): DataFrame {
-        return frame;
+        public process(frame: DataFrame): DataFrame {
+            return frame;
+        }
     }
+    Object.defineProperty(NeedsArgsNode, 'name', { value: `NeedsArgsNode${++classes}` });
+    return NeedsArgsNode;
 }
 
 async function sampleModel(): Promise<{ model: Model; cb: CallbackNode; scale: ScaleNode; out: DataFrame[] }> {
@@ -189,7 +197,7 @@ describe('ModelSerializer (upstream 1.x, issue 21)', () => {
         const nameless = (() => class extends CallbackNode<DataFrame> {})();
         expect(nameless.name).to.equal('');
         expect(() => ModelSerializer.registerNode(nameless)).to.throw(InvalidValueError, /has no name \(minified\?\): give one/);
-        expect(() => ModelSerializer.registerNode(nameless, undefined, 'NamedLater')).to.not.throw();
+        expect(() => ModelSerializer.registerNode(nameless, undefined, `NamedLater${++classes}`)).to.not.throw();
         const model = await ModelBuilder.create().from().via(new CallbackNode()).to(new CallbackSinkNode()).build();
         const types = ModelSerializer.serialize(model).nodes.map((n: any) => n.type);
         expect(types).to.include.members(['CallbackNode', 'CallbackSinkNode']);
@@ -197,25 +205,27 @@ describe('ModelSerializer (upstream 1.x, issue 21)', () => {
     });
 
     it('registerNode: factories for classes that need arguments, one class per name; models are not nested', async () => {
+        const NeedsArgsNode = needsArgsClass();
+        const name = NeedsArgsNode.name;
         const node = new NeedsArgsNode({ n: 1 });
         const model = await ModelBuilder.create().from().via(node).to().build();
         const json = ModelSerializer.serialize(model); // registers NeedsArgsNode with new NeedsArgsNode()
         expect(() => ModelSerializer.deserialize(json)).to.throw(
             DeserializationError,
-            'Node type "NeedsArgsNode" cannot be created without arguments: register it with a factory, ModelSerializer.registerNode(NeedsArgsNode, () => new NeedsArgsNode(...))',
+            `Node type "${name}" cannot be created without arguments: register it with a factory, ModelSerializer.registerNode(${name}, () => new ${name}(...))`,
         );
         ModelSerializer.registerNode(NeedsArgsNode, () => new NeedsArgsNode({ n: 0 }));
         const copy = ModelSerializer.deserialize(json);
-        const restored = copy.findNodeByUID(node.uid) as NeedsArgsNode;
+        const restored = copy.findNodeByUID(node.uid) as InstanceType<typeof NeedsArgsNode>;
         expect(restored).to.be.instanceOf(NeedsArgsNode);
         expect(restored.required).to.deep.equal({ n: 1 }); // the data of the serialised node
         await ModelSerializer.whenBuilt(copy);
 
         class Other extends Node {}
-        Object.defineProperty(Other, 'name', { value: 'NeedsArgsNode' });
+        Object.defineProperty(Other, 'name', { value: name });
         expect(() => ModelSerializer.registerNode(Other)).to.throw(
             SerializationError,
-            'Two different node classes are registered as "NeedsArgsNode"',
+            `Two different node classes are registered as "${name}"`,
         );
         expect(() => ModelSerializer.registerNode(Object as any)).to.throw(InvalidValueError);
 

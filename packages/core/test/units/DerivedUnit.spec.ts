@@ -11,6 +11,8 @@ import {
     UnitError,
 } from '../../src/units';
 
+let runs = 0;
+
 describe('units: DerivedUnit', () => {
     it('converts angular velocities through the component conversions and powers', () => {
         const { RADIAN_PER_SECOND, DEGREE_PER_SECOND, RADIAN_PER_MINUTE, DEGREE_PER_MINUTE } = AngularVelocityUnit;
@@ -23,8 +25,7 @@ describe('units: DerivedUnit', () => {
     });
 
     it('converts linear velocities', () => {
-        const { METER_PER_SECOND, CENTIMETER_PER_SECOND, KILOMETER_PER_HOUR, MILE_PER_HOUR, FOOT_PER_SECOND } =
-            LinearVelocityUnit;
+        const { METER_PER_SECOND, CENTIMETER_PER_SECOND, KILOMETER_PER_HOUR, MILE_PER_HOUR, FOOT_PER_SECOND } = LinearVelocityUnit;
         expect(METER_PER_SECOND.convert(1, KILOMETER_PER_HOUR)).to.equal(3.6);
         expect(KILOMETER_PER_HOUR.convert(36, METER_PER_SECOND)).to.equal(10);
         expect(CENTIMETER_PER_SECOND.convert(58.8, METER_PER_SECOND)).to.be.closeTo(0.588, 1e-15);
@@ -90,34 +91,34 @@ describe('units: DerivedUnit', () => {
     });
 
     it('swap throws for a unit with no component of its base name', () => {
-        expect(() =>
-            AngularVelocityUnit.RADIAN_PER_SECOND.swap([LengthUnit.METER], { name: 'test meter per second?' }),
-        ).to.throw(UnitError, /meter.*length/);
+        expect(() => AngularVelocityUnit.RADIAN_PER_SECOND.swap([LengthUnit.METER], { name: 'test meter per second?' })).to.throw(
+            UnitError,
+            /meter.*length/,
+        );
         expect(Unit.findByName('test meter per second?')).to.equal(undefined);
     });
 
     it('swap throws for a name registered with another definition', () => {
-        expect(() =>
-            AngularVelocityUnit.RADIAN_PER_SECOND.swap([AngleUnit.GRADIAN], { name: 'degree per second' }),
-        ).to.throw(UnitError, /degree per second/);
+        expect(() => AngularVelocityUnit.RADIAN_PER_SECOND.swap([AngleUnit.GRADIAN], { name: 'degree per second' })).to.throw(
+            UnitError,
+            /degree per second/,
+        );
     });
 
     it('throws on a component base name added twice or a zero power', () => {
-        const unit = new DerivedUnit('test twice', { baseName: 'test twice' }).addUnit(LengthUnit.METER, 1);
+        // a name of its own per run (the unit registry is process-wide, and Stryker runs the specs again in one process)
+        const name = `test twice ${++runs}`;
+        const unit = new DerivedUnit(name, { baseName: name }).addUnit(LengthUnit.METER, 1);
         expect(() => unit.addUnit(LengthUnit.CENTIMETER, 1)).to.throw(UnitError, /length/);
         expect(() => unit.addUnit(TimeUnit.SECOND, 0)).to.throw(UnitError);
     });
 
     it('is sealed by its first use', () => {
-        const unit = new DerivedUnit('test sealed', { baseName: 'test sealed' })
-            .addUnit(LengthUnit.METER, 1)
-            .addUnit(TimeUnit.SECOND, -1);
+        const unit = new DerivedUnit('test sealed', { baseName: 'test sealed' }).addUnit(LengthUnit.METER, 1).addUnit(TimeUnit.SECOND, -1);
         expect(unit.convert(1, unit)).to.equal(1);
         unit.convert(
             1,
-            new DerivedUnit('test sealed 2', { baseName: 'test sealed' })
-                .addUnit(LengthUnit.METER, 1)
-                .addUnit(TimeUnit.SECOND, -1),
+            new DerivedUnit('test sealed 2', { baseName: 'test sealed' }).addUnit(LengthUnit.METER, 1).addUnit(TimeUnit.SECOND, -1),
         );
         expect(() => unit.addUnit(AngleUnit.RADIAN, 1)).to.throw(UnitError, /test sealed/);
     });
@@ -127,19 +128,15 @@ describe('units: DerivedUnit', () => {
             .addUnit(AngleUnit.RADIAN, 1)
             .addUnit(TimeUnit.SECOND, -1);
         expect(again).to.equal(AngularVelocityUnit.RADIAN_PER_SECOND);
+        expect(() => new DerivedUnit('radian per second', { baseName: 'angularvelocity' }).addUnit(AngleUnit.DEGREE, 1)).to.throw(
+            UnitError,
+            /radian per second/,
+        );
         expect(() =>
-            new DerivedUnit('radian per second', { baseName: 'angularvelocity' }).addUnit(AngleUnit.DEGREE, 1),
-        ).to.throw(UnitError, /radian per second/);
-        expect(() =>
-            new DerivedUnit('radian per second', { baseName: 'angularvelocity' })
-                .addUnit(AngleUnit.RADIAN, 1)
-                .addUnit(TimeUnit.SECOND, -2),
+            new DerivedUnit('radian per second', { baseName: 'angularvelocity' }).addUnit(AngleUnit.RADIAN, 1).addUnit(TimeUnit.SECOND, -2),
         ).to.throw(UnitError, /radian per second/);
         expect(() => new DerivedUnit('second', { baseName: 'time' })).to.throw(UnitError, /not derived/);
-        expect(() => new DerivedUnit('radian per second', { baseName: 'angle' })).to.throw(
-            UnitError,
-            /angularvelocity/,
-        );
+        expect(() => new DerivedUnit('radian per second', { baseName: 'angle' })).to.throw(UnitError, /angularvelocity/);
         // still intact
         expect(AngularVelocityUnit.RADIAN_PER_SECOND.convert(1, 'deg/s')).to.be.closeTo(180 / Math.PI, 1e-12);
     });

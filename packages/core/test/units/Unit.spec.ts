@@ -11,6 +11,8 @@ import {
     UnitPrefix,
 } from '../../src/units';
 
+let runs = 0;
+
 describe('units: Unit', () => {
     describe('convert', () => {
         it('converts lengths through prefixes and definitions', () => {
@@ -33,10 +35,7 @@ describe('units: Unit', () => {
             expect(TimeUnit.DAY.convert(1, TimeUnit.MINUTE)).to.equal(1440);
             expect(TimeUnit.SECOND.convert(1, TimeUnit.MICROSECOND)).to.equal(1e6);
             expect(TimeUnit.MILLISECOND.convert(1, TimeUnit.NANOSECOND)).to.equal(1e6);
-            expect(TimeUnit.MICROSECOND.convert(1606501972983302, TimeUnit.MILLISECOND)).to.be.closeTo(
-                1606501972983.302,
-                1e-3,
-            );
+            expect(TimeUnit.MICROSECOND.convert(1606501972983302, TimeUnit.MILLISECOND)).to.be.closeTo(1606501972983.302, 1e-3);
         });
 
         it('converts angles', () => {
@@ -212,19 +211,18 @@ describe('units: Unit', () => {
             });
             expect(a.convert(1, LengthUnit.MILLIMETER)).to.equal(30);
             expect(b.convert(10, a)).to.equal(1);
-            expect(
-                () => new LengthUnit('test c', { definitions: [{ unit: 'meter', prefix: 'no such prefix' }] }),
-            ).to.throw(UnitError, /no such prefix/);
+            expect(() => new LengthUnit('test c', { definitions: [{ unit: 'meter', prefix: 'no such prefix' }] })).to.throw(
+                UnitError,
+                /no such prefix/,
+            );
         });
 
         it('rejects definitions in unknown units and invalid magnitudes', () => {
-            expect(
-                () =>
-                    new TimeUnit('test d', { baseName: 'time', definitions: [{ magnitude: 2, unit: 'no such unit' }] }),
-            ).to.throw(UnitError, /no such unit.*test d/);
-            expect(
-                () => new TimeUnit('test e', { baseName: 'time', definitions: [{ magnitude: 0, unit: 's' }] }),
-            ).to.throw(UnitError);
+            expect(() => new TimeUnit('test d', { baseName: 'time', definitions: [{ magnitude: 2, unit: 'no such unit' }] })).to.throw(
+                UnitError,
+                /no such unit.*test d/,
+            );
+            expect(() => new TimeUnit('test e', { baseName: 'time', definitions: [{ magnitude: 0, unit: 's' }] })).to.throw(UnitError);
             expect(Unit.findByName('test d')).to.equal(undefined);
         });
 
@@ -237,7 +235,8 @@ describe('units: Unit', () => {
                 ],
             });
             expect(good.convert(1, 'h')).to.equal(168);
-            const bad = new TimeUnit('test bad week', {
+            // a name of its own per run (the unit registry is process-wide, and Stryker runs the specs again in one process)
+            const bad = new TimeUnit(`test bad week ${++runs}`, {
                 baseName: 'time',
                 definitions: [
                     { magnitude: 7, unit: 'day' },
@@ -257,9 +256,7 @@ describe('units: Unit', () => {
                 definitions: [{ magnitude: 3600, unit: TimeUnit.SECOND }],
             });
             expect(hour).to.equal(TimeUnit.HOUR);
-            expect(new Unit('inch', { baseName: 'length', definitions: [{ magnitude: 0.0254, unit: 'm' }] })).to.equal(
-                LengthUnit.INCH,
-            );
+            expect(new Unit('inch', { baseName: 'length', definitions: [{ magnitude: 0.0254, unit: 'm' }] })).to.equal(LengthUnit.INCH);
         });
 
         it('takes a re-creation without definitions, or under an alias of the base name, as the registered unit', () => {
@@ -289,13 +286,15 @@ describe('units: Unit', () => {
         });
 
         it('throws a UnitError when a unit is created again with a conflicting definition', () => {
-            expect(
-                () => new TimeUnit('minute', { baseName: 'time', definitions: [{ magnitude: 61, unit: 's' }] }),
-            ).to.throw(UnitError, /minute/);
+            expect(() => new TimeUnit('minute', { baseName: 'time', definitions: [{ magnitude: 61, unit: 's' }] })).to.throw(
+                UnitError,
+                /minute/,
+            );
             expect(() => new LengthUnit('second', { baseName: 'length' })).to.throw(UnitError, /second.*time/);
-            expect(
-                () => new TemperatureUnit('celsius', { baseName: 'temperature', definitions: [{ unit: 'kelvin' }] }),
-            ).to.throw(UnitError, /celsius/);
+            expect(() => new TemperatureUnit('celsius', { baseName: 'temperature', definitions: [{ unit: 'kelvin' }] })).to.throw(
+                UnitError,
+                /celsius/,
+            );
             expect(TimeUnit.MINUTE.convert(1, 's')).to.equal(60);
         });
 
@@ -315,9 +314,7 @@ describe('units: Unit', () => {
         });
 
         it('keeps the table on globalThis under Symbol.for("@openhps/core/units")', () => {
-            const table = (globalThis as unknown as Record<symbol, { units: Map<string, Unit> }>)[
-                Symbol.for('@openhps/core/units')
-            ];
+            const table = (globalThis as unknown as Record<symbol, { units: Map<string, Unit> }>)[Symbol.for('@openhps/core/units')];
             expect(table.units.get('meter')).to.equal(LengthUnit.METER);
             expect(table.units.get('degree per minute')!.name).to.equal('degree per minute');
         });
