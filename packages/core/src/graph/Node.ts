@@ -363,16 +363,20 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
         if (event === 'error' && !firstReport(payload)) return; // an error is reported once, whichever pushes it rejected
         const seen = new Set<Node<any, any>>();
         const stack: Node<any, any>[] = [this];
+        let handled = false; // a node's onUpstreamError took the error: it does not reach the model
         while (stack.length > 0) {
             const node = stack.pop()!;
             if (seen.has(node)) continue;
             seen.add(node);
             if (node.listenerCount(event) > 0) node.emit(event, payload);
-            if (event === 'error' && node !== this && node.onUpstreamError(payload)) continue;
+            if (event === 'error' && node !== this && node.onUpstreamError(payload)) {
+                handled = true;
+                continue;
+            }
             for (const inlet of node.inlets) stack.push(inlet.inputNode);
         }
         const model = this.model;
-        if (model && !seen.has(model)) model.emitModelEvent(event, payload);
+        if (model && !handled && !seen.has(model)) model.emitModelEvent(event, payload);
     }
 
     /**
@@ -445,7 +449,8 @@ export class Node<In extends DataFrame = DataFrame, Out extends DataFrame = In> 
 
 /**
  * Whether an error is reported for the first time (neither it nor an error in its `cause` chain
- * was emitted upstream before); it and its causes are remembered as reported.
+ * was emitted upstream before); it and its causes are remembered as reported. The chain is
+ * followed 16 errors deep at most (so a chain that loops back ends).
  */
 function firstReport(error: unknown): boolean {
     const chain: object[] = [];

@@ -13,6 +13,7 @@ import {
     RelativeRSSI,
     SourceNode,
     VirtualTimeService,
+    TimeUnit,
 } from '../../src';
 
 /** A model from `source` through `via` to a sink; what the sink receives, one entry per push (an array push is one entry). */
@@ -182,6 +183,36 @@ describe('source, processing and object-processing nodes', () => {
         await model.whenIdle();
         expect(out[0].createdTimestamp).to.equal(5000);
         expect(out[0].source!.createdTimestamp).to.equal(5000);
+        await model.destroy();
+    });
+    it('a frame that has a timestamp is not stamped by the nodes: its new objects take the time of the sink', async () => {
+        const time = new VirtualTimeService({ start: 1000 });
+        const out: DataFrame[] = [];
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from()
+            .via(new CallbackNode())
+            .delay(50, TimeUnit.MILLISECOND)
+            .to(new CallbackSinkNode((f) => void out.push(...(Array.isArray(f) ? f : [f]))))
+            .build();
+        const single = new DataFrame(new DataObject('single'));
+        single.createdTimestamp = 7;
+        const batch = [new DataFrame(new DataObject('b1')), new DataFrame(new DataObject('b2'))];
+        batch[0].createdTimestamp = 8;
+        const fresh = new DataFrame(new DataObject('fresh'));
+        await model.push(single);
+        await model.push(batch);
+        await model.push(fresh);
+        await time.advance(50);
+        await model.whenIdle();
+        // the frames keep their times; each object is stamped by the sink, 50 ms after the push
+        // (the frames of b2 and fresh had no time: they took the push's, 1000, and so did their objects)
+        expect(out.map((f) => [f.source!.uid, f.createdTimestamp, f.source!.createdTimestamp])).to.eql([
+            ['single', 7, 1050],
+            ['b1', 8, 1050],
+            ['b2', 1000, 1000],
+            ['fresh', 1000, 1000],
+        ]);
         await model.destroy();
     });
 });

@@ -94,6 +94,23 @@ describe('Node: setOptions, frame validation and error wrapping, exactly', () =>
         await expect(node.push([new DataFrame(), new DataFrame()])).to.be.fulfilled;
     });
 
+    it('the InvalidFrameError names the class of an object, "object" for one without a prototype, and null in an array', async () => {
+        const node = new CallbackNode<DataFrame>(() => undefined, undefined, { name: 'check' });
+        const model = await quietModel(node);
+        const said = (v: unknown) =>
+            node.push(v as any).then(
+                () => 'resolved',
+                (e: Error) => e.message,
+            );
+        expect(await said({ uid: 'x' })).to.equal('Node "check" received a Object instead of a DataFrame');
+        expect(await said(new Map())).to.equal('Node "check" received a Map instead of a DataFrame');
+        expect(await said(Object.create(null))).to.equal('Node "check" received a object instead of a DataFrame');
+        expect(await said('frame')).to.equal('Node "check" received a string instead of a DataFrame');
+        expect(await said([null])).to.equal('Node "check" received an array holding null instead of DataFrames');
+        expect(await said([new DataFrame(), undefined])).to.equal('Node "check" received an array holding undefined instead of DataFrames');
+        await model.destroy();
+    });
+
     it('an error while handling a frame is a NodeError naming the node and the frame, with the cause and its stack', async () => {
         const node = new CallbackNode<DataFrame>(
             () => {

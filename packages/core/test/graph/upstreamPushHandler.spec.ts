@@ -99,4 +99,59 @@ describe('Node: upstream 1.x push handlers (this.on("push")) and this.graph', ()
         expect(node.seen).to.equal(model);
         await model.emitAsync('destroy');
     });
+    it('a plain Node (not a subclass) keeps forwarding: push listeners added before the build only observe', async () => {
+        const out: string[] = [];
+        const plain = new Node<DataFrame, DataFrame>();
+        const observed: string[] = [];
+        plain.on('push', (f: DataFrame) => void observed.push(f.source!.uid));
+        const model = await ModelBuilder.create()
+            .from()
+            .via(plain)
+            .to(new CallbackSinkNode((f: DataFrame) => void out.push(f.source!.uid)))
+            .build();
+        await model.push(new DataFrame(new DataObject('p')));
+        await model.whenIdle();
+        expect(out).to.deep.equal(['p']);
+        expect(observed).to.deep.equal(['p']);
+        await model.emitAsync('destroy');
+    });
+
+    it('the push handlers are taken once: setting the model again does not turn later observers into handlers', async () => {
+        const out: string[] = [];
+        const scale = new ScaleNode(3);
+        const model = await ModelBuilder.create()
+            .from()
+            .via(scale)
+            .to(new CallbackSinkNode((f: DataFrame) => void out.push(f.source!.displayName!)))
+            .build();
+        const observed: string[] = [];
+        scale.on('push', (f: DataFrame) => void observed.push(f.source!.displayName!));
+        scale.model = model;
+        await model.push(new DataFrame(new DataObject('o', '2')));
+        await model.whenIdle();
+        expect(out).to.deep.equal(['6']);
+        expect(observed).to.deep.equal(['2']);
+        expect(scale.calls).to.equal(1);
+        await model.emitAsync('destroy');
+    });
+
+    it('setting no model takes no handlers: a push listener added before the build is still one', async () => {
+        const out: string[] = [];
+        const scale = new ScaleNode(2);
+        scale.model = undefined;
+        let second = 0;
+        scale.on('push', () => void second++); // before the build: also a handler
+        const model = await ModelBuilder.create()
+            .from()
+            .via(scale)
+            .to(new CallbackSinkNode((f: DataFrame) => void out.push(f.source!.displayName!)))
+            .build();
+        scale.on('push', () => void second++); // after the build: an observer
+        expect(scale.listenerCount('push')).to.equal(1);
+        await model.push(new DataFrame(new DataObject('o', '5')));
+        await model.whenIdle();
+        expect(out).to.deep.equal(['10']);
+        expect(second).to.equal(2);
+        await model.emitAsync('destroy');
+    });
 });
