@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { CallbackSinkNode, DataFrame, DataObject, Model, ModelBuilder, Node, NodeError } from '../../src';
+import { CallbackNode, CallbackSinkNode, DataFrame, DataObject, Model, ModelBuilder, Node, NodeError } from '../../src';
 
 /** Upstream 1.x's node form: the constructor registers the push handler with on('push'). */
 class ScaleNode extends Node<DataFrame, DataFrame> {
@@ -152,6 +152,24 @@ describe('Node: upstream 1.x push handlers (this.on("push")) and this.graph', ()
         await model.whenIdle();
         expect(out).to.deep.equal(['10']);
         expect(second).to.equal(2);
+        await model.emitAsync('destroy');
+    });
+    it('a node with its own handlePush keeps push listeners added before the build as observers', async () => {
+        const out: string[] = [];
+        const node = new CallbackNode((f: DataFrame) => {
+            f.source!.displayName = 'seen';
+        });
+        const observed: string[] = [];
+        node.on('push', (f: DataFrame) => void observed.push(f.source!.uid));
+        const model = await ModelBuilder.create()
+            .from()
+            .via(node)
+            .to(new CallbackSinkNode((f: DataFrame) => void out.push(f.source!.displayName!)))
+            .build();
+        await model.push(new DataFrame(new DataObject('c')));
+        await model.whenIdle();
+        expect(observed).to.deep.equal(['c']);
+        expect(out).to.deep.equal(['seen']);
         await model.emitAsync('destroy');
     });
 });
