@@ -262,7 +262,7 @@ describe('Node: emitUpstream, exactly', () => {
             }
         }
         const guard = new Guard({ name: 'a' });
-        const { model, src, seen, errors } = await chain(guard);
+        const { model, src, b, seen, errors } = await chain(guard);
         await src.push(new DataFrame());
         await model.whenIdle();
         expect(seen).to.eql(['b', 'a']); // it is emitted on the guard, then stops
@@ -279,6 +279,8 @@ describe('Node: emitUpstream, exactly', () => {
         const event = { frameUID: 'f', objectUIDs: [] };
         guard.emitUpstream('completed', event);
         expect(completed).to.eql([event, event]);
+        b.emitUpstream('completed', event); // from below the guard: onUpstreamError is for errors only
+        expect(completed).to.eql([event, event, event, event]);
         expect(guard.stopped).to.have.length(1);
         await model.destroy();
     });
@@ -321,7 +323,9 @@ describe('Node: emitUpstream, exactly', () => {
         node.emitUpstream('error', looped);
         node.emitUpstream('error', null);
         node.emitUpstream('error', null);
-        expect(got).to.eql([inner, looped, null, null]);
+        // compared by message: a failure message of chai would not print the looped error
+        expect(got.map((e) => (e === null ? null : (e as Error).message))).to.eql(['inner', 'looped', null, null]);
+        expect(got[0]).to.equal(inner);
     });
 
     it('the cause chain is followed 16 errors deep', () => {
@@ -337,7 +341,7 @@ describe('Node: emitUpstream, exactly', () => {
         for (let i = 14; i >= 0; i--) f.unshift(new Error(`f${i}`, { cause: f[0] }));
         node.emitUpstream('error', f[15]);
         node.emitUpstream('error', f[0]); // f15 is its 16th: a repeat
-        expect(got).to.eql([e[16], e[0], f[15]]);
+        expect(got.map((x) => (x as Error).message)).to.eql(['e16', 'e0', 'f15']);
     });
 
     it('a node without a model emits on itself only, and does not throw', () => {
