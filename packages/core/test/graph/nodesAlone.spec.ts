@@ -11,6 +11,7 @@ import {
     LoggingSinkNode,
     ModelBuilder,
     ObjectProcessingNode,
+    ProcessingNode,
     RelativeDistance,
     RelativeRSSI,
     ServiceNotFoundError,
@@ -206,6 +207,26 @@ describe('processing nodes, exactly', () => {
         await model.whenIdle();
         expect(batches).to.eql([]);
         expect(errors).to.eql([]);
+        await model.destroy();
+    });
+
+    it('a processing node whose process returns undefined drops the frame, without an error', async () => {
+        class Drop extends ProcessingNode<DataFrame> {
+            public process(): undefined {
+                return undefined;
+            }
+        }
+        const got: DataFrame[] = [];
+        const model = await ModelBuilder.create()
+            .from()
+            .via(new Drop())
+            .to(new CallbackSinkNode((f: DataFrame) => void got.push(f)))
+            .build();
+        const errors: unknown[] = [];
+        model.on('error', (e) => errors.push(e));
+        await model.push(new DataFrame());
+        await model.whenIdle();
+        expect([got.length, errors.length]).to.eql([0, 0]);
         await model.destroy();
     });
 
