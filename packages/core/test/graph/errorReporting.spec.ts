@@ -323,8 +323,11 @@ describe('Node: emitUpstream, exactly', () => {
         node.emitUpstream('error', looped);
         node.emitUpstream('error', null);
         node.emitUpstream('error', null);
+        const callable = Object.assign(() => undefined, { message: 'callable' }); // an error may be any object, a function too
+        node.emitUpstream('error', callable);
+        node.emitUpstream('error', callable);
         // compared by message: a failure message of chai would not print the looped error
-        expect(got.map((e) => (e === null ? null : (e as Error).message))).to.eql(['inner', 'looped', null, null]);
+        expect(got.map((e) => (e === null ? null : (e as Error).message))).to.eql(['inner', 'looped', null, null, 'callable']);
         expect(got[0]).to.equal(inner);
     });
 
