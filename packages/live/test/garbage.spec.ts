@@ -19,6 +19,10 @@ describe('LiveServer: pages that send garbage', function () {
     const warnings: string[] = [];
 
     before(async () => {
+        // a fresh start when the suite runs again in the same process (Stryker does, per mutant)
+        step = 0;
+        pages.length = 0;
+        warnings.length = 0;
         time = new VirtualTimeService();
         f = await FusionModel.build(time);
         live = new LiveServer({ port: 0, updateHz: 50, logger: (_l, m) => warnings.push(m) });
