@@ -6,6 +6,8 @@ import { DataObject, DataObjectService, Absolute2DPosition, Absolute3DPosition, 
 import { SQLiteDataServiceDriver } from '../src';
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-objq-spec-'));
+// made again if a run before removed it (Stryker runs the specs again in one process)
+before(() => fs.mkdirSync(dir, { recursive: true }));
 after(() => fs.rmSync(dir, { recursive: true, force: true }));
 
 describe('SQLite: findByPosition, findBefore/findAfter, RegExp and $elemMatch queries', () => {

@@ -8,6 +8,8 @@ import { SQLiteDataServiceDriver } from '../src';
 import { dataServiceDriverSpec } from './shared/dataServiceDriverSpec';
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-sqlite-spec-'));
+// made again if a run before removed it (Stryker runs the specs again in one process)
+before(() => fs.mkdirSync(dir, { recursive: true }));
 let n = 0;
 after(() => fs.rmSync(dir, { recursive: true, force: true }));
 

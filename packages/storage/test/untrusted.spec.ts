@@ -6,6 +6,8 @@ import { MemoryDataService, NodeData, QueryError, FilterQuery, MAX_QUERY_DEPTH }
 import { SQLiteDataServiceDriver } from '../src';
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-untrusted-'));
+// made again if a run before removed it (Stryker runs the specs again in one process)
+before(() => fs.mkdirSync(dir, { recursive: true }));
 after(() => fs.rmSync(dir, { recursive: true, force: true }));
 
 /** `{ $or: [{ $or: [ ... { uid: 'x' } ] }] }`, `depth` levels of `$or`. */
