@@ -400,4 +400,73 @@ describe('StateEstimationNode options', () => {
         expect(s.covariance[1][1]).to.be.closeTo(0.01, 1e-15);
         await b.model.destroy();
     });
+
+    describe('a differential input in a running state', () => {
+        it('is fused at the start of its interval: over it the state moves at the fused velocity', async () => {
+            const b = await build({
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['x', 'y'], differential: true },
+                ],
+            });
+            await push(b, 'a', frame(0, 0, 0));
+            await push(b, 'b', frame(0, 5, 5)); // the reference
+            await push(b, 'b', frame(1000, 6, 5)); // 1 m in x over 1 s
+            const s = (await b.node.getState('obj'))!;
+            expect(s.t).to.equal(1000);
+            // the velocity holds from 0 s (where x = 0 and x, vx are uncorrelated): x(1 s) = vx * 1 s
+            // exactly; fused at 1 s instead, x and vx would differ by the process noise over the interval
+            expect(s.state.vx).to.be.within(0.9, 1);
+            expect(s.state.x).to.be.closeTo(s.state.vx, 1e-12);
+            expect(s.state.y).to.equal(0);
+            // fusing at the interval's start is not a late measurement
+            expect(b.node.reordered).to.equal(0);
+            expect(b.node.dropped).to.equal(0);
+            await b.model.destroy();
+        });
+
+        it('is fused at now when its interval starts before the history', async () => {
+            const b = await build({
+                historyLength: 0.5,
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['x', 'y'], differential: true },
+                ],
+            });
+            await push(b, 'a', frame(0, 0, 0));
+            await push(b, 'b', frame(0, 5, 5));
+            await push(b, 'a', frame(900, 0, 0));
+            await push(b, 'b', frame(1000, 6, 5));
+            const s = (await b.node.getState('obj'))!;
+            expect(s.t).to.equal(1000);
+            expect(b.node.dropped).to.equal(0);
+            expect(b.node.reordered).to.equal(0);
+            expect(s.state.vx).to.be.greaterThan(0.5);
+            await b.model.destroy();
+        });
+    });
+
+    it('keeps no frames for predictions when it makes none', async () => {
+        class Exposed extends StateEstimationNode {
+            public predictNow(): Promise<void> {
+                return this.predictAll();
+            }
+        }
+        const time = new VirtualTimeService();
+        const out: DataFrame[] = [];
+        const node = new Exposed({ inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from('a')
+            .via(node)
+            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+            .build();
+        await model.findNodeByName('a')!.push(frame(0, 1, 1));
+        await model.whenIdle();
+        await time.setTime(5000);
+        await node.predictNow();
+        await model.whenIdle();
+        expect(out.length).to.equal(1);
+        await model.destroy();
+    });
 });
