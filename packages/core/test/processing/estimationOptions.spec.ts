@@ -1,12 +1,15 @@
 import { expect } from 'chai';
 import {
     Absolute2DPosition,
+    Absolute3DPosition,
+    AngularVelocity,
     CallbackSinkNode,
     DataFrame,
     DataObject,
     EstimatorDrop,
     EstimatorInput,
     InvalidValueError,
+    LinearVelocity,
     Model,
     ModelBuilder,
     MotionModel,
@@ -468,5 +471,66 @@ describe('StateEstimationNode options', () => {
         await model.whenIdle();
         expect(out.length).to.equal(1);
         await model.destroy();
+    });
+
+    describe('a control input', () => {
+        function frame3(t: number, linear: number[], angular: number[]): DataFrame {
+            const o = new DataObject('obj');
+            const p = new Absolute3DPosition(0, 0, 0);
+            p.timestamp = t;
+            p.accuracy = 0.1;
+            o.setPosition(p);
+            o.position!.velocity.linear = new LinearVelocity(linear[0], linear[1], linear[2]);
+            o.position!.velocity.angular = new AngularVelocity(angular[0], angular[1], angular[2]);
+            const f = new DataFrame(o);
+            f.createdTimestamp = t;
+            return f;
+        }
+
+        it('commands each velocity from its own component', async () => {
+            const b = await build({
+                model: new MotionModel3D(),
+                inputs: [
+                    { source: 'a', measure: ['x', 'y', 'z'] },
+                    { source: 'b', measure: ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'], control: { timeConstant: 0.001 } },
+                ],
+            });
+            await push(b, 'a', frame3(0, [0, 0, 0], [0, 0, 0]));
+            await push(b, 'b', frame3(0, [1, 2, 3], [0.1, 0.2, 0.3]));
+            await push(b, 'b', frame3(1000, [1, 2, 3], [0.1, 0.2, 0.3]));
+            const s = (await b.node.getState('obj'))!;
+            expect(s.t).to.equal(1000);
+            // over 1 s = 1000 time constants each velocity reaches its command: (u - v) (1 - e^-1000) = u - v
+            const v = ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'].map((k) => s.state[k]);
+            [1, 2, 3, 0.1, 0.2, 0.3].forEach((u, i) => expect(v[i]).to.be.closeTo(u, 1e-12));
+            expect(b.drops).to.deep.equal([]);
+            await b.model.destroy();
+        });
+
+        it('drops a command without a value or a time: invalid-value, with a warning', async () => {
+            const b = await build({
+                inputs: [
+                    { source: 'a', measure: ['yaw'], control: { timeConstant: 0.5 } },
+                    { source: 'b', measure: ['vx'], control: { timeConstant: 0.5 }, time: 'frame' },
+                ],
+            });
+            // a commanded heading without an orientation
+            await push(b, 'a', frame(1000, 0, 0));
+            const nan = frame(2000, 0, 0);
+            nan.source!.position!.velocity.linear.x = NaN;
+            await push(b, 'b', nan);
+            const late = frame(3000, 0, 0);
+            late.createdTimestamp = NaN;
+            await b.node.processObject(late.source!, late, { sourceNode: b.model.findNodeByName('b')!.uid });
+            const message = (i: number) => `invalid-value in a command for obj from inputs[${i}]`;
+            expect(b.drops).to.deep.equal([
+                { reason: 'invalid-value', objectUID: 'obj', timestamp: 1000, message: message(0) },
+                { reason: 'invalid-value', objectUID: 'obj', timestamp: 2000, message: message(1) },
+                { reason: 'invalid-value', objectUID: 'obj', timestamp: NaN, message: message(1) },
+            ]);
+            expect(b.warnings.map((w) => w[0])).to.deep.equal([0, 1, 1].map((i) => `StateEstimationNode ${b.node.name}: ${message(i)}`));
+            expect(await b.node.getState('obj')).to.equal(undefined);
+            await b.model.destroy();
+        });
     });
 });
