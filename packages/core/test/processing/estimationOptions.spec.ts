@@ -237,8 +237,23 @@ describe('StateEstimationNode options', () => {
             await b.time.advance(1);
             expect(b.out.length).to.equal(2);
             expect(b.out[1].source!.position!.timestamp).to.equal(1000);
+            await b.time.advance(1);
+            expect(b.out.length).to.equal(2); // the next one at 2 s
             await b.model.destroy();
             expect(b.time.pendingTimers).to.equal(0);
+        });
+
+        it('emits an error when a prediction fails', async () => {
+            const b = await build({ predictionInterval: 100, inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            const errors: unknown[] = [];
+            b.node.on('error', (e: unknown) => void errors.push(e));
+            await push(b, 'a', frame(0, 2, 3));
+            const down = new Error('the data service is down');
+            b.model.findDataService<NodeDataService>(NodeData)!.findData = () => Promise.reject(down);
+            await b.time.advance(100);
+            await b.model.whenIdle();
+            expect(errors).to.deep.equal([down]);
+            await b.model.destroy();
         });
 
         it("takes a frame's creation time with time: frame", async () => {
@@ -299,6 +314,22 @@ describe('StateEstimationNode options', () => {
             await b.model.destroy();
         });
 
+        it("by the push options' sourceNode, else their lastNode", async () => {
+            const b = await build({ inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            const aUID = b.model.findNodeByName('a')!.uid;
+            const f = frame(1000, 2, 3);
+            await b.node.processObject(f.source!, f, { sourceNode: aUID, lastNode: 'elsewhere' });
+            const g = frame(2000, 4, 5, 'other');
+            await b.node.processObject(g.source!, g, { lastNode: aUID });
+            expect((await b.node.getState('obj'))!.state.x).to.equal(2);
+            expect((await b.node.getState('other'))!.state.x).to.equal(4);
+            await expect(b.node.processObject(f.source!, f, { sourceNode: 'elsewhere', lastNode: aUID })).to.be.rejectedWith(
+                UnknownSourceError,
+                'a frame from source node elsewhere matches no input',
+            );
+            await b.model.destroy();
+        });
+
         it('an unmatched frame: an UnknownSourceError naming the source, or a drop with a warning', async () => {
             const lone = make({});
             const f = frame(1000, 2, 3);
@@ -353,6 +384,8 @@ describe('StateEstimationNode options', () => {
             await push(b, 'a', frame(1000, 100, 0)); // far beyond 3 sigma
             expect([b.node.dropped, b.node.rejected]).to.deep.equal([2, 1]);
             expect(b.drops.map((d) => d.reason)).to.deep.equal(['too-old', 'rejected']);
+            // a rejection is counted, not warned about
+            expect(b.warnings.map((w) => (w[1] as EstimatorDrop).reason)).to.deep.equal(['too-old']);
             await b.model.destroy();
         });
 
@@ -365,6 +398,9 @@ describe('StateEstimationNode options', () => {
             expect(b.drops).to.deep.equal([{ reason: 'invalid-value', objectUID: 'obj', timestamp: 1000, message }]);
             expect(b.warnings.map((w) => w[0])).to.deep.equal([`StateEstimationNode ${b.node.name}: ${message}`]);
             expect(await b.node.getState('obj')).to.equal(undefined);
+            // nothing stored either
+            const service = b.model.findDataService<NodeDataService>(NodeData)!;
+            expect(await service.findByUID(`${b.node.uid}:obj`)).to.equal(undefined);
             await b.model.destroy();
         });
 
