@@ -448,13 +448,13 @@ describe('StateEstimationNode options', () => {
                     { source: 'b', measure: ['x', 'y'], differential: true },
                 ],
             });
-            await push(b, 'a', frame(0, 0, 0));
-            await push(b, 'b', frame(0, 5, 5)); // the reference
-            await push(b, 'b', frame(1000, 6, 5)); // 1 m in x over 1 s
+            await push(b, 'a', frame(1000, 0, 0));
+            await push(b, 'b', frame(1000, 5, 5)); // the reference
+            await push(b, 'b', frame(2000, 6, 5)); // 1 m in x over 1 s
             const s = (await b.node.getState('obj'))!;
-            expect(s.t).to.equal(1000);
-            // the velocity holds from 0 s (where x = 0 and x, vx are uncorrelated): x(1 s) = vx * 1 s
-            // exactly; fused at 1 s instead, x and vx would differ by the process noise over the interval
+            expect(s.t).to.equal(2000);
+            // the velocity holds from 1 s (where x = 0 and x, vx are uncorrelated): x(2 s) = vx * 1 s
+            // exactly; fused at 2 s instead, x and vx would differ by the process noise over the interval
             expect(s.state.vx).to.be.within(0.9, 1);
             expect(s.state.x).to.be.closeTo(s.state.vx, 1e-12);
             expect(s.state.y).to.equal(0);
