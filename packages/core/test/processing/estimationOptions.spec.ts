@@ -464,6 +464,25 @@ describe('StateEstimationNode options', () => {
             await b.model.destroy();
         });
 
+        it('fused before the newest update, it re-applies that one without counting itself as late', async () => {
+            const b = await build({
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'b', measure: ['x', 'y'], differential: true },
+                ],
+            });
+            await push(b, 'a', frame(1000, 0, 0));
+            await push(b, 'b', frame(1000, 5, 5));
+            await push(b, 'a', frame(1500, 0.5, 0));
+            await push(b, 'b', frame(2000, 6, 5)); // fused at 1 s, before the update at 1.5 s
+            expect((await b.node.getState('obj'))!.t).to.equal(2000);
+            expect(b.node.reordered).to.equal(0);
+            await push(b, 'a', frame(1800, 0.8, 0)); // a late measurement is counted
+            expect(b.node.reordered).to.equal(1);
+            expect(b.node.dropped).to.equal(0);
+            await b.model.destroy();
+        });
+
         it('is fused at now when its interval starts before the history', async () => {
             const b = await build({
                 historyLength: 0.5,
