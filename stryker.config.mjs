@@ -74,7 +74,14 @@ export default {
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s
         // (by its absolute path: examples/ is not copied into the sandbox, and the hook only registers the transpiler)
-        require: [resolve('examples/ts-node-swc.js'), 'reflect-metadata', 'test/setup.ts', 'test/services/index.ts'],
+        // cluster: its private RabbitMQ node starts while the test runner initialises (scripts/stryker/cluster-services.ts)
+        require: [
+            resolve('examples/ts-node-swc.js'),
+            'reflect-metadata',
+            'test/setup.ts',
+            'test/services/index.ts',
+            ...(pkg === 'cluster' ? ['scripts/stryker/cluster-services.ts'] : []),
+        ],
     },
     // mocha runs inside Stryker's test runner process, so .mocharc.js's `node-option` does not
     // apply: give the runner the export condition that loads sources (packages/*/src) and the

@@ -22,6 +22,7 @@ import { FfmpegBinary, findFfmpeg } from './ffmpeg';
 import { startMqttBroker } from './mqtt';
 import { startPostgres } from './postgres';
 import { portAnswers } from './processes';
+import { RabbitMQNode, startRabbitMQ } from './rabbitmq';
 
 export { ServiceError } from './ServiceError';
 export { startPostgres } from './postgres';
@@ -141,6 +142,22 @@ export const testServices = {
             process.env.OPENHPS_TEST_MQTT = broker.url;
             say(`MQTT broker: ${broker.description} (${why('nothing answers on 127.0.0.1:1883')})`);
             return { url: broker.url, origin: 'own' as const, kind: broker.kind };
+        });
+    },
+
+    /**
+     * A private RabbitMQ node with the MQTT plugin (the cluster tests; `needRabbitMQ(this)` first),
+     * started once per process and stopped at the end of the run. Once per process, not per
+     * `describe`: Stryker runs mocha again in the same process for every mutant, hooks included,
+     * and a node takes 6 to 35 s to start on the shared 2-core machine. A restart by a test
+     * (`node.restart()`) leaves it running for the next.
+     */
+    rabbitmq(): Promise<RabbitMQNode> {
+        return once('rabbitmq', async () => {
+            const node = await startRabbitMQ({ mqtt: true, log: say, timeoutMs: 150000 });
+            stops.push(() => node.stop());
+            say(`RabbitMQ: a private node ${node.nodename} on 127.0.0.1:${node.port} (started in ${(node.startMs / 1000).toFixed(1)} s)`);
+            return node;
         });
     },
 

@@ -2,7 +2,7 @@ import { expect } from 'chai';
 import { Client } from 'pg';
 import { DataFrame, DataObject, DataSerializer, ModelBuilder } from '@openhps/core';
 import { ClusterError, ClusterPublisherNode, ClusterSourceNode, FramePublisher, resolveTopology } from '@openhps/cluster';
-import { needRabbitMQ, startRabbitMQ, RabbitMQNode, testServices } from '../../../test/services';
+import { needRabbitMQ, RabbitMQNode, testServices } from '../../../test/services';
 import { buildReplica, makeFrame, ReceiptData, referenceRun } from './replica';
 import { ReplicaProcess } from './ReplicaProcess';
 
@@ -71,18 +71,11 @@ describe('cluster: partitioned ingestion on a private RabbitMQ node', function (
     let pg: string;
 
     before(async function () {
-        this.timeout(120000);
+        this.timeout(180000);
         needRabbitMQ(this);
         pg = (await testServices.postgres()).url;
-        node = await startRabbitMQ({ mqtt: true, log: (l) => console.log(`      ${l}`) });
-        console.log(
-            `      [test services] RabbitMQ: a private node ${node.nodename} on 127.0.0.1:${node.port} (started in ${(node.startMs / 1000).toFixed(1)} s)`,
-        );
-    });
-
-    after(async function () {
-        this.timeout(30000);
-        if (node) await node.stop();
+        // one node for the process, stopped at the end of the run (test/services)
+        node = await testServices.rabbitmq();
     });
 
     it('refuses a broker without the consistent-hash exchange with a typed error naming the plugin', async function () {
