@@ -80,16 +80,16 @@ export class SpheroPacketDecoder {
                 continue;
             }
             this.rawLength++;
+            // the end byte counts towards the length too (maxPacketLength is the whole packet)
+            if (!this.broken && this.rawLength > this.maxLength) {
+                this.broken = true;
+                this.malformed(`packet longer than ${this.maxLength} bytes`);
+            }
             if (b === SpheroPacketCodec.END) {
                 this.finish(out);
                 continue;
             }
             if (this.broken) continue;
-            if (this.rawLength > this.maxLength) {
-                this.broken = true;
-                this.malformed(`packet longer than ${this.maxLength} bytes`);
-                continue;
-            }
             if (this.escaping) {
                 this.escaping = false;
                 const original = SpheroPacketCodec.unescape(b);
