@@ -68,8 +68,11 @@ export default {
         //   coverage at every character and does not finish in the test's 60 s;
         // - SQLite's unwritable file (packages/storage/test/sqlite-errors.spec.ts): its fixture runs as
         //   an unprivileged user, who cannot read the sandbox (a 0700 temporary directory); the driver
-        //   runs in that child, where no mutant is active anyway
-        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write))/',
+        //   runs in that child, where no mutant is active anyway;
+        // - remote's heap bound over 10 000 findAll calls (packages/remote/test/trust.spec.ts): 80 s
+        //   of broker traffic for every mutant it reaches (most of RemoteEndpoint and MQTTClient),
+        //   and the instrumented code's coverage counters are part of the heap it measures
+        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write|grow the heap by less than))/',
         // .mocharc.js's hooks with SWC as ts-node's transpiler (TypeScript's when SWC does not load):
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s
