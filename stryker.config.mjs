@@ -77,8 +77,9 @@ export default {
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s
         // (by its absolute path: examples/ is not copied into the sandbox, and the hook only registers the transpiler)
-        // a 2.5 s limit for tests without one of their own, so that a mutant that makes a test hang
-        // is killed by mocha instead of restarting the test runner (scripts/stryker/test-timeout.ts);
+        // a limit for tests without one of their own (1.5 times their initial time plus 2 s), so that a
+        // mutant that makes a test hang is killed by mocha instead of restarting the test runner
+        // (scripts/stryker/test-timeout.ts);
         // cluster: its private RabbitMQ node starts while the test runner initialises (scripts/stryker/cluster-services.ts)
         require: [
             resolve('examples/ts-node-swc.js'),

@@ -1,19 +1,41 @@
-// Stryker only (stryker.config.mjs): a time limit for every test that sets none of its own.
+// Stryker only (stryker.config.mjs): in the mutant runs, a time limit for every test that sets
+// none of its own, from its time in Stryker's initial run.
 //
 // Stryker's mocha runner creates mocha with `timeout: 0` (no limit; .mocharc.js's 20 s does not
 // apply). A mutant that makes a test wait forever (a driver awaiting a response that its mutated
 // decoder never delivers, a stream that never ends) then runs into Stryker's own limit (3 s plus
 // 1.5 times the tests' time with `--timeoutMS 3000`): "timed out", and the test runner process is
 // killed and a new one started, 15 to 40 s on the shared machine. Most of the time of the Sphero
-// protocol run went into those restarts. With this limit mocha fails such a test itself, before
-// Stryker's limit: the mutant is killed by that test, as the regular run (20 s) would kill it,
-// and the runner lives on. A test that sets its own limit (`this.timeout(...)` in its suite or
-// in itself) keeps it. A test that needs more than this without saying so fails the initial run.
-const LIMIT_MS = Number(process.env.STRYKER_TEST_TIMEOUT_MS ?? 2500);
+// protocol run went into those restarts. With this limit mocha fails such a test itself, just
+// before Stryker's limit: the mutant is killed by that test, as the regular run (20 s per test)
+// would kill it, and the runner lives on.
+//
+// The initial run (the first mocha run of the first test runner; no durations file in the
+// sandbox yet) has no limits and writes every test's time to the sandbox. A mutant run then gives
+// a test 1.5 times that plus 2 s, which is below Stryker's limit for any set of tests that
+// includes it. A test that sets its own limit (`this.timeout(...)` in its suite or in itself)
+// keeps it.
+import * as fs from 'fs';
+import * as path from 'path';
+
+const FILE = path.join(process.cwd(), '.stryker-test-durations.json');
+let initialRun = !fs.existsSync(FILE);
+const durations: Record<string, number> = initialRun ? {} : JSON.parse(fs.readFileSync(FILE, 'utf8'));
 
 export const mochaHooks = {
     beforeEach(this: Mocha.Context): void {
         const test = this.currentTest;
-        if (test && test.timeout() === 0) test.timeout(LIMIT_MS);
+        if (initialRun || !test || test.timeout() !== 0) return;
+        const ms = durations[test.fullTitle()];
+        if (ms !== undefined) test.timeout(Math.ceil(1.5 * ms + 2000));
+    },
+    afterEach(this: Mocha.Context): void {
+        const test = this.currentTest;
+        if (initialRun && test?.duration !== undefined) durations[test.fullTitle()] = test.duration;
+    },
+    afterAll(): void {
+        if (!initialRun) return;
+        fs.writeFileSync(FILE, JSON.stringify(durations));
+        initialRun = false;
     },
 };
