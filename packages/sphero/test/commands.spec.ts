@@ -8,7 +8,10 @@ import {
     SpheroPacket,
     SpheroPacketCodec,
     SpheroPacketDecoder,
+    SpheroExtendedSensorMask,
     SpheroProtocolError,
+    SpheroSensorLayout,
+    SpheroSensorMask,
     spheroErrorName,
 } from '../src';
 
@@ -131,6 +134,10 @@ describe('SpheroCommands: device, command, target and payload of every builder',
 });
 
 describe('SpheroCommand.toPacket and SpheroPacket', () => {
+    it('a command without a payload has an empty one', () => {
+        expect(new SpheroCommand('x', 1, 2).payload.length).to.equal(0);
+    });
+
     it('a request carries the default flags (requests response, resets inactivity) plus the target flag', () => {
         const p = SpheroCommands.wake().toPacket(5);
         expect(p.flags).to.equal(SpheroFlag.REQUESTS_RESPONSE | SpheroFlag.RESETS_INACTIVITY | SpheroFlag.HAS_TARGET_ID);
@@ -309,6 +316,8 @@ describe('SpheroPacketCodec: what it refuses, and why', () => {
             SpheroProtocolError,
             'unescaped 0xd8 inside packet',
         );
+        // start and end alone: framed, but no body
+        expect(() => SpheroPacketCodec.decode([0x8d, 0xd8])).to.throw(SpheroProtocolError, 'packet too short (0 bytes)');
         // an escape byte as the last byte before the end
         expect(() => SpheroPacketCodec.decode([0x8d, 0x00, 0x13, 0x0d, 0x02, 0xab, 0xd8])).to.throw(
             SpheroProtocolError,
@@ -396,5 +405,45 @@ describe('SpheroPacketDecoder: the problems it reports', () => {
         expect(d.push([...wake.slice(5), ...wake]).map((p) => p.commandId)).to.deep.equal([0x0d]);
         expect(problems).to.deep.equal(['garbage: 1 byte(s) outside a packet', 'garbage: 3 byte(s) outside a packet']);
         expect(d.stats.garbageBytes).to.equal(4);
+    });
+});
+
+describe('SpheroSensorLayout: lengths, unknown bits and missing values', () => {
+    it('four bytes per streamed component, main and extended masks', () => {
+        // accelerometer x y z, speed, gyroscope x y z: 7 components
+        const masks = { mask: SpheroSensorMask.ACCELEROMETER | SpheroSensorMask.SPEED, extendedMask: SpheroExtendedSensorMask.GYROSCOPE };
+        expect(SpheroSensorLayout.payloadLength(masks)).to.equal(28);
+        expect(SpheroSensorLayout.payloadLength({ mask: 0, extendedMask: 0 })).to.equal(0);
+        expect(() => SpheroSensorLayout.decode(new Uint8Array(5), { mask: SpheroSensorMask.SPEED, extendedMask: 0 })).to.throw(
+            SpheroProtocolError,
+            'sensor payload has 5 bytes, masks 0x4/0x0 need 4',
+        );
+    });
+
+    it('unknownBits keeps the bits no field of its own mask has', () => {
+        // 0x1C00 and 0x0001 are no main field; 0x00400000 no extended one (0x02000000 is gyroscope x)
+        expect(
+            SpheroSensorLayout.unknownBits({ mask: 0x1c00 | 0x1 | SpheroSensorMask.CORE_TIME, extendedMask: 0x00400000 | 0x02000000 }),
+        ).to.deep.equal({
+            mask: 0x1c01,
+            extendedMask: 0x00400000,
+        });
+        // a gyroscope bit in the main mask is quaternion x there: known
+        expect(SpheroSensorLayout.unknownBits({ mask: 0x02000000, extendedMask: 0 })).to.deep.equal({ mask: 0, extendedMask: 0 });
+        // every bit set: the main mask knows 0x03C7E27E, the extended one 0x03800000
+        expect(SpheroSensorLayout.unknownBits({ mask: 0xffffffff, extendedMask: 0xffffffff })).to.deep.equal({
+            mask: 0xfc381d81,
+            extendedMask: 0xfc7fffff,
+        });
+    });
+
+    it('encodes a group that is missing, null or not an object as zeros', () => {
+        const masks = { mask: SpheroSensorMask.ACCELEROMETER | SpheroSensorMask.SPEED, extendedMask: 0 };
+        const zeros = new Array(16).fill(0);
+        expect(Array.from(SpheroSensorLayout.encode({}, masks))).to.deep.equal(zeros);
+        expect(Array.from(SpheroSensorLayout.encode({ accelerometer: null as any }, masks))).to.deep.equal(zeros);
+        // x given, y not a number, z missing; speed 1.5 = 0x3FC00000
+        const bytes = SpheroSensorLayout.encode({ accelerometer: { x: 1, y: 'a' as any } as any, speed: 1.5 }, masks);
+        expect(Array.from(bytes)).to.deep.equal([0x3f, 0x80, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x3f, 0xc0, 0, 0]);
     });
 });
