@@ -111,6 +111,16 @@ describe('SpheroCommands: device, command, target and payload of every builder',
             'deadTime must be an integer 0-255',
         );
         expect(() => SpheroCommands.configureCollisionDetection({ xSpeed: -1 })).to.throw(RangeError, 'xSpeed must be an integer 0-255');
+        expect(() => SpheroCommands.configureCollisionDetection({ method: 256 })).to.throw(RangeError, 'method must be an integer 0-255');
+        expect(() => SpheroCommands.configureCollisionDetection({ xThreshold: 256 })).to.throw(
+            RangeError,
+            'xThreshold must be an integer 0-255',
+        );
+        expect(() => SpheroCommands.configureCollisionDetection({ yThreshold: 256 })).to.throw(
+            RangeError,
+            'yThreshold must be an integer 0-255',
+        );
+        expect(() => SpheroCommands.configureCollisionDetection({ ySpeed: 256 })).to.throw(RangeError, 'ySpeed must be an integer 0-255');
         expect(() => SpheroCommands.setAllLeds(0x10000, [])).to.throw(RangeError, 'mask must be 16 bits, got 65536');
         expect(() => SpheroCommands.setAllLeds(-1, [])).to.throw(RangeError, 'mask must be 16 bits, got -1');
         expect(() => SpheroCommands.setAllLeds(0.5, [])).to.throw(RangeError, 'mask must be 16 bits, got 0.5');
@@ -393,6 +403,17 @@ describe('SpheroPacketDecoder: the problems it reports', () => {
         dflt.d.push([0x8d, ...new Array(1022).fill(0x01), 0xd8]);
         dflt.d.push([0x8d, ...new Array(1023).fill(0x01), 0xd8]);
         expect(dflt.problems).to.deep.equal(['checksum: bad checksum 0x1 (expected 0x2)', 'malformed: packet longer than 1024 bytes']);
+    });
+
+    it('a packet already broken is one problem, whatever bytes follow before its end', () => {
+        // too long, then an invalid escape; an invalid escape, then another
+        const { d, problems } = record({ maxPacketLength: 4 });
+        d.push([0x8d, 1, 2, 3, 4, 0xab, 0x11, 0xd8]);
+        const other = record();
+        other.d.push([0x8d, 0xab, 0x11, 0xab, 0x12, 0xd8]);
+        expect(problems).to.deep.equal(['malformed: packet longer than 4 bytes']);
+        expect(other.problems).to.deep.equal(['malformed: invalid escaped byte 0x11']);
+        expect(d.stats.malformedPackets + other.d.stats.malformedPackets).to.equal(2);
     });
 
     it('reset() forgets a partial packet; the counters stay', () => {
