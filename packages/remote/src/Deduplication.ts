@@ -18,8 +18,8 @@ export interface DedupOptions {
 export class DedupWindow {
     private frames = new Map<string, Promise<void>>();
     private requests = new Map<string, Promise<Partial<RemoteMessage>>>();
-    /** Request keys whose remembered answer holds a result: its bytes, oldest first. */
-    private results = new Map<string, number>();
+    /** Request keys whose remembered answer holds a result: its bytes and what the request was (its method, else its kind), oldest first. */
+    private results = new Map<string, { bytes: number; what: string }>();
     private bytes = 0;
 
     /** @param options the bounds */
@@ -56,17 +56,17 @@ export class DedupWindow {
      */
     public countResult(key: string, answer: Promise<Partial<RemoteMessage>>, req: RemoteMessage, bytes: number): void {
         if (this.requests.get(key) !== answer) return;
-        this.results.set(key, bytes);
+        this.results.set(key, { bytes, what: req.method ?? req.kind });
         this.bytes += bytes;
         while (this.bytes > this.options.dedupBytes && this.results.size > 0) {
-            const [oldest, size] = this.results.entries().next().value as [string, number];
+            const [oldest, { bytes: size, what }] = this.results.entries().next().value as [string, { bytes: number; what: string }];
             this.forgetResult(oldest);
             if (!this.requests.has(oldest)) continue;
             const outcome: Partial<RemoteMessage> = {
                 ok: false,
                 error: {
                     name: 'RemoteError',
-                    message: `request ${oldest.slice(oldest.lastIndexOf('/') + 1)} (${req.method ?? req.kind}) ran once here; its result (${size} bytes) is no longer kept for duplicates`,
+                    message: `request ${oldest.slice(oldest.lastIndexOf('/') + 1)} (${what}) ran once here; its result (${size} bytes) is no longer kept for duplicates`,
                 },
             };
             this.requests.set(oldest, Promise.resolve(outcome));
@@ -79,10 +79,10 @@ export class DedupWindow {
     }
 
     private forgetResult(key: string): void {
-        const size = this.results.get(key);
-        if (size === undefined) return;
+        const kept = this.results.get(key);
+        if (kept === undefined) return;
         this.results.delete(key);
-        this.bytes -= size;
+        this.bytes -= kept.bytes;
     }
 
     private remember<V>(map: Map<string, V>, key: string, value: V): void {
