@@ -140,6 +140,10 @@ describe('remote wire: values and errors', () => {
     it('encodes plain values as they are, errors by name and message, objects through the serializer', () => {
         expect([undefined, null, 3, 'x', true].map(encodeValue)).to.deep.equal([undefined, null, 3, 'x', true]);
         expect(encodeValue([1, [2]])).to.deep.equal([1, [2]]);
+        // an array is encoded element by element
+        expect(encodeValue([new TypeError('no')])).to.deep.equal([{ __error: { name: 'TypeError', message: 'no' } }]);
+        expect([undefined, null, 3, 'x'].map((v) => decodeValue(v))).to.deep.equal([undefined, null, 3, 'x']);
+        expect(decodeValue({ a: null, b: [null, 2] })).to.deep.equal({ a: null, b: [null, 2] });
         expect(encodeValue(new TypeError('no'))).to.deep.equal({ __error: { name: 'TypeError', message: 'no' } });
         const encoded = encodeValue(new DataObject('o1')) as any;
         expect(encoded.__type).to.equal('DataObject');
@@ -175,13 +179,14 @@ describe('remote wire: values and errors', () => {
         };
         const proto = forbidden(JSON.parse('{"a":[{"ok":1},{"constructor":1}]}'));
         expect(proto).to.be.instanceOf(DeserializationError);
-        expect(proto!.message).to.contain('Forbidden key "constructor"');
-        expect(forbidden([JSON.parse('{"prototype":1}')])!.message).to.contain('Forbidden key "prototype"');
+        expect(proto!.message).to.equal('Forbidden key "constructor" at $.a[1].constructor');
+        expect(proto!.path).to.equal('$.a[1].constructor');
+        expect(forbidden([1, JSON.parse('{"prototype":1}')])!.message).to.equal('Forbidden key "prototype" at $[1].prototype');
         let deep: unknown = 1;
         for (let i = 0; i < 65; i++) deep = { d: deep };
         expect(decodeValue(deep)).to.equal(deep);
         const deeper = { d: deep };
-        expect(forbidden(deeper)!.message).to.contain('A plain value nests deeper than 64 levels');
+        expect(forbidden(deeper)!.message).to.equal(`A plain value nests deeper than 64 levels at $${'.d'.repeat(65)}`);
         let deepArray: unknown = 1;
         for (let i = 0; i < 66; i++) deepArray = [deepArray];
         expect(forbidden({ a: deepArray })!.message).to.contain('nests deeper than 64 levels');
@@ -209,6 +214,19 @@ describe('remote: DedupWindow', () => {
         expect([w.seen('a/1'), w.seen('a/2'), w.seen('a/3')]).to.deep.equal([false, true, true]);
         // the forgotten answer's bytes are no longer counted
         expect(w.resultBytes).to.equal(20);
+    });
+
+    it('a request that leaves the window without a result, or a frame that leaves it, changes no result bytes', () => {
+        const w = new DedupWindow({ dedupWindow: 1, dedupBytes: 1000 });
+        const answer = Promise.resolve({ ok: true });
+        w.rememberAnswer('a/1', answer); // never counted (no result)
+        w.rememberAnswer('a/2', answer);
+        expect(w.resultBytes).to.equal(0);
+        w.countResult('a/2', answer, req, 10);
+        // a frame key spelled like the request key: frames and answers are kept apart
+        w.rememberFrame('a/2', Promise.resolve());
+        w.rememberFrame('a/3', Promise.resolve());
+        expect([w.resultBytes, w.seen('a/2')]).to.deep.equal([10, true]);
     });
 
     it('counts a result only for the answer it remembers', () => {
