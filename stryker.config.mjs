@@ -71,8 +71,11 @@ export default {
         //   runs in that child, where no mutant is active anyway;
         // - remote's heap bound over 10 000 findAll calls (packages/remote/test/trust.spec.ts): 80 s
         //   of broker traffic for every mutant it reaches (most of RemoteEndpoint and MQTTClient),
-        //   and the instrumented code's coverage counters are part of the heap it measures
-        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write|grow the heap by less than))/',
+        //   and the instrumented code's coverage counters are part of the heap it measures;
+        // - cluster's 10 000 frames through 3 replica processes (packages/cluster/test/cluster.spec.ts):
+        //   the replicas are child processes (no mutant is active there) loading the instrumented
+        //   sandbox, and the test passed its own 180 s limit in Stryker's initial run
+        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write|grow the heap by less than|10 000 frames, 200 objects, 3 replica processes))/',
         // .mocharc.js's hooks with SWC as ts-node's transpiler (TypeScript's when SWC does not load):
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s
