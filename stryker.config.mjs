@@ -68,13 +68,30 @@ export default {
         //   coverage at every character and does not finish in the test's 60 s;
         // - SQLite's unwritable file (packages/storage/test/sqlite-errors.spec.ts): its fixture runs as
         //   an unprivileged user, who cannot read the sandbox (a 0700 temporary directory); the driver
-        //   runs in that child, where no mutant is active anyway
-        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write))/',
+        //   runs in that child, where no mutant is active anyway;
+        // - remote's heap bound over 10 000 findAll calls (packages/remote/test/trust.spec.ts): 80 s
+        //   of broker traffic for every mutant it reaches (most of RemoteEndpoint and MQTTClient),
+        //   and the instrumented code's coverage counters are part of the heap it measures;
+        // - cluster's 10 000 frames through 3 replica processes (packages/cluster/test/cluster.spec.ts):
+        //   the replicas are child processes (no mutant is active there) loading the instrumented
+        //   sandbox, and the test passed its own 180 s limit in Stryker's initial run
+        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write|grow the heap by less than|10 000 frames, 200 objects, 3 replica processes))/',
         // .mocharc.js's hooks with SWC as ts-node's transpiler (TypeScript's when SWC does not load):
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s
         // (by its absolute path: examples/ is not copied into the sandbox, and the hook only registers the transpiler)
-        require: [resolve('examples/ts-node-swc.js'), 'reflect-metadata', 'test/setup.ts', 'test/services/index.ts'],
+        // a limit for tests without one of their own (1.5 times their initial time plus 2 s), so that a
+        // mutant that makes a test hang is killed by mocha instead of restarting the test runner
+        // (scripts/stryker/test-timeout.ts);
+        // cluster: its private RabbitMQ node starts while the test runner initialises (scripts/stryker/cluster-services.ts)
+        require: [
+            resolve('examples/ts-node-swc.js'),
+            'reflect-metadata',
+            'test/setup.ts',
+            'test/services/index.ts',
+            'scripts/stryker/test-timeout.ts',
+            ...(pkg === 'cluster' ? ['scripts/stryker/cluster-services.ts'] : []),
+        ],
     },
     // mocha runs inside Stryker's test runner process, so .mocharc.js's `node-option` does not
     // apply: give the runner the export condition that loads sources (packages/*/src) and the
