@@ -59,7 +59,7 @@ export * from '../graph';
 export { Edge } from '../graph/Edge';
 // the nodes, without the EMA, low-/high-pass and Kalman filters, AccuracyModifierNode,
 // VelocityCalculationNode and AccelerationProcessingNode (the fusion add-on) and
-// CalibrationNode (the upstream add-on)
+// CalibrationNode, HistorySourceNode and LoggingSinkNode (the upstream add-on)
 export * from '../nodes/SourceNode';
 export * from '../nodes/ProcessingNode';
 export * from '../nodes/ObjectProcessingNode';
@@ -69,7 +69,6 @@ export * from '../nodes/PlaceholderNode';
 export * from '../nodes/sources/CallbackSourceNode';
 export * from '../nodes/sources/ListSourceNode';
 export * from '../nodes/sinks/CallbackSinkNode';
-export * from '../nodes/sinks/LoggingSinkNode';
 export * from '../nodes/sinks/OutletNode';
 export * from '../nodes/shapes';
 export * from '../nodes/processing/VelocityProcessingNode';

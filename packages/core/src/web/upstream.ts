@@ -27,6 +27,8 @@ export * from '../services/CalibrationService';
 export * from '../services/LocationBasedService';
 export * from '../nodes/processing/CalibrationNode';
 export * from '../nodes/sources/HistorySourceNode';
+// the console sink: upstream's debugging node, here to keep the core bundle within its 150 KB
+export * from '../nodes/sinks/LoggingSinkNode';
 export * from '../services/DataFrameQueries';
 export * from '../math/fitSimilarity2D';
 export * from '../nodes/processing/rf/PathLossCalibration';
