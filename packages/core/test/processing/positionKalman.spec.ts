@@ -357,20 +357,7 @@ describe('PositionKalmanFilterNode in detail', () => {
         const removeGone = (f: DataFrame) => {
             if (f.getObjectByUID('gone')) f.removeObject('gone');
         };
-        const time = new VirtualTimeService();
-        const node = new PositionKalmanFilterNode({ predictionInterval: 100, objectFilter: (o) => o.uid !== 'ignored' });
-        const out: DataFrame[] = [];
-        const model = await ModelBuilder.create()
-            .addService(time)
-            .from()
-            .via(node)
-            .to(
-                new CallbackSinkNode((f) => {
-                    out.push(f as DataFrame);
-                    removeGone(f as DataFrame);
-                }),
-            )
-            .build();
+        const { time, out, model } = await live({ predictionInterval: 100, objectFilter: (o) => o.uid !== 'ignored' }, removeGone);
         const positioned = (uid: string, x: number, t: number) => {
             const p = new Absolute2DPosition(x, 0);
             p.timestamp = t;
