@@ -1,0 +1,425 @@
+import { expect } from 'chai';
+import {
+    DataFrame,
+    DataObject,
+    Absolute2DPosition,
+    Absolute3DPosition,
+    Accuracy1D,
+    Accuracy2D,
+    Accuracy3D,
+    LinearVelocity,
+    AngularVelocity,
+    Orientation,
+    AngleUnit,
+    LengthUnit,
+    ModelBuilder,
+    CallbackSinkNode,
+    VirtualTimeService,
+    Model,
+    StateEstimationNode,
+    StateEstimationOptions,
+    MotionModel2D,
+    MotionModel3D,
+    NodeData,
+    NodeDataService,
+} from '../../src';
+
+/** No process noise at all: a prediction leaves velocities and their variances as they are. */
+const still2D = () => new MotionModel2D({ processNoise: { x: 0, y: 0, yaw: 0, vx: 0, vy: 0, vyaw: 0 } });
+const still3D = () =>
+    new MotionModel3D({
+        processNoise: { x: 0, y: 0, z: 0, roll: 0, pitch: 0, yaw: 0, vx: 0, vy: 0, vz: 0, vroll: 0, vpitch: 0, vyaw: 0 },
+    });
+
+interface Setup {
+    node: StateEstimationNode;
+    model: Model;
+    out: DataFrame[];
+    resets: string[];
+    time: VirtualTimeService;
+    push: (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => Promise<void>;
+    stored: () => Promise<any>;
+}
+
+async function setup(options: StateEstimationOptions, sources = ['a']): Promise<Setup> {
+    const time = new VirtualTimeService();
+    const out: DataFrame[] = [];
+    const resets: string[] = [];
+    const node = new StateEstimationNode(options);
+    node.on('reset', (_uid: string, reason: string) => resets.push(reason));
+    const model = await ModelBuilder.create()
+        .withLogger(() => undefined)
+        .addService(time)
+        .from(...sources)
+        .via(node)
+        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
+        .build();
+    const push = async (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => {
+        const o = new DataObject('obj');
+        if (position) {
+            position.timestamp = t;
+            o.setPosition(position);
+        }
+        const f = new DataFrame(o);
+        f.createdTimestamp = t;
+        await time.setTime(Math.max(time.now(), t));
+        await model.findNodeByName(source)!.push(f);
+        await model.whenIdle();
+    };
+    const stored = () => model.findDataService<NodeDataService>(NodeData)!.findData<any>(node.uid, 'obj');
+    return { node, model, out, resets, time, push, stored };
+}
+
+function p2(x: number, y: number, accuracy: number | Accuracy2D = 0.1): Absolute2DPosition {
+    const p = new Absolute2DPosition(x, y);
+    p.accuracy = typeof accuracy === 'number' ? new Accuracy1D(accuracy, LengthUnit.METER) : accuracy;
+    return p;
+}
+
+const last = (s: Setup) => s.out[s.out.length - 1].source!.position!;
+
+describe('StateEstimationNode (node internals)', () => {
+    describe('reading a measurement and writing the estimate', () => {
+        it('a first 3D measurement of all twelve variables initialises the state with its values and variances, and is written back', async () => {
+            const s = await setup({
+                model: still3D(),
+                inputs: [
+                    {
+                        source: 'a',
+                        measure: ['x', 'y', 'z', 'roll', 'pitch', 'yaw', 'vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'],
+                        noise: { roll: 0.01, pitch: 0.02, yaw: 0.03, vx: 0.04, vy: 0.05, vz: 0.06, vroll: 0.07, vpitch: 0.08, vyaw: 0.09 },
+                    },
+                ],
+            });
+            const p = new Absolute3DPosition(1, 2, 3);
+            p.accuracy = new Accuracy3D(0.1, 0.2, 0.3, LengthUnit.METER);
+            p.orientation = Orientation.fromEuler({ roll: 0.1, pitch: 0.2, yaw: 0.3, unit: AngleUnit.RADIAN });
+            p.velocity.linear = new LinearVelocity(4, 5, 6);
+            p.velocity.angular = new AngularVelocity(0.4, 0.5, 0.6);
+            await s.push('a', 0, p);
+            const st = (await s.node.getState('obj'))!;
+            const expected: Record<string, number> = { x: 1, y: 2, z: 3, roll: 0.1, pitch: 0.2, yaw: 0.3, vx: 4, vy: 5, vz: 6 };
+            Object.assign(expected, { vroll: 0.4, vpitch: 0.5, vyaw: 0.6 });
+            for (const [v, value] of Object.entries(expected)) expect(st.state[v], v).to.be.closeTo(value, 1e-12);
+            const sigma = [0.1, 0.2, 0.3, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09];
+            sigma.forEach((sd, i) => expect(st.covariance[i][i], `P[${i}][${i}]`).to.be.closeTo(sd * sd, 1e-15));
+            expect(st.covariance[0][1]).to.equal(0);
+            // written back: position, Accuracy3D from the covariance, velocities and the orientation
+            const out = last(s) as Absolute3DPosition;
+            expect([out.x, out.y, out.z]).to.deep.equal([1, 2, 3]);
+            expect(out.accuracy).to.be.instanceOf(Accuracy3D);
+            const acc = out.accuracy as Accuracy3D;
+            expect(acc.x).to.be.closeTo(0.1, 1e-15);
+            expect(acc.y).to.be.closeTo(0.2, 1e-15);
+            expect(acc.z).to.be.closeTo(0.3, 1e-15);
+            expect([out.velocity.linear.x, out.velocity.linear.y, out.velocity.linear.z]).to.deep.equal([4, 5, 6]);
+            const w = out.velocity.angular;
+            expect(w.x).to.be.closeTo(0.4, 1e-12);
+            expect(w.y).to.be.closeTo(0.5, 1e-12);
+            expect(w.z).to.be.closeTo(0.6, 1e-12);
+            const ypr = out.orientation!.toYawPitchRoll(AngleUnit.RADIAN);
+            expect(ypr.yaw).to.be.closeTo(0.3, 1e-12);
+            expect(ypr.pitch).to.be.closeTo(0.2, 1e-12);
+            expect(ypr.roll).to.be.closeTo(0.1, 1e-12);
+            await s.model.destroy();
+        });
+
+        it('a 2D model writes an Accuracy2D with the x and y standard deviations, the yaw, and the planar velocities', async () => {
+            const s = await setup({
+                model: still2D(),
+                inputs: [{ source: 'a', measure: ['x', 'y', 'yaw', 'vx', 'vy', 'vyaw'], noise: { yaw: 0.1, vx: 0.1, vy: 0.1, vyaw: 0.1 } }],
+            });
+            const p = p2(1, 2, new Accuracy2D(0.1, 0.3, LengthUnit.METER));
+            p.orientation = Orientation.fromEuler({ yaw: 0.7, unit: AngleUnit.RADIAN });
+            p.velocity.linear = new LinearVelocity(0.5, -0.25, 0);
+            p.velocity.angular = new AngularVelocity(0, 0, 0.125);
+            await s.push('a', 0, p);
+            const out = last(s) as Absolute2DPosition;
+            expect(out.accuracy).to.be.instanceOf(Accuracy2D);
+            expect((out.accuracy as Accuracy2D).x).to.be.closeTo(0.1, 1e-15);
+            expect((out.accuracy as Accuracy2D).y).to.be.closeTo(0.3, 1e-15);
+            expect(out.orientation!.toYawPitchRoll(AngleUnit.RADIAN).yaw).to.be.closeTo(0.7, 1e-12);
+            expect([out.velocity.linear.x, out.velocity.linear.y, out.velocity.linear.z]).to.deep.equal([0.5, -0.25, 0]);
+            expect([out.velocity.angular.x, out.velocity.angular.y, out.velocity.angular.z]).to.deep.equal([0, 0, 0.125]);
+            await s.model.destroy();
+        });
+
+        it('a 3D model fed a 2D position writes an Accuracy2D; an unmeasured z is the state z, not the position z', async () => {
+            const s = await setup({ model: still3D(), initialState: { z: 2 }, inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            await s.push('a', 0, p2(1, 2, 0.5));
+            expect(last(s).accuracy).to.be.instanceOf(Accuracy2D);
+            const q = new Absolute3DPosition(1, 2, 7);
+            q.accuracy = new Accuracy1D(0.5, LengthUnit.METER);
+            await s.push('a', 1000, q);
+            const out = last(s) as Absolute3DPosition;
+            expect(out.z).to.equal(2);
+            expect(out.accuracy).to.be.instanceOf(Accuracy3D);
+            // no process noise: var z = 1 + dt^2 var vz = 1 + 1 (the initial variances), dt = 1 s
+            // (the 3D Jacobian is by central differences: to 1e-9)
+            expect((out.accuracy as Accuracy3D).z).to.be.closeTo(Math.SQRT2, 1e-9);
+            await s.model.destroy();
+        });
+
+        it('a measured z without its own accuracy takes the mean of an Accuracy2D, or the value of an Accuracy1D', async () => {
+            for (const [accuracy, zz] of [
+                [new Accuracy2D(0.1, 0.3, LengthUnit.METER), 0.04],
+                [new Accuracy1D(0.5, LengthUnit.METER), 0.25],
+            ] as const) {
+                const s = await setup({ model: still3D(), inputs: [{ source: 'a', measure: ['x', 'y', 'z'] }] });
+                const p = new Absolute3DPosition(1, 2, 3);
+                p.accuracy = accuracy;
+                await s.push('a', 0, p);
+                const st = (await s.node.getState('obj'))!;
+                expect(st.covariance[2][2]).to.be.closeTo(zz, 1e-15);
+                await s.model.destroy();
+            }
+        });
+
+        it('an object without a position gets the 3D prediction as an Absolute3DPosition', async () => {
+            const s = await setup({ model: still3D(), inputs: [{ source: 'a', measure: ['x', 'y', 'z', 'vz'], noise: { vz: 0.1 } }] });
+            const p = new Absolute3DPosition(1, 2, 3);
+            p.accuracy = new Accuracy1D(0.1, LengthUnit.METER);
+            p.velocity.linear = new LinearVelocity(0, 0, 2);
+            await s.push('a', 0, p);
+            await s.push('a', 1500);
+            const out = last(s);
+            expect(out).to.be.instanceOf(Absolute3DPosition);
+            expect((out as Absolute3DPosition).z).to.be.closeTo(6, 1e-12); // 3 + 2 m/s * 1.5 s
+            expect(out.timestamp).to.equal(1500);
+            await s.model.destroy();
+        });
+    });
+
+    describe('differential inputs', () => {
+        it('a differential position over 2 s is a velocity (z1 - z0) / dt with variance (r0 + r1) / dt^2; the state is predicted to now', async () => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'], differential: true }] });
+            await s.push('a', 0, p2(10, 20, 0.1));
+            // only a reference: nothing estimated yet, the position passes unchanged
+            expect(await s.node.getState('obj')).to.equal(undefined);
+            const first = last(s) as Absolute2DPosition;
+            expect([first.x, first.y]).to.deep.equal([10, 20]);
+            expect(first.accuracy.valueOf()).to.equal(0.1);
+            await s.push('a', 2000, p2(12, 24, 0.1));
+            const st = (await s.node.getState('obj'))!;
+            expect(st.t).to.equal(2000);
+            expect(st.state.vx).to.be.closeTo(1, 1e-12);
+            expect(st.state.vy).to.be.closeTo(2, 1e-12);
+            expect(st.covariance[3][3]).to.be.closeTo(0.02 / 4, 1e-15);
+            expect(st.covariance[4][4]).to.be.closeTo(0.02 / 4, 1e-15);
+            // initialised at t = 0 at the initial state (0, 0), then 2 s at (1, 2) m/s
+            expect(st.state.x).to.be.closeTo(2, 1e-12);
+            expect(st.state.y).to.be.closeTo(4, 1e-12);
+            await s.model.destroy();
+        });
+
+        it('a differential yaw is a yaw rate wrap(z1 - z0) / dt with variance (r0 + r1) / dt^2, beside the position displacement', async () => {
+            const s = await setup({
+                model: still2D(),
+                inputs: [{ source: 'a', measure: ['x', 'y', 'yaw'], differential: true, noise: { yaw: 0.1 } }],
+            });
+            const at = (yaw: number) => {
+                const p = p2(3, 0, 0.1);
+                p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
+                return p;
+            };
+            await s.push('a', 0, at(0.1));
+            await s.push('a', 2000, at(0.5));
+            const st = (await s.node.getState('obj'))!;
+            expect(st.state.vyaw).to.be.closeTo(0.2, 1e-12);
+            expect(st.covariance[5][5]).to.be.closeTo(0.02 / 4, 1e-15);
+            expect(st.state.yaw).to.be.closeTo(0.4, 1e-12);
+            // yaw: var 1 + dt^2 * 0.005, cov(yaw, vyaw) = dt * 0.005
+            expect(st.covariance[2][2]).to.be.closeTo(1 + 4 * 0.005, 1e-12);
+            expect(st.covariance[2][5]).to.be.closeTo(2 * 0.005, 1e-12);
+            // the position did not move: velocity 0 with variance 0.005, x stays at the initial 0
+            expect(st.state.vx).to.be.closeTo(0, 1e-12);
+            expect(st.state.vy).to.be.closeTo(0, 1e-12);
+            expect(st.covariance[3][3]).to.be.closeTo(0.02 / 4, 1e-15);
+            expect(st.state.x).to.be.closeTo(0, 1e-12);
+            await s.model.destroy();
+        });
+
+        it('a differential input that measures a velocity uses it as it is, with its own variance', async () => {
+            const s = await setup({
+                model: still2D(),
+                inputs: [{ source: 'a', measure: ['yaw', 'vx'], differential: true, noise: { yaw: 0.1, vx: 0.2 } }],
+            });
+            const at = (yaw: number) => {
+                const p = p2(0, 0, 0.1);
+                p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
+                p.velocity.linear = new LinearVelocity(1.5, 0, 0);
+                return p;
+            };
+            await s.push('a', 0, at(0));
+            await s.push('a', 1000, at(0.3));
+            const st = (await s.node.getState('obj'))!;
+            expect(st.state.vx).to.be.closeTo(1.5, 1e-12);
+            expect(st.covariance[3][3]).to.be.closeTo(0.04, 1e-15);
+            expect(st.state.vyaw).to.be.closeTo(0.3, 1e-12);
+            expect(st.covariance[5][5]).to.be.closeTo(0.02, 1e-15);
+            await s.model.destroy();
+        });
+    });
+
+    describe('predictions at a rate', () => {
+        it('the interval defaults to milliseconds; an object known only by a differential reference gets no prediction', async () => {
+            const s = await setup(
+                {
+                    model: still2D(),
+                    predictionInterval: 100,
+                    inputs: [
+                        { source: 'a', measure: ['x', 'y', 'vx'], noise: { vx: 0.1 } },
+                        { source: 'b', measure: ['x', 'y'], differential: true },
+                    ],
+                },
+                ['a', 'b'],
+            );
+            const p = p2(0, 0, 0.1);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            await s.push('a', 0, p);
+            const measured = s.out.length;
+            await s.time.advance(250);
+            expect(s.out.length).to.equal(measured + 2);
+            expect(s.out.map((f) => f.createdTimestamp).slice(measured)).to.deep.equal([100, 200]);
+            expect((last(s) as Absolute2DPosition).x).to.be.closeTo(0.2, 1e-12);
+            await s.model.destroy();
+
+            const d = await setup(
+                { model: still2D(), predictionInterval: 100, inputs: [{ source: 'b', measure: ['x', 'y'], differential: true }] },
+                ['b'],
+            );
+            await d.push('b', 0, p2(1, 1));
+            expect(d.out.length).to.equal(1);
+            await d.time.advance(350);
+            expect(d.out.length).to.equal(1);
+            await d.model.destroy();
+        });
+    });
+
+    describe('history and commands', () => {
+        it('keeps the newest update at or before newest - historyLength and every later one', async () => {
+            const s = await setup({ model: still2D(), historyLength: 1, inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            const depths: number[] = [];
+            for (const t of [0, 500, 1000, 1500, 2000, 2500, 3000, 3700]) {
+                await s.push('a', t, p2(t / 1000, 0));
+                depths.push((await s.node.getHistoryDepth('obj'))!);
+            }
+            // at 1500 the cutoff is 500: keep 500, 1000, 1500; at 3700 (cutoff 2700): 2500, 3000, 3700
+            expect(depths).to.deep.equal([1, 2, 3, 3, 3, 3, 3, 3]);
+            expect(await s.node.getHistoryDepth('other')).to.equal(undefined);
+            await s.model.destroy();
+        });
+
+        it('stores the commands in time order and keeps per input the newest at or before the cutoff and every later one', async () => {
+            const s = await setup(
+                {
+                    model: still2D(),
+                    historyLength: 1,
+                    inputs: [
+                        { source: 'c', measure: ['vx'], control: { timeConstant: 1 } },
+                        { source: 'd', measure: ['vy'], control: { timeConstant: 1 } },
+                    ],
+                },
+                ['c', 'd'],
+            );
+            const cmd = (v: number) => {
+                const p = p2(0, 0);
+                p.velocity.linear = new LinearVelocity(v, v, 0);
+                return p;
+            };
+            await s.push('c', 500, cmd(1));
+            await s.push('d', 600, cmd(2));
+            await s.push('c', 1000, cmd(3));
+            let st = await s.stored();
+            expect(st.initialised).to.equal(false);
+            expect(st.t).to.equal(1000);
+            // a command older than the state does not move its time back; it is inserted in order
+            await s.push('c', 700, cmd(4));
+            st = await s.stored();
+            expect(st.t).to.equal(1000);
+            expect(st.commands.map((c: any) => [c.input, c.t, c.u[0]])).to.deep.equal([
+                [0, 500, 1],
+                [1, 600, 2],
+                [0, 700, 4],
+                [0, 1000, 3],
+            ]);
+            // nothing is predicted before the first measurement
+            expect(st.x).to.deep.equal([0, 0, 0, 0, 0, 0]);
+            expect(st.P).to.deep.equal([
+                1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1,
+            ]);
+            await s.push('c', 3000, cmd(5));
+            st = await s.stored();
+            expect(st.t).to.equal(3000);
+            // cutoff 2000: input 0 keeps 1000 (newest before) and 3000, input 1 keeps 600
+            expect(st.commands.map((c: any) => [c.input, c.t])).to.deep.equal([
+                [1, 600],
+                [0, 1000],
+                [0, 3000],
+            ]);
+            await s.model.destroy();
+        });
+    });
+
+    describe('the stored state', () => {
+        const opts = (): StateEstimationOptions => ({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+
+        it('an unknown object has no state, no history depth and no reset', async () => {
+            const s = await setup(opts());
+            expect(await s.node.getState('obj')).to.equal(undefined);
+            expect(await s.node.getHistoryDepth('obj')).to.equal(undefined);
+            expect(s.resets).to.deep.equal([]);
+            await s.model.destroy();
+        });
+
+        it('accepts a well-formed state with commands, and drops each malformed one with a reset event', async () => {
+            const s = await setup(opts());
+            await s.push('a', 0, p2(1, 2));
+            const good = JSON.parse(JSON.stringify(await s.stored()));
+            const service = s.model.findDataService<NodeDataService>(NodeData)!;
+            good.commands = [{ input: 0, t: 0, idx: [0, 5], u: [1, 2] }];
+            good.references = { 'input:0': { t: 0, vars: ['x'], z: [1], r: [0.01] } };
+            const check = async (state: any): Promise<string[]> => {
+                s.resets.length = 0;
+                await service.insertData(s.node.uid, 'obj', JSON.parse(JSON.stringify(state)));
+                const st = await s.node.getState('obj');
+                if (s.resets.length === 0) expect(st!.state.x).to.equal(1);
+                else expect(st).to.equal(undefined);
+                return s.resets.slice();
+            };
+            expect(await check(good)).to.deep.equal([]);
+            const cases: Record<string, (g: any) => void> = {
+                'x not numbers': (g) => (g.x[1] = 'a'),
+                'x too long': (g) => g.x.push(0),
+                'P not numbers': (g) => (g.P[3] = null),
+                't missing': (g) => delete g.t,
+                'seq missing': (g) => delete g.seq,
+                'initialised missing': (g) => delete g.initialised,
+                'references null': (g) => (g.references = null),
+                'references a number': (g) => (g.references = 5),
+                'reference null': (g) => (g.references['input:0'] = null),
+                'reference t a string': (g) => (g.references['input:0'].t = '0'),
+                'reference vars missing': (g) => delete g.references['input:0'].vars,
+                'reference z not numbers': (g) => (g.references['input:0'].z = ['a']),
+                'reference r not numbers': (g) => (g.references['input:0'].r = ['a']),
+                'commands an object': (g) => (g.commands = {}),
+                'command null': (g) => (g.commands = [null]),
+                'command input 0.5': (g) => (g.commands[0].input = 0.5),
+                'command input -1': (g) => (g.commands[0].input = -1),
+                'command input = inputs': (g) => (g.commands[0].input = 1),
+                'command t a string': (g) => (g.commands[0].t = '0'),
+                'command idx not numbers': (g) => (g.commands[0].idx = ['a', 5]),
+                'command idx 0.5': (g) => (g.commands[0].idx = [0.5, 5]),
+                'command idx -1': (g) => (g.commands[0].idx = [0, -1]),
+                'command idx n': (g) => (g.commands[0].idx = [0, 6]),
+                'command u too short': (g) => (g.commands[0].u = [1]),
+            };
+            for (const [name, spoil] of Object.entries(cases)) {
+                const bad = JSON.parse(JSON.stringify(good));
+                spoil(bad);
+                expect(await check(bad), name).to.deep.equal(['invalid-state']);
+            }
+            await s.model.destroy();
+        });
+    });
+});
