@@ -18,6 +18,7 @@ import {
     Model,
     StateEstimationNode,
     StateEstimationOptions,
+    EstimatorDrop,
     MotionModel2D,
     MotionModel3D,
     NodeData,
@@ -36,6 +37,7 @@ interface Setup {
     model: Model;
     out: DataFrame[];
     resets: string[];
+    drops: EstimatorDrop[];
     time: VirtualTimeService;
     push: (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => Promise<void>;
     stored: () => Promise<any>;
@@ -45,7 +47,9 @@ async function setup(options: StateEstimationOptions, sources = ['a']): Promise<
     const time = new VirtualTimeService();
     const out: DataFrame[] = [];
     const resets: string[] = [];
+    const drops: EstimatorDrop[] = [];
     const node = new StateEstimationNode(options);
+    node.on('drop', (_f: DataFrame, info: EstimatorDrop) => drops.push(info));
     node.on('reset', (_uid: string, reason: string) => resets.push(reason));
     const model = await ModelBuilder.create()
         .withLogger(() => undefined)
@@ -67,7 +71,7 @@ async function setup(options: StateEstimationOptions, sources = ['a']): Promise<
         await model.whenIdle();
     };
     const stored = () => model.findDataService<NodeDataService>(NodeData)!.findData<any>(node.uid, 'obj');
-    return { node, model, out, resets, time, push, stored };
+    return { node, model, out, resets, drops, time, push, stored };
 }
 
 function p2(x: number, y: number, accuracy: number | Accuracy2D = 0.1): Absolute2DPosition {
@@ -188,6 +192,23 @@ describe('StateEstimationNode (node internals)', () => {
             expect(out.timestamp).to.equal(1500);
             await s.model.destroy();
         });
+        it('the orientation written is the estimated yaw, not the position orientation', async () => {
+            const s = await setup({ model: still2D(), initialState: { yaw: 0.5 }, inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            const p = p2(1, 2);
+            p.orientation = Orientation.fromEuler({ yaw: 0.1, unit: AngleUnit.RADIAN });
+            await s.push('a', 0, p);
+            expect(last(s).orientation!.toYawPitchRoll(AngleUnit.RADIAN).yaw).to.be.closeTo(0.5, 1e-12);
+            await s.model.destroy();
+        });
+
+        it('a stored null is no state: the object starts from its next measurement', async () => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', null);
+            expect(await s.node.getState('obj')).to.equal(undefined);
+            await s.push('a', 0, p2(1, 2));
+            expect((await s.node.getState('obj'))!.state.x).to.equal(1);
+            await s.model.destroy();
+        });
     });
 
     describe('differential inputs', () => {
@@ -257,6 +278,21 @@ describe('StateEstimationNode (node internals)', () => {
             expect(st.covariance[3][3]).to.be.closeTo(0.04, 1e-15);
             expect(st.state.vyaw).to.be.closeTo(0.3, 1e-12);
             expect(st.covariance[5][5]).to.be.closeTo(0.02, 1e-15);
+            await s.model.destroy();
+        });
+        it('a differential yaw whose previous position had no orientation is skipped; the displacement is still used', async () => {
+            const s = await setup({
+                model: still2D(),
+                inputs: [{ source: 'a', measure: ['x', 'y', 'yaw'], differential: true, noise: { yaw: 0.1 } }],
+            });
+            await s.push('a', 0, p2(0, 0));
+            const p = p2(1, 0);
+            p.orientation = Orientation.fromEuler({ yaw: 0.5, unit: AngleUnit.RADIAN });
+            await s.push('a', 1000, p);
+            const st = (await s.node.getState('obj'))!;
+            expect(st.state.vx).to.be.closeTo(1, 1e-12);
+            expect(st.state.vyaw).to.equal(0);
+            expect(st.covariance[5][5]).to.equal(1);
             await s.model.destroy();
         });
     });
@@ -357,6 +393,99 @@ describe('StateEstimationNode (node internals)', () => {
                 [0, 1000],
                 [0, 3000],
             ]);
+            await s.model.destroy();
+        });
+    });
+
+    describe('late measurements', () => {
+        const opts = (historyLength: number): StateEstimationOptions => ({
+            model: new MotionModel2D({ processNoise: { x: 0.1, y: 0.1, vx: 0.5, vy: 0.5 } }),
+            historyLength,
+            inputs: [{ source: 'a', measure: ['x', 'y'] }],
+        });
+        const xs = [0, 0.4, 1.1, 1.4, 2.2];
+
+        it('a measurement at the state time is in order (not re-ordered); one older than every update is dropped as too old', async () => {
+            const s = await setup(opts(1));
+            await s.push('a', 1000, p2(1, 0));
+            await s.push('a', 1000, p2(1.2, 0));
+            expect(s.node.reordered).to.equal(0);
+            expect((await s.stored()).seq).to.equal(2);
+            const before = await s.node.getState('obj');
+            await s.push('a', 500, p2(0.5, 0));
+            expect(s.drops.map((d) => d.reason)).to.deep.equal(['too-old']);
+            expect(s.drops[0].message).to.contain('older than the history');
+            expect(await s.node.getState('obj')).to.deep.equal(before);
+            expect(s.node.reordered).to.equal(0);
+            await s.model.destroy();
+        });
+
+        it('a late measurement exactly at newest - historyLength is still inserted: the same state as in order (to 1e-12)', async () => {
+            const inOrder = await setup(opts(1));
+            for (const [i, t] of [0, 500, 500, 1000, 1500].entries()) await inOrder.push('a', t, p2(xs[i], 0));
+            const late = await setup(opts(1));
+            for (const [i, t] of [0, 500, 1000, 1500].entries()) await late.push('a', t, p2([0, 0.4, 1.4, 2.2][i], 0));
+            await late.push('a', 500, p2(1.1, 0));
+            expect(late.drops).to.deep.equal([]);
+            expect(late.node.reordered).to.equal(1);
+            const a = (await inOrder.node.getState('obj'))!;
+            const b = (await late.node.getState('obj'))!;
+            expect(b.t).to.equal(1500);
+            for (const v of Object.keys(a.state)) expect(b.state[v], v).to.be.closeTo(a.state[v], 1e-12);
+            a.covariance.forEach((row, i) => row.forEach((c, j) => expect(b.covariance[i][j]).to.be.closeTo(c, 1e-12)));
+            await inOrder.model.destroy();
+            await late.model.destroy();
+        });
+
+        it('the history keeps the updates before the late one, the late one and the re-applied ones', async () => {
+            const s = await setup(opts(2));
+            for (const t of [0, 500, 1000, 1500]) await s.push('a', t, p2(t / 1000, 0));
+            expect(await s.node.getHistoryDepth('obj')).to.equal(4);
+            await s.push('a', 700, p2(0.7, 0));
+            expect(await s.node.getHistoryDepth('obj')).to.equal(5);
+            expect((await s.stored()).seq).to.equal(5);
+            await s.model.destroy();
+        });
+    });
+
+    describe('commands (more)', () => {
+        const cmdOpts = (): StateEstimationOptions => ({
+            model: still2D(),
+            historyLength: 1,
+            inputs: [
+                { source: 'a', measure: ['x', 'y'] },
+                { source: 'c', measure: ['vx'], control: { timeConstant: 1 } },
+            ],
+        });
+        const cmd = (v: number) => {
+            const p = p2(0, 0);
+            p.velocity.linear = new LinearVelocity(v, 0, 0);
+            return p;
+        };
+
+        it('a second command at the same time goes after the first; one exactly at the cutoff is the one kept before it', async () => {
+            const s = await setup(cmdOpts(), ['a', 'c']);
+            await s.push('c', 1000, cmd(1));
+            await s.push('c', 1000, cmd(2));
+            expect((await s.stored()).commands.map((c: any) => c.u[0])).to.deep.equal([1, 2]);
+            await s.push('c', 2000, cmd(3));
+            await s.push('c', 3000, cmd(4));
+            // cutoff 2000: the command at 2000 is the newest at or before it; the older ones go
+            expect((await s.stored()).commands.map((c: any) => [c.t, c.u[0]])).to.deep.equal([
+                [2000, 3],
+                [3000, 4],
+            ]);
+            await s.model.destroy();
+        });
+
+        it('commands given before the first measurement are kept by it; a command older than the state does not predict backwards', async () => {
+            const s = await setup(cmdOpts(), ['a', 'c']);
+            await s.push('c', 0, cmd(1));
+            await s.push('a', 1000, p2(1, 2));
+            expect((await s.stored()).commands.map((c: any) => [c.t, c.u[0]])).to.deep.equal([[0, 1]]);
+            const before = await s.node.getState('obj');
+            await s.push('c', 700, cmd(2));
+            expect(await s.node.getState('obj')).to.deep.equal(before);
             await s.model.destroy();
         });
     });
