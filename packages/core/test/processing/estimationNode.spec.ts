@@ -23,6 +23,7 @@ import {
     MotionModel3D,
     NodeData,
     NodeDataService,
+    TimeUnit,
 } from '../../src';
 
 /** No process noise at all: a prediction leaves velocities and their variances as they are. */
@@ -38,21 +39,22 @@ interface Setup {
     out: DataFrame[];
     resets: string[];
     drops: EstimatorDrop[];
+    warnings: string[];
     time: VirtualTimeService;
     push: (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => Promise<void>;
     stored: () => Promise<any>;
 }
 
-async function setup(options: StateEstimationOptions, sources = ['a']): Promise<Setup> {
-    const time = new VirtualTimeService();
+async function setup(options: StateEstimationOptions, sources = ['a'], time = new VirtualTimeService()): Promise<Setup> {
     const out: DataFrame[] = [];
     const resets: string[] = [];
     const drops: EstimatorDrop[] = [];
+    const warnings: string[] = [];
     const node = new StateEstimationNode(options);
     node.on('drop', (_f: DataFrame, info: EstimatorDrop) => drops.push(info));
     node.on('reset', (_uid: string, reason: string) => resets.push(reason));
     const model = await ModelBuilder.create()
-        .withLogger(() => undefined)
+        .withLogger((level, message) => void (level === 'warn' && warnings.push(message)))
         .addService(time)
         .from(...sources)
         .via(node)
@@ -71,7 +73,7 @@ async function setup(options: StateEstimationOptions, sources = ['a']): Promise<
         await model.whenIdle();
     };
     const stored = () => model.findDataService<NodeDataService>(NodeData)!.findData<any>(node.uid, 'obj');
-    return { node, model, out, resets, drops, time, push, stored };
+    return { node, model, out, resets, drops, warnings, time, push, stored };
 }
 
 function p2(x: number, y: number, accuracy: number | Accuracy2D = 0.1): Absolute2DPosition {
@@ -297,6 +299,45 @@ describe('StateEstimationNode (node internals)', () => {
         });
     });
 
+    describe('differential 3D positions', () => {
+        const p3 = (x: number, y: number, z: number) => {
+            const p = new Absolute3DPosition(x, y, z);
+            p.accuracy = new Accuracy1D(0.1, LengthUnit.METER);
+            return p;
+        };
+        // a rotation by 90 degrees about one axis maps the world displacement on another axis
+        // (whatever the sign convention): the body velocity is the world one turned into the body frame
+        it('the first velocity is turned into the body frame of the initial roll: a world z velocity is a body y one', async () => {
+            const s = await setup({
+                model: still3D(),
+                initialState: { roll: Math.PI / 2 },
+                inputs: [{ source: 'a', measure: ['x', 'y', 'z'], differential: true }],
+            });
+            await s.push('a', 0, p3(0, 0, 0));
+            await s.push('a', 1000, p3(0, 0, 1));
+            const st = (await s.node.getState('obj'))!;
+            expect(st.state.vx).to.be.closeTo(0, 1e-12);
+            expect(Math.abs(st.state.vy)).to.be.closeTo(1, 1e-12);
+            expect(st.state.vz).to.be.closeTo(0, 1e-12);
+            await s.model.destroy();
+        });
+
+        it('... and of the initial pitch: a world x velocity is a body z one', async () => {
+            const s = await setup({
+                model: still3D(),
+                initialState: { pitch: Math.PI / 2 },
+                inputs: [{ source: 'a', measure: ['x', 'y', 'z'], differential: true }],
+            });
+            await s.push('a', 0, p3(0, 0, 0));
+            await s.push('a', 1000, p3(1, 0, 0));
+            const st = (await s.node.getState('obj'))!;
+            expect(st.state.vx).to.be.closeTo(0, 1e-12);
+            expect(st.state.vy).to.be.closeTo(0, 1e-12);
+            expect(Math.abs(st.state.vz)).to.be.closeTo(1, 1e-12);
+            await s.model.destroy();
+        });
+    });
+
     describe('predictions at a rate', () => {
         it('the interval defaults to milliseconds; an object known only by a differential reference gets no prediction', async () => {
             const s = await setup(
@@ -329,6 +370,42 @@ describe('StateEstimationNode (node internals)', () => {
             await d.time.advance(350);
             expect(d.out.length).to.equal(1);
             await d.model.destroy();
+        });
+    });
+
+    describe('on a clock in seconds', () => {
+        it('the prediction interval is still in milliseconds by default: 100 ms is 0.1 s', async () => {
+            const s = await setup(
+                { model: still2D(), predictionInterval: 100, inputs: [{ source: 'a', measure: ['x', 'y', 'vx'], noise: { vx: 0.1 } }] },
+                ['a'],
+                new VirtualTimeService({ unit: TimeUnit.SECOND }),
+            );
+            const p = p2(0, 0, 0.1);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            await s.push('a', 0, p);
+            const measured = s.out.length;
+            await s.time.advance(0.25);
+            expect(s.out.length).to.equal(measured + 2);
+            expect((last(s) as Absolute2DPosition).x).to.be.closeTo(0.2, 1e-12);
+            await s.model.destroy();
+        });
+    });
+
+    describe('health of the state', () => {
+        it('a variance exactly at maxVariance is healthy (no reset); an initial yaw is wrapped to (-pi, pi]', async () => {
+            const s = await setup({
+                model: still2D(),
+                maxVariance: 1,
+                initialState: { yaw: 4 },
+                inputs: [{ source: 'a', measure: ['x', 'y'] }],
+            });
+            await s.push('a', 0, p2(1, 2));
+            await s.push('a', 0, p2(1, 2));
+            expect(s.resets).to.deep.equal([]);
+            const st = (await s.node.getState('obj'))!;
+            expect(st.covariance[2][2]).to.equal(1); // yaw unmeasured, no time passed
+            expect(st.state.yaw).to.be.closeTo(4 - 2 * Math.PI, 1e-12);
+            await s.model.destroy();
         });
     });
 
@@ -487,6 +564,72 @@ describe('StateEstimationNode (node internals)', () => {
             await s.push('c', 700, cmd(2));
             expect(await s.node.getState('obj')).to.deep.equal(before);
             await s.model.destroy();
+        });
+    });
+
+    describe('an invalid command', () => {
+        it('a command with a non-finite velocity is dropped as invalid-value with a warning, and changes nothing', async () => {
+            const s = await setup(
+                {
+                    model: still2D(),
+                    inputs: [
+                        { source: 'a', measure: ['x', 'y'] },
+                        { source: 'c', measure: ['vx'], control: { timeConstant: 1 } },
+                    ],
+                },
+                ['a', 'c'],
+            );
+            await s.push('a', 0, p2(1, 2));
+            const before = await s.stored();
+            const p = p2(0, 0);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            (p.velocity.linear as any).x = NaN;
+            await s.push('c', 500, p);
+            expect(s.drops.map((d) => [d.reason, d.timestamp])).to.deep.equal([['invalid-value', 500]]);
+            expect(s.warnings.length).to.equal(1);
+            expect(s.warnings[0]).to.contain('invalid-value in a command');
+            expect(await s.stored()).to.deep.equal(before);
+            await s.model.destroy();
+        });
+    });
+
+    describe('commands over a re-predicted interval', () => {
+        it('a late measurement re-predicts across a later command in two steps: the same state as in-order arrival (to 1e-12)', async () => {
+            const opts = (): StateEstimationOptions => ({
+                model: new MotionModel2D({ processNoise: { x: 0.01, y: 0.01, vx: 0.1, vy: 0.1 } }),
+                historyLength: 2,
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'c', measure: ['vx'], control: { timeConstant: 0.5, processNoise: { vx: 0.2 } } },
+                ],
+            });
+            const cmd = (v: number) => {
+                const p = p2(0, 0);
+                p.velocity.linear = new LinearVelocity(v, 0, 0);
+                return p;
+            };
+            const inOrder = await setup(opts(), ['a', 'c']);
+            await inOrder.push('a', 0, p2(0, 0));
+            await inOrder.push('c', 0, cmd(1));
+            await inOrder.push('a', 200, p2(0.15, 0.01));
+            await inOrder.push('c', 1000, cmd(-2));
+            await inOrder.push('a', 1500, p2(0.2, -0.02));
+            const late = await setup(opts(), ['a', 'c']);
+            await late.push('a', 0, p2(0, 0));
+            await late.push('c', 0, cmd(1));
+            await late.push('c', 1000, cmd(-2));
+            await late.push('a', 1500, p2(0.2, -0.02));
+            await late.push('a', 200, p2(0.15, 0.01));
+            expect(late.node.reordered).to.equal(1);
+            const a = (await inOrder.node.getState('obj'))!;
+            const b = (await late.node.getState('obj'))!;
+            expect(b.t).to.equal(1500);
+            for (const v of Object.keys(a.state)) expect(b.state[v], v).to.be.closeTo(a.state[v], 1e-12);
+            a.covariance.forEach((row, i) => row.forEach((c, j) => expect(b.covariance[i][j], `P${i}${j}`).to.be.closeTo(c, 1e-12)));
+            // the command of -2 m/s was in force over the last 0.5 s: the velocity turned negative
+            expect(a.state.vx).to.be.lessThan(0);
+            await inOrder.model.destroy();
+            await late.model.destroy();
         });
     });
 
