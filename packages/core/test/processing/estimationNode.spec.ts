@@ -24,7 +24,9 @@ import {
     NodeData,
     NodeDataService,
     TimeUnit,
+    MotionModel,
 } from '../../src';
+import { decodeHistory } from '../../src/nodes/processing/estimation/EstimatorHistory';
 
 /** No process noise at all: a prediction leaves velocities and their variances as they are. */
 const still2D = () => new MotionModel2D({ processNoise: { x: 0, y: 0, yaw: 0, vx: 0, vy: 0, vyaw: 0 } });
@@ -633,6 +635,193 @@ describe('StateEstimationNode (node internals)', () => {
         });
     });
 
+    describe('a differential interval that starts before the state', () => {
+        const opts = (historyLength: number): StateEstimationOptions => ({
+            model: new MotionModel2D({ processNoise: { x: 0.1, y: 0.1, vx: 0.5, vy: 0.5 } }),
+            historyLength,
+            inputs: [
+                { source: 'a', measure: ['x', 'y'] },
+                { source: 'b', measure: ['x', 'y'], differential: true },
+            ],
+        });
+        const entries = async (s: Setup) => decodeHistory((await s.stored()).history, 6);
+
+        it('is fused at its start (here exactly at the cutoff and at the oldest update): the history of in-order arrival (to 1e-12)', async () => {
+            // A: the displacement arrives after the absolute update at 500 and is fused at its start, 0
+            const A = await setup(opts(0.5), ['a', 'b']);
+            await A.push('b', 0, p2(5, 5));
+            await A.push('a', 0, p2(0, 0));
+            await A.push('a', 500, p2(0.6, 0.1));
+            await A.push('b', 1000, p2(6, 5.2));
+            // B: it arrives before the update at 500, when the state is still at 0
+            const B = await setup(opts(0.5), ['a', 'b']);
+            await B.push('b', 0, p2(5, 5));
+            await B.push('a', 0, p2(0, 0));
+            await B.push('b', 1000, p2(6, 5.2));
+            await B.push('a', 500, p2(0.6, 0.1));
+            expect(A.drops).to.deep.equal([]);
+            expect(A.node.reordered).to.equal(0);
+            expect(B.node.reordered).to.equal(1);
+            const ea = await entries(A);
+            const eb = await entries(B);
+            expect(ea.map((e) => e.t)).to.deep.equal([0, 500]);
+            expect(eb.map((e) => e.t)).to.deep.equal([0, 500]);
+            ea.forEach((e, i) => {
+                e.x.forEach((v, j) => expect(eb[i].x[j], `x${i}${j}`).to.be.closeTo(v, 1e-12));
+                e.P.forEach((v, j) => expect(eb[i].P[j], `P${i}${j}`).to.be.closeTo(v, 1e-12));
+            });
+            expect((await A.stored()).t).to.equal(1000);
+            await A.model.destroy();
+            await B.model.destroy();
+        });
+
+        it('is fused now when its start is older than every update, without a drop', async () => {
+            const s = await setup(opts(1), ['a', 'b']);
+            await s.push('b', 0, p2(5, 5));
+            await s.push('a', 500, p2(0, 0));
+            await s.push('b', 1000, p2(6, 5));
+            expect(s.drops).to.deep.equal([]);
+            expect((await entries(s)).map((e) => e.t)).to.deep.equal([500, 1000]);
+            await s.model.destroy();
+        });
+    });
+
+    describe('drops', () => {
+        it('a late measurement before the cutoff is too old even when an update at or before it is kept', async () => {
+            const s = await setup({ model: still2D(), historyLength: 1, inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            for (const t of [0, 600, 1700]) await s.push('a', t, p2(t / 1000, 0));
+            // cutoff 700: the update at 600 is the anchor kept, but 650 is before the cutoff
+            await s.push('a', 650, p2(0.65, 0));
+            expect(s.drops.map((d) => [d.reason, d.timestamp])).to.deep.equal([['too-old', 650]]);
+            expect(s.node.reordered).to.equal(0);
+            await s.model.destroy();
+        });
+
+        it('a rejected measurement names the threshold; a value that is not finite, or no value at all, is an invalid-value', async () => {
+            const s = await setup(
+                {
+                    model: still2D(),
+                    inputs: [
+                        { source: 'a', measure: ['x', 'y'], rejectionThreshold: 3 },
+                        { source: 'b', measure: ['x', 'y', 'vx'], noise: { vx: 0.1 } },
+                        { source: 'c', measure: ['yaw'], noise: { yaw: 0.1 } },
+                    ],
+                },
+                ['a', 'b', 'c'],
+            );
+            await s.push('a', 0, p2(0, 0));
+            await s.push('a', 0, p2(100, 0));
+            expect(s.drops.map((d) => d.reason)).to.deep.equal(['rejected']);
+            expect(s.drops[0].message).to.contain('beyond the Mahalanobis threshold 3');
+            const before = await s.stored();
+            const p = p2(0, 0);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            (p.velocity.linear as any).x = Infinity;
+            await s.push('b', 100, p);
+            await s.push('c', 200, p2(0, 0)); // no orientation: nothing to measure
+            expect(s.drops.map((d) => [d.reason, d.timestamp]).slice(1)).to.deep.equal([
+                ['invalid-value', 100],
+                ['invalid-value', 200],
+            ]);
+            expect(await s.stored()).to.deep.equal(before);
+            await s.model.destroy();
+        });
+    });
+
+    describe('stored states that pass the check but cannot be used', () => {
+        it('a covariance that is not positive definite gives a not-positive-definite drop with a warning, then a reset', async () => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            await s.push('a', 0, p2(0, 0));
+            const st = await s.stored();
+            st.P = st.P.map((v: number) => -v);
+            await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', st);
+            s.warnings.length = 0;
+            await s.push('a', 0, p2(0, 0));
+            expect(s.drops.map((d) => d.reason)).to.deep.equal(['not-positive-definite']);
+            expect(s.drops[0].message).to.contain('is not positive definite');
+            expect(s.warnings.some((w) => w.includes('is not positive definite'))).to.equal(true);
+            expect(s.resets).to.deep.equal(['diverged']);
+            await s.model.destroy();
+        });
+
+        it('a state that is not finite is reset from the next measurement', async () => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            await s.push('a', 0, p2(0, 0));
+            const st = await s.stored();
+            st.x[2] = NaN;
+            await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', st);
+            await s.push('a', 100, p2(1, 2));
+            expect(s.resets).to.deep.equal(['diverged']);
+            const now = (await s.node.getState('obj'))!;
+            expect([now.state.x, now.state.y, now.state.yaw]).to.deep.equal([1, 2, 0]);
+            await s.model.destroy();
+        });
+
+        it('a differential reference without a variance for a variable: that variable is not used', async () => {
+            const opts = (measure: any[]): StateEstimationOptions => ({
+                model: still2D(),
+                inputs: [{ source: 'a', measure, differential: true, noise: { yaw: 0.1 } }],
+            });
+            const withYaw = (x: number, yaw: number) => {
+                const p = p2(x, 0);
+                p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
+                return p;
+            };
+            const service = (s: Setup) => s.model.findDataService<NodeDataService>(NodeData)!;
+            // position: a reference without the variance of y gives no measurement (a reference only)
+            const a = await setup(opts(['x', 'y']));
+            await a.push('a', 0, p2(0, 0));
+            let st = await a.stored();
+            st.references['input:0'].r = [0.01];
+            await service(a).insertData(a.node.uid, 'obj', st);
+            await a.push('a', 1000, p2(1, 0));
+            expect(await a.node.getState('obj')).to.equal(undefined);
+            await a.model.destroy();
+            // yaw: skipped, the displacement is used
+            const b = await setup(opts(['x', 'y', 'yaw']));
+            await b.push('a', 0, withYaw(0, 0.1));
+            st = await b.stored();
+            st.references['input:0'].r = [0.01, 0.01];
+            await service(b).insertData(b.node.uid, 'obj', st);
+            await b.push('a', 1000, withYaw(1, 0.3));
+            const sb = (await b.node.getState('obj'))!;
+            expect(sb.state.vx).to.be.closeTo(1, 1e-12);
+            expect(sb.state.vyaw).to.equal(0);
+            expect(sb.covariance[5][5]).to.equal(1);
+            await b.model.destroy();
+            // yaw only: nothing to measure, no state
+            const c = await setup(opts(['yaw']));
+            await c.push('a', 0, withYaw(0, 0.1));
+            st = await c.stored();
+            st.references['input:0'].r = [];
+            await service(c).insertData(c.node.uid, 'obj', st);
+            await c.push('a', 1000, withYaw(0, 0.3));
+            expect(await c.node.getState('obj')).to.equal(undefined);
+            await c.model.destroy();
+        });
+    });
+
+    describe('a motion model without a yaw', () => {
+        class XY extends MotionModel {
+            constructor() {
+                super(['x', 'y']);
+            }
+            public transition(x: readonly number[]): number[] {
+                return x.slice();
+            }
+        }
+        it('leaves the orientation of the position as it is', async () => {
+            const s = await setup({ model: new XY(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            const p = p2(1, 2);
+            p.orientation = Orientation.fromEuler({ yaw: 0.3, unit: AngleUnit.RADIAN });
+            await s.push('a', 0, p);
+            const out = last(s);
+            expect([out.x, out.y]).to.deep.equal([1, 2]);
+            expect(out.orientation!.toYawPitchRoll(AngleUnit.RADIAN).yaw).to.be.closeTo(0.3, 1e-12);
+            await s.model.destroy();
+        });
+    });
+
     describe('the stored state', () => {
         const opts = (): StateEstimationOptions => ({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
 
@@ -690,6 +879,8 @@ describe('StateEstimationNode (node internals)', () => {
                 const bad = JSON.parse(JSON.stringify(good));
                 spoil(bad);
                 expect(await check(bad), name).to.deep.equal(['invalid-state']);
+                if (name === 'references null') expect(s.warnings[s.warnings.length - 1]).to.contain('(its references are missing)');
+                if (name === 'commands an object') expect(s.warnings[s.warnings.length - 1]).to.contain('(its commands are not an array)');
             }
             await s.model.destroy();
         });
