@@ -402,6 +402,8 @@ describe('StateEstimationNode (node internals)', () => {
                 inputs: [{ source: 'a', measure: ['x', 'y'] }],
             });
             await s.push('a', 0, p2(1, 2));
+            // wrapped at the initialisation already (no update has run yet)
+            expect((await s.node.getState('obj'))!.state.yaw).to.be.closeTo(4 - 2 * Math.PI, 1e-12);
             await s.push('a', 0, p2(1, 2));
             expect(s.resets).to.deep.equal([]);
             const st = (await s.node.getState('obj'))!;
@@ -565,6 +567,35 @@ describe('StateEstimationNode (node internals)', () => {
             const before = await s.node.getState('obj');
             await s.push('c', 700, cmd(2));
             expect(await s.node.getState('obj')).to.deep.equal(before);
+            await s.model.destroy();
+        });
+    });
+
+    describe('the command law from a state not at 0', () => {
+        it('only the newest command of an input is in force: vx = u (1 - exp(-dt / tau)) from v0 = 0 over 1 s after t = 1000', async () => {
+            const s = await setup(
+                {
+                    model: still2D(),
+                    inputs: [
+                        { source: 'a', measure: ['x', 'y', 'vx'], noise: { vx: 0.01 } },
+                        { source: 'c', measure: ['vx'], control: { timeConstant: 0.5 } },
+                    ],
+                },
+                ['a', 'c'],
+            );
+            const cmd = (v: number) => {
+                const p = p2(0, 0);
+                p.velocity.linear = new LinearVelocity(v, 0, 0);
+                return p;
+            };
+            await s.push('c', 0, cmd(5));
+            await s.push('a', 1000, p2(1, 2));
+            await s.push('c', 1000, cmd(1));
+            await s.push('a', 2000); // no position: the prediction to 2000, not stored
+            const out = last(s);
+            expect(out.timestamp).to.equal(2000);
+            expect(out.velocity.linear.x).to.be.closeTo(1 - Math.exp(-1 / 0.5), 1e-12);
+            expect((await s.node.getState('obj'))!.state.vx).to.equal(0);
             await s.model.destroy();
         });
     });
