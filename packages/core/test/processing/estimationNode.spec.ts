@@ -215,6 +215,24 @@ describe('StateEstimationNode (node internals)', () => {
         });
     });
 
+    describe('a frame without a position older than the state', () => {
+        it('is given the state as it is (never predicted backwards)', async () => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y', 'vx'], noise: { vx: 0.1 } }] });
+            const p = p2(1, 0);
+            p.velocity.linear = new LinearVelocity(1, 0, 0);
+            await s.push('a', 1000, p);
+            const o = new DataObject('obj');
+            const f = new DataFrame(o);
+            f.createdTimestamp = 500;
+            await s.model.findNodeByName('a')!.push(f);
+            await s.model.whenIdle();
+            const out = last(s) as Absolute2DPosition;
+            expect(out.timestamp).to.equal(1000);
+            expect(out.x).to.equal(1);
+            await s.model.destroy();
+        });
+    });
+
     describe('differential inputs', () => {
         it('a differential position over 2 s is a velocity (z1 - z0) / dt with variance (r0 + r1) / dt^2; the state is predicted to now', async () => {
             const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'], differential: true }] });
