@@ -799,7 +799,8 @@ describe('StateEstimationNode (node internals)', () => {
             const st = await s.stored();
             st.x[2] = NaN;
             await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', st);
-            await s.push('a', 100, p2(1, 2));
+            // at the same time: no prediction, so the covariance stays finite and only the state is not
+            await s.push('a', 0, p2(1, 2));
             expect(s.resets).to.deep.equal(['diverged']);
             const now = (await s.node.getState('obj'))!;
             expect([now.state.x, now.state.y, now.state.yaw]).to.deep.equal([1, 2, 0]);
