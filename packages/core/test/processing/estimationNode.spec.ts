@@ -826,6 +826,7 @@ describe('StateEstimationNode (node internals)', () => {
             await service(a).insertData(a.node.uid, 'obj', st);
             await a.push('a', 1000, p2(1, 0));
             expect(await a.node.getState('obj')).to.equal(undefined);
+            expect((await a.stored()).references['input:0'].t).to.equal(1000);
             await a.model.destroy();
             // yaw: skipped, the displacement is used
             const b = await setup(opts(['x', 'y', 'yaw']));
@@ -847,6 +848,8 @@ describe('StateEstimationNode (node internals)', () => {
             await service(c).insertData(c.node.uid, 'obj', st);
             await c.push('a', 1000, withYaw(0, 0.3));
             expect(await c.node.getState('obj')).to.equal(undefined);
+            // the new reference is kept (the measurement was a reference only)
+            expect((await c.stored()).references['input:0'].t).to.equal(1000);
             await c.model.destroy();
         });
     });
