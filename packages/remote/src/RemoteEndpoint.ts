@@ -6,6 +6,7 @@ import { RemoteClosedError } from './errors';
 import { decodeValue } from './values';
 import {
     assertIdentifier,
+    checkLimits,
     defaultLogger,
     DropReason,
     emptyStats,
@@ -86,6 +87,7 @@ export abstract class RemoteEndpoint extends EventEmitter {
             authorize: options.authorize,
             peer: options.peer,
         };
+        checkLimits(this.endpointOptions);
         if (options.peer !== undefined) assertIdentifier('peer endpoint id', options.peer);
         const host = {
             id: this.id,

@@ -6,7 +6,7 @@
 import type { Logger, TimeService } from '@openhps/core';
 import type { DataFrame } from '@openhps/core';
 import { identifierProblem, MessageKind, RemoteMessage } from './protocol';
-import { RemoteIdentifierError } from './errors';
+import { RemoteIdentifierError, RemoteOptionError } from './errors';
 import type { RemoteEndpoint } from './RemoteEndpoint';
 
 /** Why an incoming message was dropped. */
@@ -187,6 +187,41 @@ export interface ExposeServiceOptions {
 export function assertIdentifier(what: string, value: unknown): asserts value is string {
     const problem = identifierProblem(value);
     if (problem) throw new RemoteIdentifierError(`The ${what} ${JSON.stringify(value)} ${problem}`);
+}
+
+/** The range of a numeric option: at least `min` (above it with `above`), a whole number with `whole`. @internal */
+export interface OptionRange {
+    min: number;
+    above?: true;
+    whole?: true;
+}
+
+/** The range of each numeric endpoint option. */
+const ENDPOINT_LIMITS: Record<string, OptionRange> = {
+    maxMessageSize: { min: 1, whole: true },
+    ackTimeout: { min: 0, above: true },
+    requestTimeout: { min: 0, above: true },
+    dedupWindow: { min: 0, whole: true },
+    dedupBytes: { min: 0 },
+    maxPending: { min: 1, whole: true },
+    maxInFlight: { min: 1, whole: true },
+};
+
+/**
+ * Check numeric options (by default the endpoint's): each must be a finite number in its range
+ * (timeouts above 0 milliseconds, sizes and counts at least 0 or 1, counts whole), else a
+ * RemoteOptionError names it and the value given.
+ * @internal
+ */
+export function checkLimits(options: Record<string, unknown>, limits: Record<string, OptionRange> = ENDPOINT_LIMITS): void {
+    for (const [name, { min, above, whole }] of Object.entries(limits)) {
+        const v = options[name];
+        const ok = typeof v === 'number' && Number.isFinite(v) && (above ? v > min : v >= min) && (!whole || Number.isInteger(v));
+        if (!ok) {
+            const range = `${whole ? 'a whole number' : 'a finite number'} ${above ? '>' : '>='} ${min}`;
+            throw new RemoteOptionError(`${name} must be ${range} (got ${typeof v === 'string' ? JSON.stringify(v) : String(v)})`);
+        }
+    }
 }
 
 /** The default logger: warnings and errors to the console. @internal */

@@ -51,3 +51,15 @@ export class RemoteForbiddenError extends RemoteError {}
  * many pushes in flight at the remote end (`maxInFlight`). Nothing was executed; try again later.
  */
 export class RemoteBusyError extends RemoteError {}
+
+/**
+ * An endpoint option out of its range (a negative `dedupBytes`, a `maxPending` of 0, a timeout
+ * that is not a finite number of milliseconds). Thrown by the endpoint's constructor, naming the
+ * option and the value given.
+ *
+ * @example
+ * ```ts
+ * new SocketClient({ url, dedupBytes: -1 }); // throws RemoteOptionError: dedupBytes must be a finite number >= 0 (got -1)
+ * ```
+ */
+export class RemoteOptionError extends RemoteError {}

@@ -9,6 +9,7 @@ export {
     RemoteError,
     RemoteForbiddenError,
     RemoteIdentifierError,
+    RemoteOptionError,
     RemoteTimeoutError,
 } from './errors';
 export { decodeValue, encodeValue, fromWireError, toWireError } from './values';

@@ -5,9 +5,13 @@ import {
     encodeValue,
     fromWireError,
     identifierProblem,
+    MQTTClient,
     RemoteBusyError,
     RemoteError,
+    RemoteEndpointOptions,
     RemoteForbiddenError,
+    RemoteOptionError,
+    SocketClient,
     toWireError,
     validateMessage,
 } from '../src';
@@ -264,5 +268,73 @@ describe('remote: DedupWindow', () => {
         expect((await w.answer('b/big'))!.error!.message).to.equal(
             'request big (service) ran once here; its result (500 bytes) is no longer kept for duplicates',
         );
+    });
+});
+
+describe('remote: endpoint options out of range', () => {
+    const url = 'http://127.0.0.1:1';
+
+    it('refuses each numeric option outside its range with a RemoteOptionError naming it and the value', () => {
+        const bad: Array<[keyof RemoteEndpointOptions, unknown, string]> = [
+            ['dedupBytes', -1, 'dedupBytes must be a finite number >= 0 (got -1)'],
+            ['dedupBytes', Infinity, 'dedupBytes must be a finite number >= 0 (got Infinity)'],
+            ['dedupWindow', -1, 'dedupWindow must be a whole number >= 0 (got -1)'],
+            ['dedupWindow', 2.5, 'dedupWindow must be a whole number >= 0 (got 2.5)'],
+            ['maxMessageSize', 0, 'maxMessageSize must be a whole number >= 1 (got 0)'],
+            ['ackTimeout', 0, 'ackTimeout must be a finite number > 0 (got 0)'],
+            ['ackTimeout', NaN, 'ackTimeout must be a finite number > 0 (got NaN)'],
+            ['requestTimeout', '5000', 'requestTimeout must be a finite number > 0 (got "5000")'],
+            ['maxPending', 0, 'maxPending must be a whole number >= 1 (got 0)'],
+            ['maxInFlight', 0.5, 'maxInFlight must be a whole number >= 1 (got 0.5)'],
+        ];
+        for (const [name, value, message] of bad) {
+            let error: unknown;
+            try {
+                new SocketClient({ url, [name]: value } as any);
+            } catch (e) {
+                error = e;
+            }
+            expect(error, name).to.be.instanceOf(RemoteOptionError);
+            expect((error as Error).message, name).to.equal(message);
+        }
+    });
+
+    it("refuses a transport's own timing options out of range, naming them", () => {
+        expect(() => new SocketClient({ url, reconnectionDelay: -500 })).to.throw(
+            RemoteOptionError,
+            'reconnectionDelay must be a finite number >= 0 (got -500)',
+        );
+        expect(() => new SocketClient({ url, connectTimeout: 0 })).to.throw(
+            RemoteOptionError,
+            'connectTimeout must be a finite number > 0 (got 0)',
+        );
+        expect(() => new MQTTClient({ reconnectPeriod: NaN })).to.throw(
+            RemoteOptionError,
+            'reconnectPeriod must be a finite number >= 0 (got NaN)',
+        );
+        expect(() => new MQTTClient({ connectTimeout: -1 })).to.throw(
+            RemoteOptionError,
+            'connectTimeout must be a finite number > 0 (got -1)',
+        );
+        expect(new MQTTClient({ reconnectPeriod: 0 }).options.reconnectPeriod).to.equal(0);
+    });
+
+    it('accepts every option at its least value, and the defaults', () => {
+        const least = {
+            dedupBytes: 0,
+            dedupWindow: 0,
+            maxMessageSize: 1,
+            ackTimeout: 0.5,
+            requestTimeout: 1,
+            maxPending: 1,
+            maxInFlight: 1,
+        };
+        const client = new SocketClient({ url, ...least });
+        expect(client.endpointOptions).to.include(least);
+        expect(new SocketClient({ url }).endpointOptions).to.include({
+            dedupBytes: 8 * 1024 * 1024,
+            dedupWindow: 100000,
+            maxPending: 10000,
+        });
     });
 });

@@ -1,5 +1,5 @@
 import type { IClientOptions, MqttClient } from 'mqtt';
-import { assertIdentifier, RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
+import { assertIdentifier, checkLimits, RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
 import type { MessageKind, RemoteMessage } from '../protocol';
 import { RemoteError, RemoteIdentifierError } from '../errors';
 
@@ -86,6 +86,10 @@ export class MQTTClient extends RemoteEndpoint {
                 `MQTT topic prefix must be non-empty, without wildcards, control characters or a leading "$" (got ${JSON.stringify(this.prefix)})`,
             );
         if (options.clientId !== undefined) assertIdentifier('MQTT client id', options.clientId);
+        checkLimits(
+            { reconnectPeriod: options.reconnectPeriod ?? 1000, connectTimeout: options.connectTimeout ?? 10000 },
+            { reconnectPeriod: { min: 0 }, connectTimeout: { min: 0, above: true } },
+        );
     }
 
     /** The broker url without credentials (safe to log). */

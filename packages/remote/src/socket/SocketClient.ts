@@ -1,5 +1,5 @@
 import type { Socket } from 'socket.io-client';
-import { RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
+import { checkLimits, RemoteEndpoint, RemoteEndpointOptions } from '../RemoteEndpoint';
 import type { MessageKind, RemoteMessage } from '../protocol';
 import { RemoteAuthError, RemoteError } from '../errors';
 import { SOCKET_EVENT } from './SocketServer';
@@ -47,6 +47,10 @@ export class SocketClient extends RemoteEndpoint {
     constructor(options: SocketClientOptions) {
         super(options);
         this.options = options;
+        checkLimits(
+            { reconnectionDelay: options.reconnectionDelay ?? 500, connectTimeout: options.connectTimeout ?? 10000 },
+            { reconnectionDelay: { min: 0 }, connectTimeout: { min: 0, above: true } },
+        );
     }
 
     protected async openTransport(): Promise<void> {
