@@ -12,10 +12,8 @@ import {
     ModelBuilder,
     CallbackSinkNode,
     VirtualTimeService,
-    Model,
     StateEstimationNode,
     StateEstimationOptions,
-    EstimatorDrop,
     MotionModel2D,
     MotionModel3D,
     MotionModel,
@@ -26,6 +24,7 @@ import {
     NodeDataService,
     Accuracy1D,
 } from '../../src';
+import { Estimator, estimator } from './helpers';
 
 interface Meas {
     source: string;
@@ -56,43 +55,16 @@ function frame(m: Meas, uid = 'obj'): DataFrame {
     return f;
 }
 
-interface Run {
-    out: DataFrame[];
-    node: StateEstimationNode;
-    model: Model;
-    drops: EstimatorDrop[];
-    warnings: string[];
+interface Run extends Estimator {
+    /** What each push was rejected with. */
     errors: unknown[];
 }
 
-/** Build inlets per source name, an estimator and a sink; push the measurements in the order given, on virtual time. */
+/** An estimator with inlets named `sources` (see helpers' estimator); push the measurements in the order given. */
 async function run(options: StateEstimationOptions, measurements: Meas[], sources = ['a', 'b']): Promise<Run> {
-    const time = new VirtualTimeService();
-    const out: DataFrame[] = [];
-    const warnings: string[] = [];
-    const node = new StateEstimationNode(options);
-    const drops: EstimatorDrop[] = [];
-    node.on('drop', (_f: DataFrame, info: EstimatorDrop) => drops.push(info));
-    const model = await ModelBuilder.create()
-        .withLogger((level, message) => {
-            if (level === 'warn') warnings.push(message);
-        })
-        .addService(time)
-        .from(...sources)
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    const errors: unknown[] = [];
-    for (const m of measurements) {
-        time.setTime(Math.max(time.now(), m.t));
-        try {
-            await model.findNodeByName(m.source)!.push(frame(m));
-        } catch (e) {
-            errors.push(e);
-        }
-        await model.whenIdle();
-    }
-    return { out, node, model, drops, warnings, errors };
+    const r: Run = { ...(await estimator(options, sources)), errors: [] };
+    for (const m of measurements) await r.push(m.source, frame(m)).catch((e: unknown) => void r.errors.push(e));
+    return r;
 }
 
 /** A seeded generator of standard normal numbers (mulberry32 + Box-Muller). */
@@ -531,24 +503,12 @@ describe('StateEstimationNode', () => {
     });
 
     it('outputs predictions at a rate between measurements, without changing the state', async () => {
-        const time = new VirtualTimeService();
-        const out: DataFrame[] = [];
-        const node = new StateEstimationNode({
+        const { node, model, time, out, push } = await estimator({
             predictionInterval: 100,
             model: new MotionModel2D({ processNoise: { x: 0, y: 0, vx: 0, vy: 0 } }),
             inputs: [{ source: 'a', measure: ['x', 'y', 'vx', 'vy'], noise: { vx: 0.001, vy: 0.001 } }],
         });
-        const model = await ModelBuilder.create()
-            .addService(time)
-            .from('a')
-            .via(node)
-            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-            .build();
-        for (let i = 0; i <= 10; i++) {
-            time.setTime(i * 100);
-            await model.findNodeByName('a')!.push(frame({ source: 'a', t: i * 100, x: i * 0.1, y: 0, accuracy: 0.001, vx: 1 }));
-            await model.whenIdle();
-        }
+        for (let i = 0; i <= 10; i++) await push('a', frame({ source: 'a', t: i * 100, x: i * 0.1, y: 0, accuracy: 0.001, vx: 1 }));
         const measured = out.length;
         await time.advance(300);
         expect(out.length).to.equal(measured + 3);
@@ -611,7 +571,8 @@ describe('StateEstimationNode', () => {
     it('writes position, orientation, velocity and an accuracy from the covariance; keeps its state in the NodeDataService', async () => {
         const ms: Meas[] = [];
         for (let i = 0; i < 10; i++) ms.push(xy('a', i * 100, 0.1 * i, 0, 0.1));
-        const { out, node, model } = await run({ inputs: [{ source: 'a', measure: ['x', 'y'] }] }, ms);
+        const r = await run({ inputs: [{ source: 'a', measure: ['x', 'y'] }] }, ms);
+        const { out, node, model } = r;
         const p = out[9].source!.position as Absolute2DPosition;
         const st = (await node.getState('obj'))!;
         expect(p.x).to.equal(st.state.x);
@@ -619,7 +580,7 @@ describe('StateEstimationNode', () => {
         expect(p.velocity.linear.x).to.be.within(0.5, 1.5);
         expect((p.accuracy as any).x).to.be.closeTo(Math.sqrt(st.covariance[0][0]), 1e-15);
         expect((p.accuracy as any).x).to.be.lessThan(0.1);
-        const stored = await model.findDataService<NodeDataService>(NodeData)!.findData(node.uid, 'obj');
+        const stored = await r.stored();
         expect(stored.x).to.deep.equal(Object.values(st.state));
         // plain numbers only (no Infinity, no typed arrays): a JSON-storing driver keeps it exactly
         expect(JSON.parse(JSON.stringify(stored))).to.deep.equal(stored);
@@ -770,10 +731,8 @@ describe('StateEstimationNode', () => {
             // walk into an endless loop, a command's index past the state grew the state array
             const r = await run({ inputs: [{ source: 'a', measure: ['x', 'y'] }] }, [xy('a', 0, 1, 2), xy('a', 100, 1.1, 2)]);
             const service = r.model.findDataService<NodeDataService>(NodeData)!;
-            const good = await service.findData(r.node.uid, 'obj');
+            const good = await r.stored();
             expect(good.x.length).to.equal(6); // x, y, yaw, vx, vy, vyaw
-            const resets: unknown[][] = [];
-            r.node.on('reset', (...args: unknown[]) => resets.push(args));
             const cases: [(s: any) => any, string][] = [
                 [(s) => void (s.history[2] = NaN), 'the history entry at 0 has k = NaN, w = 0'],
                 [(s) => void (s.history[2] = 7), 'the history entry at 0 has k = 7, w = 0'],
@@ -806,14 +765,13 @@ describe('StateEstimationNode', () => {
                 const replaced = tamper(bad);
                 await service.insertData(r.node.uid, 'obj', replaced ?? bad);
                 r.warnings.length = 0;
-                resets.length = 0;
+                r.resets.length = 0;
                 t += 100;
-                await r.model.findNodeByName('a')!.push(frame(xy('a', t, 5, 6)));
-                await r.model.whenIdle();
+                await r.push('a', frame(xy('a', t, 5, 6)));
                 expect(r.warnings, problem).to.deep.equal([
                     `StateEstimationNode ${r.node.name}: the stored state of obj is not a state of this estimator (${problem}); starting again`,
                 ]);
-                expect(resets).to.deep.equal([['obj', 'invalid-state']]);
+                expect(r.resets).to.deep.equal([['obj', 'invalid-state']]);
                 // initialised from this measurement alone
                 const st = (await r.node.getState('obj'))!;
                 expect([st.t, st.state.x, st.state.y, st.covariance[0][0]]).to.deep.equal([t, 5, 6, 0.1 ** 2]);
@@ -902,26 +860,14 @@ describe('StateEstimationNode', () => {
         });
 
         it('resets an object whose covariance grows beyond maxVariance, with a reset event and a warning', async () => {
-            const resets: unknown[][] = [];
-            const options: StateEstimationOptions = {
+            const e = await estimator({
                 maxVariance: 2,
                 initialCovariance: { yaw: 0.1, vx: 0.1, vy: 0.1, vyaw: 0.1 },
                 model: new MotionModel2D({ processNoise: { vx: 1, vy: 1 } }),
                 inputs: [{ source: 'a', measure: ['x', 'y'] }],
-            };
-            const node = new StateEstimationNode(options);
-            node.on('reset', (...args: unknown[]) => resets.push(args));
-            const time = new VirtualTimeService();
-            const out: DataFrame[] = [];
-            const warnings: string[] = [];
-            const model = await ModelBuilder.create()
-                .withLogger((level, message) => void (level === 'warn' && warnings.push(message)))
-                .addService(time)
-                .from('a')
-                .via(node)
-                .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-                .build();
-            const push = (t: number, x: number) => model.findNodeByName('a')!.push(frame(xy('a', t, x, 0, 0.1)));
+            });
+            const { node, model, resets, warnings } = e;
+            const push = (t: number, x: number) => e.push('a', frame(xy('a', t, x, 0, 0.1)));
             await push(0, 0);
             await push(100, 0.01);
             expect(resets).to.deep.equal([]);
