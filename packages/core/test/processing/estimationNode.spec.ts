@@ -12,13 +12,8 @@ import {
     Orientation,
     AngleUnit,
     LengthUnit,
-    ModelBuilder,
-    CallbackSinkNode,
     VirtualTimeService,
-    Model,
-    StateEstimationNode,
     StateEstimationOptions,
-    EstimatorDrop,
     MotionModel2D,
     MotionModel3D,
     NodeData,
@@ -27,6 +22,7 @@ import {
     MotionModel,
 } from '../../src';
 import { decodeHistory } from '../../src/nodes/processing/estimation/EstimatorHistory';
+import { Estimator, estimator, frameAt } from './helpers';
 
 /** No process noise at all: a prediction leaves velocities and their variances as they are. */
 const still2D = () => new MotionModel2D({ processNoise: { x: 0, y: 0, yaw: 0, vx: 0, vy: 0, vyaw: 0 } });
@@ -35,47 +31,18 @@ const still3D = () =>
         processNoise: { x: 0, y: 0, z: 0, roll: 0, pitch: 0, yaw: 0, vx: 0, vy: 0, vz: 0, vroll: 0, vpitch: 0, vyaw: 0 },
     });
 
-interface Setup {
-    node: StateEstimationNode;
-    model: Model;
-    out: DataFrame[];
-    resets: string[];
-    drops: EstimatorDrop[];
-    warnings: string[];
-    time: VirtualTimeService;
+interface Setup extends Omit<Estimator, 'push'> {
     push: (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => Promise<void>;
-    stored: () => Promise<any>;
 }
 
+/** An estimator (see helpers' estimator) whose push makes the frame: at `t`, with `position` (stamped `t`) on the object obj. */
 async function setup(options: StateEstimationOptions, sources = ['a'], time = new VirtualTimeService()): Promise<Setup> {
-    const out: DataFrame[] = [];
-    const resets: string[] = [];
-    const drops: EstimatorDrop[] = [];
-    const warnings: string[] = [];
-    const node = new StateEstimationNode(options);
-    node.on('drop', (_f: DataFrame, info: EstimatorDrop) => drops.push(info));
-    node.on('reset', (_uid: string, reason: string) => resets.push(reason));
-    const model = await ModelBuilder.create()
-        .withLogger((level, message) => void (level === 'warn' && warnings.push(message)))
-        .addService(time)
-        .from(...sources)
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    const push = async (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => {
-        const o = new DataObject('obj');
-        if (position) {
-            position.timestamp = t;
-            o.setPosition(position);
-        }
-        const f = new DataFrame(o);
-        f.createdTimestamp = t;
-        await time.setTime(Math.max(time.now(), t));
-        await model.findNodeByName(source)!.push(f);
-        await model.whenIdle();
+    const e = await estimator(options, sources, time);
+    const push = (source: string, t: number, position?: Absolute2DPosition | Absolute3DPosition) => {
+        if (position) position.timestamp = t;
+        return e.push(source, frameAt(t, position));
     };
-    const stored = () => model.findDataService<NodeDataService>(NodeData)!.findData<any>(node.uid, 'obj');
-    return { node, model, out, resets, drops, warnings, time, push, stored };
+    return { ...e, push };
 }
 
 function p2(x: number, y: number, accuracy: number | Accuracy2D = 0.1): Absolute2DPosition {
@@ -789,7 +756,7 @@ describe('StateEstimationNode (node internals)', () => {
             expect(s.drops.map((d) => d.reason)).to.deep.equal(['not-positive-definite']);
             expect(s.drops[0].message).to.contain('is not positive definite');
             expect(s.warnings.some((w) => w.includes('is not positive definite'))).to.equal(true);
-            expect(s.resets).to.deep.equal(['diverged']);
+            expect(s.resets).to.deep.equal([['obj', 'diverged']]);
             await s.model.destroy();
         });
 
@@ -801,7 +768,7 @@ describe('StateEstimationNode (node internals)', () => {
             await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', st);
             // at the same time: no prediction, so the covariance stays finite and only the state is not
             await s.push('a', 0, p2(1, 2));
-            expect(s.resets).to.deep.equal(['diverged']);
+            expect(s.resets).to.deep.equal([['obj', 'diverged']]);
             const now = (await s.node.getState('obj'))!;
             expect([now.state.x, now.state.y, now.state.yaw]).to.deep.equal([1, 2, 0]);
             await s.model.destroy();
@@ -893,7 +860,7 @@ describe('StateEstimationNode (node internals)', () => {
             const service = s.model.findDataService<NodeDataService>(NodeData)!;
             good.commands = [{ input: 0, t: 0, idx: [0, 5], u: [1, 2] }];
             good.references = { 'input:0': { t: 0, vars: ['x'], z: [1], r: [0.01] } };
-            const check = async (state: any): Promise<string[]> => {
+            const check = async (state: any): Promise<unknown[][]> => {
                 s.resets.length = 0;
                 await service.insertData(s.node.uid, 'obj', JSON.parse(JSON.stringify(state)));
                 const st = await s.node.getState('obj');
@@ -931,7 +898,7 @@ describe('StateEstimationNode (node internals)', () => {
             for (const [name, spoil] of Object.entries(cases)) {
                 const bad = JSON.parse(JSON.stringify(good));
                 spoil(bad);
-                expect(await check(bad), name).to.deep.equal(['invalid-state']);
+                expect(await check(bad), name).to.deep.equal([['obj', 'invalid-state']]);
                 if (name === 'references null') expect(s.warnings[s.warnings.length - 1]).to.contain('(its references are missing)');
                 if (name === 'commands an object') expect(s.warnings[s.warnings.length - 1]).to.contain('(its commands are not an array)');
             }
