@@ -3,7 +3,6 @@ import {
     Absolute2DPosition,
     Absolute3DPosition,
     AngularVelocity,
-    CallbackSinkNode,
     DataFrame,
     DataObject,
     EstimatorDrop,
@@ -11,7 +10,6 @@ import {
     InvalidValueError,
     LinearVelocity,
     Model,
-    ModelBuilder,
     MotionModel,
     MotionModel3D,
     NodeData,
@@ -21,8 +19,8 @@ import {
     StateEstimationOptions,
     TimeUnit,
     UnknownSourceError,
-    VirtualTimeService,
 } from '../../src';
+import { Estimator, estimator } from './helpers';
 
 /** A model with a heading but no heading rate (so a differential heading has nothing to go to). */
 class XYYaw extends MotionModel {
@@ -65,37 +63,8 @@ function frame(t: number, x: number, y: number, uid = 'obj', accuracy = 0.1): Da
     return f;
 }
 
-interface Built {
-    node: StateEstimationNode;
-    model: Model;
-    time: VirtualTimeService;
-    out: DataFrame[];
-    drops: EstimatorDrop[];
-    warnings: [string, unknown][];
-}
-
-async function build(options: StateEstimationOptions, sources = ['a', 'b']): Promise<Built> {
-    const time = new VirtualTimeService();
-    const out: DataFrame[] = [];
-    const warnings: [string, unknown][] = [];
-    const drops: EstimatorDrop[] = [];
-    const node = new StateEstimationNode(options);
-    node.on('drop', (_f: DataFrame, info: EstimatorDrop) => drops.push(info));
-    const model = await ModelBuilder.create()
-        .withLogger((level, message, data) => void (level === 'warn' && warnings.push([message, data])))
-        .addService(time)
-        .from(...sources)
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    return { node, model, time, out, drops, warnings };
-}
-
-async function push(b: Built, source: string, f: DataFrame): Promise<void> {
-    await b.time.setTime(Math.max(b.time.now(), f.createdTimestamp));
-    await b.model.findNodeByName(source)!.push(f);
-    await b.model.whenIdle();
-}
+/** An estimator with the inlets a and b (see helpers' estimator). */
+const build = (options: StateEstimationOptions): Promise<Estimator> => estimator(options, ['a', 'b']);
 
 describe('StateEstimationNode options', () => {
     describe('are checked when the node is made', () => {
@@ -230,7 +199,7 @@ describe('StateEstimationNode options', () => {
                 inputs: [{ source: 'a', measure: ['x', 'y'] }],
             });
             expect(b.time.pendingTimers).to.equal(1);
-            await push(b, 'a', frame(0, 2, 3));
+            await b.push('a', frame(0, 2, 3));
             expect(b.out.length).to.equal(1);
             await b.time.advance(999);
             expect(b.out.length).to.equal(1); // seconds, not milliseconds
@@ -247,7 +216,7 @@ describe('StateEstimationNode options', () => {
             const b = await build({ predictionInterval: 100, inputs: [{ source: 'a', measure: ['x', 'y'] }] });
             const errors: unknown[] = [];
             b.node.on('error', (e: unknown) => void errors.push(e));
-            await push(b, 'a', frame(0, 2, 3));
+            await b.push('a', frame(0, 2, 3));
             const down = new Error('the data service is down');
             b.model.findDataService<NodeDataService>(NodeData)!.findData = () => Promise.reject(down);
             await b.time.advance(100);
@@ -260,7 +229,7 @@ describe('StateEstimationNode options', () => {
             const b = await build({ inputs: [{ source: 'a', measure: ['x', 'y'], time: 'frame' }] });
             const f = frame(1000, 2, 3);
             f.createdTimestamp = 4000;
-            await push(b, 'a', f);
+            await b.push('a', f);
             expect((await b.node.getState('obj'))!.t).to.equal(4000);
             await b.model.destroy();
         });
@@ -287,7 +256,7 @@ describe('StateEstimationNode options', () => {
             // by uid: b's uid
             (b.node.options.inputs[1] as { source: string }).source = bNode.uid;
             const fa = frame(1000, 2, 3);
-            await push(b, 'a', fa);
+            await b.push('a', fa);
             let s = await b.node.getState('obj');
             expect(s!.state.x).to.equal(2); // input 0 only: x measured, y at its initial 0
             expect(s!.state.y).to.equal(0);
@@ -295,7 +264,7 @@ describe('StateEstimationNode options', () => {
             expect(seen[0][0]).to.equal(fa);
             expect(seen[0][1].uid).to.equal('obj');
             expect((seen[0][2] as { sourceNode?: string }).sourceNode).to.equal(b.model.findNodeByName('a')!.uid);
-            await push(b, 'b', frame(2000, 5, 7, 'other'));
+            await b.push('b', frame(2000, 5, 7, 'other'));
             s = await b.node.getState('other');
             expect(s!.state.x).to.equal(0);
             expect(s!.state.y).to.equal(7);
@@ -357,19 +326,17 @@ describe('StateEstimationNode options', () => {
 
             const b = await build({ unknownSource: 'drop', inputs: [{ source: 'a', measure: ['x', 'y'] }] });
             await expect(b.node.processObject(f.source!, f, { sourceNode: 'no-such-uid' })).to.eventually.equal(f.source);
-            await push(b, 'b', frame(2000, 1, 1));
+            await b.push('b', frame(2000, 1, 1));
             expect(b.node.dropped).to.equal(2);
             expect(b.node.rejected).to.equal(0);
             const bUID = b.model.findNodeByName('b')!.uid;
             expect(b.warnings).to.deep.equal([
-                [
-                    `StateEstimationNode ${b.node.name}: a frame from source node no-such-uid matches no input`,
-                    { objectUID: 'obj', timestamp: 1000, reason: 'unknown-source' },
-                ],
-                [
-                    `StateEstimationNode ${b.node.name}: a frame from source node ${bUID} matches no input`,
-                    { objectUID: 'obj', timestamp: 2000, reason: 'unknown-source' },
-                ],
+                `StateEstimationNode ${b.node.name}: a frame from source node no-such-uid matches no input`,
+                `StateEstimationNode ${b.node.name}: a frame from source node ${bUID} matches no input`,
+            ]);
+            expect(b.warningData).to.deep.equal([
+                { objectUID: 'obj', timestamp: 1000, reason: 'unknown-source' },
+                { objectUID: 'obj', timestamp: 2000, reason: 'unknown-source' },
             ]);
             await b.model.destroy();
         });
@@ -378,14 +345,14 @@ describe('StateEstimationNode options', () => {
     describe('drops', () => {
         it('counts rejections apart from other drops', async () => {
             const b = await build({ historyLength: 0, inputs: [{ source: 'a', measure: ['x', 'y'], rejectionThreshold: 3 }] });
-            await push(b, 'a', frame(1000, 0, 0));
-            await push(b, 'a', frame(500, 0, 0)); // too old
+            await b.push('a', frame(1000, 0, 0));
+            await b.push('a', frame(500, 0, 0)); // too old
             expect([b.node.dropped, b.node.rejected]).to.deep.equal([1, 0]);
-            await push(b, 'a', frame(1000, 100, 0)); // far beyond 3 sigma
+            await b.push('a', frame(1000, 100, 0)); // far beyond 3 sigma
             expect([b.node.dropped, b.node.rejected]).to.deep.equal([2, 1]);
             expect(b.drops.map((d) => d.reason)).to.deep.equal(['too-old', 'rejected']);
             // a rejection is counted, not warned about
-            expect(b.warnings.map((w) => (w[1] as EstimatorDrop).reason)).to.deep.equal(['too-old']);
+            expect(b.warningData.map((d) => (d as EstimatorDrop).reason)).to.deep.equal(['too-old']);
             await b.model.destroy();
         });
 
@@ -393,10 +360,10 @@ describe('StateEstimationNode options', () => {
             const b = await build({ inputs: [{ source: 'a', measure: ['x', 'y'] }] });
             const f = frame(1000, 0, 0);
             (f.source!.position as Absolute2DPosition).x = NaN;
-            await push(b, 'a', f);
+            await b.push('a', f);
             const message = 'invalid-value in a measurement of obj from inputs[0]';
             expect(b.drops).to.deep.equal([{ reason: 'invalid-value', objectUID: 'obj', timestamp: 1000, message }]);
-            expect(b.warnings.map((w) => w[0])).to.deep.equal([`StateEstimationNode ${b.node.name}: ${message}`]);
+            expect(b.warnings).to.deep.equal([`StateEstimationNode ${b.node.name}: ${message}`]);
             expect(await b.node.getState('obj')).to.equal(undefined);
             // nothing stored either
             const service = b.model.findDataService<NodeDataService>(NodeData)!;
@@ -406,11 +373,11 @@ describe('StateEstimationNode options', () => {
 
         it('a differential measurement not newer than the previous one: out-of-order, with a warning', async () => {
             const b = await build({ inputs: [{ source: 'a', measure: ['x', 'y'], differential: true }] });
-            await push(b, 'a', frame(1000, 0, 0));
-            await push(b, 'a', frame(1000, 1, 0));
+            await b.push('a', frame(1000, 0, 0));
+            await b.push('a', frame(1000, 1, 0));
             const message = 'differential inputs[0] measurement at 1000 is not newer than 1000';
             expect(b.drops).to.deep.equal([{ reason: 'out-of-order', objectUID: 'obj', timestamp: 1000, message }]);
-            expect(b.warnings.map((w) => w[0])).to.deep.equal([`StateEstimationNode ${b.node.name}: ${message}`]);
+            expect(b.warnings).to.deep.equal([`StateEstimationNode ${b.node.name}: ${message}`]);
             // the reference is kept per input
             const stored = (await b.model.findDataService<NodeDataService>(NodeData)!.findData(b.node.uid, 'obj')) as {
                 references: Record<string, { t: number }>;
@@ -428,9 +395,9 @@ describe('StateEstimationNode options', () => {
                 { source: 'b', measure: ['x', 'y'], differential: true },
             ],
         });
-        await push(b, 'b', frame(1000, 0, 0, 'other'));
-        await push(b, 'b', frame(2000, 1, 0, 'other'));
-        await push(b, 'a', frame(3000, 2, 3));
+        await b.push('b', frame(1000, 0, 0, 'other'));
+        await b.push('b', frame(2000, 1, 0, 'other'));
+        await b.push('a', frame(3000, 2, 3));
         const s = (await b.node.getState('obj'))!;
         expect(s.t).to.equal(3000);
         expect([s.state.x, s.state.y]).to.deep.equal([2, 3]);
@@ -448,9 +415,9 @@ describe('StateEstimationNode options', () => {
                     { source: 'b', measure: ['x', 'y'], differential: true },
                 ],
             });
-            await push(b, 'a', frame(1000, 0, 0));
-            await push(b, 'b', frame(1000, 5, 5)); // the reference
-            await push(b, 'b', frame(2000, 6, 5)); // 1 m in x over 1 s
+            await b.push('a', frame(1000, 0, 0));
+            await b.push('b', frame(1000, 5, 5)); // the reference
+            await b.push('b', frame(2000, 6, 5)); // 1 m in x over 1 s
             const s = (await b.node.getState('obj'))!;
             expect(s.t).to.equal(2000);
             // the velocity holds from 1 s (where x = 0 and x, vx are uncorrelated): x(2 s) = vx * 1 s
@@ -471,13 +438,13 @@ describe('StateEstimationNode options', () => {
                     { source: 'b', measure: ['x', 'y'], differential: true },
                 ],
             });
-            await push(b, 'a', frame(1000, 0, 0));
-            await push(b, 'b', frame(1000, 5, 5));
-            await push(b, 'a', frame(1500, 0.5, 0));
-            await push(b, 'b', frame(2000, 6, 5)); // fused at 1 s, before the update at 1.5 s
+            await b.push('a', frame(1000, 0, 0));
+            await b.push('b', frame(1000, 5, 5));
+            await b.push('a', frame(1500, 0.5, 0));
+            await b.push('b', frame(2000, 6, 5)); // fused at 1 s, before the update at 1.5 s
             expect((await b.node.getState('obj'))!.t).to.equal(2000);
             expect(b.node.reordered).to.equal(0);
-            await push(b, 'a', frame(1800, 0.8, 0)); // a late measurement is counted
+            await b.push('a', frame(1800, 0.8, 0)); // a late measurement is counted
             expect(b.node.reordered).to.equal(1);
             expect(b.node.dropped).to.equal(0);
             await b.model.destroy();
@@ -491,10 +458,10 @@ describe('StateEstimationNode options', () => {
                     { source: 'b', measure: ['x', 'y'], differential: true },
                 ],
             });
-            await push(b, 'a', frame(0, 0, 0));
-            await push(b, 'b', frame(0, 5, 5));
-            await push(b, 'a', frame(900, 0, 0));
-            await push(b, 'b', frame(1000, 6, 5));
+            await b.push('a', frame(0, 0, 0));
+            await b.push('b', frame(0, 5, 5));
+            await b.push('a', frame(900, 0, 0));
+            await b.push('b', frame(1000, 6, 5));
             const s = (await b.node.getState('obj'))!;
             expect(s.t).to.equal(1000);
             expect(b.node.dropped).to.equal(0);
@@ -510,17 +477,9 @@ describe('StateEstimationNode options', () => {
                 return this.predictAll();
             }
         }
-        const time = new VirtualTimeService();
-        const out: DataFrame[] = [];
         const node = new Exposed({ inputs: [{ source: 'a', measure: ['x', 'y'] }] });
-        const model = await ModelBuilder.create()
-            .addService(time)
-            .from('a')
-            .via(node)
-            .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-            .build();
-        await model.findNodeByName('a')!.push(frame(0, 1, 1));
-        await model.whenIdle();
+        const { model, time, out, push } = await estimator(node);
+        await push('a', frame(0, 1, 1));
         await time.setTime(5000);
         await node.predictNow();
         await model.whenIdle();
@@ -550,9 +509,9 @@ describe('StateEstimationNode options', () => {
                     { source: 'b', measure: ['vx', 'vy', 'vz', 'vroll', 'vpitch', 'vyaw'], control: { timeConstant: 0.001 } },
                 ],
             });
-            await push(b, 'a', frame3(0, [0, 0, 0], [0, 0, 0]));
-            await push(b, 'b', frame3(0, [1, 2, 3], [0.1, 0.2, 0.3]));
-            await push(b, 'b', frame3(1000, [1, 2, 3], [0.1, 0.2, 0.3]));
+            await b.push('a', frame3(0, [0, 0, 0], [0, 0, 0]));
+            await b.push('b', frame3(0, [1, 2, 3], [0.1, 0.2, 0.3]));
+            await b.push('b', frame3(1000, [1, 2, 3], [0.1, 0.2, 0.3]));
             const s = (await b.node.getState('obj'))!;
             expect(s.t).to.equal(1000);
             // over 1 s = 1000 time constants each velocity reaches its command: (u - v) (1 - e^-1000) = u - v
@@ -570,10 +529,10 @@ describe('StateEstimationNode options', () => {
                 ],
             });
             // a commanded heading without an orientation
-            await push(b, 'a', frame(1000, 0, 0));
+            await b.push('a', frame(1000, 0, 0));
             const nan = frame(2000, 0, 0);
             nan.source!.position!.velocity.linear.x = NaN;
-            await push(b, 'b', nan);
+            await b.push('b', nan);
             const late = frame(3000, 0, 0);
             late.createdTimestamp = NaN;
             await b.node.processObject(late.source!, late, { sourceNode: b.model.findNodeByName('b')!.uid });
@@ -583,7 +542,7 @@ describe('StateEstimationNode options', () => {
                 { reason: 'invalid-value', objectUID: 'obj', timestamp: 2000, message: message(1) },
                 { reason: 'invalid-value', objectUID: 'obj', timestamp: NaN, message: message(1) },
             ]);
-            expect(b.warnings.map((w) => w[0])).to.deep.equal([0, 1, 1].map((i) => `StateEstimationNode ${b.node.name}: ${message(i)}`));
+            expect(b.warnings).to.deep.equal([0, 1, 1].map((i) => `StateEstimationNode ${b.node.name}: ${message(i)}`));
             expect(await b.node.getState('obj')).to.equal(undefined);
             await b.model.destroy();
         });
