@@ -649,6 +649,46 @@ describe('StateEstimationNode (node internals)', () => {
             await inOrder.model.destroy();
             await late.model.destroy();
         });
+
+        it('a late measurement re-predicts across two later commands in three steps: the same state as in-order arrival (to 1e-12)', async () => {
+            const opts = (): StateEstimationOptions => ({
+                model: new MotionModel2D({ processNoise: { x: 0.01, y: 0.01, vx: 0.1, vy: 0.1 } }),
+                historyLength: 5,
+                inputs: [
+                    { source: 'a', measure: ['x', 'y'] },
+                    { source: 'c', measure: ['vx'], control: { timeConstant: 0.5 } },
+                ],
+            });
+            const cmd = (v: number) => {
+                const p = p2(0, 0);
+                p.velocity.linear = new LinearVelocity(v, 0, 0);
+                return p;
+            };
+            const inOrder = await setup(opts(), ['a', 'c']);
+            await inOrder.push('a', 0, p2(0, 0));
+            await inOrder.push('c', 0, cmd(5));
+            await inOrder.push('a', 500, p2(1.2, 0));
+            await inOrder.push('c', 1000, cmd(1));
+            await inOrder.push('c', 2000, cmd(-2));
+            await inOrder.push('a', 3000, p2(4.1, 0.1));
+            // the measurement at 500 arrives last: the one at 3000 is predicted again from 500,
+            // across the commands of 1000 (1 m/s) and 2000 (-2 m/s), each in force for its second
+            const late = await setup(opts(), ['a', 'c']);
+            await late.push('a', 0, p2(0, 0));
+            await late.push('c', 0, cmd(5));
+            await late.push('c', 1000, cmd(1));
+            await late.push('c', 2000, cmd(-2));
+            await late.push('a', 3000, p2(4.1, 0.1));
+            await late.push('a', 500, p2(1.2, 0));
+            expect(late.node.reordered).to.equal(1);
+            const a = (await inOrder.node.getState('obj'))!;
+            const b = (await late.node.getState('obj'))!;
+            expect(b.t).to.equal(3000);
+            for (const v of Object.keys(a.state)) expect(b.state[v], v).to.be.closeTo(a.state[v], 1e-12);
+            a.covariance.forEach((row, i) => row.forEach((c, j) => expect(b.covariance[i][j], `P${i}${j}`).to.be.closeTo(c, 1e-12)));
+            await inOrder.model.destroy();
+            await late.model.destroy();
+        });
     });
 
     describe('a differential interval that starts before the state', () => {
@@ -757,6 +797,27 @@ describe('StateEstimationNode (node internals)', () => {
             expect(s.drops[0].message).to.contain('is not positive definite');
             expect(s.warnings.some((w) => w.includes('is not positive definite'))).to.equal(true);
             expect(s.resets).to.deep.equal([['obj', 'diverged']]);
+            await s.model.destroy();
+        });
+
+        it('a covariance with a positive diagonal that is not positive definite is reset after the update', async () => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            await s.push('a', 0, p2(0, 0));
+            const st = await s.stored();
+            const model = still2D();
+            const n = model.size;
+            const [vx, vy] = [model.indexOf('vx'), model.indexOf('vy')];
+            // the unmeasured velocities: variances 1 and 1, covariance 2 (determinant -3); the
+            // measured x and y are uncorrelated with them, so the update itself succeeds
+            expect([st.P[vx * n + vx], st.P[vy * n + vy], st.P[vx * n + vy]]).to.deep.equal([1, 1, 0]);
+            st.P[vx * n + vy] = st.P[vy * n + vx] = 2;
+            await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', st);
+            await s.push('a', 0, p2(1, 2));
+            expect(s.drops).to.deep.equal([]);
+            expect(s.resets).to.deep.equal([['obj', 'diverged']]);
+            expect(s.warnings).to.include(`StateEstimationNode ${s.node.name}: state of obj diverged; reset from the measurement at 0`);
+            const now = (await s.node.getState('obj'))!;
+            expect([now.state.x, now.state.y, now.covariance[vx][vy]]).to.deep.equal([1, 2, 0]);
             await s.model.destroy();
         });
 
