@@ -882,6 +882,44 @@ describe('StateEstimationNode (node internals)', () => {
         });
     });
 
+    describe('a differential reference with fewer values than variables', () => {
+        it('a variable without a reference value is not used: position gives no measurement, yaw is skipped', async () => {
+            const opts = (measure: any[]): StateEstimationOptions => ({
+                model: still2D(),
+                inputs: [{ source: 'a', measure, differential: true, noise: { yaw: 0.1 } }],
+            });
+            const withYaw = (x: number, yaw: number) => {
+                const p = p2(x, 0);
+                p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
+                return p;
+            };
+            const service = (s: Setup) => s.model.findDataService<NodeDataService>(NodeData)!;
+            // position: a reference without the value of y gives no measurement (a reference only)
+            const a = await setup(opts(['x', 'y']));
+            await a.push('a', 0, p2(0, 0));
+            let st = await a.stored();
+            expect(st.references['input:0'].vars).to.deep.equal(['x', 'y']);
+            st.references['input:0'].z = [0];
+            await service(a).insertData(a.node.uid, 'obj', st);
+            await a.push('a', 1000, p2(1, 0));
+            expect(await a.node.getState('obj')).to.equal(undefined);
+            expect((await a.stored()).references['input:0'].z).to.deep.equal([1, 0]);
+            await a.model.destroy();
+            // yaw without its reference value: skipped, the displacement is used
+            const b = await setup(opts(['x', 'y', 'yaw']));
+            await b.push('a', 0, withYaw(0, 0.1));
+            st = await b.stored();
+            st.references['input:0'].z = st.references['input:0'].z.slice(0, 2);
+            await service(b).insertData(b.node.uid, 'obj', st);
+            await b.push('a', 1000, withYaw(1, 0.3));
+            const sb = (await b.node.getState('obj'))!;
+            expect(sb.state.vx).to.be.closeTo(1, 1e-12);
+            expect(sb.state.vyaw).to.equal(0);
+            expect(sb.covariance[5][5]).to.equal(1);
+            await b.model.destroy();
+        });
+    });
+
     describe('a motion model without a yaw', () => {
         class XY extends MotionModel {
             constructor() {
