@@ -1,5 +1,7 @@
 import { ChildProcess, fork } from 'child_process';
 import * as path from 'path';
+import type { TimeService } from '@openhps/core';
+import { MessageKind, MessageOrigin, RemoteEndpoint, RemoteEndpointOptions, RemoteMessage } from '../src';
 
 /** A remote model in a child process (test/peer.ts), driven over IPC. */
 export class Peer {
@@ -61,4 +63,72 @@ export function waitFor(check: () => boolean, emitter: { on: Function; off: Func
         };
         emitter.on(event, listener);
     });
+}
+
+/**
+ * Two endpoints joined in memory (no broker): what one sends the other receives on the next
+ * macrotask, unless `lose` says the message is lost on the way. `origin` is what this end's link
+ * proves about the sender of every message it receives (as socket.io's handshake does); without
+ * it the link proves nothing.
+ */
+export class MemoryLink extends RemoteEndpoint {
+    public other?: MemoryLink;
+    public lose: (msg: RemoteMessage) => boolean = () => false;
+    public origin?: MessageOrigin;
+    /** Every message sent, lost ones included. */
+    public sent: RemoteMessage[] = [];
+    public sentKinds: string[] = [];
+
+    constructor(options: RemoteEndpointOptions) {
+        super({ logger: () => undefined, ...options });
+    }
+
+    /** A payload arrives on this end's link now (what the transport would pass on). */
+    public deliver(msg: RemoteMessage | string): void {
+        this.receive(typeof msg === 'string' ? msg : JSON.stringify(msg), undefined, this.origin);
+    }
+
+    /** The link came back after a loss (as a transport reports it). */
+    public relink(): void {
+        this.reconnected();
+    }
+
+    protected async openTransport(): Promise<void> {}
+    protected async closeTransport(): Promise<void> {}
+    protected async subscribeUID(_uid: string, _kinds: MessageKind[]): Promise<void> {}
+    protected async unsubscribeUID(_uid: string, _kinds: MessageKind[]): Promise<void> {}
+    protected sendMessage(msg: RemoteMessage, data: string): void {
+        this.sent.push(msg);
+        this.sentKinds.push(msg.kind);
+        if (this.lose(msg)) return;
+        const to = this.other!;
+        setImmediate(() => to.deliver(data));
+    }
+}
+
+/** Endpoints `a` and `b` joined by a {@link MemoryLink} on `time`; `a` and `b` add options of one end. */
+export function join(
+    time: TimeService,
+    options: RemoteEndpointOptions = {},
+    own: { a?: RemoteEndpointOptions; b?: RemoteEndpointOptions } = {},
+): [MemoryLink, MemoryLink] {
+    const a = new MemoryLink({ id: 'a', timeService: time, ...options, ...own.a });
+    const b = new MemoryLink({ id: 'b', timeService: time, ...options, ...own.b });
+    a.other = b;
+    b.other = a;
+    return [a, b];
+}
+
+/** How a promise settled within `turns` macrotasks (no clock involved), or `pending`. */
+export type Outcome<T> = { value: T } | { error: any } | 'pending';
+
+/** Let `turns` macrotasks run (messages of a MemoryLink hop one each) and say how `p` settled. */
+export async function outcome<T>(p: Promise<T>, turns = 50): Promise<Outcome<T>> {
+    let result: Outcome<T> = 'pending';
+    p.then(
+        (value) => (result = { value }),
+        (error) => (result = { error }),
+    );
+    for (let i = 0; i < turns && result === 'pending'; i++) await new Promise((r) => setImmediate(r));
+    return result;
 }

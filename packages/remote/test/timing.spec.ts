@@ -1,39 +1,7 @@
 import { expect } from 'chai';
 import { DataObject, DataObjectService, MemoryDataService, TimeService, TimeUnit, VirtualTimeService } from '@openhps/core';
-import { MessageKind, RemoteEndpoint, RemoteEndpointOptions, RemoteMessage, RemoteService, RemoteTimeoutError } from '../src';
-
-/**
- * Two endpoints joined in memory (no broker): what one sends the other receives on the next
- * macrotask, unless `lose` says the message is lost on the way.
- */
-class MemoryLink extends RemoteEndpoint {
-    public other?: MemoryLink;
-    public lose: (msg: RemoteMessage) => boolean = () => false;
-    public sentKinds: string[] = [];
-
-    constructor(options: RemoteEndpointOptions) {
-        super({ logger: () => undefined, ...options });
-    }
-
-    protected async openTransport(): Promise<void> {}
-    protected async closeTransport(): Promise<void> {}
-    protected async subscribeUID(_uid: string, _kinds: MessageKind[]): Promise<void> {}
-    protected async unsubscribeUID(_uid: string, _kinds: MessageKind[]): Promise<void> {}
-    protected sendMessage(msg: RemoteMessage, data: string): void {
-        this.sentKinds.push(msg.kind);
-        if (this.lose(msg)) return;
-        const to = this.other!;
-        setImmediate(() => (to as any).receive(data));
-    }
-}
-
-function join(time: TimeService, options: RemoteEndpointOptions = {}): [MemoryLink, MemoryLink] {
-    const a = new MemoryLink({ id: 'a', timeService: time, ...options });
-    const b = new MemoryLink({ id: 'b', timeService: time, ...options });
-    a.other = b;
-    b.other = a;
-    return [a, b];
-}
+import { RemoteService, RemoteTimeoutError } from '../src';
+import { join, MemoryLink } from './helpers';
 
 async function served(b: MemoryLink): Promise<DataObjectService<DataObject>> {
     const objects = new DataObjectService(new MemoryDataService(DataObject));
