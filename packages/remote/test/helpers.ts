@@ -83,6 +83,13 @@ export class MemoryLink extends RemoteEndpoint {
         super({ logger: () => undefined, ...options });
     }
 
+    /** The last message of `kind` this end sent. */
+    public lastSent(kind: RemoteMessage['kind']): RemoteMessage {
+        const found = this.sent.filter((m) => m.kind === kind).pop();
+        if (!found) throw new Error(`${this.id} sent no ${kind} message`);
+        return found;
+    }
+
     /** A payload arrives on this end's link now (what the transport would pass on). */
     public deliver(msg: RemoteMessage | string): void {
         this.receive(typeof msg === 'string' ? msg : JSON.stringify(msg), undefined, this.origin);
@@ -131,4 +138,15 @@ export async function outcome<T>(p: Promise<T>, turns = 50): Promise<Outcome<T>>
     );
     for (let i = 0; i < turns && result === 'pending'; i++) await new Promise((r) => setImmediate(r));
     return result;
+}
+
+/** Let `n` macrotasks run (a message of a MemoryLink hops in one). */
+export async function turns(n = 10): Promise<void> {
+    for (let i = 0; i < n; i++) await new Promise((r) => setImmediate(r));
+}
+
+/** `p`, with its rejection handled for now (assert it later with {@link outcome}). */
+export function later<T>(p: Promise<T>): Promise<T> {
+    p.catch(() => undefined);
+    return p;
 }
