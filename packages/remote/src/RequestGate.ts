@@ -10,12 +10,16 @@ import type { ServiceServer } from './ServiceServer';
  * run at once (more are answered with a RemoteBusyError and not remembered), and each request to
  * a known node or service is decided by the service's `authorize` hook, then the endpoint's, with
  * what the transport proved about the sender. Duplicates of handled requests and requests for
- * unknown uids go straight to their server, which answers or drops them.
+ * unknown uids go straight to their server, which answers or drops them. A duplicate of a request
+ * whose hooks are still deciding is ignored: the decision answers the request (a re-send later
+ * finds it handled, or is decided again after a refusal), never a busy answer for one that runs.
  * @internal
  */
 export class RequestGate {
-    /** Incoming requests running now. */
+    /** Incoming requests running now (those being decided included). */
     public inFlight = 0;
+    /** Requests (sender/id) whose hooks are deciding. */
+    private deciding = new Set<string>();
 
     /**
      * @param endpoint the endpoint (its options, id and state; given to the hooks)
@@ -39,9 +43,11 @@ export class RequestGate {
         const serviceHook = msg.kind === 'service' ? this.services.authorizer(msg.uid) : undefined;
         const hooks = [serviceHook, options.authorize].filter((h): h is RemoteAuthorizer => h !== undefined);
         const known = msg.kind === 'service' ? this.services.has(msg.uid) : this.nodes.nodes.has(msg.uid);
-        const seen = this.dedup.seen(`${msg.from}/${msg.id}`);
+        const key = `${msg.from}/${msg.id}`;
+        const seen = this.dedup.seen(key);
         const run = () => (msg.kind === 'service' ? this.services.handle(msg) : this.nodes.handle(msg));
         if (!known || seen) return void run();
+        if (this.deciding.has(key)) return; // a re-send while its hooks decide: the decision answers it
         if (this.inFlight >= options.maxInFlight) {
             const message = `${this.inFlight} requests are running at ${endpoint.id} (maxInFlight ${options.maxInFlight}): ${msg.kind} ${msg.id} not run`;
             host.drop('busy', message);
@@ -69,8 +75,10 @@ export class RequestGate {
             for (const hook of hooks) if ((await hook(context, msg)) !== true) return false;
             return true;
         };
+        this.deciding.add(key);
         decide().then(
             (ok) => {
+                this.deciding.delete(key);
                 if (endpoint.isClosed) return release();
                 if (ok) {
                     const work = run();
@@ -85,6 +93,7 @@ export class RequestGate {
                 );
             },
             (e) => {
+                this.deciding.delete(key);
                 release();
                 host.log('error', `@openhps/remote ${endpoint.id}: the authorize hook failed: ${(e as Error)?.message ?? String(e)}`);
                 this.refuse(msg, `The authorisation of ${msg.kind} ${msg.id} failed`);

@@ -460,6 +460,83 @@ describe('remote RequestGate: what goes past it', () => {
         await closeAll(a, b);
     });
 
+    it('without hooks a request runs at once: a copy in the same turn is answered from the window, not as busy', async () => {
+        const { a, b } = link({ maxInFlight: 1 });
+        const n = await node(b);
+        n.hold = true;
+        a.lose = () => true;
+        const push = later(a.pushFrame('n1', frame('f1')));
+        await turns(1);
+        const request = a.lastSent('push');
+        b.deliver(request);
+        b.deliver(request); // the transport passed on two copies at once
+        expect(b.inFlightCount).to.equal(1);
+        await turns();
+        expect(n.pushes).to.deep.equal(['f1']);
+        expect(b.stats.droppedBy.busy).to.equal(0);
+        expect(b.stats.duplicates).to.equal(1);
+        n.finish();
+        await turns();
+        expect(b.sent.map((m) => [m.kind, m.id, m.ok])).to.deep.equal([
+            ['response', request.id, true],
+            ['response', request.id, true],
+        ]);
+        expect(b.inFlightCount).to.equal(0);
+        expect(await outcome(push)).to.deep.equal({ value: undefined });
+        await turns();
+        expect(a.stats.lateResponses).to.equal(1);
+        await closeAll(a, b);
+    });
+
+    it('a re-send that arrives while the hook still decides is not answered on its own: never as busy, the decision answers it', async () => {
+        let decide: (ok: boolean) => void = () => undefined;
+        let asked = 0;
+        const time = new VirtualTimeService();
+        const [a, b] = join(
+            time,
+            { ackTimeout: 500, requestTimeout: 10000 },
+            {
+                b: {
+                    maxInFlight: 1,
+                    authorize: () => {
+                        asked++;
+                        return new Promise<boolean>((resolve) => (decide = resolve));
+                    },
+                },
+            },
+        );
+        const n = await node(b);
+        const push = later(a.pushFrame('n1', frame('f1')));
+        await turns();
+        expect([asked, b.inFlightCount]).to.deep.equal([1, 1]);
+        await time.advance(500); // a sends it again while the hook decides
+        await turns();
+        expect(a.stats.retries).to.equal(1);
+        expect(b.stats.received).to.equal(2);
+        expect(b.stats.droppedBy.busy).to.equal(0);
+        expect(await outcome(push, 1)).to.equal('pending');
+        expect(b.sent).to.deep.equal([]);
+        decide(true);
+        expect(await outcome(push)).to.deep.equal({ value: undefined });
+        expect(n.pushes).to.deep.equal(['f1']);
+        expect(asked).to.equal(1);
+        expect(b.sent.map((m) => [m.kind, m.ok])).to.deep.equal([['response', true]]);
+        expect(b.inFlightCount).to.equal(0);
+
+        // refused: the re-send is not run past the hook either
+        const refused = later(a.pushFrame('n1', frame('f2')));
+        await turns();
+        await time.advance(500);
+        await turns();
+        expect(a.stats.retries).to.equal(2);
+        decide(false);
+        expect(failure(await outcome(refused))).to.be.instanceOf(RemoteForbiddenError);
+        expect(n.pushes).to.deep.equal(['f1']);
+        expect(asked).to.equal(2);
+        expect(b.stats.droppedBy.unauthorized).to.equal(1);
+        await closeAll(a, b);
+    });
+
     it('a duplicate of an answered service call is answered from the window, without its hook', async () => {
         const asked: string[] = [];
         const { a, b } = link({ maxInFlight: 1 });
