@@ -490,6 +490,7 @@ describe('remote RequestGate: what goes past it', () => {
 
     it('a re-send that arrives while the hook still decides is not answered on its own: never as busy, the decision answers it', async () => {
         let decide: (ok: boolean) => void = () => undefined;
+        let fail: (e: Error) => void = () => undefined;
         let asked = 0;
         const time = new VirtualTimeService();
         const [a, b] = join(
@@ -500,7 +501,10 @@ describe('remote RequestGate: what goes past it', () => {
                     maxInFlight: 1,
                     authorize: () => {
                         asked++;
-                        return new Promise<boolean>((resolve) => (decide = resolve));
+                        return new Promise<boolean>((resolve, reject) => {
+                            decide = resolve;
+                            fail = reject;
+                        });
                     },
                 },
             },
@@ -534,6 +538,30 @@ describe('remote RequestGate: what goes past it', () => {
         expect(n.pushes).to.deep.equal(['f1']);
         expect(asked).to.equal(2);
         expect(b.stats.droppedBy.unauthorized).to.equal(1);
+        // once decided, a copy is decided again
+        b.deliver(a.lastSent('push'));
+        await turns();
+        expect(asked).to.equal(3);
+        decide(false);
+        await turns();
+        expect(b.stats.droppedBy.unauthorized).to.equal(2);
+
+        // a hook that fails: the re-send is ignored while it decides, a copy after it is decided again
+        const broken = later(a.pushFrame('n1', frame('f3')));
+        await turns();
+        await time.advance(500);
+        await turns();
+        expect([a.stats.retries, asked]).to.deep.equal([3, 4]);
+        fail(new Error('store down'));
+        expect(failure(await outcome(broken)).message).to.equal(`The authorisation of push ${a.lastSent('push').id} failed`);
+        b.deliver(a.lastSent('push'));
+        await turns();
+        expect(asked).to.equal(5);
+        decide(true);
+        await turns();
+        expect(n.pushes).to.deep.equal(['f1', 'f3']);
+        expect(b.stats.droppedBy.busy).to.equal(0);
+        expect(b.inFlightCount).to.equal(0);
         await closeAll(a, b);
     });
 
