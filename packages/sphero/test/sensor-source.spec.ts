@@ -156,6 +156,22 @@ describe('SpheroSensorSource (with a test double for the stream)', () => {
         await model.destroy();
     });
 
+    it('zero true (stated) zeroes like the default', async () => {
+        const { stream, seen, model } = await rig({ zero: true });
+        await stream.sample({ locator: { x: 0.5, y: -0.25 } });
+        await stream.sample({ locator: { x: 0.75, y: 0.5 } });
+        expect([seen[0].position!.x, seen[0].position!.y]).to.deep.equal([0, 0]);
+        expect(seen[1].position!.x).to.be.closeTo(25, 1e-9);
+        await model.destroy();
+    });
+
+    it('is push-only: a pull resolves to nothing', async () => {
+        const source = new SpheroSensorSource({ driver: new FakeStream() });
+        const pulled = source.onPull();
+        expect(pulled).to.be.instanceOf(Promise);
+        expect(await pulled).to.equal(undefined);
+    });
+
     it('zero false keeps the raw locator; accuracy is an option', async () => {
         const { stream, seen, model } = await rig({ zero: false, accuracy: 12 });
         await stream.sample({ locator: { x: 0.5, y: -0.25 } });
