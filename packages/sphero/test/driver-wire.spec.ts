@@ -475,6 +475,43 @@ describe('SpheroDriver on the wire (the test plays the toy)', () => {
         expect(rig.driver.stats.unknownNotifications).to.equal(2);
     });
 
+    it('target ids only when asked for; a source id when given', async () => {
+        const plain = wireRig();
+        await plain.driver.wake();
+        await plain.driver.drive(0, 0);
+        expect(plain.requests.map((p) => [p.targetId, p.sourceId])).to.deep.equal([[undefined, undefined], [undefined, undefined]]);
+        const ids = wireRig({ useTargetIds: true, sourceId: 0x01 });
+        await ids.driver.wake();
+        await ids.driver.drive(0, 0);
+        expect(ids.requests.map((p) => [p.targetId, p.sourceId])).to.deep.equal([[0x11, 0x01], [0x12, 0x01]]);
+    });
+
+    it('setLocatorFlags sends the flags, NONE by default', async () => {
+        const rig = wireRig();
+        await rig.driver.setLocatorFlags();
+        await rig.driver.setLocatorFlags(1);
+        expect(rig.requests.map((p) => [p.deviceId, p.commandId, Array.from(p.payload)])).to.deep.equal([
+            [0x18, 0x17, [0]],
+            [0x18, 0x17, [1]],
+        ]);
+    });
+
+    it('roll: a duration that is a multiple of keepAliveMs re-sends only inside the roll', async () => {
+        const rig = wireRig({ keepAliveMs: 500 });
+        await runFor(rig.clock, rig.driver.roll(50, 0, 1000), 10000, 10);
+        expect(rig.drives()).to.deep.equal(['50/0/0', '50/0/0', '0/0/0']);
+    });
+
+    it('logs at level warn', async () => {
+        const levels: string[] = [];
+        const [host, toy] = InProcessTransport.pair();
+        const driver = new SpheroDriver(host, { clock: new VirtualTimeService(), logger: (level: string) => void levels.push(level) });
+        await toy.write(SpheroPacketCodec.encode(new SpheroPacket({ deviceId: 0x42, commandId: 1, sequence: 0xff })));
+        await settle();
+        expect(levels).to.deep.equal(['warn']);
+        expect(driver.stats.unknownNotifications).to.equal(1);
+    });
+
     it('a throwing logger does not break the driver', async () => {
         const clock = new VirtualTimeService();
         const [host, toy] = InProcessTransport.pair();
