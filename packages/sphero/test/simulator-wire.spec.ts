@@ -124,6 +124,7 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         const { code, sim } = hostRig({ startAwake: true });
         const leds = (payload: number[]) => code(SpheroDeviceId.IO, IOCommandId.SET_ALL_LEDS_WITH_16_BIT_MASK, payload);
         expect(await leds([0x80])).to.equal(E.BAD_DATA_LENGTH);
+        expect(await leds([0x00, 0x00])).to.equal(E.SUCCESS); // no LED: nothing to set
         expect(await leds([0x00, 0x03, 9])).to.equal(E.BAD_DATA_LENGTH);
         expect(await leds([0x00, 0x03, 9, 8, 7])).to.equal(E.BAD_DATA_LENGTH);
         expect(sim.ledValues).to.deep.equal(new Array(16).fill(0));
@@ -163,7 +164,7 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         };
         expect(await code(SpheroDeviceId.POWER, PowerCommandId.SLEEP)).to.equal(undefined);
         expect(log.messages).to.have.length(1);
-        expect(log.messages[0]).to.match(/^\[SpheroMiniSimulator\] failed to handle request 13\/01 .*: flaky \(logged once/);
+        expect(log.messages[0]).to.match(/^\[SpheroMiniSimulator\] failed to handle request 13\/01 .*: flaky \(logged once; further internal problems are only counted\)$/);
     });
 
     it('a command that throws is answered COMMAND_FAILED with a warning', async () => {
@@ -173,7 +174,7 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         };
         expect(await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(50, 0))).to.equal(E.COMMAND_FAILED);
         expect(sim.stats.errorResponses).to.equal(1);
-        expect(log.messages[0]).to.match(/^\[SpheroMiniSimulator\] request 16\/07 .* failed: motor stuck \(logged once/);
+        expect(log.messages[0]).to.match(/^\[SpheroMiniSimulator\] request 16\/07 .* failed: motor stuck \(logged once; further command-failed problems are only counted\)$/);
     });
 
     it('ignores responses and notifications from the host, and warns about bytes that are not packets', async () => {
@@ -209,6 +210,18 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         expect(sim.motion.targetHeading).to.equal(280);
     });
 
+    it('a new drive command restarts the drive timeout', async () => {
+        const { code, sim, clock } = hostRig({ startAwake: true, driveTimeoutMs: 300 });
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(51, 0));
+        await clock.advance(200);
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(51, 0));
+        await clock.advance(150);
+        expect(sim.motion.targetSpeed).to.be.closeTo(0.2, 1e-12);
+        await clock.advance(150);
+        expect(sim.motion.targetSpeed).to.equal(0);
+        expect(clock.pendingTimers).to.equal(0);
+    });
+
     it('destroy cancels the drive timeout', async () => {
         const { code, sim, clock } = hostRig({ startAwake: true, driveTimeoutMs: 300 });
         await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(51, 0));
@@ -218,7 +231,7 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
     });
 
     it('streaming: the interval, the count, stop; notifications come from the secondary processor', async () => {
-        const { code, sim, clock, notifications } = hostRig({ startAwake: true });
+        const { code, sim, clock, notifications, log } = hostRig({ startAwake: true });
         const locator = SpheroSensorMask.LOCATOR_X | SpheroSensorMask.LOCATOR_Y;
         await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(100, 3, locator));
         expect(sim.streaming).to.deep.equal({ intervalMs: 100, count: 3, masks: { mask: locator, extendedMask: 0 } });
@@ -237,8 +250,10 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(0, 0, locator));
         await clock.advance(500);
         expect(notifications()).to.have.length(13);
-        // no fields: nothing streams
+        expect(clock.pendingTimers).to.equal(0);
+        // no fields: nothing streams, and nothing ticks
         await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(50, 0, 0));
+        expect(clock.pendingTimers).to.equal(0);
         await clock.advance(500);
         expect(notifications()).to.have.length(13);
         expect(sim.stats.notificationsSent).to.equal(13);
@@ -248,6 +263,18 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         await clock.advance(500);
         expect(notifications()).to.have.length(13);
         expect(sim.streaming.intervalMs).to.equal(0);
+        expect(log.messages).to.deep.equal([]);
+    });
+
+    it('a new interval replaces the running one', async () => {
+        const { code, clock, notifications } = hostRig({ startAwake: true });
+        const locator = SpheroSensorMask.LOCATOR_X | SpheroSensorMask.LOCATOR_Y;
+        await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(100, 0, locator));
+        await clock.advance(150);
+        await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(40, 0, locator));
+        await clock.advance(200);
+        expect(notifications()).to.have.length(1 + 5);
+        expect(clock.pendingTimers).to.equal(1);
     });
 
     it('an extended mask set after an interval with no main fields starts the stream; removing the last field pauses it', async () => {
@@ -326,6 +353,12 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         expect(sim.groundTruth()).to.have.length(4);
         sim.clearGroundTruth();
         expect(sim.groundTruth().map((s) => s.timestamp - t0)).to.deep.equal([30]);
+        // the grid is counted from the simulator's start
+        await clock.advance(7);
+        const late = new SpheroMiniSimulator({ clock, stepMs: 10, logger: () => undefined });
+        const t1 = clock.now();
+        await clock.advance(25);
+        expect(late.groundTruth().map((s) => s.timestamp - t1)).to.deep.equal([0, 10, 20, 25]);
         const none = new SpheroMiniSimulator({ clock, recordTruth: false, logger: () => undefined });
         await clock.advance(100);
         expect(none.groundTruth()).to.have.length(1);
@@ -365,6 +398,19 @@ describe('SpheroMiniSimulator sensor values', () => {
         expect(s.velocity!.y).to.be.greaterThan(0);
         expect(s.speed).to.be.closeTo(Math.hypot(sim.odometry.vx, sim.odometry.vy), 1e-15);
         expect(s.locator).to.deep.equal({ x: sim.odometry.x, y: sim.odometry.y });
+    });
+
+    it('after reset yaw the attitude counts from the new aim', async () => {
+        const { code, sim, clock } = hostRig({ startAwake: true, ...quiet });
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(0, 270));
+        await clock.advance(1000);
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.RESET_YAW);
+        expect(sim.aim).to.equal(270);
+        expect(Math.abs(sim.sensorSample().attitude!.yaw)).to.equal(0);
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(0, 90));
+        await clock.advance(1000);
+        expect(sim.sensorSample().attitude!.yaw).to.equal(-90);
+        expect(sim.motion.heading).to.equal(0);
     });
 
     it('turning while moving: lateral acceleration in g on x', async () => {
@@ -431,11 +477,12 @@ describe('SpheroMiniSimulator arena and collisions', () => {
     const quiet = { imuNoise: { accelerometer: 0, gyroscope: 0, attitude: 0 }, drift: { scaleError: 0, headingBias: 0, noise: 0, velocityNoise: 0 } };
     const arena = { minX: -0.3, maxX: 0.3, minY: -0.2, maxY: 0.4 };
 
-    async function arenaRig(method = SpheroCollisionMethod.ACCELEROMETER, deadTime = 10) {
+    async function arenaRig(method = SpheroCollisionMethod.ACCELEROMETER, deadTime = 10, topSpeed = 1) {
         const clock = new VirtualTimeService();
+        await clock.advance(3000); // the simulator's times count from its start
         const [host, toy] = InProcessTransport.pair();
         const simStart = clock.now();
-        const sim = new SpheroMiniSimulator({ clock, arena, ...quiet, logger: () => undefined });
+        const sim = new SpheroMiniSimulator({ clock, arena, ...quiet, motion: { topSpeed }, logger: () => undefined });
         sim.attach(toy);
         const driver = new SpheroDriver(host, { clock, logger: () => undefined, keepAliveMs: 0 });
         await driver.wake();
@@ -498,6 +545,18 @@ describe('SpheroMiniSimulator arena and collisions', () => {
         expect([collisions[3].collision.xAxis, collisions[3].collision.yAxis]).to.deep.equal([false, true]);
         expect(sim.locator().x).to.be.closeTo(-0.3, 1e-12);
         expect(sim.locator().y).to.be.closeTo(-0.2, 1e-12);
+        // along a wall is not into it: along the bottom, up the right side, along the top
+        const along = async (heading: number) => {
+            await runFor(clock, driver.setHeading(heading));
+            await clock.advance(1000);
+            await runFor(clock, driver.roll(255, heading, 1500), 10000, 10);
+            const last = collisions[collisions.length - 1].collision;
+            return [sim.state().x, sim.state().y, last.xAxis, last.yAxis];
+        };
+        expect(await along(90)).to.deep.equal([0.3, -0.2, true, false]);
+        expect(await along(0)).to.deep.equal([0.3, 0.4, false, true]);
+        expect(await along(270)).to.deep.equal([-0.3, 0.4, true, false]);
+        expect(collisions).to.have.length(7);
         await driver.close();
     });
 
@@ -516,6 +575,53 @@ describe('SpheroMiniSimulator arena and collisions', () => {
         expect(c.acceleration.y).to.be.closeTo(-decel, 1 / 4096);
         expect(c.xAxis).to.equal(true);
         await driver.close();
+    });
+
+    it('the collision speed is the impact speed over the top speed, on the 0-255 scale', async () => {
+        const { clock, driver, collisions } = await arenaRig(SpheroCollisionMethod.ACCELEROMETER, 10, 2);
+        await runFor(clock, driver.setHeading(90));
+        await clock.advance(1000);
+        await runFor(clock, driver.roll(102, 90, 1500), 10000, 10); // 0.8 m/s of 2
+        expect(collisions[0].collision.speed).to.equal(102);
+        expect(collisions[0].collision.power.x).to.equal(Math.round((0.8 / 0.05 / 9.80665) * 100));
+        await driver.close();
+    });
+
+    it('physics ticks only while moving in an arena with collision detection', async () => {
+        const ticking = async (options: SpheroMiniSimulatorOptions, method: number) => {
+            const { code, clock } = hostRig({ startAwake: true, ...quiet, ...options });
+            await code(SpheroDeviceId.SENSOR, SensorCommandId.CONFIGURE_COLLISION_DETECTION, [method, 0, 0, 0, 0, 1]);
+            const atRest = clock.pendingTimers;
+            await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(255, 0));
+            const moving = clock.pendingTimers;
+            await clock.advance(3000); // into the wall (or far away)
+            return [atRest, moving, clock.pendingTimers];
+        };
+        expect(await ticking({ arena }, SpheroCollisionMethod.ACCELEROMETER)).to.deep.equal([0, 1, 0]);
+        expect(await ticking({ arena }, SpheroCollisionMethod.NONE)).to.deep.equal([0, 0, 0]);
+        expect(await ticking({}, SpheroCollisionMethod.ACCELEROMETER)).to.deep.equal([0, 0, 0]);
+    });
+
+    it('destroy stops the physics ticks; a collision while detached is not sent', async () => {
+        const { code, clock, sim } = hostRig({ startAwake: true, ...quiet, arena });
+        await code(SpheroDeviceId.SENSOR, SensorCommandId.CONFIGURE_COLLISION_DETECTION, [1, 0, 0, 0, 0, 1]);
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(255, 0));
+        expect(clock.pendingTimers).to.equal(1);
+        sim.destroy();
+        expect(clock.pendingTimers).to.equal(0);
+        await clock.advance(3000);
+        expect(sim.state().y).to.equal(0.4);
+        expect(sim.stats.notificationsSent).to.equal(0);
+        expect(sim.stats.droppedWrites).to.equal(0);
+    });
+
+    it('logs at level warn', async () => {
+        const levels: string[] = [];
+        const [host, toy] = InProcessTransport.pair({ delivery: 'sync' });
+        const sim = new SpheroMiniSimulator({ clock: new VirtualTimeService(), logger: (level: string) => void levels.push(level) });
+        sim.attach(toy);
+        await host.write(Uint8Array.of(1, 2));
+        expect(levels).to.deep.equal(['warn']);
     });
 
     it('without collision detection the wall still stops the toy, silently', async () => {
