@@ -141,7 +141,7 @@ export class BleTransport extends BaseSpheroTransport {
             }
             throw new TransportUnavailableError('ble', 'failed', `${id} failed to load: ${err?.message ?? String(e)}`, e);
         }
-        const noble = ((mod as { default?: unknown }).default ?? mod) as NobleLike;
+        const noble = ((mod as { default?: unknown } | null | undefined)?.default ?? mod) as NobleLike;
         if (!noble || typeof noble.startScanningAsync !== 'function') {
             throw new TransportUnavailableError('ble', 'failed', `${id} did not export the expected API`);
         }
