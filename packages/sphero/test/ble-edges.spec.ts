@@ -83,6 +83,7 @@ const failure = async (p: Promise<unknown>): Promise<TransportUnavailableError> 
         (err: unknown) => err,
     );
     expect(e).to.be.instanceOf(TransportUnavailableError);
+    expect((e as TransportUnavailableError).transport).to.equal('ble');
     return e as TransportUnavailableError;
 };
 
@@ -91,6 +92,7 @@ const loadError = (load: (id: string) => unknown): TransportUnavailableError => 
         BleTransport.loadNoble(load);
     } catch (e) {
         expect(e).to.be.instanceOf(TransportUnavailableError);
+        expect((e as TransportUnavailableError).transport).to.equal('ble');
         return e as TransportUnavailableError;
     }
     throw new Error('loadNoble did not throw');

@@ -162,6 +162,8 @@ describe('SpheroDriver on the wire (the test plays the toy)', () => {
         const e = (await rig.driver.wake().catch((err: Error) => err)) as SpheroResponseError;
         expect(e).to.be.instanceOf(SpheroResponseError);
         expect(e.codeName).to.equal('BAD_COMMAND_ID');
+        expect(e.message).to.equal('wake (device 0x13, command 0xd) failed: BAD_COMMAND_ID (0x02)');
+        expect(new SpheroTransportClosedError().message).to.equal('Sphero transport is closed');
         expect(rig.driver.stats.errorResponses).to.equal(1);
         expect(rig.driver.stats.responses).to.equal(1);
     });

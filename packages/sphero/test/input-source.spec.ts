@@ -72,6 +72,7 @@ describe('SpheroInputSource (options and edges)', () => {
         const n = frames.length;
         expect(n).to.equal(3); // 0, 50, 100
         await model.destroy();
+        expect(time.pendingTimers).to.equal(1); // the roll's duration; the ticks are gone
         await time.advance(500);
         expect(frames.length).to.equal(n);
     });

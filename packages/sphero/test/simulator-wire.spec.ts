@@ -222,6 +222,22 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         expect(clock.pendingTimers).to.equal(0);
     });
 
+    it('no drive timeout at speed 0; sleep and detach leave no timers', async () => {
+        const { code, sim, clock } = hostRig({ startAwake: true, driveTimeoutMs: 300 });
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(0, 10));
+        expect(clock.pendingTimers).to.equal(0);
+        await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(51, 0));
+        expect(clock.pendingTimers).to.equal(1);
+        await code(SpheroDeviceId.POWER, PowerCommandId.SLEEP);
+        expect(clock.pendingTimers).to.equal(0);
+        await code(SpheroDeviceId.POWER, PowerCommandId.WAKE);
+        await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(100, 0, SpheroSensorMask.SPEED));
+        expect(clock.pendingTimers).to.equal(1);
+        sim.detach();
+        expect(clock.pendingTimers).to.equal(0);
+        expect(sim.streaming.intervalMs).to.equal(0);
+    });
+
     it('destroy cancels the drive timeout', async () => {
         const { code, sim, clock } = hostRig({ startAwake: true, driveTimeoutMs: 300 });
         await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(51, 0));
@@ -248,6 +264,7 @@ describe('SpheroMiniSimulator on the wire (the test plays the host)', () => {
         await clock.advance(500);
         expect(notifications()).to.have.length(13);
         await code(SpheroDeviceId.SENSOR, SensorCommandId.SET_SENSOR_STREAMING_MASK, streamPayload(0, 0, locator));
+        expect(clock.pendingTimers).to.equal(0);
         await clock.advance(500);
         expect(notifications()).to.have.length(13);
         expect(clock.pendingTimers).to.equal(0);
@@ -593,6 +610,7 @@ describe('SpheroMiniSimulator arena and collisions', () => {
             await code(SpheroDeviceId.SENSOR, SensorCommandId.CONFIGURE_COLLISION_DETECTION, [method, 0, 0, 0, 0, 1]);
             const atRest = clock.pendingTimers;
             await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(255, 0));
+            await code(SpheroDeviceId.DRIVE, DriveCommandId.DRIVE_WITH_HEADING, drivePayload(255, 0)); // one tick timer, not two
             const moving = clock.pendingTimers;
             await clock.advance(3000); // into the wall (or far away)
             return [atRest, moving, clock.pendingTimers];

@@ -87,6 +87,7 @@ describe('SerialTransport and SimulatedSerialBinding (edges)', () => {
         await call((cb) => port.update({ baudRate: 57600 }, cb));
         await call((cb) => port.set({ dtr: true }, cb));
         expect(await call((cb) => port.get(cb))).to.deep.equal({ cts: true, dsr: false, dcd: false });
+        expect(await (port.port as unknown as { getBaudRate(): Promise<{ baudRate: number }> }).getBaudRate()).to.have.property('baudRate');
         await call((cb) => port.flush(cb));
         await call((cb) => port.drain(cb));
         expect(transport.closed).to.equal(false);
@@ -128,6 +129,41 @@ describe('SerialTransport and SimulatedSerialBinding (edges)', () => {
         const before = link.droppedBytes;
         link.deliverToDevice(Uint8Array.of(1, 2, 3));
         expect(link.droppedBytes - before).to.equal(3);
+    });
+
+    it('after a disconnect the port refuses writes, reads wait until it is closed, and the default error is named', async () => {
+        const link = new SimulatedSerialBinding();
+        const transport = await SerialTransport.open({ path: link.path, binding: link.binding });
+        const closes: (Error | undefined)[] = [];
+        transport.on('close', (e?: Error) => closes.push(e));
+        let portData = 0;
+        transport.port.on('data', () => portData++);
+        await settle();
+        link.disconnect();
+        for (let i = 0; i < 20; i++) await settle();
+        expect(closes.map((e) => e?.message)).to.deep.equal(['simulated serial line disconnected']);
+        const binding = (transport.port as unknown as { port: { write(b: Buffer): Promise<void> } }).port;
+        expect(((await binding.write(Buffer.from([1])).catch((e: Error) => e)) as Error).message).to.equal('device disconnected');
+        link.deliverToHost(Uint8Array.of(4, 5));
+        for (let i = 0; i < 5; i++) await settle();
+        expect(portData).to.equal(0);
+        if (transport.port.isOpen) await new Promise<void>((resolve) => transport.port.close(() => resolve()));
+        expect(transport.port.isOpen).to.equal(false);
+    });
+
+    it('a disconnect while the host is not reading', async () => {
+        const link = new SimulatedSerialBinding();
+        const port = new SerialPortStream({ binding: link.binding, path: link.path, baudRate: 115200, autoOpen: false });
+        await new Promise<void>((resolve, reject) => port.open((e) => (e ? reject(e) : resolve())));
+        link.disconnect(new Error('unplugged'));
+        expect(link.device.closed).to.equal(true);
+        await new Promise<void>((resolve) => port.close(() => resolve()));
+    });
+
+    it('loads the native serial binding when serialport is installed', () => {
+        const binding = SerialTransport.loadNativeBinding() as unknown as { open: unknown; list: unknown };
+        expect(typeof binding.open).to.equal('function');
+        expect(typeof binding.list).to.equal('function');
     });
 
     it('a disconnect before the host opened only closes the device end; the host then cannot be reached', () => {
