@@ -141,7 +141,7 @@ describe('SpheroSensorSource (with a test double for the stream)', () => {
         expect(b.x).to.be.closeTo(25, 1e-9);
         expect(b.y).to.be.closeTo(75, 1e-9);
         expect(b.unit).to.equal(LengthUnit.CENTIMETER);
-        expect(b.accuracy.value).to.equal(5);
+        expect(b.accuracy.valueOf()).to.equal(5);
         expect(b.accuracy.unit).to.equal(LengthUnit.CENTIMETER);
         expect(b.timestamp).to.equal(now);
         expect(seen[1].frame.createdTimestamp).to.equal(now);
@@ -178,7 +178,7 @@ describe('SpheroSensorSource (with a test double for the stream)', () => {
         await stream.sample({ locator: { x: 0.75, y: 0.5 } });
         expect([seen[0].position!.x, seen[0].position!.y]).to.deep.equal([50, -25]);
         expect([seen[1].position!.x, seen[1].position!.y]).to.deep.equal([75, 50]);
-        expect(seen[1].position!.accuracy.value).to.equal(12);
+        expect(seen[1].position!.accuracy.valueOf()).to.equal(12);
         await model.destroy();
     });
 
@@ -237,13 +237,13 @@ describe('SpheroSensorSource (with a test double for the stream)', () => {
         const [gyro] = seen[0].gyroscope;
         expect(acc.uid).to.equal('mini_accelerometer');
         expect(acc.parentUID).to.equal('mini');
-        const g = acc.value; // m/s^2
+        const g = acc.value!; // m/s^2
         expect(g.x).to.be.closeTo(-0.25 * 9.80665, 1e-9);
         expect(g.y).to.be.closeTo(-0.5 * 9.80665, 1e-9);
         expect(g.z).to.be.closeTo(9.80665, 1e-9);
         expect(gyro.uid).to.equal('mini_gyroscope');
         expect(gyro.parentUID).to.equal('mini');
-        xyz(gyro.value).forEach((v, i) => expect(v / d).to.be.closeTo([-45, -90, 180][i], 1e-9));
+        xyz(gyro.value!).forEach((v, i) => expect(v / d).to.be.closeTo([-45, -90, 180][i], 1e-9));
         // a non-finite gyroscope z gives no turn rate (the gyroscope object is still there)
         await stream.sample({ locator: { x: 0, y: 0 }, gyroscope: { x: 1, y: 2, z: NaN } });
         const a1 = seen[1].position!.velocity.angular;

@@ -40,7 +40,7 @@ function hostRig(options: SpheroMiniSimulatorOptions = {}) {
     const received: SpheroPacket[] = [];
     host.on('data', (b) => received.push(...decoder.push(b)));
     let seq = 0;
-    const send = async (deviceId: number, commandId: number, payload: ArrayLike<number> = [], flags = RR, ids: { sourceId?: number; targetId?: number } = {}) => {
+    const send = async (deviceId: number, commandId: number, payload: ArrayLike<number> = [], flags: number = RR, ids: { sourceId?: number; targetId?: number } = {}) => {
         const p = new SpheroPacket({ flags, deviceId, commandId, sequence: seq++ % 255, payload, ...ids });
         const before = received.length;
         await host.write(SpheroPacketCodec.encode(p));
@@ -48,7 +48,7 @@ function hostRig(options: SpheroMiniSimulatorOptions = {}) {
         return received.slice(before).find((r) => r.isResponse && r.sequence === p.sequence);
     };
     /** The error code of the response (undefined: no response). */
-    const code = async (deviceId: number, commandId: number, payload: ArrayLike<number> = [], flags = RR) =>
+    const code = async (deviceId: number, commandId: number, payload: ArrayLike<number> = [], flags: number = RR) =>
         (await send(deviceId, commandId, payload, flags))?.errorCode;
     const notifications = () => received.filter((p) => p.isNotification);
     return { clock, host, toy, log, sim, send, code, received, notifications };
