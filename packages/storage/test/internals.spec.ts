@@ -346,6 +346,8 @@ describe('DocumentPathResolver (a fresh resolver per test: it caches its answers
         expect(r.resolve('baseUnit._name')).to.equal(undefined);
         expect(r.resolve('flag.x')).to.equal(undefined);
         expect(r.resolve('text.length')).to.equal(undefined);
+        expect(r.resolve('text.name')).to.equal(undefined); // a string has no stored name, as a unit has
+        expect(r.resolve('flag.name')).to.equal(undefined);
         expect(r.resolve('_plain.x')).to.equal(undefined);
         expect(r.resolve('list')).to.deep.equal(['list']);
         expect(r.resolve('list.x')).to.equal(undefined);
