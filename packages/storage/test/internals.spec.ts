@@ -268,6 +268,10 @@ describe('storage internals: reading core serialisation registry', () => {
         ]);
         expect(membersOf(FromPending).map((m) => m.prop)).to.deep.equal(['p', 'q']);
         expect(membersOf(class {})).to.deep.equal([]);
+        // a constructor whose prototype chain was cut ends the walk at null
+        const cut = function () {};
+        Object.setPrototypeOf(cut, null);
+        expect(membersOf(cut)).to.deep.equal([]);
     });
 
     it('withSubclasses: the class first, then its registered subclasses', () => {
