@@ -391,8 +391,8 @@ export class PostgresDataServiceDriver<I = string, T = any> extends SQLDataServi
     }
 
     /**
-     * A pg error as a StorageError: socket errors (`ECONNREFUSED`...), SQLSTATE classes 08 and
-     * 28, `3D000` and `57P0x` are `CONNECTION`; `55P03`, `40P01`, `40001` `LOCKED`; `25006`
+     * A pg error as a StorageError: socket and DNS errors (`ECONNREFUSED`, `EAI_AGAIN`...),
+     * SQLSTATE classes 08 and 28, `3D000` and `57P0x` are `CONNECTION`; `55P03`, `40P01`, `40001` `LOCKED`; `25006`
      * `READ_ONLY`; `42P01`, `3F000` `SCHEMA`; `XX001`, `XX002` `CORRUPT_DATABASE`; anything else
      * `QUERY`. OpenHPS errors pass through.
      */
@@ -405,7 +405,7 @@ export class PostgresDataServiceDriver<I = string, T = any> extends SQLDataServi
         let code: StorageErrorCode = 'QUERY';
         if (
             dbCode &&
-            (/^E[A-Z]+$/.test(dbCode) ||
+            (/^E[A-Z_]+$/.test(dbCode) ||
                 dbCode.startsWith('08') ||
                 dbCode.startsWith('28') ||
                 dbCode === '3D000' ||
