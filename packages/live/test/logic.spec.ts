@@ -7,12 +7,19 @@ import {
     CallbackNode,
     CallbackSinkNode,
     CallbackSourceNode,
+    DataFrame,
+    DataObject,
     LengthUnit,
+    ModelBuilder,
     Orientation,
     PlaceholderNode,
     ProcessingNode,
+    TrajectoryService,
+    VirtualTimeService,
 } from '@openhps/core';
-import { GraphLayout, NodeStatistics, SAMPLE_SIZE, TrackStore, boundedJSON, cut, positionSample, roundSamples, thin, toSamples } from '../src';
+import type { ReplayAnswer } from '../src';
+import { FusionModel } from './helpers';
+import { GraphLayout, ModelMonitor, NodeStatistics, SAMPLE_SIZE, TrackStore, boundedJSON, cut, positionSample, roundSamples, thin, toSamples } from '../src';
 
 /**
  * Fast specs of live's logic (no server, no browser): the modules are called directly with
@@ -71,6 +78,20 @@ describe('NodeStatistics.sample', () => {
         // 1250: from 1000, 1 in 250 ms; 1500: from 1000 (exactly 500 old), 4 in 500 ms;
         // 1750: from 1250 (1000 is 750 old), 8 in 500 ms
         expect(rates).to.deep.equal([0, 0, 4, 8, 8, 16, 16, 32]);
+    });
+
+    it('measures from the previous point when the one before is out of the window', () => {
+        const s = new NodeStatistics();
+        for (const [t, i] of [
+            [1000, 0],
+            [2000, 3],
+            [3000, 10],
+        ]) {
+            s.in = i;
+            s.sample(t, 500, 1000);
+        }
+        // from 2000 (1000 is 2000 old): 7 in 1 s
+        expect(s.inRate).to.equal(7);
     });
 
     it('keeps the last rates when no model time passed', () => {
@@ -230,6 +251,18 @@ describe('samples', () => {
         expect(Array.from(out.slice(7))).to.deep.equal([8, 0.03, 0.04, 0, 0.03, 0.03, NaN]);
     });
 
+    it('positionSample converts an accuracy in a unit it has not seen before', () => {
+        // an anonymous unit is a new object each time: the cache of metres per unit misses
+        const span = new LengthUnit(undefined, { baseName: 'length', definitions: [{ magnitude: 20, unit: LengthUnit.CENTIMETER }] });
+        const p = new Absolute2DPosition(1, 2);
+        p.timestamp = 1;
+        p.accuracy = new Accuracy1D(3, span);
+        const out = positionSample(p, 0, [] as number[], 0);
+        expect(out.slice(0, 4)).to.deep.equal([1, 1, 2, 0]);
+        expect(out[4]).to.be.closeTo(0.6, 1e-12);
+        expect(out[5]).to.be.closeTo(0.6, 1e-12);
+    });
+
     it('toSamples flattens positions', () => {
         const a = new Absolute2DPosition(1, 2);
         a.timestamp = 10;
@@ -300,5 +333,181 @@ describe('TrackStore (logic)', () => {
         w.id('v', 'src', 'empty', undefined, false);
         expect(w.span()).to.deep.equal([30, 60]);
         expect(new TrackStore(4, 4).span()).to.deep.equal([Infinity, -Infinity]);
+    });
+});
+
+describe('ModelMonitor (logic)', () => {
+    const ball = (uid: string, x: number, t: number): DataObject => {
+        const p = new Absolute2DPosition(x, 0);
+        p.timestamp = t;
+        return new DataObject(uid).setPosition(p);
+    };
+
+    it('rates over the rateWindow option, over one second by default, and none after the end', async () => {
+        const time = new VirtualTimeService();
+        const f = await FusionModel.build(time);
+        const short = new ModelMonitor(f.model, { rateWindow: 250 });
+        const plain = new ModelMonitor(f.model);
+        const camera = f.model.findNodeByName('camera')!;
+        const i = short.nodes.indexOf(camera);
+        // k + 1 frames at step k: (k + 1)(k + 2) / 2 frames in by t = 100 (k + 1)
+        for (let k = 0; k < 15; k++) {
+            for (let n = 0; n <= k; n++) await camera.push(FusionModel.frame(k, time.now()));
+            await time.advance(100);
+            short.sample();
+            plain.sample();
+        }
+        expect(short.statistics[i].in).to.equal(120);
+        // t = 1500: from t = 1300 (91 in) for the short window, from t = 500 (15 in) for one second
+        expect(short.statistics[i].inRate).to.equal(((120 - 91) * 1000) / 200);
+        expect(plain.statistics[i].inRate).to.equal(((120 - 15) * 1000) / 1000);
+        await time.advance(500);
+        await f.model.destroy();
+        expect(plain.running).to.equal(false);
+        plain.sample();
+        expect(plain.statistics[i].inRate).to.equal(105);
+        short.detach();
+    });
+
+    it('throughCount, lastFrame past the last node, and a frame too large for maxFrameBytes', async () => {
+        const time = new VirtualTimeService();
+        const f = await FusionModel.build(time);
+        const monitor = new ModelMonitor(f.model, { maxFrameBytes: 50 });
+        const fusion = monitor.nodes.findIndex((n) => n.name === 'fusion');
+        expect(monitor.throughCount(fusion)).to.equal(0);
+        await f.step(1, 0);
+        expect(monitor.throughCount(fusion)).to.equal(2);
+        expect(monitor.lastFrame(monitor.nodes.length)).to.equal(undefined);
+        const m = monitor.lastFrame(fusion)!;
+        expect(m.json).to.equal(undefined);
+        expect(m.error).to.match(/^the frame could not be serialised: its JSON has \d+ characters, more than the 50 a page is sent$/);
+        expect([m.node, m.count, m.t]).to.deep.equal([monitor.nodes[fusion].uid, 2, 0]);
+        monitor.detach();
+        await f.model.destroy();
+    });
+
+    it('without a TrajectoryService replays the kept history, also after the end', async () => {
+        const time = new VirtualTimeService();
+        const f = await FusionModel.build(time, undefined, false);
+        const monitor = new ModelMonitor(f.model);
+        for (let k = 0; k < 3; k++) {
+            await f.step(k, time.now());
+            await time.advance(100);
+        }
+        const sink = monitor.tracks.tracks.find((t) => t.output)!.id;
+        const live = await monitor.replay(-Infinity, Infinity, 100);
+        expect(live.fromTrajectoryService).to.equal(false);
+        expect(live.tracks[sink].samples.filter((_, k) => k % SAMPLE_SIZE === 0)).to.deep.equal([0, 0, 100, 100, 200, 200]);
+        await f.model.destroy();
+        const after = await monitor.replay(-Infinity, Infinity, 100);
+        expect(after.fromTrajectoryService).to.equal(false);
+        expect(after.tracks).to.deep.equal(live.tracks);
+    });
+
+    it('a TrajectoryService with no positions, or one that fails at the end, leaves the replay to the kept history', async () => {
+        class Empty extends TrajectoryService {
+            public async findTrajectory(_uid: string, start?: number): Promise<any[]> {
+                if (start === undefined) throw new Error('the driver is gone');
+                return [];
+            }
+        }
+        const time = new VirtualTimeService();
+        const model = await ModelBuilder.create()
+            .addService(time, new Empty())
+            .from('in')
+            .to(new CallbackSinkNode(() => undefined, { name: 'sink' }))
+            .build();
+        const monitor = new ModelMonitor(model);
+        for (let k = 0; k < 3; k++) {
+            await model.findNodeByName('in')!.push(new DataFrame(ball('b', k, 10 * k)));
+        }
+        const sink = monitor.tracks.tracks.find((t) => t.output)!.id;
+        const times = (a: ReplayAnswer) => a.tracks[sink].samples.filter((_, k) => k % SAMPLE_SIZE === 0);
+        const live = await monitor.replay(-Infinity, Infinity, 100);
+        expect(live.fromTrajectoryService).to.equal(true);
+        expect(times(live)).to.deep.equal([0, 10, 20]);
+        await model.destroy();
+        const after = await monitor.replay(-Infinity, Infinity, 100);
+        expect(after.fromTrajectoryService).to.equal(true);
+        expect(times(after)).to.deep.equal([0, 10, 20]);
+    });
+
+    it('after the end replays a sink from the TrajectoryService beyond the kept history', async () => {
+        const time = new VirtualTimeService();
+        const f = await FusionModel.build(time);
+        const monitor = new ModelMonitor(f.model, { historySize: 2 });
+        for (let k = 0; k < 6; k++) {
+            await f.step(k, 100 * k);
+            await time.advance(100);
+        }
+        await f.model.destroy();
+        const sink = monitor.tracks.tracks.find((t) => t.output)!.id;
+        const after = await monitor.replay(-Infinity, Infinity, 100);
+        expect(after.tracks[sink].samples.filter((_, k) => k % SAMPLE_SIZE === 0)).to.deep.equal([0, 100, 200, 300, 400, 500]);
+    });
+
+    it('sources by uid; fusion inputs that are not the model inlets', async () => {
+        const time = new VirtualTimeService();
+        const fusion = new CallbackNode((fr) => fr, undefined, { name: 'fusion' });
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from('a')
+            .via(new CallbackNode((fr) => fr, undefined, { name: 'pa' }))
+            .to(fusion)
+            .from('b')
+            .via(new CallbackNode((fr) => fr, undefined, { name: 'pb' }))
+            .to(fusion)
+            .from(fusion)
+            .to(new CallbackSinkNode(() => undefined, { name: 'sink' }))
+            .build();
+        const byUid = new ModelMonitor(model, { sources: [fusion.uid] });
+        const auto = new ModelMonitor(model);
+        await model.findNodeByName('a')!.push(new DataFrame(ball('b1', 1, 5)));
+        await model.findNodeByName('b')!.push(new DataFrame(ball('b2', 2, 6)));
+        expect(byUid.tracks.tracks.map((t) => `${t.source}/${t.object}`)).to.deep.equal(['fusion/b1', 'fusion/b2']);
+        expect(auto.tracks.tracks.map((t) => `${t.source}/${t.object}`)).to.have.members(['pa/b1', 'pb/b2', 'sink/b1', 'sink/b2']);
+        byUid.detach();
+        auto.detach();
+        await model.destroy();
+    });
+
+    it('maxTracks: one "track" event per new track, further objects refused and counted', async () => {
+        const time = new VirtualTimeService();
+        const f = await FusionModel.build(time);
+        const monitor = new ModelMonitor(f.model, { maxTracks: 1, sources: ['camera'] });
+        const events: unknown[] = [];
+        monitor.on('track', (t) => events.push(t));
+        const camera = f.model.findNodeByName('camera')!;
+        for (let k = 0; k < 2; k++) {
+            const frame = new DataFrame(ball('first', k, k));
+            frame.addObject(ball('second', k, k));
+            await camera.push(frame);
+        }
+        expect(monitor.tracks.tracks.map((t) => t.object)).to.deep.equal(['first']);
+        expect(events).to.deep.equal([monitor.tracks.tracks[0]]);
+        expect(monitor.tracks.refused).to.equal(2);
+        expect(monitor.tracks.total(0)).to.equal(2);
+        monitor.detach();
+        await f.model.destroy();
+    });
+
+    it('counts a frame out once however many nodes it goes to; an array of frames as each', async () => {
+        const time = new VirtualTimeService();
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from('in')
+            .to(new CallbackSinkNode(() => undefined, { name: 's1' }), new CallbackSinkNode(() => undefined, { name: 's2' }))
+            .build();
+        const monitor = new ModelMonitor(model);
+        const inlet = model.findNodeByName('in')!;
+        await inlet.push(new DataFrame(ball('x', 1, 1)));
+        await inlet.push([new DataFrame(ball('x', 2, 2)), new DataFrame(ball('x', 3, 3))]);
+        const i = monitor.nodes.indexOf(inlet);
+        expect([monitor.statistics[i].in, monitor.statistics[i].out]).to.deep.equal([3, 3]);
+        expect(monitor.edgeCounts.filter((_, e) => monitor.edges[e][0] === i)).to.deep.equal([3, 3]);
+        const track = monitor.tracks.tracks.find((t) => t.source === 'in')!.id;
+        expect(monitor.tracks.since(track, 0, 10).samples.filter((_, k) => k % SAMPLE_SIZE === 0)).to.deep.equal([1, 2, 3]);
+        monitor.detach();
+        await model.destroy();
     });
 });
