@@ -510,4 +510,31 @@ describe('ModelMonitor (logic)', () => {
         monitor.detach();
         await model.destroy();
     });
+
+    it('after the end replays a sink tracked alone (sources: the sink) from the TrajectoryService', async () => {
+        const time = new VirtualTimeService();
+        const f = await FusionModel.build(time);
+        const monitor = new ModelMonitor(f.model, { historySize: 2, sources: ['sink'] });
+        for (let k = 0; k < 4; k++) {
+            await f.step(k, 100 * k);
+            await time.advance(100);
+        }
+        expect(monitor.tracks.tracks.map((t) => `${t.source}/${t.object}/${t.output}`)).to.deep.equal(['sink/ball/true']);
+        await f.model.destroy();
+        const after = await monitor.replay(-Infinity, Infinity, 100);
+        expect(after.tracks[0].samples.filter((_, k) => k % SAMPLE_SIZE === 0)).to.deep.equal([0, 100, 200, 300]);
+    });
+
+    it('a node that is not connected is not tracked as a source', async () => {
+        const time = new VirtualTimeService();
+        const alone = new CallbackNode((fr) => fr, undefined, { name: 'alone' });
+        const model = await ModelBuilder.create().addService(time).from('in').to().addNode(alone).build();
+        const monitor = new ModelMonitor(model);
+        await alone.push(new DataFrame(ball('y', 1, 1)));
+        await model.findNodeByName('in')!.push(new DataFrame(ball('x', 2, 2)));
+        expect(monitor.statistics[monitor.nodes.indexOf(alone)].in).to.equal(1);
+        expect(monitor.tracks.tracks.map((t) => `${t.source}/${t.object}`)).to.deep.equal(['in/x', '__outlet__/x']);
+        monitor.detach();
+        await model.destroy();
+    });
 });
