@@ -20,7 +20,7 @@ export function positionSample<A extends { [i: number]: number }>(p: AbsolutePos
     const acc: any = p.accuracy;
     const k = toMetre(acc.unit instanceof LengthUnit ? acc.unit : p.unit);
     const q = p.orientation;
-    out[offset] = p.timestamp ?? now;
+    out[offset] = p.hasTimestamp ? p.timestamp : now;
     out[offset + 1] = v.x;
     out[offset + 2] = v.y;
     out[offset + 3] = v.z;

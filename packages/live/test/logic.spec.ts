@@ -251,6 +251,13 @@ describe('samples', () => {
         expect(Array.from(out.slice(7))).to.deep.equal([8, 0.03, 0.04, 0, 0.03, 0.03, NaN]);
     });
 
+    it('positionSample takes `now` for a position without a timestamp, and leaves it without one', () => {
+        const p = new Absolute2DPosition(1, 2);
+        expect(p.hasTimestamp).to.equal(false);
+        expect(positionSample(p, 77, [] as number[], 0)[0]).to.equal(77);
+        expect(p.hasTimestamp).to.equal(false);
+    });
+
     it('positionSample converts an accuracy in a unit it has not seen before', () => {
         // an anonymous unit is a new object each time: the cache of metres per unit misses
         const span = new LengthUnit(undefined, { baseName: 'length', definitions: [{ magnitude: 20, unit: LengthUnit.CENTIMETER }] });
