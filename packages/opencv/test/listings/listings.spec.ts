@@ -52,6 +52,9 @@ describe('the paper\'s video listings', function () {
 
     it('run on a generated video: the ball\'s floor position, in cm, from every frame', async () => {
         if (!fs.existsSync(DEVICE)) throw new Error(`${DEVICE} is not available and could not be linked`);
+        // the listing builds its graph (its nodes) when it loads, and a node belongs to one model: load it
+        // afresh for every run (Stryker runs the specs again in one process for every mutant)
+        delete require.cache[require.resolve('./video.listing')];
         const shape = (await import('./video.listing')).default as GraphBuilder;
         const time = new VirtualTimeService();
         const model = await ModelBuilder.create().addService(time).addShape(shape).build();
