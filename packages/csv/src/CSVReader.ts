@@ -353,7 +353,8 @@ export class CSVReader {
             on_skip: (error: CsvError | undefined) => {
                 if (!error) return;
                 if (error.code === 'CSV_MAX_RECORD_SIZE') {
-                    const line = (error as any).lines;
+                    // the parser's line is where the row passed the limit; the row may start lines before
+                    const line = startLine(parserApi(parser), (error as any).lines);
                     this._limit ??= this.limitError(
                         `a row is larger than ${this._parserOptions.max_record_size} characters (maxRecordSize)`,
                         line,
@@ -382,16 +383,15 @@ export class CSVReader {
     private limitFields(parser: Parser): void {
         const max = this.options.maxFields ?? 10000;
         if (max === 0) return;
-        type Api = { __onField?: () => unknown; __resetField?: () => void; state?: { record?: unknown[] }; info?: { lines?: number } };
-        const api = (parser as unknown as { api?: Api }).api;
+        const api = parserApi(parser);
         const onField = api?.__onField;
         if (!api || typeof onField !== 'function' || typeof api.__resetField !== 'function') return;
         // eslint-disable-next-line @typescript-eslint/no-this-alias
         const reader = this;
-        api.__onField = function (this: Api) {
+        api.__onField = function (this: ParserApi) {
             if ((this.state?.record?.length ?? 0) < max) return onField.call(this);
             // past the limit: the field is dropped (memory stays flat); the row ends the reading
-            reader._limit ??= reader.limitError(`a row has more than ${max} fields (maxFields)`, this.info?.lines);
+            reader._limit ??= reader.limitError(`a row has more than ${max} fields (maxFields)`, startLine(this, this.info?.lines));
             this.__resetField!();
             return undefined;
         };
@@ -477,6 +477,31 @@ export class CSVReader {
         this._queue.push({ error, fatal: true });
         this.close();
     }
+}
+
+/** The parts of csv-parse's internal parser state that the reader uses (csv-parse 5 and 6). */
+type ParserApi = {
+    __onField?: () => unknown;
+    __resetField?: () => void;
+    state?: { record?: unknown[]; field?: { toString(encoding: BufferEncoding): string } };
+    info?: { lines?: number };
+    options?: { encoding?: BufferEncoding | null };
+};
+
+function parserApi(parser: Parser): ParserApi | undefined {
+    return (parser as unknown as { api?: ParserApi }).api;
+}
+
+/**
+ * The line on which the row being parsed starts, from the parser's current line: less the
+ * newlines in the row's fields read so far, the current one included (quoted fields may hold newlines).
+ */
+function startLine(api: ParserApi | undefined, lines: unknown): number | undefined {
+    if (typeof lines !== 'number') return undefined;
+    let newlines = 0;
+    for (const field of api?.state?.record ?? []) if (typeof field === 'string') newlines += field.match(NEWLINE)?.length ?? 0;
+    newlines += api?.state?.field?.toString(api.options?.encoding ?? 'utf8').match(NEWLINE)?.length ?? 0;
+    return lines - newlines;
 }
 
 /** A field that does not convert to its column's type (wrapped into a CSVError with file and line). */
