@@ -279,9 +279,13 @@ export class CSVWriter {
                 const { size } = await handle.stat();
                 empty = size === 0;
                 if (!empty) {
-                    const last = Buffer.alloc(1);
-                    await handle.read(last, 0, 1, size - 1);
-                    if (last[0] !== 0x0a && last[0] !== 0x0d) prefix = this._recordDelimiter();
+                    // the rows go on a new line: add a row separator unless the file ends with one
+                    const delimiter = Buffer.from(this._recordDelimiter());
+                    const n = Math.min(delimiter.length, size);
+                    const end = Buffer.alloc(n);
+                    await handle.read(end, 0, n, size - n);
+                    const last = end[n - 1];
+                    if (last !== 0x0a && last !== 0x0d && !end.equals(delimiter)) prefix = delimiter.toString();
                 }
             }
             const title: CSVRecord = {};
@@ -309,12 +313,12 @@ export class CSVWriter {
         });
     }
 
+    /** The row separator as csv-stringify writes it (its names `unix`, `windows`, `mac`, `ascii`, `unicode` resolved). */
     private _recordDelimiter(): string {
         const d = this.options.recordDelimiter ?? this.options.stringify?.record_delimiter ?? '\n';
-        if (d === 'unix') return '\n';
-        if (d === 'windows') return '\r\n';
-        if (d === 'mac') return '\r';
-        return typeof d === 'string' && !['ascii', 'unicode'].includes(d) ? d : '\n';
+        const named: Record<string, string> = { unix: '\n', windows: '\r\n', mac: '\r', ascii: '\u001e', unicode: '\u2028' };
+        const text = typeof d === 'string' ? d : Buffer.from(d).toString();
+        return Object.prototype.hasOwnProperty.call(named, text) ? named[text] : text;
     }
 
     /** Whether the first reserved place can be written (filled or cancelled). */

@@ -179,7 +179,7 @@ describe('CSVReader', () => {
                 new CSVReader(file, {
                     types: {
                         c: () => {
-                            throw 'plain'; // eslint-disable-line no-throw-literal
+                            throw 'plain';
                         },
                     },
                 }),
