@@ -69,7 +69,7 @@ describe('CSV nodes: options and errors', () => {
         });
 
         it('says what the row callback returned instead of a frame, and why it failed', async () => {
-            const file = tmpFile('a.csv', 'x\nobject\nnull\nstring\nbare\nthrow\nthrowString\n');
+            const file = tmpFile('a.csv', 'x\nobject\nnull\nstring\nbare\nthrow\nthrowString\nthrowNull\n');
             const h = await harness(file, (row) => {
                 switch (row.x) {
                     case 'object':
@@ -82,6 +82,8 @@ describe('CSV nodes: options and errors', () => {
                         return Object.create(null);
                     case 'throw':
                         throw new Error('cannot read it');
+                    case 'throwNull':
+                        throw null;
                     default:
                         throw 'plain';
                 }
@@ -94,8 +96,9 @@ describe('CSV nodes: options and errors', () => {
                 `${file}:5: the row callback returned a object instead of a DataFrame`,
                 `${file}:6: the row callback failed: cannot read it`,
                 `${file}:7: the row callback failed: plain`,
+                `${file}:8: the row callback failed: null`,
             ]);
-            expect(h.errors.map((e) => e.code)).to.deep.equal(Array(6).fill('CSV_ROW'));
+            expect(h.errors.map((e) => e.code)).to.deep.equal(Array(7).fill('CSV_ROW'));
             await h.model.destroy();
         });
 
@@ -259,16 +262,20 @@ describe('CSV nodes: options and errors', () => {
                 .to(
                     new CSVDataSink(file, header, (f: DataFrame) => {
                         if (f.source!.uid === 'error') throw new Error('no position');
+                        if (f.source!.uid === 'null') throw null;
                         throw 'plain';
                     }),
                 )
                 .build();
             model.on('error', () => undefined);
-            const results = await Promise.allSettled(['error', 'plain'].map((uid) => model.push(new DataFrame(new DataObject(uid)))));
+            const results = await Promise.allSettled(
+                ['error', 'plain', 'null'].map((uid) => model.push(new DataFrame(new DataObject(uid)))),
+            );
             await model.destroy();
             expect(results.map((r) => (r as PromiseRejectedResult).reason.cause.message)).to.deep.equal([
                 `${file}: the write callback failed: no position`,
                 `${file}: the write callback failed: plain`,
+                `${file}: the write callback failed: null`,
             ]);
             expect((results[0] as PromiseRejectedResult).reason.cause).to.include({ code: 'CSV_RECORD' });
         });
@@ -306,7 +313,7 @@ describe('CSV nodes: options and errors', () => {
         });
 
         it('stores nothing, and reports nothing, for undefined and null; reports what else it got', async () => {
-            const file = tmpFile('a.csv', 'id\nA\nundefined\nnull\nnumber\nthrow\nthrowString\nB\n');
+            const file = tmpFile('a.csv', 'id\nA\nundefined\nnull\nnumber\nthrow\nthrowString\nthrowNull\nB\n');
             const errors: CSVError[] = [];
             const service = new CSVDataObjectService(file, (row) => {
                 switch (row.id) {
@@ -320,6 +327,8 @@ describe('CSV nodes: options and errors', () => {
                         throw new Error('no id');
                     case 'throwString':
                         throw 'plain';
+                    case 'throwNull':
+                        throw null;
                     default:
                         return toObject(row);
                 }
@@ -331,6 +340,7 @@ describe('CSV nodes: options and errors', () => {
                 [`${file}:5: the row callback returned 42 instead of a DataObject`, 'CSV_ROW'],
                 [`${file}:6: the row callback failed: no id`, 'CSV_ROW'],
                 [`${file}:7: the row callback failed: plain`, 'CSV_ROW'],
+                [`${file}:8: the row callback failed: null`, 'CSV_ROW'],
             ]);
             await model.destroy();
         });

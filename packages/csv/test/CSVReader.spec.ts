@@ -185,6 +185,16 @@ describe('CSVReader', () => {
                 }),
             );
             expect(thrown[0].error!.message).to.equal(`${file}:2: column "c": plain`);
+            const nothing = await readAll(
+                new CSVReader(file, {
+                    types: {
+                        c: () => {
+                            throw undefined;
+                        },
+                    },
+                }),
+            );
+            expect(nothing[0].error!.message).to.equal(`${file}:2: column "c": undefined`);
         });
 
         it('info.fields keeps the unconverted fields of a file without header', async () => {
@@ -210,6 +220,10 @@ describe('CSVReader', () => {
             headers[1] = 'later';
             expect((await reader.next())!.row).to.deep.equal({ changed: '1', b: '2' });
             reader.close();
+        });
+
+        it('has no header before reading a file without header row or headers', () => {
+            expect(new CSVReader('a.csv', { header: false }).header).to.equal(undefined);
         });
 
         it('names the missing typed column and the header in CSV_HEADER', async () => {
@@ -255,6 +269,7 @@ describe('CSVReader', () => {
             }
             expect(results.map((r) => r.error?.line ?? r.row)).to.deep.equal([{ a: '1', b: '2' }, 3, 4]);
             expect(done).to.deep.equal([false, false, true]);
+            expect(results.map((r) => r.fatal)).to.deep.equal([undefined, false, false]);
             expect(results[1].error!.code).to.equal('CSV_PARSE');
             expect(results[1].error!.cause).to.be.instanceOf(CsvError);
             expect(await reader.next()).to.equal(undefined);

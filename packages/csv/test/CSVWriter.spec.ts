@@ -108,6 +108,12 @@ describe('CSVWriter', () => {
         }
         expect(fs.readFileSync(file, 'utf8')).to.equal('number,text\n');
 
+        // an empty write opens nothing
+        const empty = new CSVWriter(path.join(tmpDir(), 'empty.csv'), header);
+        await empty.write([]);
+        expect(fs.existsSync(empty.path)).to.equal(false);
+        expect(empty.isOpen).to.equal(false);
+
         const never = new CSVWriter(path.join(tmpDir(), 'never.csv'), header);
         await never.close();
         expect(fs.existsSync(never.path)).to.equal(false);
@@ -159,6 +165,8 @@ describe('CSVWriter', () => {
             ['number,text', { recordDelimiter: 'ascii' }, 'number,text\u001e2,\u001e'],
             ['number,text\u001e', { recordDelimiter: 'ascii' }, 'number,text\u001e2,\u001e'],
             ['number,text\u2028', { recordDelimiter: 'unicode' }, 'number,text\u20282,\u2028'],
+            ['number,text', { recordDelimiter: 'unicode' }, 'number,text\u20282,\u2028'],
+            ['number,text\n', { recordDelimiter: 'windows' }, 'number,text\n2,\r\n'],
             ['n', { stringify: { record_delimiter: Buffer.from('|') } }, 'n|2,|'],
         ];
         for (const [before, options, after] of cases) {
