@@ -185,6 +185,32 @@ describe('CSV nodes: options and errors', () => {
             expect(time.pendingTimers).to.equal(0);
         });
 
+        it('as fast as consumed on a VirtualTimeService: every row, arrays of frames too, before time moves on', async () => {
+            const n = 50;
+            const file = tmpFile('a.csv', `i\n${Array.from({ length: n }, (_, i) => i).join('\n')}\n`);
+            const time = new VirtualTimeService();
+            const at: number[] = [];
+            const h = await harness(
+                file,
+                (row) => {
+                    at.push(time.now());
+                    return [toFrame(row), toFrame({ i: `${row.i}b` })];
+                },
+                { autoPush: true },
+                time,
+            );
+            const ended = new Promise<void>((resolve) => h.source.on('end', resolve));
+            await time.advance(100);
+            await ended;
+            await h.model.whenIdle();
+            expect(at).to.deep.equal(Array(n).fill(0));
+            expect(h.frames.map((f) => f.row.i)).to.deep.equal(Array.from({ length: n }, (_, i) => [`${i}`, `${i}b`]).flat());
+            expect(h.errors).to.deep.equal([]);
+            expect(h.source.isRunning).to.equal(false);
+            expect(h.source.pendingCount()).to.equal(0);
+            await h.model.destroy();
+        });
+
         it('stop() stops pushing as fast as consumed; start() goes on with the next row', async () => {
             const n = 200;
             const file = tmpFile('a.csv', `i\n${Array.from({ length: n }, (_, i) => i).join('\n')}\n`);
@@ -200,6 +226,8 @@ describe('CSV nodes: options and errors', () => {
                 )
                 .to(new CallbackSinkNode((f) => void frames.push(Number((f as RowFrame).row.i))))
                 .build();
+            const errors: unknown[] = [];
+            model.on('error', (e: unknown) => errors.push(e));
             while (frames.length < 10) await new Promise<void>((r) => setImmediate(r));
             source.stop();
             await model.whenIdle();
@@ -212,6 +240,8 @@ describe('CSV nodes: options and errors', () => {
             await ended;
             await model.whenIdle();
             expect(frames).to.deep.equal(Array.from({ length: n }, (_, i) => i));
+            expect(errors).to.deep.equal([]);
+            expect(source.isRunning).to.equal(false);
             await model.destroy();
         });
     });
@@ -226,6 +256,7 @@ describe('CSV nodes: options and errors', () => {
             );
             const sink = new CSVDataSink(path.join(tmpDir(), 'out.csv'), header, (f) => ({ n: f.uid }), { concurrency: 2 });
             expect(sink.options).to.include({ overflow: 'queue', concurrency: 2 });
+            expect(sink.header).to.deep.equal([{ id: 'n', title: 'n' }]);
         });
 
         it('writes nothing for null, and rejects records that are not objects, saying what they were', async () => {
