@@ -60,6 +60,16 @@ describe('geometry (no backend)', () => {
                 expect(s).to.be.closeTo(r === c ? 1 : 0, 1e-12);
             }
         }
+        // a last coefficient other than 1 (every cofactor of the inverse is checked through the product)
+        const g = new Homography([2, 1, 1, 0.5, 3, 2, 0.5, 0.25, 2]);
+        const gi = g.invert().matrix;
+        for (let r = 0; r < 3; r++) {
+            for (let c = 0; c < 3; c++) {
+                let s = 0;
+                for (let k = 0; k < 3; k++) s += g.matrix[r * 3 + k] * gi[k * 3 + c];
+                expect(s).to.be.closeTo(r === c ? 1 : 0, 1e-12);
+            }
+        }
         expect(h.toRows()).to.deep.equal([
             [2, 0, 1],
             [0, 3, 2],
