@@ -23,6 +23,7 @@ describe('geometry (no backend)', () => {
     it('Point2 and Vec2: set, copy, clone, distance, equality, arithmetic', () => {
         const p = new Point2(3, 4);
         expect(p.distanceTo({ x: 0, y: 0 })).to.equal(5);
+        expect(p.distanceTo({ x: 6, y: 8 })).to.equal(5);
         expect(p.equals({ x: 3, y: 4 })).to.equal(true);
         expect(p.equals({ x: 3, y: 5 })).to.equal(false);
         expect(p.equals({ x: 2, y: 4 })).to.equal(false);
