@@ -6,23 +6,19 @@ import { DataFrame } from '@openhps/core';
 import { CSVDataSink } from '../src';
 
 export function paperSink(): CSVDataSink<DataFrame> {
-    return (
-        // ---- listing ----
-        new CSVDataSink(
-            'position.csv',
-            [
-                { id: 'timestamp', title: 'timestamp' },
-                { id: 'x', title: 'x' },
-                { id: 'y', title: 'y' },
-            ],
-            (frame: DataFrame) => {
-                return {
-                    timestamp: frame.createdTimestamp,
-                    x: frame.source.getPosition().toVector3().x,
-                    y: frame.source.getPosition().toVector3().y,
-                };
-            },
-        )
-        // ---- end ----
-    );
+	return (
+		// ---- listing ----
+		new CSVDataSink("position.csv", [
+			{ id: "timestamp", title: "timestamp" },
+			{ id: "x", title: "x" },
+			{ id: "y", title: "y" },
+		], (frame: DataFrame) => {
+			return {
+				timestamp: frame.createdTimestamp,
+				x: frame.source.getPosition().toVector3().x,
+				y: frame.source.getPosition().toVector3().y,
+			};
+		})
+		// ---- end ----
+	);
 }
