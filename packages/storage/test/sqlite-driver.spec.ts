@@ -1,12 +1,12 @@
 import { expect } from 'chai';
 import * as fs from 'fs';
-import * as os from 'os';
 import * as path from 'path';
 import Database from 'better-sqlite3';
 import { DataObject, NodeData, SerializableMember, SerializableObject } from '@openhps/core';
 import type { FilterQuery } from '@openhps/core';
 import { SQLiteDataServiceDriver, StorageError } from '../src';
 import { TestRecord } from './shared/TestRecord';
+import { sqliteFiles, storageError } from './shared/sqlite';
 
 /** A class whose member deserialiser throws `undefined` (something thrown that is not an Error). */
 @SerializableObject({ name: 'StorageDriverThrowsUndefined' })
@@ -31,16 +31,10 @@ class Probe<T> extends SQLiteDataServiceDriver<string, T> {
 const EVERYTHING: FilterQuery = { 'data.0': { $exists: false } };
 
 describe('SQLiteDataServiceDriver: opening, reading in process, and the file', () => {
-    let dir: string;
-    let n = 0;
-    const drivers: SQLiteDataServiceDriver<any, any>[] = [];
-    const file = () => path.join(dir, `db-${++n}.db`);
-
-    function driver<T>(type: new (...args: any[]) => T, options: Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]> = {}) {
-        const d = new SQLiteDataServiceDriver<string, T>(type, { file: file(), ...options });
-        drivers.push(d);
-        return d;
-    }
+    const sqlite = sqliteFiles('openhps-sqlite-driver-');
+    const file = sqlite.file;
+    const driver = <T>(type: new (...args: any[]) => T, options: Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]> = {}) =>
+        sqlite.driver<string, T>(type, options);
 
     /** four records a, b, c, d (tags c, a, d, b) */
     async function records(options: Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]> = {}) {
@@ -60,24 +54,6 @@ describe('SQLiteDataServiceDriver: opening, reading in process, and the file', (
     function damage(d: SQLiteDataServiceDriver<any, any>, uid: string): void {
         d.database!.prepare(`UPDATE ${d.table} SET doc = '[]' WHERE uid = ?`).run(uid);
     }
-
-    async function rejection(p: Promise<unknown>, code: string): Promise<StorageError> {
-        const e = await p.then(
-            () => undefined,
-            (x) => x,
-        );
-        expect(e).to.be.instanceOf(StorageError);
-        expect((e as StorageError).code, (e as StorageError).message).to.equal(code);
-        return e as StorageError;
-    }
-
-    before(() => {
-        dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-sqlite-driver-'));
-    });
-    afterEach(async () => {
-        for (const d of drivers.splice(0)) await d.close();
-    });
-    after(() => fs.rmSync(dir, { recursive: true, force: true }));
 
     describe('open and close', () => {
         it('open is idempotent: one promise, one connection', async () => {
@@ -106,7 +82,7 @@ describe('SQLiteDataServiceDriver: opening, reading in process, and the file', (
             await d.open();
             const pending = d.findAll();
             await d.close();
-            const e = await rejection(pending, 'CLOSED');
+            const e = await storageError(pending, 'CLOSED');
             expect(e.message).to.equal('The SQLite database of data_object is not open');
             expect(e.table).to.equal('data_object');
         });
@@ -116,8 +92,8 @@ describe('SQLiteDataServiceDriver: opening, reading in process, and the file', (
             const db = new Database(f);
             db.exec('CREATE TABLE data_object (a TEXT)');
             db.close();
-            await rejection(driver(DataObject, { file: f }).open(), 'SCHEMA');
-            expect(fs.readdirSync(dir).filter((x) => x.startsWith(path.basename(f)))).to.deep.equal([path.basename(f)]);
+            await storageError(driver(DataObject, { file: f }).open(), 'SCHEMA');
+            expect(fs.readdirSync(path.dirname(f)).filter((x) => x.startsWith(path.basename(f)))).to.deep.equal([path.basename(f)]);
         });
 
         it('reopening a file whose table and indexes exist writes nothing: it opens while another connection writes', async () => {
@@ -145,7 +121,13 @@ describe('SQLiteDataServiceDriver: opening, reading in process, and the file', (
             expect((await ro.findAll({ displayName: 'Alice' })).map((o) => o.uid)).to.deep.equal(['a']);
             const raw = new Database(plain.options.file, { readonly: true });
             try {
-                expect(raw.prepare(`SELECT count(*) AS n FROM sqlite_master WHERE type = 'index' AND tbl_name = 'data_object' AND sql IS NOT NULL`).get()).to.deep.equal({ n: 0 });
+                expect(
+                    raw
+                        .prepare(
+                            `SELECT count(*) AS n FROM sqlite_master WHERE type = 'index' AND tbl_name = 'data_object' AND sql IS NOT NULL`,
+                        )
+                        .get(),
+                ).to.deep.equal({ n: 0 });
             } finally {
                 raw.close();
             }
@@ -168,7 +150,7 @@ describe('SQLiteDataServiceDriver: opening, reading in process, and the file', (
             await d.insert('a', new DataObject('a'));
             expect((await d.findByUID('a'))!.uid).to.equal('a');
             d.database!.exec('DROP TABLE data_object');
-            const e = await rejection(d.findByUID('a'), 'QUERY');
+            const e = await storageError(d.findByUID('a'), 'QUERY');
             expect(e.uid).to.equal('a');
             expect(e.message).to.match(/no such table: (main\.)?data_object/);
         });
@@ -181,7 +163,7 @@ describe('SQLiteDataServiceDriver: opening, reading in process, and the file', (
             expect((await d.findAll(EVERYTHING, { limit: 2 })).map((r) => r.uid)).to.deep.equal(['a', 'b']);
             expect((await d.findAll(EVERYTHING, { limit: 1 })).map((r) => r.uid)).to.deep.equal(['a']);
             expect((await d.findOne(EVERYTHING))!.uid).to.equal('a');
-            expect((await rejection(d.findAll(EVERYTHING, { limit: 3 }), 'MALFORMED_DOCUMENT')).uid).to.equal('c');
+            expect((await storageError(d.findAll(EVERYTHING, { limit: 3 }), 'MALFORMED_DOCUMENT')).uid).to.equal('c');
             damage(d, 'a');
             expect(await d.findAll(EVERYTHING, { limit: 0 })).to.deep.equal([]);
         });

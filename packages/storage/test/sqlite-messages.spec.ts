@@ -1,42 +1,14 @@
 import { expect } from 'chai';
-import * as fs from 'fs';
-import * as os from 'os';
-import * as path from 'path';
 import Database from 'better-sqlite3';
 import { DataObject } from '@openhps/core';
 import { SQLiteDataServiceDriver, StorageError } from '../src';
+import { sqliteFiles, storageError } from './shared/sqlite';
 
 describe('SQLiteDataServiceDriver: what its errors say (code, message, table, uid)', () => {
-    let dir: string;
-    let n = 0;
-    const drivers: SQLiteDataServiceDriver<any, DataObject>[] = [];
-    const file = () => path.join(dir, `db-${++n}.db`);
-
-    function driver(
-        options: Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]> = {},
-    ): SQLiteDataServiceDriver<any, DataObject> {
-        const d = new SQLiteDataServiceDriver<any, DataObject>(DataObject, { file: file(), ...options });
-        drivers.push(d);
-        return d;
-    }
-
-    async function storageError(p: Promise<unknown>, code: string): Promise<StorageError> {
-        const e = await p.then(
-            () => undefined,
-            (x) => x,
-        );
-        expect(e).to.be.instanceOf(StorageError);
-        expect((e as StorageError).code, (e as StorageError).message).to.equal(code);
-        return e as StorageError;
-    }
-
-    before(() => {
-        dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-sqlite-messages-'));
-    });
-    afterEach(async () => {
-        for (const d of drivers.splice(0)) await d.close();
-    });
-    after(() => fs.rmSync(dir, { recursive: true, force: true }));
+    const sqlite = sqliteFiles('openhps-sqlite-messages-');
+    const file = sqlite.file;
+    const driver = (options: Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]> = {}) =>
+        sqlite.driver<any, DataObject>(DataObject, options);
 
     it('without a file the constructor throws CONNECTION', () => {
         for (const options of [{ file: '' }, {}, undefined]) {
