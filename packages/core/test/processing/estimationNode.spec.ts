@@ -835,87 +835,72 @@ describe('StateEstimationNode (node internals)', () => {
             await s.model.destroy();
         });
 
-        it('a differential reference without a variance for a variable: that variable is not used', async () => {
-            const opts = (measure: any[]): StateEstimationOptions => ({
-                model: still2D(),
-                inputs: [{ source: 'a', measure, differential: true, noise: { yaw: 0.1 } }],
-            });
-            const withYaw = (x: number, yaw: number) => {
-                const p = p2(x, 0);
-                p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
-                return p;
-            };
-            const service = (s: Setup) => s.model.findDataService<NodeDataService>(NodeData)!;
-            // position: a reference without the variance of y gives no measurement (a reference only)
-            const a = await setup(opts(['x', 'y']));
-            await a.push('a', 0, p2(0, 0));
-            let st = await a.stored();
-            st.references['input:0'].r = [0.01];
-            await service(a).insertData(a.node.uid, 'obj', st);
-            await a.push('a', 1000, p2(1, 0));
-            expect(await a.node.getState('obj')).to.equal(undefined);
-            expect((await a.stored()).references['input:0'].t).to.equal(1000);
-            await a.model.destroy();
-            // yaw: skipped, the displacement is used
-            const b = await setup(opts(['x', 'y', 'yaw']));
-            await b.push('a', 0, withYaw(0, 0.1));
-            st = await b.stored();
-            st.references['input:0'].r = [0.01, 0.01];
-            await service(b).insertData(b.node.uid, 'obj', st);
-            await b.push('a', 1000, withYaw(1, 0.3));
+        /**
+         * An estimator of one differential input measuring `measure`, whose stored reference is
+         * spoiled between its first two frames (at 0 and at 1000).
+         */
+        const spoiledReference = async (
+            measure: any[],
+            first: Absolute2DPosition,
+            spoil: (reference: any) => void,
+            then: Absolute2DPosition,
+        ): Promise<Setup> => {
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure, differential: true, noise: { yaw: 0.1 } }] });
+            await s.push('a', 0, first);
+            const st = await s.stored();
+            spoil(st.references['input:0']);
+            await s.model.findDataService<NodeDataService>(NodeData)!.insertData(s.node.uid, 'obj', st);
+            await s.push('a', 1000, then);
+            return s;
+        };
+        const withYaw = (x: number, yaw: number) => {
+            const p = p2(x, 0);
+            p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
+            return p;
+        };
+        /** Yaw is skipped and the displacement is used: vx 1, vyaw 0 with its variance unchanged. */
+        const expectYawSkipped = async (b: Setup) => {
             const sb = (await b.node.getState('obj'))!;
             expect(sb.state.vx).to.be.closeTo(1, 1e-12);
             expect(sb.state.vyaw).to.equal(0);
             expect(sb.covariance[5][5]).to.equal(1);
+        };
+
+        it('a differential reference without a variance for a variable: that variable is not used', async () => {
+            // position: a reference without the variance of y gives no measurement (a reference only)
+            const a = await spoiledReference(['x', 'y'], p2(0, 0), (r) => (r.r = [0.01]), p2(1, 0));
+            expect(await a.node.getState('obj')).to.equal(undefined);
+            expect((await a.stored()).references['input:0'].t).to.equal(1000);
+            await a.model.destroy();
+            // yaw: skipped, the displacement is used
+            const b = await spoiledReference(['x', 'y', 'yaw'], withYaw(0, 0.1), (r) => (r.r = [0.01, 0.01]), withYaw(1, 0.3));
+            await expectYawSkipped(b);
             await b.model.destroy();
             // yaw only: nothing to measure, no state
-            const c = await setup(opts(['yaw']));
-            await c.push('a', 0, withYaw(0, 0.1));
-            st = await c.stored();
-            st.references['input:0'].r = [];
-            await service(c).insertData(c.node.uid, 'obj', st);
-            await c.push('a', 1000, withYaw(0, 0.3));
+            const c = await spoiledReference(['yaw'], withYaw(0, 0.1), (r) => (r.r = []), withYaw(0, 0.3));
             expect(await c.node.getState('obj')).to.equal(undefined);
             // the new reference is kept (the measurement was a reference only)
             expect((await c.stored()).references['input:0'].t).to.equal(1000);
             await c.model.destroy();
         });
-    });
 
-    describe('a differential reference with fewer values than variables', () => {
-        it('a variable without a reference value is not used: position gives no measurement, yaw is skipped', async () => {
-            const opts = (measure: any[]): StateEstimationOptions => ({
-                model: still2D(),
-                inputs: [{ source: 'a', measure, differential: true, noise: { yaw: 0.1 } }],
-            });
-            const withYaw = (x: number, yaw: number) => {
-                const p = p2(x, 0);
-                p.orientation = Orientation.fromEuler({ yaw, unit: AngleUnit.RADIAN });
-                return p;
-            };
-            const service = (s: Setup) => s.model.findDataService<NodeDataService>(NodeData)!;
+        it('a differential reference with fewer values than variables: a variable without a reference value is not used', async () => {
             // position: a reference without the value of y gives no measurement (a reference only)
-            const a = await setup(opts(['x', 'y']));
-            await a.push('a', 0, p2(0, 0));
-            let st = await a.stored();
-            expect(st.references['input:0'].vars).to.deep.equal(['x', 'y']);
-            st.references['input:0'].z = [0];
-            await service(a).insertData(a.node.uid, 'obj', st);
-            await a.push('a', 1000, p2(1, 0));
+            const a = await spoiledReference(
+                ['x', 'y'],
+                p2(0, 0),
+                (r) => {
+                    expect(r.vars).to.deep.equal(['x', 'y']);
+                    r.z = [0];
+                },
+                p2(1, 0),
+            );
             expect(await a.node.getState('obj')).to.equal(undefined);
             expect((await a.stored()).references['input:0'].z).to.deep.equal([1, 0]);
             await a.model.destroy();
             // yaw without its reference value: skipped, the displacement is used
-            const b = await setup(opts(['x', 'y', 'yaw']));
-            await b.push('a', 0, withYaw(0, 0.1));
-            st = await b.stored();
-            st.references['input:0'].z = st.references['input:0'].z.slice(0, 2);
-            await service(b).insertData(b.node.uid, 'obj', st);
-            await b.push('a', 1000, withYaw(1, 0.3));
-            const sb = (await b.node.getState('obj'))!;
-            expect(sb.state.vx).to.be.closeTo(1, 1e-12);
-            expect(sb.state.vyaw).to.equal(0);
-            expect(sb.covariance[5][5]).to.equal(1);
+            const b = await spoiledReference(['x', 'y', 'yaw'], withYaw(0, 0.1), (r) => (r.z = r.z.slice(0, 2)), withYaw(1, 0.3));
+            await expectYawSkipped(b);
             await b.model.destroy();
         });
     });
