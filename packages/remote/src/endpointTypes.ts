@@ -208,14 +208,15 @@ const ENDPOINT_LIMITS: Record<string, OptionRange> = {
 };
 
 /**
- * Check numeric options (by default the endpoint's): each must be a finite number in its range
- * (timeouts above 0 milliseconds, sizes and counts at least 0 or 1, counts whole), else a
- * RemoteOptionError names it and the value given.
+ * Check numeric options (by default the endpoint's): each one given must be a finite number in its
+ * range (timeouts above 0 milliseconds, sizes and counts at least 0 or 1, counts whole), else a
+ * RemoteOptionError names it and the value given. An option left out (undefined) takes its default.
  * @internal
  */
-export function checkLimits(options: Record<string, unknown>, limits: Record<string, OptionRange> = ENDPOINT_LIMITS): void {
+export function checkLimits(options: object, limits: Record<string, OptionRange> = ENDPOINT_LIMITS): void {
     for (const [name, { min, above, whole }] of Object.entries(limits)) {
-        const v = options[name];
+        const v = (options as Record<string, unknown>)[name];
+        if (v === undefined) continue;
         const ok = typeof v === 'number' && Number.isFinite(v) && (above ? v > min : v >= min) && (!whole || Number.isInteger(v));
         if (!ok) {
             const range = `${whole ? 'a whole number' : 'a finite number'} ${above ? '>' : '>='} ${min}`;

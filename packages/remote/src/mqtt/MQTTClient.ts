@@ -86,10 +86,7 @@ export class MQTTClient extends RemoteEndpoint {
                 `MQTT topic prefix must be non-empty, without wildcards, control characters or a leading "$" (got ${JSON.stringify(this.prefix)})`,
             );
         if (options.clientId !== undefined) assertIdentifier('MQTT client id', options.clientId);
-        checkLimits(
-            { reconnectPeriod: options.reconnectPeriod ?? 1000, connectTimeout: options.connectTimeout ?? 10000 },
-            { reconnectPeriod: { min: 0 }, connectTimeout: { min: 0, above: true } },
-        );
+        checkLimits(options, { reconnectPeriod: { min: 0 }, connectTimeout: { min: 0, above: true } });
     }
 
     /** The broker url without credentials (safe to log). */

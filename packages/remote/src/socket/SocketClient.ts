@@ -47,10 +47,7 @@ export class SocketClient extends RemoteEndpoint {
     constructor(options: SocketClientOptions) {
         super(options);
         this.options = options;
-        checkLimits(
-            { reconnectionDelay: options.reconnectionDelay ?? 500, connectTimeout: options.connectTimeout ?? 10000 },
-            { reconnectionDelay: { min: 0 }, connectTimeout: { min: 0, above: true } },
-        );
+        checkLimits(options, { reconnectionDelay: { min: 0 }, connectTimeout: { min: 0, above: true } });
     }
 
     protected async openTransport(): Promise<void> {
