@@ -294,34 +294,32 @@ describe('StateEstimationNode (node internals)', () => {
         };
         // a rotation by 90 degrees about one axis maps the world displacement on another axis
         // (whatever the sign convention): the body velocity is the world one turned into the body frame
-        it('the first velocity is turned into the body frame of the initial roll: a world z velocity is a body y one', async () => {
+        /** The body velocity (vx, vy, vz) after a first differential displacement of 1 m in 1 s from the given initial orientation. */
+        const firstVelocity = async (initialState: { roll?: number; pitch?: number }, to: Absolute3DPosition): Promise<number[]> => {
             const s = await setup({
                 model: still3D(),
-                initialState: { roll: Math.PI / 2 },
+                initialState,
                 inputs: [{ source: 'a', measure: ['x', 'y', 'z'], differential: true }],
             });
             await s.push('a', 0, p3(0, 0, 0));
-            await s.push('a', 1000, p3(0, 0, 1));
+            await s.push('a', 1000, to);
             const st = (await s.node.getState('obj'))!;
-            expect(st.state.vx).to.be.closeTo(0, 1e-12);
-            expect(Math.abs(st.state.vy)).to.be.closeTo(1, 1e-12);
-            expect(st.state.vz).to.be.closeTo(0, 1e-12);
             await s.model.destroy();
+            return [st.state.vx, st.state.vy, st.state.vz];
+        };
+
+        it('the first velocity is turned into the body frame of the initial roll: a world z velocity is a body y one', async () => {
+            const [vx, vy, vz] = await firstVelocity({ roll: Math.PI / 2 }, p3(0, 0, 1));
+            expect(vx).to.be.closeTo(0, 1e-12);
+            expect(Math.abs(vy)).to.be.closeTo(1, 1e-12);
+            expect(vz).to.be.closeTo(0, 1e-12);
         });
 
         it('... and of the initial pitch: a world x velocity is a body z one', async () => {
-            const s = await setup({
-                model: still3D(),
-                initialState: { pitch: Math.PI / 2 },
-                inputs: [{ source: 'a', measure: ['x', 'y', 'z'], differential: true }],
-            });
-            await s.push('a', 0, p3(0, 0, 0));
-            await s.push('a', 1000, p3(1, 0, 0));
-            const st = (await s.node.getState('obj'))!;
-            expect(st.state.vx).to.be.closeTo(0, 1e-12);
-            expect(st.state.vy).to.be.closeTo(0, 1e-12);
-            expect(Math.abs(st.state.vz)).to.be.closeTo(1, 1e-12);
-            await s.model.destroy();
+            const [vx, vy, vz] = await firstVelocity({ pitch: Math.PI / 2 }, p3(1, 0, 0));
+            expect(vx).to.be.closeTo(0, 1e-12);
+            expect(vy).to.be.closeTo(0, 1e-12);
+            expect(Math.abs(vz)).to.be.closeTo(1, 1e-12);
         });
     });
 
