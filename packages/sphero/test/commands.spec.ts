@@ -2,6 +2,7 @@ import { expect } from 'chai';
 import {
     SpheroChecksumError,
     SpheroCollision,
+    SpheroCollisionMethod,
     SpheroCommand,
     SpheroCommands,
     SpheroFlag,
@@ -111,7 +112,7 @@ describe('SpheroCommands: device, command, target and payload of every builder',
             'deadTime must be an integer 0-255',
         );
         expect(() => SpheroCommands.configureCollisionDetection({ xSpeed: -1 })).to.throw(RangeError, 'xSpeed must be an integer 0-255');
-        expect(() => SpheroCommands.configureCollisionDetection({ method: 256 })).to.throw(RangeError, 'method must be an integer 0-255');
+        expect(() => SpheroCommands.configureCollisionDetection({ method: 256 as SpheroCollisionMethod })).to.throw(RangeError, 'method must be an integer 0-255');
         expect(() => SpheroCommands.configureCollisionDetection({ xThreshold: 256 })).to.throw(
             RangeError,
             'xThreshold must be an integer 0-255',

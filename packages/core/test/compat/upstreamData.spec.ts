@@ -117,7 +117,7 @@ describe('compat: upstream data, serialisation, positions, math and units', () =
 
         it("ServiceProxy without arguments is upstream's forwarding Proxy handler; a partial form is a typed error", () => {
             const time = new TimeService(() => 42);
-            const proxied = new Proxy(time, new ServiceProxy()) as TimeService;
+            const proxied = new Proxy(time, new ServiceProxy() as ProxyHandler<TimeService>);
             expect(proxied.now()).to.equal(42);
             expect(proxied.uid).to.equal(time.uid);
             expect(() => new (ServiceProxy as any)({ call() {} })).to.throw(InvalidValueError, /descriptor/);

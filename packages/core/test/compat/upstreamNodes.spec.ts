@@ -23,6 +23,7 @@ import {
     ServiceNotFoundError,
     Model,
     NodeData,
+    NodeDataService,
     MultilaterationNode,
     RelativeDistance,
 } from '../../src';
@@ -117,7 +118,7 @@ describe('upstream 1.x node and model patterns (issue 21)', () => {
         expect(await node.getNodeData('phone')).to.equal(undefined);
         await node.setNodeData(phone, { count: 3 });
         expect(await node.getNodeData('phone', { count: 0 })).to.deep.equal({ count: 3 });
-        expect(await model.findDataService(NodeData)!.findData(node.uid, 'phone')).to.deep.equal({ count: 3 });
+        expect(await model.findDataService<NodeDataService>(NodeData)!.findData(node.uid, 'phone')).to.deep.equal({ count: 3 });
         await model.destroy();
         expect(() => new CallbackNode().getNodeData(phone)).to.throw(ServiceNotFoundError, /needs a NodeDataService for its node data/);
     });

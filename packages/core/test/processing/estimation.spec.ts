@@ -646,8 +646,8 @@ describe('StateEstimationNode', () => {
             let dx = 0;
             let dv = 0;
             runs[1].out.forEach((o, i) => {
-                const pu = o.source.getPosition()!;
-                const pe = runs[0].out[i].source.getPosition()!;
+                const pu = o.source.getPosition() as Absolute2DPosition;
+                const pe = runs[0].out[i].source.getPosition() as Absolute2DPosition;
                 dx = Math.max(dx, Math.abs(pu.x - pe.x));
                 dv = Math.max(dv, Math.abs(pu.velocity.linear!.x - pe.velocity.linear!.x));
             });

@@ -917,7 +917,7 @@ describe('StateEstimationNode (node internals)', () => {
             const p = p2(1, 2);
             p.orientation = Orientation.fromEuler({ yaw: 0.3, unit: AngleUnit.RADIAN });
             await s.push('a', 0, p);
-            const out = last(s);
+            const out = last(s) as Absolute2DPosition;
             expect([out.x, out.y]).to.deep.equal([1, 2]);
             expect(out.orientation!.toYawPitchRoll(AngleUnit.RADIAN).yaw).to.be.closeTo(0.3, 1e-12);
             await s.model.destroy();

@@ -16,6 +16,7 @@ import {
     PropertyModifier,
     PropertySelector,
     RelativeDistance,
+    RelativePosition,
     RelativePositionFilter,
     ServiceNotFoundError,
     SMAFilterNode,
@@ -114,7 +115,7 @@ describe('RelativePositionFilter in detail', () => {
             .via(filter)
             .to(
                 new CallbackSinkNode(
-                    (f) => void out.push(f.source!.getRelativePositions().map((r) => [r.referenceObjectUID, r.referenceValue])),
+                    (f) => void out.push(f.source!.getRelativePositions().map((r: RelativePosition) => [r.referenceObjectUID, r.referenceValue])),
                 ),
             )
             .build();

@@ -666,7 +666,7 @@ describe('MultilaterationNode', () => {
                         () => 0,
                         () => 0.5,
                     ),
-                ))!.source!.getPosition()!;
+                ))!.source!.getPosition() as Absolute2DPosition;
                 // weights 1/d^2 = 1/5, 1/4, 1/5: the centroid is (0, 0); the spread sum w (|c - a|^2 + d^2) / sum w = (2 (1/5)(1 + 5) + (1/4) 4) / (13/20) = 68/13
                 expect(p.x).to.be.closeTo(0, 1e-12);
                 expect(p.y).to.be.closeTo(0, 1e-12);

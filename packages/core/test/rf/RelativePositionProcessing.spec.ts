@@ -131,7 +131,7 @@ describe('RelativePositionProcessing (the base of the RF nodes)', () => {
         it('an object in the frame without a position is taken from the DataObjectService when it has one there', async () => {
             const node = new ProbeNode();
             const model = await ModelBuilder.create().from().via(node).to().build();
-            await model.findDataService(DataObject).insert('a', beacon('a', 4, 5));
+            await model.findDataService(DataObject)!.insert('a', beacon('a', 4, 5));
             const frame = new DataFrame(new DataObject('phone'));
             frame.addObject(new DataObject('a'));
             const refs = await node.references(frame, ['a']);

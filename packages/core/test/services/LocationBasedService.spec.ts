@@ -34,7 +34,7 @@ function manualScheduler() {
 }
 
 /** A model on virtual time whose source answers each pull with `answer()` (a frame, or nothing). */
-async function build(answer: () => DataFrame | undefined, time: TimeService = new VirtualTimeService()) {
+async function build<T extends TimeService = VirtualTimeService>(answer: () => DataFrame | undefined, time: T = new VirtualTimeService() as TimeService as T) {
     const lbs = new LocationBasedService();
     let pulls = 0;
     const model: Model = await ModelBuilder.create()
