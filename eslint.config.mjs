@@ -7,7 +7,7 @@ export default tseslint.config(
         files: ['**/*.ts'],
         rules: {
             '@typescript-eslint/no-explicit-any': 'off',
-            '@typescript-eslint/no-unused-vars': ['warn', { argsIgnorePattern: '^_' }],
+            '@typescript-eslint/no-unused-vars': ['warn', { argsIgnorePattern: '^_', ignoreRestSiblings: true }],
             '@typescript-eslint/no-require-imports': 'off',
             '@typescript-eslint/no-unsafe-declaration-merging': 'off',
             '@typescript-eslint/no-empty-object-type': 'off',

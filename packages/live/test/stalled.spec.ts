@@ -21,7 +21,6 @@ function buffered(live: LiveServer): number {
  */
 describe('LiveServer: a page that never reads', function () {
     this.timeout(180_000);
-    const STEPS = 10_000; // two frames each
 
     it('keeps at most its window of updates for the stalled page, and its heap flat', async () => {
         const f = await FusionModel.build(new VirtualTimeService(), undefined, false);

@@ -61,7 +61,6 @@ export const MAX_IDENTIFIER_LENGTH = 256;
 
 // topic syntax (`/`, MQTT wildcards `+ #`, `$` of broker system topics), NUL and every control
 // character (C0, DEL, C1), and the Unicode line/paragraph separators
-// eslint-disable-next-line no-control-regex
 const FORBIDDEN_IDENTIFIER_CHARS = /[/+#$\u0000-\u001f\u007f-\u009f\u2028\u2029]/;
 
 /**

@@ -84,7 +84,6 @@ function failure(o: unknown): RemoteError {
 
 /** The context without its endpoint, and its keys. */
 function fields(ctx: RemoteContext): Record<string, unknown> {
-    // eslint-disable-next-line @typescript-eslint/no-unused-vars
     const { endpoint, ...rest } = ctx;
     return rest;
 }

@@ -472,9 +472,7 @@ describe('remote trust: authorisation', function () {
 
 /** Node's gc, switched on at run time (mocha is not started with --expose-gc). */
 function gc(): void {
-    // eslint-disable-next-line @typescript-eslint/no-require-imports
     require('v8').setFlagsFromString('--expose-gc');
-    // eslint-disable-next-line @typescript-eslint/no-require-imports
     const collect = require('vm').runInNewContext('gc') as () => void;
     collect();
     collect();

@@ -80,7 +80,6 @@ export class MQTTClient extends RemoteEndpoint {
         this.prefix = (options.prefix ?? 'openhps').replace(/\/+$/, '');
         this.qos = options.qos ?? 1;
         if (![0, 1, 2].includes(this.qos)) throw new RemoteError(`MQTT QoS must be 0, 1 or 2 (got ${options.qos})`);
-        // eslint-disable-next-line no-control-regex
         if (this.prefix.length === 0 || /[#+\u0000-\u001f\u007f-\u009f]/.test(this.prefix) || this.prefix.startsWith('$'))
             throw new RemoteIdentifierError(
                 `MQTT topic prefix must be non-empty, without wildcards, control characters or a leading "$" (got ${JSON.stringify(this.prefix)})`,
