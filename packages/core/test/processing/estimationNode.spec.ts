@@ -4,6 +4,7 @@ import {
     DataObject,
     Absolute2DPosition,
     Absolute3DPosition,
+    Accuracy,
     Accuracy1D,
     Accuracy2D,
     Accuracy3D,
@@ -55,6 +56,39 @@ const last = (s: Setup) => s.out[s.out.length - 1].source!.position!;
 
 describe('StateEstimationNode (node internals)', () => {
     describe('reading a measurement and writing the estimate', () => {
+        it("an accuracy of the user's own class is read by its valueIn: the same standard deviation on every axis", async () => {
+            /** A circular error: one radius for every direction. */
+            class CircularError extends Accuracy<LengthUnit> {
+                constructor(
+                    public radius: number,
+                    unit: LengthUnit,
+                ) {
+                    super(unit);
+                }
+                public valueOf(): number {
+                    return this.radius;
+                }
+                public scale(factor: number | { x: number }): CircularError {
+                    return new CircularError(this.radius * (typeof factor === 'number' ? factor : factor.x), this.unit);
+                }
+                public to(unit: LengthUnit): CircularError {
+                    return new CircularError(this.unit.convert(this.radius, unit), unit);
+                }
+                public clone(): CircularError {
+                    return new CircularError(this.radius, this.unit);
+                }
+            }
+            const s = await setup({ model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }] });
+            const p = new Absolute2DPosition(1, 2);
+            p.accuracy = new CircularError(50, LengthUnit.CENTIMETER);
+            await s.push('a', 0, p);
+            expect(s.drops).to.deep.equal([]);
+            const st = (await s.node.getState('obj'))!;
+            expect(st.covariance[0][0]).to.be.closeTo(0.25, 1e-15);
+            expect(st.covariance[1][1]).to.be.closeTo(0.25, 1e-15);
+            await s.model.destroy();
+        });
+
         it('a first 3D measurement of all twelve variables initialises the state with its values and variances, and is written back', async () => {
             const s = await setup({
                 model: still3D(),
@@ -355,6 +389,28 @@ describe('StateEstimationNode (node internals)', () => {
             await d.time.advance(350);
             expect(d.out.length).to.equal(1);
             await d.model.destroy();
+        });
+
+        it('the last frame changed by a node after the estimator: an object it no longer holds, or holds without a position, gets no prediction', async () => {
+            // the node predicts from the last frame it forwarded; here the sink's frame is that frame
+            for (const change of [(f: DataFrame) => void (f.getObjectByUID('obj')!.position = undefined), (f: DataFrame) => void f.removeObject('obj')]) {
+                const s = await setup({ model: still2D(), predictionInterval: 100, inputs: [{ source: 'a', measure: ['x', 'y', 'vx'], noise: { vx: 0.1 } }] });
+                const errors: unknown[] = [];
+                s.model.on('error', (e) => errors.push(e));
+                s.node.on('error', (e: unknown) => errors.push(e));
+                const p = p2(0, 0, 0.1);
+                p.velocity.linear = new LinearVelocity(1, 0, 0);
+                await s.push('a', 0, p);
+                expect(s.out.length).to.equal(1);
+                change(s.out[0]);
+                await s.time.advance(250);
+                expect(s.out.length).to.equal(1);
+                expect(errors).to.deep.equal([]);
+                expect(s.warnings).to.deep.equal([]);
+                // the state is kept: the next measurement is fused with it
+                expect((await s.node.getState('obj'))!.t).to.equal(0);
+                await s.model.destroy();
+            }
         });
     });
 
@@ -877,8 +933,12 @@ describe('StateEstimationNode (node internals)', () => {
             // yaw only: nothing to measure, no state
             const c = await spoiledReference(['yaw'], withYaw(0, 0.1), (r) => (r.r = []), withYaw(0, 0.3));
             expect(await c.node.getState('obj')).to.equal(undefined);
-            // the new reference is kept (the measurement was a reference only)
-            expect((await c.stored()).references['input:0'].t).to.equal(1000);
+            // the new reference is kept (the measurement was a reference only); the state stays
+            // uninitialised, not one made from an empty measurement (which the check would reset)
+            const kept = await c.stored();
+            expect(kept.references['input:0'].t).to.equal(1000);
+            expect(kept.initialised).to.equal(false);
+            expect(c.resets).to.deep.equal([]);
             await c.model.destroy();
         });
 
