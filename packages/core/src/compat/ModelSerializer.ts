@@ -73,11 +73,13 @@ const FORBIDDEN = new Set(['__proto__', 'constructor', 'prototype']);
 const types = new Map<string, NodeType>();
 /** The models being built after deserialisation: their pushes and pulls wait for it. */
 const building = new WeakMap<Model<any, any>, Promise<Model<any, any>>>();
-let machinery: Set<string> | undefined;
 
-/** The own properties every node has (its machinery, not its data). */
+/**
+ * The own properties every node has (its machinery, not its data), read from a fresh Node for
+ * each node written or read (not cached in the module, so a process never keeps a wrong set).
+ */
 function nodeMachinery(): Set<string> {
-    return (machinery ??= new Set([...Object.keys(new Node()), '_model', '_pushHandlers']));
+    return new Set([...Object.keys(new Node()), '_model', '_pushHandlers']);
 }
 
 /** Whether a value is plain JSON data: primitives, plain objects and arrays of them. */
@@ -101,6 +103,13 @@ function checkPlain(value: unknown, path: string, depth = 0): void {
         if (FORBIDDEN.has(key)) throw new DeserializationError(`Forbidden key "${key}"`, `${path}.${key}`);
         checkPlain((value as any)[key], `${path}.${key}`, depth + 1);
     }
+}
+
+/** The value of an own property of an object (undefined for one it only inherits, or for no object). */
+function ownValue(object: unknown, key: string): any {
+    return typeof object === 'object' && object !== null && Object.prototype.hasOwnProperty.call(object, key)
+        ? (object as any)[key]
+        : undefined;
 }
 
 /** The registered name of a node class, registering it (with a no-argument factory) when it has none. */
@@ -165,7 +174,7 @@ function serializeNode(node: Node<any, any>): SerializedNode {
 }
 
 /** Read one node of a document. */
-function deserializeNode(doc: any, path: string, callbacks: ModelDeserializationOptions['callbacks']): Node<any, any> {
+function deserializeNode(doc: any, path: string, callbacks: NonNullable<ModelDeserializationOptions['callbacks']>): Node<any, any> {
     if (doc === null || typeof doc !== 'object' || Array.isArray(doc)) throw new DeserializationError('A node must be an object', path);
     if (typeof doc.type !== 'string') throw new DeserializationError('A node needs its type (a string)', `${path}.type`);
     if (typeof doc.uid !== 'string') throw new DeserializationError('A node needs its uid (a string)', `${path}.uid`);
@@ -210,15 +219,31 @@ function deserializeNode(doc: any, path: string, callbacks: ModelDeserialization
             (node as any)[key] = item.value;
         }
     }
-    const given = callbacks?.[doc.uid];
+    // own properties only: a document's uid "constructor" or "toString" names no callback
+    const given = ownValue(callbacks, doc.uid);
+    if (given !== undefined && typeof given !== 'function' && (given === null || typeof given !== 'object'))
+        throw new InvalidValueError(
+            `callbacks["${doc.uid}"] must be a function or an object of functions by property, got ${String(given)}`,
+        );
+    if (typeof given === 'function' && functions.length > 1)
+        throw new InvalidValueError(
+            `Node "${node.name}" had ${functions.length} functions (${functions.join(', ')}): give callbacks["${doc.uid}"] as an object by property`,
+        );
+    // a callback for a function the document does not list would be dropped without a word
+    // (a function with the source text of its class's own is not listed: the class gives it)
+    const listed = functions.join(', ') || 'none';
+    if (typeof given === 'function' && functions.length === 0)
+        throw new InvalidValueError(`callbacks["${doc.uid}"]: node "${node.name}" has no function to give back in the document`);
+    for (const key of typeof given === 'object' ? Object.keys(given) : []) {
+        if (!functions.includes(key))
+            throw new InvalidValueError(
+                `callbacks["${doc.uid}"]["${key}"]: node "${node.name}" has no such function in the document (its functions: ${listed})`,
+            );
+    }
     for (const key of functions as string[]) {
-        const fn = typeof given === 'function' ? (functions.length === 1 ? given : undefined) : given?.[key];
+        const fn = typeof given === 'function' ? given : ownValue(given, key);
         if (fn !== undefined && typeof fn !== 'function')
             throw new InvalidValueError(`callbacks["${doc.uid}"]["${key}"] must be a function, got ${String(fn)}`);
-        if (typeof given === 'function' && functions.length > 1)
-            throw new InvalidValueError(
-                `Node "${node.name}" had ${functions.length} functions (${functions.join(', ')}): give callbacks["${doc.uid}"] as an object by property`,
-            );
         const value = fn ?? missing(doc.type, doc.uid, node.name, key);
         if (key.startsWith('options.')) node.options = { ...node.options, [key.slice(8)]: value };
         else {
@@ -256,9 +281,10 @@ export class ModelSerializer {
      * `new Class()`).
      * @throws {SerializationError} when another class is registered under that name
      */
-    public static registerNode<T extends Node<any, any>>(type: new (...args: any[]) => T, create?: () => T, name = type.name): void {
+    public static registerNode<T extends Node<any, any>>(type: new (...args: any[]) => T, create?: () => T, givenName?: string): void {
         if (typeof type !== 'function' || !(type.prototype instanceof Node))
             throw new InvalidValueError(`ModelSerializer.registerNode needs a Node class, got ${String(type)}`);
+        const name = givenName ?? type.name;
         if (typeof name !== 'string' || name === '')
             throw new InvalidValueError(
                 'ModelSerializer.registerNode: the class has no name (minified?): give one, registerNode(Type, factory, "Name")',
@@ -374,10 +400,11 @@ export class ModelSerializer {
             writable: true,
             value: (pullOptions?: PullOptions) => built.then(() => pull.call(model, pullOptions)),
         });
+        const waiting = { push: model.push, pull: model.pull };
         const done = () => {
             building.delete(model);
-            delete (model as any).push;
-            delete (model as any).pull;
+            // a push or pull the caller put in their place meanwhile stays
+            for (const key of ['push', 'pull'] as const) if (ownValue(model, key) === waiting[key]) delete (model as any)[key];
         };
         built.then(done, (e) => {
             done();
