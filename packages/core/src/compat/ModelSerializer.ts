@@ -58,6 +58,8 @@ export interface ModelDeserializationOptions {
      * The functions of the nodes, by node uid: a function for a node that had one, or an object
      * by property (`{ pushCallback: fn, pullCallback: fn2 }`, `{ 'options.objectFilter': fn }`).
      * A node's function that is not given raises a {@link MissingFunctionError} when it is called.
+     * A callback for a node or a function the document does not list (a function with the source
+     * text of its class's own is not listed: the class gives it back) is an InvalidValueError.
      */
     callbacks?: Record<string, ((...args: any[]) => unknown) | Record<string, (...args: any[]) => unknown>>;
     /** Services of the model (as `ModelBuilder.addService`); the defaults are added as a build adds them. */
@@ -210,7 +212,8 @@ function deserializeNode(doc: any, path: string, callbacks: NonNullable<ModelDes
     const skip = nodeMachinery();
     for (const [key, item] of Object.entries<any>(doc.data ?? {})) {
         const at = `${path}.data.${key}`;
-        if (FORBIDDEN.has(key) || skip.has(key) || key === 'options')
+        // skip holds `options` (an own property of every node) with the rest of a node's machinery
+        if (FORBIDDEN.has(key) || skip.has(key))
             throw new DeserializationError(`"${key}" is not a data property of a node`, at);
         if (item === null || typeof item !== 'object') throw new DeserializationError('A data property is { value } or { object }', at);
         if ('object' in item) (node as any)[key] = DataSerializer.deserialize(item.object as any);

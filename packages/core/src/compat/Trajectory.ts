@@ -94,7 +94,10 @@ declare module '../services/TrajectoryService' {
          * @throws {InvalidValueError} (rejects) when the object has no position
          */
         appendPosition(object: DataObject, uid?: string): Promise<TrajectoryEntry>;
-        /** The object's trajectory that has the latest position, or undefined when it has none. */
+        /**
+         * The object's trajectory that has the latest position (of two that end at the same time,
+         * the one that began first), or undefined when it has none.
+         */
         findCurrentTrajectory(object: DataObject | string): Promise<Trajectory | undefined>;
         /**
          * The object's latest trajectory that has a position in [start, end] (each bound optional;
@@ -244,7 +247,7 @@ proto.insert = async function (this: AnyTrajectoryService, uid: string, value: a
         const entry = entryOf(value.objectUID, position, uid);
         await this.driver.insert(entry.uid, entry);
     }
-    if (this.listenerCount('insert')) this.emit('insert', uid, value);
+    this.emit('insert', uid, value);
     return value;
 };
 

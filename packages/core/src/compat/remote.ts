@@ -339,7 +339,8 @@ export class RemoteNode<In extends DataFrame = DataFrame, Out extends DataFrame 
 
     /** Pull the nodes before this one for the remote node. @internal */
     public onLocalPull(options: PullOptions): void {
-        super.handlePull(options).catch((e) => this.emitUpstream('error', e));
+        // a failed pull is reported (once) by the node whose pull failed: nothing is left to tell here
+        super.handlePull(options).catch(() => undefined);
     }
 
     /** Emit an event of the remote node upstream from this one (without sending it back). @internal */

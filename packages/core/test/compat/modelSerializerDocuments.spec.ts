@@ -19,6 +19,7 @@ import {
     NodeDataService,
     ProcessingNode,
     ReferenceSpace,
+    DataService,
     SerializationError,
     Service,
     TimeService,
@@ -31,6 +32,9 @@ const nested = (levels: number, array = false): unknown => {
     for (let i = 0; i < levels; i++) value = array ? [value] : { a: value };
     return value;
 };
+
+/** A function, and its source text as the class's default of a property. */
+const lookalikeFunction = () => 1;
 
 /** A node with data properties of every kind the serializer tells apart. */
 class KindsNode extends ProcessingNode<DataFrame> {
@@ -51,7 +55,7 @@ class KindsNode extends ProcessingNode<DataFrame> {
     /** A function every instance has (the class's own): not listed, not needed back. */
     public double = (x: number) => 2 * x;
     /** A string the class gives, replaced by a function of that very text on one node. */
-    public lookalike: unknown = '() => 1';
+    public lookalike: unknown = String(lookalikeFunction);
 
     public process(frame: DataFrame): DataFrame {
         return frame;
@@ -71,7 +75,7 @@ class DefaultFilterNode extends ProcessingNode<DataFrame> {
 
 /** A node that fails to build when its `fail` data says so (with an Error, or with a string). */
 class FragileNode extends ProcessingNode<DataFrame> {
-    public fail: 'error' | 'string' | 'no' = 'no';
+    public fail: 'error' | 'string' | 'nothing' | 'no' = 'no';
     public built = 0;
     public ready = 0;
 
@@ -81,6 +85,7 @@ class FragileNode extends ProcessingNode<DataFrame> {
             this.built++;
             if (this.fail === 'error') throw new Error('no device');
             if (this.fail === 'string') throw 'no device (a string)';
+            if (this.fail === 'nothing') throw undefined;
         });
         this.on('ready', () => void this.ready++);
     }
@@ -143,7 +148,7 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
 
     it('writes plain data (to 33 levels), skips run-time state, non-finite numbers and the functions its class gives', async () => {
         const node = new KindsNode({ uid: 'kinds' });
-        node.lookalike = () => 1;
+        node.lookalike = lookalikeFunction;
         const model = keep(await ModelBuilder.create().from().via(node).to().build());
         const doc = ModelSerializer.serialize(model).nodes.find((n) => n.uid === 'kinds')!;
         expect(Object.keys(doc.data).sort()).to.deep.equal(['bare', 'deepest', 'deepestList', 'flag', 'list', 'nothing', 'text', 'unset']);
@@ -181,6 +186,25 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
         expect(() => (bare.findNodeByUID('given')!.options.objectFilter as any)(new DataObject('a'))).to.throw(
             MissingFunctionError,
             'without its function options.objectFilter',
+        );
+    });
+
+    it('a class registered under another name is written under it; one that needs arguments is refused at its type', async () => {
+        class Renamed extends ProcessingNode<DataFrame> {
+            public process(frame: DataFrame): DataFrame {
+                return frame;
+            }
+        }
+        const alias = `RenamedAlias${++classes}`;
+        ModelSerializer.registerNode(Renamed, undefined, alias);
+        const NeedsArgs = needsArgsClass();
+        const model = keep(await ModelBuilder.create().from().via(new Renamed()).via(new NeedsArgs(1)).to().build());
+        const json = ModelSerializer.serialize(model);
+        expect(json.nodes.map((n) => n.type)).to.include.members([alias, NeedsArgs.name]);
+        const i = json.nodes.findIndex((n) => n.type === NeedsArgs.name);
+        expect(() => ModelSerializer.deserialize(json)).to.throw(
+            DeserializationError,
+            new RegExp(`\\(\\.\\.\\.\\)\\) at \\$\\.nodes\\[${i}\\]\\.type$`),
         );
     });
 
@@ -318,6 +342,23 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
                 InvalidValueError,
                 '(its functions: none)',
             );
+            doc.nodes[1].functions = ['pushCallback', 'pullCallback'];
+            expect(() => ModelSerializer.deserialize(doc, { callbacks: { cb: { pushCalback: () => undefined } } })).to.throw(
+                InvalidValueError,
+                '(its functions: pushCallback, pullCallback)',
+            );
+        });
+
+        it('a node without options or data is read; null values in them are read as null', async () => {
+            const doc = document();
+            delete doc.nodes[2].options;
+            delete doc.nodes[2].data;
+            doc.nodes[1].options = { note: null };
+            doc.nodes[1].data = { last: { value: null } };
+            const copy = keep(ModelSerializer.deserialize(doc, { callbacks: { cb: () => undefined, end: () => undefined } }));
+            const cb = copy.findNodeByUID('cb') as any;
+            expect([cb.options.note, cb.last]).to.deep.equal([null, null]);
+            expect(Object.keys(copy.findNodeByUID('end')!.options)).to.deep.equal(['uid']); // no name key for a node without one
         });
 
         it('a document without a functions list gives the node none to fill', async () => {
@@ -493,14 +534,19 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
             expect((await copy.findDataService(ReferenceSpace)!.findByUID(copy.referenceSpace.uid))!.uid).to.equal(copy.referenceSpace.uid);
             // the defaults of kinds that were given are not added
             const nodeData = new NodeDataService();
+            const spaces = new DataService<string, ReferenceSpace>(new MemoryDataService(ReferenceSpace));
             const second = keep(
-                ModelSerializer.deserialize(document(), { services: [nodeData], callbacks: { cb: () => undefined, end: () => undefined } }),
+                ModelSerializer.deserialize(document(), {
+                    services: [nodeData, spaces],
+                    callbacks: { cb: () => undefined, end: () => undefined },
+                }),
             );
+            expect(second.findAllServices().filter((x: any) => x.dataType === ReferenceSpace)).to.deep.equal([spaces]);
             expect(second.findAllDataServices(NodeData)).to.deep.equal([nodeData]);
             expect(kinds(second)).to.deep.equal([
                 ['NodeDataService', 'NodeData'],
-                ['DataObjectService', 'DataObject'],
                 ['DataService', 'ReferenceSpace'],
+                ['DataObjectService', 'DataObject'],
                 ['TimeService', undefined],
             ]);
         });
@@ -520,7 +566,7 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
 
         it('a node that fails to build: the model is destroyed, told through its logger, and whenBuilt rejects', async () => {
             ModelSerializer.registerNode(FragileNode);
-            for (const fail of ['error', 'string'] as const) {
+            for (const fail of ['error', 'string', 'nothing'] as const) {
                 const doc = document();
                 doc.nodes.push({
                     type: 'FragileNode',
@@ -543,9 +589,12 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
                     expect(logs).to.deep.equal([
                         ['error', 'The deserialised model "written" failed to build: Node "fragile" failed to build: no device'],
                     ]);
-                } else {
+                } else if (fail === 'string') {
                     expect(e).to.equal('no device (a string)');
                     expect(logs).to.deep.equal([['error', 'The deserialised model "written" failed to build: no device (a string)']]);
+                } else {
+                    expect(e).to.equal(undefined);
+                    expect(logs).to.deep.equal([['error', 'The deserialised model "written" failed to build: undefined']]);
                 }
                 expect(Object.getOwnPropertyNames(copy)).to.not.include('push');
             }

@@ -67,6 +67,12 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
             expect(out).to.have.length(1);
             expect(out[0].source!.position!.toVector3().x).to.be.closeTo(2, 1e-12);
             await model.destroy();
+            // one contributor completes a group of expected 1 at once
+            const one = await mergeModel(new FrameMergeNode((f: DataFrame) => f.source!.uid, undefined, { timeout: 50, expected: 1 }));
+            await one.model.findNodeByName('a')!.push(positioned('obj', 3, 0, 1, 0));
+            await one.model.whenIdle();
+            expect(one.out).to.have.length(1);
+            await one.model.destroy();
         });
 
         it('a frame whose merge key is null or undefined passes on at once, unchanged', async () => {
@@ -158,6 +164,10 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
             const sensor = DataSerializer.clone(object, SensorObject);
             expect(sensor).to.be.instanceOf(SensorObject);
             expect([sensor.uid, sensor.displayName]).to.deep.equal(['phone', 'Phone']);
+            expect(() => DataSerializer.clone(5 as any, DataObject)).to.throw(
+                DeserializationError,
+                'Expected an object of type DataObject, got number at $',
+            );
             class Unregistered {}
             expect(() => DataSerializer.clone(object, Unregistered)).to.throw(
                 SerializationError,
@@ -224,6 +234,24 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
         service.logger('info', 'b');
         expect(logs).to.deep.equal(['second: a', 'model: b']);
         await model.destroy();
+    });
+
+    it("model.emit('destroy') tells a failed destroy through the model's logger", async () => {
+        const service = new Service();
+        service.on('destroy', () => {
+            throw new Error('stuck');
+        });
+        const model = await ModelBuilder.create().addService(service).from().to().build();
+        const logs: unknown[][] = [];
+        const logged = new Promise<void>((resolve) => {
+            model.logger = (level, message) => {
+                logs.push([level, message]);
+                resolve();
+            };
+        });
+        expect(model.emit('destroy')).to.equal(true);
+        await logged;
+        expect(logs).to.deep.equal([['error', 'destroy failed: Error: stuck']]);
     });
 
     it("node.setNodeData / getNodeData by an object's uid", async () => {

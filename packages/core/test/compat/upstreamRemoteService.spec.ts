@@ -335,10 +335,10 @@ describe('upstream 1.x RemoteService: what a transport hands to it and what it s
 
     it('a remote node forwards the frames a remote sink pushes, with the push options but where they came from', async () => {
         const { service, sending } = await sides();
-        await sending.push(new DataFrame(new DataObject('pushed')));
+        await sending.push(new DataFrame(new DataObject('pushed')), { custom: 1 } as any);
         await sending.whenIdle();
         expect(service.pushes).to.have.length(1);
         expect(service.pushes[0].uid).to.equal('out');
-        expect(service.pushes[0].options).to.not.have.any.keys('sourceNode', 'lastNode');
+        expect(service.pushes[0].options).to.deep.equal({ custom: 1 });
     });
 });

@@ -3,6 +3,8 @@ import {
     Absolute2DPosition,
     ActuatorObject,
     CANBERRA,
+    CallbackNode,
+    CallbackSinkNode,
     CallbackSourceNode,
     DataFrame,
     DataObject,
@@ -110,6 +112,35 @@ describe('upstream 1.x trajectories: queries, edges and the entries service', ()
             for (const edge of [new Edge(a, 'b' as any), new Edge('a' as any, a)]) {
                 expect(() => GraphBuilder.create().addEdge(edge)).to.throw(InvalidValueError, 'addEdge needs an Edge between two nodes');
             }
+        });
+
+        it('a shape in via() gets only what the node before it passes on', async () => {
+            const seen: string[] = [];
+            const out: DataFrame[] = [];
+            const model = await ModelBuilder.create()
+                .from()
+                .via(new CallbackNode(() => null)) // drops every frame
+                .via(
+                    GraphBuilder.create()
+                        .from()
+                        .via(new CallbackNode((f: DataFrame) => void seen.push(f.uid)))
+                        .to(),
+                )
+                .to(new CallbackSinkNode((f: DataFrame) => void out.push(f)))
+                .build();
+            await model.push(new DataFrame());
+            await model.whenIdle();
+            expect([seen, out]).to.deep.equal([[], []]);
+            await model.destroy();
+        });
+
+        it('findCurrentTrajectory: of two that end at the same time, the one that began first', async () => {
+            const service = new TrajectoryService(new MemoryDataService<string, any>(Trajectory));
+            await service.appendPosition(objectAt('a', 1, 10), 'first');
+            await service.appendPosition(objectAt('a', 2, 20), 'second');
+            await service.appendPosition(objectAt('a', 3, 30), 'first');
+            await service.appendPosition(objectAt('a', 4, 30), 'second');
+            expect((await service.findCurrentTrajectory('a'))!.uid).to.equal('first');
         });
 
         it('builder.graph.pull builds the shape and pulls it', async () => {
