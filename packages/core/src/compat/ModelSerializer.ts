@@ -213,8 +213,7 @@ function deserializeNode(doc: any, path: string, callbacks: NonNullable<ModelDes
     for (const [key, item] of Object.entries<any>(doc.data ?? {})) {
         const at = `${path}.data.${key}`;
         // skip holds `options` (an own property of every node) with the rest of a node's machinery
-        if (FORBIDDEN.has(key) || skip.has(key))
-            throw new DeserializationError(`"${key}" is not a data property of a node`, at);
+        if (FORBIDDEN.has(key) || skip.has(key)) throw new DeserializationError(`"${key}" is not a data property of a node`, at);
         if (item === null || typeof item !== 'object') throw new DeserializationError('A data property is { value } or { object }', at);
         if ('object' in item) (node as any)[key] = DataSerializer.deserialize(item.object as any);
         else {
