@@ -268,6 +268,17 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
         expect((await rejection(copy.push(undefined as any))).constructor).to.equal(InvalidFrameError);
     });
 
+    it('a push made before the build, of a model destroyed before the frame completes, rejects naming the model', async () => {
+        const copy = keep(
+            ModelSerializer.deserialize(document(), { callbacks: { cb: () => new Promise(() => undefined), end: () => undefined } }),
+        );
+        const frame = new DataFrame();
+        const completed = rejection(copy.push(frame).completed());
+        await ModelSerializer.whenBuilt(copy);
+        await copy.destroy();
+        expect((await completed).message).to.equal(`The model was destroyed before frame ${frame.uid} completed`);
+    });
+
     it('the waiting push and pull are own methods that can be replaced, like those of any model', async () => {
         const copy = keep(ModelSerializer.deserialize(document(), { callbacks: { cb: () => undefined, end: () => undefined } }));
         const calls: string[] = [];
