@@ -178,12 +178,12 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
         const again = (o: DataObject) => o.uid === 'b';
         const copy = keep(ModelSerializer.deserialize(json, { callbacks: { given: { 'options.objectFilter': again } } }));
         const restored = copy.findNodeByUID('given')!;
-        expect(restored.options.objectFilter).to.equal(again);
+        expect((restored.options as any).objectFilter).to.equal(again);
         expect((restored.options as any).size).to.equal(3);
-        expect(String(copy.findNodeByUID('standard')!.options.objectFilter)).to.equal(String(standard.options.objectFilter));
+        expect(String((copy.findNodeByUID('standard')!.options as any).objectFilter)).to.equal(String((standard.options as any).objectFilter));
         // without it, the option is a stand-in that names the node and the option
         const bare = keep(ModelSerializer.deserialize(json));
-        expect(() => (bare.findNodeByUID('given')!.options.objectFilter as any)(new DataObject('a'))).to.throw(
+        expect(() => (bare.findNodeByUID('given')!.options as any).objectFilter(new DataObject('a'))).to.throw(
             MissingFunctionError,
             'without its function options.objectFilter',
         );

@@ -222,12 +222,12 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
     });
 
     it("service.logger: an assigned logger is the service's own field (replaced again, listed, removed back to the model's)", async () => {
-        const service = new Service();
+        const service = new (Service as unknown as new () => Service)(); // upstream's Service is not abstract
         const logs: string[] = [];
         const model = await ModelBuilder.create().addService(service).from().to().build();
         model.logger = (_level, message) => void logs.push(`model: ${message}`);
-        service.logger = (_level, message) => void logs.push(`first: ${message}`);
-        service.logger = (_level, message) => void logs.push(`second: ${message}`);
+        service.logger = (_level: string, message: string) => void logs.push(`first: ${message}`);
+        service.logger = (_level: string, message: string) => void logs.push(`second: ${message}`);
         service.logger('info', 'a');
         expect(Object.keys(service)).to.include('logger');
         delete (service as any).logger;
@@ -237,7 +237,7 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
     });
 
     it("model.emit('destroy') tells a failed destroy through the model's logger", async () => {
-        const service = new Service();
+        const service = new (Service as unknown as new () => Service)();
         service.on('destroy', () => {
             throw new Error('stuck');
         });

@@ -326,7 +326,7 @@ describe('upstream 1.x RemoteService: what a transport hands to it and what it s
             const e = await rejection(model.findDataService<KeyValueDataService>('settings')!.getValue('a'));
             expect(e).to.be.instanceOf(ServiceNotFoundError);
             expect(e.message).to.equal('RemoteServiceProxy of KeyValueDataService: the model has no RecordingService (addService)');
-            const outside = new RemoteServiceProxy().wrap(new KeyValueDataService('loose'));
+            const outside = new RemoteServiceProxy().wrap(new KeyValueDataService('loose')) as unknown as KeyValueDataService;
             const f = await rejection(outside.getValue('a'));
             expect(f).to.be.instanceOf(ServiceNotFoundError);
             expect(f.message).to.equal('RemoteServiceProxy of KeyValueDataService: the model has no RemoteService (addService)');
