@@ -74,8 +74,12 @@ export default {
         //   and the instrumented code's coverage counters are part of the heap it measures;
         // - cluster's 10 000 frames through 3 replica processes (packages/cluster/test/cluster.spec.ts):
         //   the replicas are child processes (no mutant is active there) loading the instrumented
-        //   sandbox, and the test passed its own 180 s limit in Stryker's initial run
-        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write|grow the heap by less than|10 000 frames, 200 objects, 3 replica processes))/',
+        //   sandbox, and the test passed its own 180 s limit in Stryker's initial run;
+        // - cluster's broker restart (packages/cluster/test/cluster.spec.ts, "a broker that goes away"):
+        //   it SIGKILLs and starts the runner's RabbitMQ node again in every mutant run it reaches (15 s),
+        //   and waits up to 60 s for a reconnection a mutant breaks; broker.spec.ts cuts the
+        //   connection through a loopback proxy instead
+        grep: '/^(?!.*(compiles? with a real tsc|a 200 MB line|a file and folder the process may not write|grow the heap by less than|10 000 frames, 200 objects, 3 replica processes|a broker that goes away: the replica keeps))/',
         // .mocharc.js's hooks with SWC as ts-node's transpiler (TypeScript's when SWC does not load):
         // a test runner restarts after every timed-out mutant and compiles the sandbox again,
         // about 3 s with SWC against 10 s

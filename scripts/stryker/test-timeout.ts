@@ -14,20 +14,44 @@
 // sandbox yet) has no limits and writes every test's time to the sandbox. A mutant run then gives
 // a test 1.5 times that plus 2 s, which is below Stryker's limit for any set of tests that
 // includes it. A test that sets its own limit (`this.timeout(...)` in its suite or in itself)
-// keeps it.
+// keeps it, except in the packages of `capOwnLimits`: there a test's own limit is lowered to the
+// same 1.5 times plus 2 s.
+//
+// cluster: its broker specs set limits of 60 and 120 s and wait up to 40 s for frames to be stored;
+// a mutant that stops the processing made them wait into Stryker's limit, and every such runner was
+// replaced and started its RabbitMQ node again (20 to 35 s): 4 of the first 5 covered mutants of
+// ClusterSourceNode timed out, and the whole run was estimated at three hours.
 import * as fs from 'fs';
 import * as path from 'path';
 
 const FILE = path.join(process.cwd(), '.stryker-test-durations.json');
 let initialRun = !fs.existsSync(FILE);
 const durations: Record<string, number> = initialRun ? {} : JSON.parse(fs.readFileSync(FILE, 'utf8'));
+const capOwnLimits = ['cluster'].includes((process.env.STRYKER_PACKAGE ?? '').split(':')[0]);
+const capped = new WeakSet<Mocha.Runnable>();
+
+/** From now on, every limit `test` gets (its own `this.timeout(ms)` included) is at most `cap` ms. */
+function capLimits(test: Mocha.Runnable, cap: number): void {
+    if (capped.has(test)) return;
+    capped.add(test);
+    const set = test.timeout.bind(test) as (ms?: number | string) => unknown;
+    test.timeout = ((ms?: number | string) => {
+        if (typeof ms === 'number' && (ms === 0 || ms > cap)) return set(cap);
+        return ms === undefined ? set() : set(ms);
+    }) as typeof test.timeout;
+}
 
 export const mochaHooks = {
     beforeEach(this: Mocha.Context): void {
         const test = this.currentTest;
-        if (initialRun || !test || test.timeout() !== 0) return;
+        if (initialRun || !test) return;
         const ms = durations[test.fullTitle()];
-        if (ms !== undefined) test.timeout(Math.ceil(1.5 * ms + 2000));
+        if (ms === undefined) return;
+        const cap = Math.ceil(1.5 * ms + 2000);
+        if (capOwnLimits) {
+            capLimits(test, cap);
+            test.timeout(test.timeout());
+        } else if (test.timeout() === 0) test.timeout(cap);
     },
     afterEach(this: Mocha.Context): void {
         const test = this.currentTest;
