@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import { spawn } from 'child_process';
-import { MemoryDataService, NodeData } from '@openhps/core';
-import { ClusterError, ClusterNodeDataService, frameContext, RedisDataServiceDriver } from '@openhps/cluster';
+import { DataSerializer, MemoryDataService, NodeData } from '@openhps/core';
+import { ClusterError, ClusterNodeDataService, FrameReceipt, frameContext, RedisDataServiceDriver } from '@openhps/cluster';
 import { freePort, portAnswers } from '../../../test/services/processes';
 import { serviceMode } from '../../../test/services';
 
@@ -36,6 +36,56 @@ describe('cluster: ClusterNodeDataService', () => {
         });
         expect(twice).to.equal(113);
         expect(await step('f4', 0)).to.equal(111); // a replay of f4 starts from before f4 again
+    });
+
+    it('a state written by a plain NodeDataService (not versioned) is the state before the first frame that replaces it', async () => {
+        const service = new ClusterNodeDataService(new MemoryDataService(NodeData));
+        await service.insert('kf:o', new NodeData('kf', 'o', { n: 1 }));
+        await service.insert('kf:p', new NodeData('kf', 'p', { n: 5 }));
+        // read, then written: the replay reads the plain state again
+        expect(await asFrame('f1', () => service.findData('kf', 'o'))).to.deep.equal({ n: 1 });
+        await asFrame('f1', async () => {
+            const s = await service.findData<{ n: number }>('kf', 'o');
+            await service.insertData('kf', 'o', { n: s!.n + 1 });
+        });
+        expect(await asFrame('f1', () => service.findData('kf', 'o'))).to.deep.equal({ n: 1 });
+        expect(await asFrame('f2', () => service.findData('kf', 'o'))).to.deep.equal({ n: 2 });
+        // written without reading it first in the frame: the same
+        await asFrame('g1', () => service.insertData('kf', 'p', { n: 6 }));
+        expect(await asFrame('g1', () => service.findData('kf', 'p'))).to.deep.equal({ n: 5 });
+        expect(service.replays).to.equal(2);
+        // a versioned state written without reading it first: the replay reads the state before it
+        await asFrame('g2', () => service.insertData('kf', 'p', { n: 7 }));
+        expect(await asFrame('g2', () => service.findData('kf', 'p'))).to.deep.equal({ n: 6 });
+        expect((await service.findByUID('kf:p'))!.data).to.deep.equal({
+            $cluster: 1,
+            frame: 'g2',
+            data: { n: 7 },
+            prev: { n: 6 },
+            hasPrev: true,
+        });
+        // a plain null state is a state like any other
+        await service.insert('kf:q', new NodeData('kf', 'q', null));
+        expect(await asFrame('h1', () => service.findData('kf', 'q'))).to.equal(null);
+        expect(await service.findData('kf', 'q')).to.equal(null);
+    });
+
+    it('outside a frame: plain reads and writes, the record without a frame or a previous state; reads are copies', async () => {
+        const service = new ClusterNodeDataService(new MemoryDataService(NodeData));
+        expect(await service.findData('kf', 'o')).to.equal(undefined);
+        expect(await service.insertData('kf', 'o', { n: 1 })).to.deep.equal({ n: 1 });
+        await service.insertData('kf', 'o', { n: 2 });
+        expect((await service.findByUID('kf:o'))!.data).to.deep.equal({ $cluster: 1, frame: undefined, data: { n: 2 } });
+        const read = await service.findData<{ n: number }>('kf', 'o');
+        read!.n = 99;
+        expect(await service.findData('kf', 'o')).to.deep.equal({ n: 2 });
+        // the first frame after it: the state written outside a frame is the one before
+        await asFrame('f1', () => service.insertData('kf', 'o', { n: 3 }));
+        expect((await service.findByUID('kf:o'))!.data).to.deep.include({ frame: 'f1', prev: { n: 2 }, hasPrev: true });
+        const replayed = await asFrame('f1', () => service.findData<{ n: number }>('kf', 'o'));
+        replayed!.n = 99;
+        expect(await asFrame('f1', () => service.findData('kf', 'o'))).to.deep.equal({ n: 2 });
+        expect(service.replays).to.equal(2);
     });
 
     it('the first frame of an object replayed finds no state, as the first time', async () => {
@@ -119,10 +169,69 @@ describe('cluster: RedisDataServiceDriver', function () {
         );
     });
 
+    it('scans and deletes more keys than one SCAN or MGET takes; sorts by several paths; limits; skips keys that are not strings', async () => {
+        const prefix = `test:${process.pid}:many:`;
+        const driver = new RedisDataServiceDriver<string, NodeData>(NodeData, { url, prefix });
+        const raw = await driver.open();
+        expect(await driver.open()).to.equal(raw);
+        try {
+            await driver.deleteAll();
+            const pipeline = raw.pipeline();
+            for (let i = 0; i < 1234; i++)
+                pipeline.set(`${prefix}k${i}`, DataSerializer.stringify(new NodeData('kf', `o${i}`, { t: i % 7, u: i })));
+            await pipeline.exec();
+            await raw.hset(`${prefix}a-hash`, 'f', 'v'); // MGET answers nil for it
+            expect(await driver.count()).to.equal(1235);
+            expect(await driver.findAll()).to.have.length(1234);
+            expect(await driver.count({ 'data.t': 3 } as any)).to.equal(176);
+            const sorted = await driver.findAll({ 'data.u': { $lt: 10 } } as any, {
+                sort: [
+                    ['data.t', 1],
+                    ['data.u', -1],
+                ],
+            });
+            expect(sorted.map((d) => d.data.u)).to.deep.equal([7, 0, 8, 1, 9, 2, 3, 4, 5, 6]);
+            expect((await driver.findAll(undefined, { limit: 0 })).length).to.equal(0);
+            const first = await driver.findOne({ 'data.u': { $gte: 1230 } } as any, { sort: [['data.u', -1]] });
+            expect(first!.data.u).to.equal(1233);
+            expect(await driver.findOne({ 'data.u': -1 } as any)).to.equal(undefined);
+            await driver.deleteAll({ 'data.t': { $ne: 0 } } as any);
+            expect(await driver.count()).to.equal(177 + 1); // and the hash, which no query matches
+            await driver.deleteAll();
+            expect(await driver.count()).to.equal(1);
+            expect(await raw.exists(`${prefix}a-hash`)).to.equal(1);
+        } finally {
+            await raw.del(`${prefix}a-hash`);
+            await driver.close();
+        }
+        expect((await driver.open().catch((e) => e)).message).to.equal(`the Redis driver of ${prefix} was closed`);
+    });
+
+    it('names its keys after the type: the serialised name, else the class name; the url defaults to 127.0.0.1:6379', async function () {
+        class Plain {}
+        expect(new RedisDataServiceDriver(NodeData).prefix).to.equal('openhps:NodeData:');
+        expect(new RedisDataServiceDriver(Plain).prefix).to.equal('openhps:Plain:');
+        expect(new RedisDataServiceDriver(FrameReceipt, { prefix: 'p:' }).prefix).to.equal('p:');
+        if (url !== 'redis://127.0.0.1:6379') this.skip(); // a private redis-server: nothing on the default port
+        const driver = new RedisDataServiceDriver(NodeData, { prefix: `test:${process.pid}:default:` });
+        try {
+            await driver.insert('a', new NodeData('kf', 'a', 1));
+            expect((await driver.findByUID('a'))!.data).to.equal(1);
+            expect(await driver.count()).to.equal(1);
+            await driver.delete('a');
+            expect(await driver.count()).to.equal(0);
+        } finally {
+            await driver.close();
+        }
+    });
+
     it('rejects with a typed error when Redis cannot be reached', async () => {
         const port = await freePort();
         const driver = new RedisDataServiceDriver(NodeData, { url: `redis://127.0.0.1:${port}`, redis: { retryStrategy: () => null } });
         const e = await driver.open().catch((x) => x);
         expect(e).to.be.instanceOf(ClusterError).with.property('code', 'CONNECTION');
+        expect(e.message).to.match(new RegExp(`^cannot connect to Redis at redis://127\\.0\\.0\\.1:${port}: .+`));
+        // the first operation opens the connection too
+        expect(await driver.findByUID('x').catch((x) => x.code)).to.equal('CONNECTION');
     });
 });
