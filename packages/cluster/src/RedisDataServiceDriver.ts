@@ -1,5 +1,5 @@
 import type { Redis, RedisOptions } from 'ioredis';
-import { DataSerializer, DataServiceDriver, FilterQuery, FindOptions, getPath, matchesQuery } from '@openhps/core';
+import { DataSerializer, DataServiceDriver, FilterQuery, FindOptions, getPath, matchesQuery, validateQuery } from '@openhps/core';
 import type { Constructor } from '@openhps/core';
 import { ClusterError } from './ClusterError';
 
@@ -117,8 +117,9 @@ export class RedisDataServiceDriver<I = string, T = any> extends DataServiceDriv
         return (await this.findAll(query, { ...options, limit: 1 }))[0];
     }
 
-    /** The values that match (scan and filter in process). */
+    /** The values that match (scan and filter in process). @throws QueryError for a bad query (before Redis is asked) */
     public async findAll(query?: FilterQuery<T>, options?: FindOptions): Promise<T[]> {
+        if (query) validateQuery(query);
         let values = await this.all();
         if (query) values = values.filter((v) => matchesQuery(v, query));
         for (const [path, dir] of [...(options?.sort ?? [])].reverse()) {
@@ -142,8 +143,9 @@ export class RedisDataServiceDriver<I = string, T = any> extends DataServiceDriv
         await (await this.client()).del(this.prefix + String(uid));
     }
 
-    /** Remove the values that match (all without a query). */
+    /** Remove the values that match (all without a query). @throws QueryError for a bad query (nothing is removed) */
     public async deleteAll(query?: FilterQuery<T>): Promise<void> {
+        if (query) validateQuery(query);
         const c = await this.client();
         const keys = (await this.entries()).filter(([, v]) => !query || matchesQuery(v, query)).map(([k]) => k);
         for (let i = 0; i < keys.length; i += 500) await c.del(...keys.slice(i, i + 500));

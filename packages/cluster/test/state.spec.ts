@@ -1,6 +1,6 @@
 import { expect } from 'chai';
 import { spawn } from 'child_process';
-import { DataSerializer, MemoryDataService, NodeData } from '@openhps/core';
+import { DataSerializer, MemoryDataService, NodeData, QueryError } from '@openhps/core';
 import { ClusterError, ClusterNodeDataService, FrameReceipt, frameContext, RedisDataServiceDriver } from '@openhps/cluster';
 import { freePort, portAnswers } from '../../../test/services/processes';
 import { serviceMode } from '../../../test/services';
@@ -205,6 +205,39 @@ describe('cluster: RedisDataServiceDriver', function () {
             await driver.close();
         }
         expect((await driver.open().catch((e) => e)).message).to.equal(`the Redis driver of ${prefix} was closed`);
+    });
+
+    it('refuses a bad query with a QueryError naming it, as MemoryDataService does, and deletes nothing', async () => {
+        const driver = new RedisDataServiceDriver<string, NodeData>(NodeData, { url, prefix: `test:${process.pid}:bad:` });
+        try {
+            await driver.deleteAll();
+            const bad: [object, string][] = [
+                [{ $nor: [{ nodeUID: 'kf' }] }, 'Unknown query operator "$nor"'],
+                [{ $or: { nodeUID: 'kf' } }, '$or needs an array of queries'],
+                [{ nodeUID: { $in: 'kf' } }, '$in on "nodeUID" needs an array'],
+                [{ nodeUID: { $typo: 'kf' } }, 'Unknown query operator "$typo" on "nodeUID"'],
+            ];
+            // on an empty prefix too: the query is wrong whatever is stored
+            for (const [query, message] of bad) {
+                const e = await driver.findAll(query as any).catch((x) => x);
+                expect(e, message).to.be.instanceOf(QueryError).with.property('message', message);
+            }
+            await driver.insert('kf:o', new NodeData('kf', 'o', 1));
+            for (const [query, message] of bad) {
+                for (const call of [
+                    () => driver.deleteAll(query as any),
+                    () => driver.count(query as any),
+                    () => driver.findOne(query as any),
+                ]) {
+                    const e = await call().catch((x) => x);
+                    expect(e, message).to.be.instanceOf(QueryError).with.property('message', message);
+                }
+            }
+            expect(await driver.count()).to.equal(1);
+        } finally {
+            await driver.deleteAll();
+            await driver.close();
+        }
     });
 
     it('names its keys after the type: the serialised name, else the class name; the url defaults to 127.0.0.1:6379', async function () {
