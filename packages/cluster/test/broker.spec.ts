@@ -111,6 +111,8 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
     let ch: Channel;
     let exchange: string;
     let publisher: FramePublisher | undefined;
+    /** The kind of partition queue of this test's publisher. */
+    let queueType: 'classic' | 'quorum';
     const cleanup: (() => Promise<unknown>)[] = [];
 
     before(async function () {
@@ -129,6 +131,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
     beforeEach(() => {
         exchange = `t.src.${process.pid}.${++counter}`;
         publisher = undefined;
+        queueType = 'classic';
     });
 
     afterEach(async () => {
@@ -168,7 +171,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
     /** Publish through this test's publisher (made at the first call) straight to the broker. */
     async function publish(...frames: DataFrame[]): Promise<void> {
         if (!publisher) {
-            const p = (publisher = new FramePublisher({ url: node.url, exchange, partitions: 1 }));
+            const p = (publisher = new FramePublisher({ url: node.url, exchange, partitions: 1, queueType }));
             cleanup.push(() => p.close());
         }
         await Promise.all(frames.map((f) => publisher!.publish(f)));
@@ -296,6 +299,16 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         expect(await consumers(`${exchange}.p0`)).to.equal(1);
         expect(all.time.pendingTimers).to.equal(0);
         await all.model.destroy();
+        // the standby delay is 1000 ms unless set
+        const late = await build({ partitions: 2, replica: { index: 0, count: 2 } });
+        await until(() => late.time.pendingTimers === 1, 'the standby timer');
+        await late.time.advance(999);
+        expect(await consumers(`${exchange}.p1`)).to.equal(0);
+        const consuming = next(late.source, 'consuming');
+        await late.time.advance(1);
+        await consuming;
+        expect(await consumers(`${exchange}.p1`)).to.equal(1);
+        await late.model.destroy();
         const standby = await build({ partitions: 2, replica: { index: 0, count: 2 } });
         await until(() => standby.time.pendingTimers === 1, 'the standby timer');
         await standby.source.close();
@@ -328,6 +341,68 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         expect(receipt!.objectUIDs).to.deep.equal(['a']);
         expect(receipt!.data).to.deep.equal({ object: 'a' });
         await until(async () => (await ch.checkQueue(`${exchange}.p0`)).messageCount === 0, 'an empty partition');
+    });
+
+    it('prefetch bounds each partition on its own', async () => {
+        const two = await build({ partitions: 2, prefetch: 2 }, () => new Promise<void>(() => undefined));
+        await until(async () => (await consumers(`${exchange}.p1`)) === 1, 'both partitions');
+        for (let i = 0; i < 6; i++) {
+            const q = `${exchange}.p${i % 2}`;
+            ch.sendToQueue(q, Buffer.from(DataSerializer.stringify(frameOf(`o${i}`, `f${i}`))), { messageId: `f${i}` });
+        }
+        // sent to the queues by name: the routing key, which orders the frames, is the queue's name
+        await until(() => two.source.inProcess === 4 && two.started.length === 2, 'two frames of each partition');
+        expect(two.started.slice().sort()).to.deep.equal(['f0', 'f1']);
+        expect(two.source.inProcess).to.equal(4);
+        expect(two.source.ownedPartitions).to.deep.equal([`${exchange}.p0`, `${exchange}.p1`]);
+    });
+
+    it('by default 16 frames are in process, 30 s of model time per attempt, 3 attempts', async () => {
+        const h = await build({}, () => null);
+        const dead: DeadLetterEvent[] = [];
+        h.source.on('deadletter', (e: DeadLetterEvent) => dead.push(e));
+        await publish(...Array.from({ length: 20 }, (_, i) => frameOf(`o${i}`, `d${i}`)));
+        await until(() => h.started.length === 16, '16 frames');
+        await until(() => h.time.pendingTimers === 16, 'their timers');
+        expect(h.source.inProcess).to.equal(16);
+        await h.time.advance(29999);
+        expect(h.started).to.have.length(16);
+        await h.time.advance(1);
+        await until(() => h.started.length === 32, 'the second attempts');
+        await until(() => h.time.pendingTimers === 16, 'their timers');
+        await h.time.advance(30000);
+        await until(() => h.started.length === 48, 'the third attempts');
+        await until(() => h.time.pendingTimers === 16, 'their timers');
+        expect(dead).to.deep.equal([]);
+        await h.time.advance(30000);
+        await until(() => dead.length === 16 && h.started.length === 52, 'the dead letters and the last 4 frames');
+        expect(dead.every((d) => d.attempts === 3)).to.equal(true);
+    });
+
+    it('a quorum queue counts the deliveries that ended with a replica gone as attempts (x-delivery-count)', async () => {
+        queueType = 'quorum';
+        const first = await build({ queueType }, () => new Promise<void>(() => undefined));
+        await publish(frameOf('a', 'q1'));
+        await until(() => first.started.length === 1, 'the first delivery');
+        await first.source.close();
+        const second = await build({ queueType: 'quorum', maxAttempts: 3 }, () => {
+            throw new Error('fails');
+        });
+        const dead: DeadLetterEvent[] = [];
+        second.source.on('deadletter', (e: DeadLetterEvent) => dead.push(e));
+        await until(() => dead.length === 1, 'the dead letter');
+        // one delivery before: two attempts left
+        expect(second.started).to.deep.equal(['q1', 'q1']);
+        expect(dead[0].attempts).to.equal(3);
+    });
+
+    it('a partition queue deleted under the source (the broker cancels the consumer) is ignored', async () => {
+        const h = await build({ partitions: 2 });
+        await until(async () => (await consumers(`${exchange}.p1`)) === 1, 'both partitions');
+        await ch.deleteQueue(`${exchange}.p1`);
+        ch.sendToQueue(`${exchange}.p0`, Buffer.from(DataSerializer.stringify(frameOf('a', 'after'))), { messageId: 'after' });
+        await until(() => h.source.processed === 1, 'a frame of the other partition');
+        expect(h.source.connected).to.equal(true);
     });
 
     it('a message that is not a frame is dead-lettered at once, named by its message id', async () => {
