@@ -389,14 +389,25 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         else clearTimeout(handle as NodeJS.Timeout);
     }
 
-    /** Stop consuming and close the connection; unacknowledged frames go back to the broker. */
+    /**
+     * Stop consuming and close the connection; frames a sink stored are acknowledged first (the
+     * batch of this turn is sent now), unacknowledged ones go back to the broker.
+     */
     public async close(): Promise<void> {
         this._closing = true;
         this.cancel(this._timer);
         this._timer = undefined;
         const c = this._connection;
+        const channel = this._channel;
         this._connection = undefined;
         this._channel = undefined;
+        // the acknowledgements settled in this turn would be sent at its end, after the connection is
+        // gone: send them now, and close their channel before the connection (amqplib does not keep
+        // the order of frames on different channels, so the connection's close could overtake them)
+        if (channel) {
+            this._acks?.flush();
+            await channel.close().catch(noop);
+        }
         for (const w of Array.from(this._waiters.values())) w.reject(new ClusterError('CLOSED', 'the source was closed'));
         if (c) await c.close().catch(noop);
     }

@@ -11,6 +11,7 @@ import {
     CallbackNode,
     DataFrame,
     DataObject,
+    DataObjectService,
     DataSerializer,
     DataService,
     MemoryDataService,
@@ -486,6 +487,76 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         expect(second.started).to.deep.equal(['r2']);
         await until(async () => (await messages(`${exchange}.p0`)) === 0, 'an empty partition');
         for (const r of hold.values()) r();
+    });
+
+    it('the sink stores the objects stamped with model time, calls store once per frame, then writes the receipt; or not, as told', async () => {
+        const run = async (sinkOptions: ConstructorParameters<typeof ClusterSinkNode>[0], object: string) => {
+            const time = new VirtualTimeService({ start: 5000 });
+            const objects = new DataObjectService(new MemoryDataService(DataObject));
+            const receipts = new DataService<string, FrameReceipt>(new MemoryDataService(FrameReceipt));
+            const source = new ClusterSourceNode({ url: node.url, exchange, partitions: 1, completionTimeout: 1000, maxAttempts: 1 });
+            const sink = new ClusterSinkNode(sinkOptions);
+            const model = await ModelBuilder.create()
+                .addService(time)
+                .addService(objects)
+                .addService(receipts)
+                .from(source)
+                // a node adds an object, which the sink stamps (the frame's own objects were stamped when they were serialised)
+                .via(new CallbackNode((f) => void f.addObject(new DataObject(`${object}-added`))))
+                .to(sink)
+                .build();
+            cleanup.push(() => model.destroy());
+            const dead: DeadLetterEvent[] = [];
+            source.on('deadletter', (e: DeadLetterEvent) => dead.push(e));
+            return { time, objects, receipts, source, sink, model, dead, object };
+        };
+        const stored: string[] = [];
+        const a = await run({ store: (f) => void stored.push(f.uid), receipt: (f) => `kept ${f.source.uid}` }, 'a');
+        await publish(frameOf('a', 's1'));
+        await until(() => a.source.processed === 1, 'the frame');
+        expect((await a.objects.findByUID('a-added'))!.createdTimestamp).to.equal(5000);
+        expect(await a.objects.findByUID('a')).to.be.instanceOf(DataObject);
+        const receipt = (await a.receipts.findByUID('s1'))!;
+        expect([receipt.uid, receipt.objectUIDs, receipt.storedAt, receipt.data]).to.deep.equal(['s1', ['a', 'a-added'], 5000, 'kept a']);
+        await publish(frameOf('a', 's1'));
+        await until(() => a.source.processed === 2, 'the frame again');
+        expect(stored).to.deep.equal(['s1']);
+        expect([a.sink.stored, a.sink.duplicates]).to.deep.equal([1, 1]);
+        await a.model.destroy();
+        // persistence false: the objects are not stored, the receipt is
+        const b = await run({ persistence: false }, 'b');
+        await publish(frameOf('b', 's2'));
+        await until(() => b.source.processed === 1, 'the frame');
+        expect(await b.objects.findByUID('b')).to.equal(undefined);
+        expect(await b.objects.findByUID('b-added')).to.equal(undefined);
+        expect((await b.receipts.findByUID('s2'))!.data).to.equal(undefined);
+        await b.model.destroy();
+        // completedEvent false: stored, but the source never hears of it
+        const c = await run({ completedEvent: false }, 'c');
+        await publish(frameOf('c', 's3'));
+        await until(() => c.sink.stored === 1 && c.time.pendingTimers === 1, 'the frame stored');
+        await c.time.advance(1000);
+        await until(() => c.dead.length === 1, 'the dead letter');
+        expect(c.source.processed).to.equal(0);
+    });
+
+    it('close() right after a frame was stored still acknowledges it: the broker does not give it to the next replica', async () => {
+        const h = await build({});
+        // close in the turn the frame was settled, before the batched acknowledgement went out
+        let closing: Promise<void> | undefined;
+        let processed = 0;
+        Object.defineProperty(h.source, 'processed', {
+            get: () => processed,
+            set: (n: number) => {
+                processed = n;
+                queueMicrotask(() => (closing = h.source.close()));
+            },
+        });
+        await publish(frameOf('a', 'last'));
+        await until(() => closing !== undefined, 'the frame');
+        await closing;
+        expect(h.sink.stored).to.equal(1);
+        expect(await messages(`${exchange}.p0`)).to.equal(0);
     });
 
     it('a frame published again after it was stored is processed but not stored twice (the sink has its receipt)', async () => {
