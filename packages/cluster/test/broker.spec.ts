@@ -69,6 +69,11 @@ class Proxy {
         return `amqp://guest:guest@127.0.0.1:${this.port}`;
     }
 
+    /** Connections open through the proxy (both sides of each). */
+    public get live(): number {
+        return this.sockets.size;
+    }
+
     /** Drop every connection (the broker went away, as far as the client can tell). */
     public cut(): void {
         for (const s of Array.from(this.sockets)) s.destroy();
@@ -251,6 +256,14 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         expect(proxy.attempts).to.have.length(2);
         expect(p.published).to.equal(3);
         expect(await messages(`${exchange}.p0`)).to.equal(3);
+        await p.close();
+        await until(() => proxy.live === 0, 'the connection closed');
+        // a topology the broker refuses (classic queues declared, quorum asked for): TOPOLOGY, and the connection is closed
+        const quorum = new FramePublisher({ url: proxy.url, exchange, partitions: 1, queueType: 'quorum' });
+        const refused = await quorum.publish(frameOf('o', 'd')).catch((e) => e);
+        expect(refused).to.be.instanceOf(ClusterError).with.property('code', 'TOPOLOGY');
+        await until(() => proxy.live === 0, 'the refused connection closed');
+        expect(quorum.published).to.equal(0);
     });
 
     it('a ClusterPublisherNode publishes every frame of a push, without persisting the objects', async () => {
@@ -261,6 +274,16 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         expect(publisherNode.publisher.published).to.equal(3);
         await publisherNode.publisher.close();
         expect(await messages(`${exchange}.p0`)).to.equal(3);
+        // in a model: connected when it is built, closed when it is destroyed
+        const proxy = new Proxy(node.port, () => 0);
+        await proxy.open();
+        cleanup.push(() => proxy.close());
+        const inModel = new ClusterPublisherNode({ url: proxy.url, exchange, partitions: 1 });
+        const model = await ModelBuilder.create().from().to(inModel).build();
+        expect(proxy.attempts).to.have.length(1);
+        await model.destroy();
+        expect(await inModel.publisher.publish(frameOf('a', 'x4')).catch((e) => e.message)).to.equal('the publisher was closed');
+        await until(() => proxy.live === 0, 'the connection closed');
     });
 
     it('a sink without a DataService of FrameReceipt fails the build with a typed error', async () => {

@@ -88,6 +88,20 @@ describe('cluster: ClusterNodeDataService', () => {
         expect(service.replays).to.equal(2);
     });
 
+    it("a frame's write keeps the state that frame read as the one before it, even when another write came in between", async () => {
+        const service = new ClusterNodeDataService(new MemoryDataService(NodeData));
+        await asFrame('f0', () => service.insertData('kf', 'o', { n: 1 }));
+        expect((await service.findByUID('kf:o'))!.data).to.deep.equal({ $cluster: 1, frame: 'f0', data: { n: 1 } });
+        await asFrame('f1', async () => {
+            const s = await service.findData<{ n: number }>('kf', 'o');
+            // a write outside this frame, between its read and its write
+            await frameContext.exit(() => service.insertData('kf', 'o', { n: 50 }));
+            await service.insertData('kf', 'o', { n: s!.n + 1 });
+        });
+        expect((await service.findByUID('kf:o'))!.data).to.deep.include({ frame: 'f1', data: { n: 2 }, prev: { n: 1 } });
+        expect(await asFrame('f1', () => service.findData('kf', 'o'))).to.deep.equal({ n: 1 });
+    });
+
     it('the first frame of an object replayed finds no state, as the first time', async () => {
         const service = new ClusterNodeDataService();
         await asFrame('f1', () => service.insertData('kf', 'o', { n: 1 }));
@@ -200,10 +214,15 @@ describe('cluster: RedisDataServiceDriver', function () {
             await driver.deleteAll();
             expect(await driver.count()).to.equal(1);
             expect(await raw.exists(`${prefix}a-hash`)).to.equal(1);
+            await raw.del(`${prefix}a-hash`);
+            expect(await driver.findAll()).to.deep.equal([]);
+            expect(await driver.count()).to.equal(0);
         } finally {
             await raw.del(`${prefix}a-hash`);
             await driver.close();
         }
+        // the connection ends (QUIT)
+        if (raw.status !== 'end') await new Promise((resolve) => raw.once('end', resolve));
         expect((await driver.open().catch((e) => e)).message).to.equal(`the Redis driver of ${prefix} was closed`);
     });
 
@@ -260,6 +279,10 @@ describe('cluster: RedisDataServiceDriver', function () {
 
     it('rejects with a typed error when Redis cannot be reached', async () => {
         const port = await freePort();
+        // on the service's build, and closing one that never connected is fine
+        const built = new RedisDataServiceDriver(NodeData, { url: `redis://127.0.0.1:${port}`, redis: { retryStrategy: () => null } });
+        expect(await built.emitAsync('build').catch((x) => x.code)).to.equal('CONNECTION');
+        await built.close();
         const driver = new RedisDataServiceDriver(NodeData, { url: `redis://127.0.0.1:${port}`, redis: { retryStrategy: () => null } });
         const e = await driver.open().catch((x) => x);
         expect(e).to.be.instanceOf(ClusterError).with.property('code', 'CONNECTION');
