@@ -30,10 +30,33 @@ const durations: Record<string, number> = initialRun ? {} : JSON.parse(fs.readFi
 const capOwnLimits = ['cluster'].includes((process.env.STRYKER_PACKAGE ?? '').split(':')[0]);
 const capped = new WeakSet<Mocha.Runnable>();
 
-/** From now on, every limit `test` gets (its own `this.timeout(ms)` included) is at most `cap` ms. */
+const runs = new WeakMap<Mocha.Runnable, number>();
+
+/**
+ * From now on, every limit `test` gets (its own `this.timeout(ms)` included) is at most `cap` ms.
+ * A test failed by that limit still runs on (it waited up to 40 s), and Stryker runs the same test
+ * objects again for the next mutant: when the old run's promise settled during a later run, mocha
+ * reported "done() called multiple times" there, a failure that mutant did not cause. The test's
+ * promise is therefore passed on only while its own run is the test's latest and has not timed out.
+ */
 function capLimits(test: Mocha.Runnable, cap: number): void {
     if (capped.has(test)) return;
     capped.add(test);
+    const fn = test.fn;
+    if (fn && !test.async) {
+        test.fn = function (this: Mocha.Context) {
+            const run = (runs.get(test) ?? 0) + 1;
+            runs.set(test, run);
+            const result = (fn as () => unknown).call(this) as PromiseLike<unknown> | undefined;
+            if (!result || typeof result.then !== 'function') return result;
+            const stale = () => runs.get(test) !== run || test.timedOut;
+            const never = new Promise<never>(() => undefined);
+            return Promise.resolve(result).then(
+                (v) => (stale() ? never : v),
+                (e) => (stale() ? never : Promise.reject(e)),
+            );
+        } as Mocha.Func;
+    }
     const set = test.timeout.bind(test) as (ms?: number | string) => unknown;
     test.timeout = ((ms?: number | string) => {
         if (typeof ms === 'number' && (ms === 0 || ms > cap)) return set(cap);

@@ -371,12 +371,12 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         const two = await build({ partitions: 2, prefetch: 2 }, () => new Promise<void>(() => undefined));
         await until(async () => (await consumers(`${exchange}.p1`)) === 1, 'both partitions');
         for (let i = 0; i < 6; i++) {
-            const q = `${exchange}.p${i % 2}`;
+            const q = `${exchange}.p${(i + 1) % 2}`; // p1 first: ownedPartitions is sorted
             ch.sendToQueue(q, Buffer.from(DataSerializer.stringify(frameOf(`o${i}`, `f${i}`))), { messageId: `f${i}` });
         }
         // sent to the queues by name: the routing key, which orders the frames, is the queue's name
         await until(() => two.source.inProcess === 4 && two.started.length === 2, 'two frames of each partition');
-        expect(two.started.slice().sort()).to.deep.equal(['f0', 'f1']);
+        expect(two.started.slice().sort()).to.deep.equal(['f0', 'f1']); // f0 to p1, f1 to p0
         expect(two.source.inProcess).to.equal(4);
         expect(two.source.ownedPartitions).to.deep.equal([`${exchange}.p0`, `${exchange}.p1`]);
     });
