@@ -153,11 +153,6 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
             const w = this._waiters.get(e?.frameUID);
             if (w) w.resolve();
         });
-        this.on('error', (e: unknown) => {
-            const uid = e instanceof NodeError ? e.frameUID : undefined;
-            const w = uid !== undefined ? this._waiters.get(uid) : undefined;
-            if (w) w.reject(e);
-        });
         this.on('build', () => this.connect());
         this.on('ready', () => {
             if (this.options.autoStart !== false) this.start();
@@ -192,9 +187,18 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         return Promise.resolve(undefined);
     }
 
-    /** An error of a frame this source is handling is handled here (retried or dead-lettered). */
+    /**
+     * An error of a frame this source is handling, from a node further down than its outlets, goes
+     * to its attempt (retried or dead-lettered) and not to the model.
+     */
     protected onUpstreamError(error: unknown): boolean {
-        return error instanceof NodeError && error.frameUID !== undefined && this._waiters.has(error.frameUID);
+        // (a listener of this node's `error` event, which runs first, would end the attempt, and the
+        // frame would no longer count as handled here)
+        const uid = error instanceof NodeError ? error.frameUID : undefined;
+        const w = uid !== undefined ? this._waiters.get(uid) : undefined;
+        if (!w) return false;
+        w.reject(error);
+        return true;
     }
 
     /** A downstream failure of a frame this source is handling goes to its attempt (retried or dead-lettered), not to the model. */

@@ -219,8 +219,12 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
     });
 
     it('pulls produce nothing; a publisher checks its frames and refuses to work once closed', async () => {
-        expect(await new ClusterSourceNode({ url: 'amqp://x' }).onPull()).to.equal(undefined);
-        expect(() => FramePublisher.routingKey('x' as any)).to.throw(ClusterError, 'not a DataFrame: x');
+        const pull = new ClusterSourceNode({ url: 'amqp://x' }).onPull();
+        expect(pull).to.be.instanceOf(Promise);
+        expect(await pull).to.equal(undefined);
+        expect(() => FramePublisher.routingKey('x' as any))
+            .to.throw(ClusterError, 'not a DataFrame: x')
+            .with.property('code', 'NO_OBJECT_UID');
         const noUid = new DataFrame(new DataObject(''));
         expect(() => FramePublisher.routingKey(noUid))
             .to.throw(ClusterError, `frame ${noUid.uid} has no source object uid to route it by (set frame.source)`)
@@ -234,6 +238,8 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         await p.close();
         for (const e of [await p.connect().catch((x) => x), await p.publish(frameOf('o', 'f2')).catch((x) => x)])
             expect(e).to.be.instanceOf(ClusterError).with.property('message', 'the publisher was closed');
+        for (const e of [await p.connect().catch((x) => x), await p.publish(frameOf('o', 'f2')).catch((x) => x)])
+            expect(e).to.have.property('code', 'CLOSED');
         expect(p.published).to.equal(1);
         const got = await ch.get(`${exchange}.p0`, { noAck: true });
         expect(got && got.properties).to.include({ messageId: 'f1', contentType: 'application/json', deliveryMode: 2 });
@@ -249,6 +255,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         const p = new FramePublisher({ url: proxy.url, exchange, partitions: 1 });
         cleanup.push(() => p.close());
         await Promise.all([p.publish(frameOf('o', 'a')), p.publish(frameOf('o', 'b')), p.connect()]);
+        await p.connect(); // connected: no second connection
         expect(proxy.attempts).to.have.length(1);
         proxy.cut();
         await until(() => (p as any)._channel === undefined, 'the publisher to see the closed connection');
@@ -264,6 +271,26 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         expect(refused).to.be.instanceOf(ClusterError).with.property('code', 'TOPOLOGY');
         await until(() => proxy.live === 0, 'the refused connection closed');
         expect(quorum.published).to.equal(0);
+        // the same for a source: its model does not build, and its connection is closed
+        const source = new ClusterSourceNode({ url: proxy.url, exchange, partitions: 1, queueType: 'quorum' });
+        const built = await ModelBuilder.create()
+            .addService(new DataService(new MemoryDataService(FrameReceipt)))
+            .from(source)
+            .to(new ClusterSinkNode())
+            .build()
+            .catch((e) => e);
+        expect(built.cause ?? built)
+            .to.be.instanceOf(ClusterError)
+            .with.property('code', 'TOPOLOGY');
+        await until(() => proxy.live === 0, 'the source connection closed');
+        // a publish the broker refuses (its exchange was deleted): CONNECTION, naming the frame
+        const gone = new FramePublisher({ url: node.url, exchange, partitions: 1 });
+        cleanup.push(() => gone.close());
+        await gone.connect();
+        await ch.deleteExchange(exchange);
+        const lost = await gone.publish(frameOf('o', 'e')).catch((e) => e);
+        expect(lost).to.be.instanceOf(ClusterError).with.property('code', 'CONNECTION');
+        expect(lost.message).to.match(/^the broker did not confirm frame e: .+/);
     });
 
     it('a ClusterPublisherNode publishes every frame of a push, without persisting the objects', async () => {
@@ -418,6 +445,18 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         // one delivery before: two attempts left
         expect(second.started).to.deep.equal(['q1', 'q1']);
         expect(dead[0].attempts).to.equal(3);
+        await second.model.destroy();
+        // as many deliveries before as maxAttempts: dead-lettered without an attempt
+        const third = await build({ queueType, maxAttempts: 1 }, () => new Promise<void>(() => undefined));
+        await publish(frameOf('b', 'q2'));
+        await until(() => third.started.length === 1, 'its first delivery');
+        await third.source.close();
+        const fourth = await build({ queueType, maxAttempts: 1 });
+        const none: DeadLetterEvent[] = [];
+        fourth.source.on('deadletter', (e: DeadLetterEvent) => none.push(e));
+        await until(() => none.length === 1, 'the dead letter');
+        expect(fourth.started).to.deep.equal([]);
+        expect([none[0].frameUID, none[0].attempts, (none[0].error as Error).message]).to.deep.equal(['q2', 1, 'no attempt made']);
     });
 
     it('a partition queue deleted under the source (the broker cancels the consumer) is ignored', async () => {
@@ -454,6 +493,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
     it('retries a failing frame on a fresh copy, then dead-letters it after maxAttempts; a frame that succeeds on a retry is stored', async () => {
         const seen: (number | null)[] = [];
         const tries = new Map<string, number>();
+        const modelErrors: unknown[] = [];
         const h = await build({ maxAttempts: 3 }, (f) => {
             const n = (tries.get(f.uid) ?? 0) + 1;
             tries.set(f.uid, n);
@@ -463,14 +503,59 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         });
         const dead: DeadLetterEvent[] = [];
         h.source.on('deadletter', (e: DeadLetterEvent) => dead.push(e));
+        h.model.on('error', (e) => modelErrors.push(e));
         await publish(frameOf('o', 'bad'), frameOf('o', 'good'));
         await until(() => h.source.processed === 1, 'the good frame');
+        expect(modelErrors).to.deep.equal([]); // the source handled every failure
         expect(seen).to.deep.equal([null, null, null]);
         expect(tries.get('good')).to.equal(2);
         expect(dead.map((d) => [d.frameUID, d.attempts])).to.deep.equal([['bad', 3]]);
         expect((dead[0].error as Error).message).to.match(/boom bad 3/);
         expect([h.source.deadLettered, h.sink.stored, h.sink.duplicates]).to.deep.equal([1, 1, 0]);
         await until(async () => (await messages(`${exchange}.dead`)) === 1, 'the dead letter');
+    });
+
+    it('a failure two nodes after the source is retried too; a failing frame the source did not push reaches the model', async () => {
+        const time = new VirtualTimeService();
+        const source = new ClusterSourceNode({ url: node.url, exchange, partitions: 1, maxAttempts: 2 });
+        const first = new CallbackNode(() => undefined, undefined, { name: 'first' });
+        const tries: string[] = [];
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .addService(new DataService(new MemoryDataService(FrameReceipt)))
+            .from(source)
+            .via(first)
+            .via(
+                new CallbackNode((f) => {
+                    tries.push(f.uid);
+                    if (tries.filter((u) => u === f.uid).length < 2) throw new Error(`deep ${f.uid}`);
+                }),
+            )
+            .to(new ClusterSinkNode())
+            .build();
+        cleanup.push(() => model.destroy());
+        const modelErrors: unknown[] = [];
+        model.on('error', (e) => modelErrors.push(e));
+        await publish(frameOf('a', 'g1'));
+        await until(() => source.processed === 1, 'the frame, on its second attempt');
+        expect(tries).to.deep.equal(['g1', 'g1']);
+        expect(modelErrors).to.deep.equal([]);
+        // pushed into the model past the source: not one of its frames
+        await first.push(frameOf('b', 'other')).catch(() => undefined);
+        await until(() => modelErrors.length === 1, 'the model error');
+        expect(String((modelErrors[0] as Error).message)).to.match(/deep other/);
+    });
+
+    it('close() during an attempt ends it: not retried, not dead-lettered, given back to the broker', async () => {
+        const h = await build({ maxAttempts: 1 }, () => new Promise<void>(() => undefined));
+        const dead: DeadLetterEvent[] = [];
+        h.source.on('deadletter', (e: DeadLetterEvent) => dead.push(e));
+        await publish(frameOf('a', 'open'));
+        await until(() => h.started.length === 1, 'the attempt');
+        await h.source.close();
+        await new Promise((resolve) => setImmediate(resolve)); // the attempt's rejection has run
+        expect([dead.length, h.source.deadLettered, h.started.length, h.time.pendingTimers]).to.deep.equal([0, 0, 1, 0]);
+        await until(async () => (await messages(`${exchange}.p0`)) === 1, 'the frame back in its partition');
     });
 
     it('a frame that does not reach a sink within completionTimeout of model time fails its attempt', async () => {
@@ -488,7 +573,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         await h.time.advance(1000);
         await until(() => dead.length === 1, 'the dead letter');
         expect(dead[0].attempts).to.equal(2);
-        expect(dead[0].error).to.be.instanceOf(ClusterError);
+        expect(dead[0].error).to.be.instanceOf(ClusterError).with.property('code', 'INVALID_MESSAGE');
         expect((dead[0].error as Error).message).to.equal('frame lost did not reach a sink within 1000 ms');
         expect(h.time.pendingTimers).to.equal(0);
     });
@@ -508,6 +593,9 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         await until(() => second.source.duplicates + second.source.processed === 2, 'both frames');
         expect([second.source.duplicates, second.source.processed, second.sink.stored]).to.deep.equal([1, 1, 1]);
         expect(second.started).to.deep.equal(['r2']);
+        // acknowledged, not rejected: nothing was dead-lettered
+        await until(async () => (await messages(`${exchange}.p0`)) === 0, 'the partition emptied');
+        expect(await messages(`${exchange}.dead`)).to.equal(0);
         await until(async () => (await messages(`${exchange}.p0`)) === 0, 'an empty partition');
         for (const r of hold.values()) r();
     });
@@ -684,6 +772,8 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         await reconnected;
         expect(disconnected).to.have.length(2);
         expect([source.reconnects, proxy.attempts.length]).to.deep.equal([1, 3]);
+        await source.close();
+        await until(() => proxy.live === 0, 'the connection closed');
         expect(proxy.attempts[2]).to.equal(10050 + 100);
     });
 });
