@@ -704,6 +704,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
         proxy.cut();
         await until(() => disconnected.length === 1, 'the disconnection');
         expect(disconnected[0]).to.be.instanceOf(ClusterError).with.property('message', 'the broker closed the connection');
+        expect(disconnected[0]).to.have.property('code', 'CONNECTION');
         expect([h.source.connected, h.source.ownedPartitions]).to.deep.equal([false, []]);
         const at = [0, 100, 300, 700, 1500, 3100, 6300, 11300, 16300];
         for (let i = 1; i < at.length; i++) {
@@ -763,6 +764,7 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
             'the broker closed the connection',
             'the broker did not answer within 10 s',
         ]);
+        expect(disconnected.map((e) => (e as ClusterError).code)).to.deep.equal(['CONNECTION', 'CONNECTION']);
         // the held attempt fails late: it is not counted again
         proxy.cut();
         expect(time.pendingTimers).to.equal(1);
