@@ -153,11 +153,6 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
             const w = this._waiters.get(e?.frameUID);
             if (w) w.resolve();
         });
-        this.on('error', (e: unknown) => {
-            const uid = e instanceof NodeError ? e.frameUID : undefined;
-            const w = uid !== undefined ? this._waiters.get(uid) : undefined;
-            if (w) w.reject(e);
-        });
         this.on('build', () => this.connect());
         this.on('ready', () => {
             if (this.options.autoStart !== false) this.start();
@@ -192,9 +187,18 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         return Promise.resolve(undefined);
     }
 
-    /** An error of a frame this source is handling is handled here (retried or dead-lettered). */
+    /**
+     * An error of a frame this source is handling, from a node further down than its outlets, goes
+     * to its attempt (retried or dead-lettered) and not to the model.
+     */
     protected onUpstreamError(error: unknown): boolean {
-        return error instanceof NodeError && error.frameUID !== undefined && this._waiters.has(error.frameUID);
+        // (a listener of this node's `error` event, which runs first, would end the attempt, and the
+        // frame would no longer count as handled here)
+        const uid = error instanceof NodeError ? error.frameUID : undefined;
+        const w = uid !== undefined ? this._waiters.get(uid) : undefined;
+        if (!w) return false;
+        w.reject(error);
+        return true;
     }
 
     /** A downstream failure of a frame this source is handling goes to its attempt (retried or dead-lettered), not to the model. */
@@ -389,14 +393,25 @@ export class ClusterSourceNode<Out extends DataFrame = DataFrame> extends Source
         else clearTimeout(handle as NodeJS.Timeout);
     }
 
-    /** Stop consuming and close the connection; unacknowledged frames go back to the broker. */
+    /**
+     * Stop consuming and close the connection; frames a sink stored are acknowledged first (the
+     * batch of this turn is sent now), unacknowledged ones go back to the broker.
+     */
     public async close(): Promise<void> {
         this._closing = true;
         this.cancel(this._timer);
         this._timer = undefined;
         const c = this._connection;
+        const channel = this._channel;
         this._connection = undefined;
         this._channel = undefined;
+        // the acknowledgements settled in this turn would be sent at its end, after the connection is
+        // gone: send them now, and close their channel before the connection (amqplib does not keep
+        // the order of frames on different channels, so the connection's close could overtake them)
+        if (channel) {
+            this._acks?.flush();
+            await channel.close().catch(noop);
+        }
         for (const w of Array.from(this._waiters.values())) w.reject(new ClusterError('CLOSED', 'the source was closed'));
         if (c) await c.close().catch(noop);
     }
