@@ -242,10 +242,11 @@ describe('cluster: ClusterSourceNode, ClusterSinkNode and FramePublisher (virtua
             expect(e).to.have.property('code', 'CLOSED');
         expect(p.published).to.equal(1);
         const got = await ch.get(`${exchange}.p0`, { noAck: true });
-        expect(got && got.properties).to.include({ messageId: 'f1', contentType: 'application/json', deliveryMode: 2 });
-        expect(got && got.properties.headers).to.deep.equal({ 'x-openhps-object': 'o' });
-        expect(got && got.fields.routingKey).to.equal('o');
-        expect((DataSerializer.parse(got!.content.toString()) as DataFrame).uid).to.equal('f1');
+        if (got === false) expect.fail(`no message in ${exchange}.p0`);
+        expect(got.properties).to.include({ messageId: 'f1', contentType: 'application/json', deliveryMode: 2 });
+        expect(got.properties.headers).to.deep.equal({ 'x-openhps-object': 'o' });
+        expect(got.fields.routingKey).to.equal('o');
+        expect((DataSerializer.parse(got.content.toString()) as DataFrame).uid).to.equal('f1');
     });
 
     it('a publisher connects once for concurrent publishes and again after the broker closed its connection', async () => {
