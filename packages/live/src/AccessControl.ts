@@ -6,6 +6,9 @@ import { LiveConfigError } from './errors';
 /** The cookie that carries the token after the page was opened with `?token=`. */
 export const TOKEN_COOKIE = 'openhps-live';
 
+/** The longest token (and the longest candidate that is compared with it). */
+const MAX_TOKEN = 256;
+
 /** Whether an address is this machine only. */
 export function isLoopback(host: string): boolean {
     return host === 'localhost' || host === '::1' || /^127\.\d+\.\d+\.\d+$/.test(host);
@@ -26,13 +29,17 @@ export class AccessControl {
 
     /**
      * @param host the bound address
-     * @param token the token, `true` for a random one, undefined for none
-     * @throws LiveConfigError when `host` is not loopback and there is no token
+     * @param token the token (8 to 256 printable characters without spaces), `true` for a random one, undefined for none
+     * @throws LiveConfigError when the token is not such a string, or `host` is not loopback and there is no token
      */
     constructor(host: string, token: string | true | undefined) {
         if (token === true) token = randomBytes(24).toString('base64url');
-        if (token !== undefined && (typeof token !== 'string' || token.length < 8 || !/^[\x21-\x7e]+$/.test(token))) {
-            throw new LiveConfigError('the token must be at least 8 printable characters without spaces');
+        // at most MAX_TOKEN: a longer one could never match (tokenMatches does not hash longer candidates)
+        if (
+            token !== undefined &&
+            (typeof token !== 'string' || token.length < 8 || token.length > MAX_TOKEN || !/^[\x21-\x7e]+$/.test(token))
+        ) {
+            throw new LiveConfigError(`the token must be 8 to ${MAX_TOKEN} printable characters without spaces`);
         }
         this._loopback = isLoopback(host);
         if (!this._loopback && token === undefined) {
@@ -40,7 +47,8 @@ export class AccessControl {
                 `binding the live view to ${host} exposes the model beyond this machine: give a token (token: "..." or token: true), or bind 127.0.0.1`,
             );
         }
-        if (host !== '0.0.0.0' && host !== '::' && isIP(host) === 0 && !this._loopback) {
+        // every interface (0.0.0.0, ::) is an IP address too
+        if (isIP(host) === 0 && !this._loopback) {
             throw new LiveConfigError(`host must be an IP address or localhost, not "${host}"`);
         }
         this.token = token;
@@ -55,7 +63,7 @@ export class AccessControl {
     /** Whether a token sent with a request is the right one. */
     public tokenMatches(candidate: unknown): boolean {
         if (!this._digest) return true;
-        if (typeof candidate !== 'string' || candidate.length > 256) return false;
+        if (typeof candidate !== 'string' || candidate.length > MAX_TOKEN) return false;
         return timingSafeEqual(digest(candidate), this._digest);
     }
 

@@ -73,7 +73,7 @@ describe('LiveServer: HTTP, access and the stream', function () {
 
     it('binding beyond loopback needs a token; with a token every request and socket must carry it', async () => {
         expect(() => new LiveServer({ host: '0.0.0.0' })).to.throw(LiveConfigError, 'give a token');
-        expect(() => new LiveServer({ host: '127.0.0.1', token: 'short' })).to.throw(LiveConfigError, 'at least 8');
+        expect(() => new LiveServer({ host: '127.0.0.1', token: 'short' })).to.throw(LiveConfigError, '8 to 256 printable');
         expect(() => new LiveServer({ port: 70000 })).to.throw(LiveConfigError, 'port must be');
         const live = await start({ token: 'a-secret-token' });
         expect(live.url).to.match(/\?token=a-secret-token$/);
