@@ -58,7 +58,8 @@ export class LiveServer {
 
     /**
      * @param options port, host, token, floor plan and limits (every field has a default)
-     * @throws LiveConfigError for options that cannot work (another host without a token, a bad port)
+     * @throws LiveConfigError for options that cannot work (another host without a token, a bad port, a
+     *   page limit that is not a positive number)
      */
     constructor(options: LiveServerOptions = {}) {
         this.options = options;
@@ -68,6 +69,18 @@ export class LiveServer {
             throw new LiveConfigError(`port must be a whole number from 0 to 65535, not ${port}`);
         const hz = options.updateHz ?? 20;
         if (!(hz >= 0 && hz <= 100)) throw new LiveConfigError(`updateHz must be from 0 (updates only on flush()) to 100, not ${hz}`);
+        // the page limits: a window of 0, a NaN stall timeout or a negative budget would leave every
+        // page without updates (or disconnect it at once) without a word
+        for (const name of ['maxPages', 'window', 'pointsPerTrack', 'pointsPerUpdate', 'trailPoints'] as const) {
+            const v = options[name];
+            if (v !== undefined && !(Number.isInteger(v) && v >= 1))
+                throw new LiveConfigError(`${name} must be a whole number of at least 1, not ${v}`);
+        }
+        for (const name of ['stallTimeout', 'messageRate'] as const) {
+            const v = options[name];
+            if (v !== undefined && !(typeof v === 'number' && v > 0 && Number.isFinite(v)))
+                throw new LiveConfigError(`${name} must be a finite number above 0, not ${v}`);
+        }
         if (options.floorPlan?.image !== undefined && options.floorPlan.space === undefined) {
             throw new LiveConfigError('a floor image needs its reference space (floorPlan.space maps global coordinates to image pixels)');
         }

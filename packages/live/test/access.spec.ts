@@ -1,6 +1,6 @@
 import { expect } from 'chai';
 import type { IncomingMessage } from 'http';
-import { AccessControl, LiveConfigError, TOKEN_COOKIE, isLoopback } from '../src';
+import { AccessControl, LiveConfigError, LiveServer, TOKEN_COOKIE, isLoopback } from '../src';
 
 /** A request as AccessControl sees it: its headers only. */
 const req = (headers: Record<string, string>) => ({ headers }) as unknown as IncomingMessage;
@@ -100,5 +100,26 @@ describe('AccessControl (the rules of the live view, without a server)', () => {
         expect(a.refuse(req({ host, cookie: `${TOKEN_COOKIE}=a-secret-token` }), url())).to.equal(undefined);
         // the Host check comes first: the right token does not make a foreign Host right
         expect(a.refuse(req({ host: 'evil.example' }), url('/?token=a-secret-token'))).to.match(/^Host "evil.example"/);
+    });
+});
+
+describe('LiveServer options (checked when it is made)', () => {
+    it('the page limits are positive: a limit that would leave every page without updates is a LiveConfigError naming it', () => {
+        for (const name of ['maxPages', 'window', 'pointsPerTrack', 'pointsPerUpdate', 'trailPoints']) {
+            for (const bad of [0, -1, 1.5, NaN, '2']) {
+                expect(() => new LiveServer({ [name]: bad } as any), `${name} ${bad}`).to.throw(
+                    LiveConfigError,
+                    `${name} must be a whole number of at least 1, not ${bad}`,
+                );
+            }
+            expect(new LiveServer({ [name]: 1 }).options[name as 'window']).to.equal(1);
+        }
+        for (const name of ['stallTimeout', 'messageRate']) {
+            for (const bad of [0, -5, NaN, Infinity, '30']) {
+                expect(() => new LiveServer({ [name]: bad } as any), `${name} ${bad}`).to.throw(LiveConfigError, `${name} must be a finite number above 0, not ${bad}`);
+            }
+            expect(new LiveServer({ [name]: 0.5 }).options[name as 'stallTimeout']).to.equal(0.5);
+        }
+        expect(() => new LiveServer({ updateHz: 101 })).to.throw(LiveConfigError, 'updateHz must be from 0 (updates only on flush()) to 100, not 101');
     });
 });
