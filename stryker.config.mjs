@@ -35,6 +35,13 @@ const outOfReach = {
 const parts = {
     core: { exclude: ['!packages/core/src/worker/**'], ignore: ['packages/core/test/worker/**'] },
     'core:worker': { sources: 'packages/core/src/worker/**/*.ts', spec: ['packages/core/test/worker/*.spec.ts'] },
+    // remote: two broker specs are left out of Stryker runs (the regular suite runs them).
+    // remote.spec.ts runs its remote model in a child process (test/peer.ts, where no mutant is
+    // active) that compiles the sources at every start (about 50 s); its local side is covered by
+    // the in-process specs (nodes.spec.ts joins both models in one process over a real broker and
+    // socket.io). fault.spec.ts streams 10 000 frames through three brokers it starts and restarts
+    // (30 s in the regular run), for every mutant of RemoteEndpoint and MQTTClient it reaches.
+    remote: { ignore: ['packages/remote/test/remote.spec.ts', 'packages/remote/test/fault.spec.ts'] },
 };
 const scope = parts[target] ?? {};
 const report = `reports/stryker/${target.replace(':', '-')}`;
@@ -83,7 +90,8 @@ export default {
         // a limit for tests without one of their own (1.5 times their initial time plus 2 s), so that a
         // mutant that makes a test hang is killed by mocha instead of restarting the test runner
         // (scripts/stryker/test-timeout.ts);
-        // cluster: its private RabbitMQ node starts while the test runner initialises (scripts/stryker/cluster-services.ts)
+        // cluster: its private RabbitMQ node starts while the test runner initialises (scripts/stryker/cluster-services.ts);
+        // remote: its MQTT broker likewise (scripts/stryker/remote-services.ts)
         require: [
             resolve('examples/ts-node-swc.js'),
             'reflect-metadata',
@@ -91,6 +99,7 @@ export default {
             'test/services/index.ts',
             'scripts/stryker/test-timeout.ts',
             ...(pkg === 'cluster' ? ['scripts/stryker/cluster-services.ts'] : []),
+            ...(pkg === 'remote' ? ['scripts/stryker/remote-services.ts'] : []),
         ],
     },
     // mocha runs inside Stryker's test runner process, so .mocharc.js's `node-option` does not

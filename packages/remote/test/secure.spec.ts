@@ -8,6 +8,11 @@ import { startMosquitto, MosquittoBroker, needMosquitto } from '../../../test/se
 import { makeCertificates, passwordFile } from './tls';
 
 const quiet = () => undefined;
+/**
+ * The certificates of the Mosquitto suite, made once per process: openssl takes 1 to 2 s for their
+ * four keys on a busy machine, and Stryker runs the suite's `before` again for every mutant.
+ */
+let suiteCertificates: ReturnType<typeof makeCertificates> | undefined;
 
 /** The ACL of docs/remote.md (prefix `openhps`), with the read grants of this test's two endpoints. */
 export const ACL = `# every user publishes only under its own name (the sender level is its user name)
@@ -52,7 +57,7 @@ describe('remote over Mosquitto with passwords, an ACL and TLS', function () {
     before(async function () {
         needMosquitto(this);
         this.timeout(120000);
-        certs = makeCertificates(['phone', 'mallory']);
+        certs = suiteCertificates ??= makeCertificates(['phone', 'mallory']);
         broker = await startMosquitto({
             allowAnonymous: false,
             files: {
