@@ -79,7 +79,11 @@ export class SocketServer extends RemoteEndpoint {
             socket.data.endpoint = endpoint;
             if (auth === undefined) return next();
             const token = typeof socket.handshake.auth?.token === 'string' ? socket.handshake.auth.token : undefined;
-            Promise.resolve(typeof auth === 'string' ? token === auth : auth(token, endpoint as string)).then(
+            // an auth function that throws refuses the client as one that rejects (called in the
+            // executor: a throw here would escape socket.io's middleware and leave the client waiting)
+            new Promise<boolean | string>((resolve) =>
+                resolve(typeof auth === 'string' ? token === auth : auth(token, endpoint as string)),
+            ).then(
                 (ok) => {
                     if (ok === false) return refuse(socket, next, 'bad or missing token', 'unauthorized');
                     if (typeof ok === 'string') socket.data.identity = ok;
