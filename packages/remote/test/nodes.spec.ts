@@ -110,6 +110,7 @@ for (const [name, makeLink] of [
         const models: Model[] = [];
         const build = async (m: Promise<Model>) => {
             const model = await m;
+            model.on('error', quiet); // asserted where a test expects one; not logged
             models.push(model);
             return model;
         };
