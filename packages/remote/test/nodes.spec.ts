@@ -13,6 +13,7 @@ import {
     Model,
     ModelBuilder,
     PullOptions,
+    VirtualTimeService,
 } from '@openhps/core';
 import {
     MQTTClient,
@@ -27,6 +28,7 @@ import {
     SocketServer,
 } from '../src';
 import { testServices } from '../../../test/services';
+import { join, MemoryLink } from './helpers';
 
 // Both models of a link in this process, over a real broker or socket.io server: the remote nodes
 // and services run on both ends here (remote.spec.ts runs the other end in a child process).
@@ -515,5 +517,66 @@ describe('remote: an event of a node and a service with the same uid', function 
             await raw.endAsync();
             await a.close();
         }
+    });
+});
+
+describe('remote nodes on an in-memory link', () => {
+    it('events from the remote end: completed and error are emitted upstream (an error that is not one becomes a RemoteError), others ignored, none sent back', async () => {
+        const [a] = join(new VirtualTimeService());
+        const model = await ModelBuilder.create()
+            .from()
+            .to(new RemoteSinkNode({ uid: 'out', transport: a }))
+            .build();
+        const seen: string[] = [];
+        model.on('completed', (e: any) => seen.push(`completed ${e.frameUID}`));
+        model.on('error', (e: any) => seen.push(`error ${e.constructor.name} ${e.message}`));
+        const event = (name: string, payload: unknown) =>
+            a.deliver({ v: PROTOCOL_VERSION, kind: 'event', uid: 'out', from: 'b', event: name, payload } as any);
+        event('completed', { frameUID: 'f1' });
+        event('error', 'plain text');
+        event('error', { __error: { name: 'TypeError', message: 'typed' } });
+        event('progress', { frameUID: 'f2' });
+        expect(seen).to.deep.equal(['completed f1', 'error RemoteError plain text', 'error RemoteError typed']);
+        expect(a.sentKinds).to.deep.equal([]); // nothing echoed back to the remote end
+        // an event that starts here is forwarded
+        model.findNodeByUID('out')!.emitUpstream('completed', { frameUID: 'f3' });
+        expect(a.lastSent('event')).to.deep.include({ uid: 'out', event: 'completed', payload: { frameUID: 'f3' } });
+        await model.destroy();
+        await a.close();
+    });
+
+    it('a RemoteSourceNode prepares every frame of a local push (objects merged with the stored ones) and forwards them', async () => {
+        const [, b] = join(new VirtualTimeService());
+        const objects = new DataObjectService(new MemoryDataService(DataObject));
+        await objects.insert('o1', new DataObject('o1', 'stored one'));
+        await objects.insert('o2', new DataObject('o2', 'stored two'));
+        const seen: string[] = [];
+        const source = new RemoteSourceNode({ uid: 'in', transport: b });
+        const model = await ModelBuilder.create()
+            .addService(objects)
+            .from(source)
+            .to(new CallbackSinkNode((f) => void seen.push(`${f.source!.uid}=${f.source!.displayName}`)))
+            .build();
+        await source.push([new DataFrame(new DataObject('o1')), new DataFrame(new DataObject('o2'))]);
+        expect(seen).to.deep.equal(['o1=stored one', 'o2=stored two']);
+        await source.push(new DataFrame(new DataObject('o2')));
+        expect(seen[2]).to.equal('o2=stored two');
+        // a pull from the remote end: a source has nothing upstream, it resolves at once
+        expect(await source.onRemotePull()).to.equal(undefined);
+        await model.destroy();
+        await b.close();
+    });
+
+    it('a node adopts the time service of its model when it is built', async () => {
+        const a = new MemoryLink({ id: 'a' });
+        const time = new VirtualTimeService();
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from()
+            .to(new RemoteSinkNode({ uid: 'out', transport: a }))
+            .build();
+        expect(a.timeService).to.equal(time);
+        await model.destroy();
+        await a.close();
     });
 });
