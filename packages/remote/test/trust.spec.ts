@@ -23,6 +23,7 @@ import {
     decodeValue,
 } from '../src';
 import { testServices } from '../../../test/services';
+import { waitFor } from './helpers';
 
 const quiet = () => undefined;
 let seq = 0;
@@ -106,8 +107,11 @@ describe('remote trust: identifiers are data, never topic syntax', function () {
             expect(disconnects).to.equal(0);
             expect(server.stats.reconnects).to.equal(0);
             expect(client.stats.retries).to.equal(0);
+            // the observer's copies of the 21 responses come on its own connection, maybe after the client's
+            const responses = () => seen.filter((s) => s.msg.kind === 'response').length;
+            await waitFor(() => responses() >= 21, raw, 'message');
             expect(seen.filter((s) => s.msg.id === 'evil-1' && s.msg.kind === 'response')).to.deep.equal([]);
-            expect(seen.filter((s) => s.msg.kind === 'response')).to.have.length(21);
+            expect(responses()).to.equal(21);
         });
 
         it('drops a message whose from differs from its topic sender level, and a response whose to differs from its topic', async () => {
