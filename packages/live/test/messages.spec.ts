@@ -52,7 +52,7 @@ describe('PageMessages (what a page may send, checked without a server)', () => 
     it('replay: from <= to, finite numbers, points a whole number from 1 to MAX_REPLAY_POINTS; defaults for what is left out', () => {
         expect(parse('replay', {}, ack).body).to.deep.equal({ from: -Infinity, to: Infinity, points: 2000 });
         expect(parse('replay', { from: 5, to: 5, points: 1 }, ack).body).to.deep.equal({ from: 5, to: 5, points: 1 });
-        expect(parse('replay', { points: MAX_REPLAY_POINTS }, ack).body.points).to.equal(20000);
+        expect((parse('replay', { points: MAX_REPLAY_POINTS }, ack).body as { points: number }).points).to.equal(20000);
         refused('"replay".from (6) is after "replay".to (5)', 'replay', { from: 6, to: 5 }, ack);
         refused('"replay".points must be a whole number from 1 to 20000, not 0', 'replay', { points: 0 }, ack);
         refused('"replay".points must be a whole number from 1 to 20000, not 20001', 'replay', { points: 20001 }, ack);
