@@ -133,6 +133,7 @@ export class ImageFrame extends DataFrame {
         this._image = undefined;
         this._raw = undefined;
         this._png = undefined;
+        this._size = undefined;
     }
 
     public clone(): this {
