@@ -80,11 +80,17 @@ describeEachBackend('OpenHPS video nodes', (backend) => {
         let handled = 0;
         const source = new VideoSource(new CameraObject('cam'), { backend: backend(), autoPlay: true, fps: 30, throttleRead: true })
             .load((i, b) => (i < 60 ? s.render(b, []) : undefined));
+        let drops = 0;
+        source.on('drop', (f: VideoFrame) => {
+            drops++;
+            expect(f.hasImage).to.equal(false); // released when dropped
+        });
         const model = await ModelBuilder.create().addService(time).from(source)
             .to(new CallbackSinkNode(async () => { handled++; await gate; }, { persistence: false })).build();
         await time.advance(1000, undefined, { idle: false });
         expect(handled).to.equal(1);
         expect(source.framesDropped).to.be.greaterThan(25);
+        expect(drops).to.equal(source.framesDropped);
         release();
         await model.whenIdle();
         await model.destroy();
