@@ -312,6 +312,17 @@ describeEachBackend('ImageFrame', (backend) => {
         expect([png.hasImage, png.width]).to.deep.equal([false, 0]);
     });
 
+    it('a PNG serialised again without decoding keeps its channel count', () => {
+        ImageFrame.serialization = 'png';
+        const gray = backend().create(5, 3, 1, [40]);
+        const copy = new ImageFrame();
+        copy.serializedImage = new ImageFrame(new DataObject('cam'), gray).serializedImage;
+        const again = copy.serializedImage!;
+        expect([again.format, again.width, again.height, again.channels]).to.deep.equal(['png', 5, 3, 1]);
+        expect(copy.imageOn(backend()).channels).to.equal(1);
+        gray.release();
+    });
+
     it('setting the image drops the deserialised bytes', () => {
         const frame = new ImageFrame();
         frame.serializedImage = { format: 'png', width: 6, height: 4, channels: 3, data: PngCodec.encode(image().toRaw()) };

@@ -79,7 +79,8 @@ export class ImageFrame extends DataFrame {
         return this._image !== undefined || this._raw !== undefined || this._png !== undefined;
     }
 
-    private _size?: { width: number; height: number };
+    // the size and channels of a deserialised PNG, known before it is decoded
+    private _size?: { width: number; height: number; channels: number };
 
     /** Image width in pixels. */
     public get width(): number {
@@ -105,7 +106,9 @@ export class ImageFrame extends DataFrame {
                 data: this._image.backend.encodePng(this._image),
             };
         }
-        if (this._png && !this._image) return { format: 'png', width: this.width, height: this.height, channels: 3, data: this._png };
+        if (this._png && !this._image) {
+            return { format: 'png', width: this.width, height: this.height, channels: this._size!.channels, data: this._png };
+        }
         const raw = this._raw ?? this._image!.toRaw();
         return { format: 'raw', width: raw.width, height: raw.height, channels: raw.channels, data: raw.data };
     }
@@ -115,7 +118,7 @@ export class ImageFrame extends DataFrame {
         const data = s.data instanceof Uint8Array ? s.data : decodeBytes(s.data);
         if (s.format === 'png') {
             this._png = data;
-            this._size = { width: s.width, height: s.height };
+            this._size = { width: s.width, height: s.height, channels: s.channels };
             return;
         }
         if (data.length !== s.width * s.height * s.channels) {
