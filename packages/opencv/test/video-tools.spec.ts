@@ -243,4 +243,32 @@ describe('ffmpeg reader and writer options (WASM)', function () {
         expect([r.fps, r.frameCount]).to.deep.equal([5, 2]);
         expect([(await r.readRaw())!.data[0], (await r.readRaw())!.data[5], await r.readRaw()]).to.deep.equal([77, 33, undefined]);
     });
+
+    it('a file ffmpeg cannot write (no container for its extension) is WRITE_FAILED with ffmpeg\'s reason', async () => {
+        const out = path.join(dir, 'frames.nosuchformat');
+        const w = new FfmpegVideoWriter(out, { width: 4, height: 2 });
+        const results = await Promise.allSettled([w.write({ width: 4, height: 2, channels: 3, data: new Uint8Array(24) }), w.close()]);
+        const closed = results[1] as PromiseRejectedResult;
+        expect(closed.status).to.equal('rejected');
+        expect(closed.reason).to.be.instanceOf(VideoSourceError);
+        expect([closed.reason.code, closed.reason.input]).to.deep.equal(['WRITE_FAILED', out]);
+        expect(closed.reason.message).to.match(/^ffmpeg failed writing .*frames\.nosuchformat: .*(format|Invalid argument)/);
+        await expect(w.write({ width: 4, height: 2, channels: 3, data: new Uint8Array(24) })).to.be.rejectedWith(VideoSourceError);
+    });
+
+    it('the device options are passed to ffmpeg: a file has no frame size or rate to set, so decoding fails with CORRUPT', async () => {
+        for (const [options, option] of [[{ videoSize: '10x10' }, 'video_size'], [{ framerate: 5 }, 'framerate']] as const) {
+            const reader = await FfmpegVideoReader.open(file, options);
+            let err: unknown;
+            try {
+                await reader.readRaw();
+            } catch (e) {
+                err = e;
+            }
+            expect(err, option).to.be.instanceOf(VideoSourceError);
+            expect((err as VideoSourceError).code).to.equal('CORRUPT');
+            expect((err as Error).message).to.equal(`decoding ${file} failed (ffmpeg 1): Option ${option} not found. (after 0 frames)`);
+            expect(await reader.readRaw()).to.equal(undefined);
+        }
+    });
 });
