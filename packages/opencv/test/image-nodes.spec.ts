@@ -206,7 +206,14 @@ describeEachBackend('ImageFrame', (backend) => {
     it('without an image: no size, nothing serialised, an ImageTypeError when asked for one', () => {
         const frame = new ImageFrame(new DataObject('cam'));
         expect([frame.hasImage, frame.width, frame.height, frame.serializedImage]).to.deep.equal([false, 0, 0, undefined]);
-        expect(() => frame.imageOn(backend())).to.throw(ImageTypeError, 'the frame has no image');
+        expect(frame.image).to.equal(undefined);
+        let err: ImageTypeError | undefined;
+        try {
+            frame.imageOn(backend());
+        } catch (e) {
+            err = e as ImageTypeError;
+        }
+        expect([err!.constructor.name, err!.message, err!.input]).to.deep.equal(['ImageTypeError', 'the frame has no image', 'image']);
         frame.serializedImage = undefined;
         expect(frame.hasImage).to.equal(false);
     });
@@ -265,10 +272,13 @@ describeEachBackend('ImageFrame', (backend) => {
         expect(Array.from(png.imageOn(backend()).toRaw().data)).to.deep.equal(Array.from(raw.data));
         for (const data of [42, null, { __bytes: 42 }]) {
             const frame = new ImageFrame();
-            expect(() => (frame.serializedImage = { format: 'raw', width: 6, height: 4, channels: 3, data: data as unknown as Uint8Array })).to.throw(
-                ImageTypeError,
-                'serialised image data is not base64 bytes',
-            );
+            let err: ImageTypeError | undefined;
+            try {
+                frame.serializedImage = { format: 'raw', width: 6, height: 4, channels: 3, data: data as unknown as Uint8Array };
+            } catch (e) {
+                err = e as ImageTypeError;
+            }
+            expect([err!.constructor.name, err!.message, err!.input]).to.deep.equal(['ImageTypeError', 'serialised image data is not base64 bytes', 'image']);
         }
         const short = new ImageFrame();
         let err: ImageTypeError | undefined;
@@ -435,10 +445,14 @@ describeEachBackend('VideoSource of frames given in code', (backend) => {
         await model.destroy();
     });
 
-    it('a provider that throws stops playing and reports the error upstream', async () => {
+    it('a provider that throws stops playing and reports the error upstream; playing again resumes', async () => {
+        let thrown = false;
         const source = new VideoSource(new CameraObject('cam'), { backend: backend(), autoPlay: true, fps: 10 }).load((i, b) => {
-            if (i === 2) throw new Error('camera unplugged');
-            return b.create(4, 2, 3);
+            if (i === 2 && !thrown) {
+                thrown = true;
+                throw new Error('camera unplugged');
+            }
+            return i < 4 ? b.create(4, 2, 3) : undefined;
         });
         const errors: Error[] = [];
         const time = new VirtualTimeService();
@@ -450,6 +464,10 @@ describeEachBackend('VideoSource of frames given in code', (backend) => {
         expect(frames).to.have.length(2);
         expect(errors).to.have.length(1);
         expect(errors[0].message).to.contain('camera unplugged');
+        source.play();
+        await time.advance(1000);
+        expect(frames.map((f) => f.frameIndex)).to.deep.equal([0, 1, 2, 3]);
+        expect(source.isEnded).to.equal(true);
         await model.destroy();
     });
 
@@ -520,7 +538,7 @@ describeEachBackend('VideoSource of frames given in code', (backend) => {
         expect(String(err)).to.contain('VideoSource has nothing to read: call load(path | device | frames)');
         let cause: unknown = err;
         while (cause && !(cause instanceof VideoSourceError)) cause = (cause as { cause?: unknown }).cause;
-        expect((cause as VideoSourceError).code).to.equal('NOT_FOUND');
+        expect([(cause as VideoSourceError).code, (cause as VideoSourceError).input]).to.deep.equal(['NOT_FOUND', 'VideoSource']);
     });
 });
 
@@ -623,13 +641,13 @@ describeEachBackend('FloorScene rendering', (backend) => {
 
     it('writes one rendering per frame along the path, and closes the writer even when a write fails', async () => {
         const s = FloorScene.scaled(0.1, { discRadius: 30 });
-        const written: number[][] = [];
+        const written: Uint8Array[] = [];
         let closed = 0;
         const writer = {
             path: 'memory',
             framesWritten: 0,
             async write(img: CvImage) {
-                written.push(Array.from(img.toRaw().data.subarray(0, 3)));
+                written.push(img.toRaw().data);
             },
             async close() {
                 closed++;
@@ -638,6 +656,10 @@ describeEachBackend('FloorScene rendering', (backend) => {
         const positions = await s.writeVideo(backend(), writer, 3, (i) => (i === 1 ? undefined : { x: 100 * (i + 1), y: 400 }));
         expect(positions.map((p) => p && [p.x, p.y])).to.deep.equal([[100, 400], undefined, [300, 400]]);
         expect([written.length, closed]).to.deep.equal([3, 1]);
+        // each frame is the rendering of its disc, and the one without a disc has none
+        const expected = [s.render(backend(), [{ x: 100, y: 400 }]), s.render(backend(), []), s.render(backend(), [{ x: 300, y: 400 }])];
+        expected.forEach((img, i) => expect(Buffer.from(written[i]).equals(Buffer.from(img.toRaw().data)), `frame ${i}`).to.equal(true));
+        expected.forEach((img) => img.release());
         const line = await s.writeVideo(backend(), writer);
         expect(line).to.have.length(30);
         expect(line[29]!.x).to.be.closeTo(1040 * 0.85, 1e-9);
@@ -756,6 +778,12 @@ describe('RegionTracker bookkeeping', () => {
         expect(big.next(8, 30)).to.deep.equal({ x: 0, y: 0, width: 8, height: 16 }); // all the width, not all the height
         expect(big.next(30, 8)).to.deep.equal({ x: 0, y: 0, width: 16, height: 8 });
         expect(big.next(8, 8)).to.equal(undefined); // the square covers the image: processed whole
+        const right = new RegionTracker({ radius: 10 });
+        right.found(15, 5, 1);
+        expect(right.next(20, 8)).to.deep.equal({ x: 5, y: 0, width: 15, height: 8 }); // all the height, not all the width
+        const low = new RegionTracker({ radius: 10 });
+        low.found(5, 15, 1);
+        expect(low.next(8, 20)).to.deep.equal({ x: 0, y: 5, width: 8, height: 15 });
         expect([big.wholeFrames, big.regionFrames]).to.deep.equal([1, 2]);
         big.lost();
         expect(big.next(30, 30)).to.equal(undefined);

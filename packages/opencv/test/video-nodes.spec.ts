@@ -65,6 +65,39 @@ describeEachBackend('VideoSink and VideoSource on files', (backend) => {
         await m2.destroy();
     });
 
+    it('a given fps wins over the file\'s; destroying the model closes the file', async function () {
+        this.timeout(30000);
+        const file = path.join(dir, 'in.mkv');
+        const model = await ModelBuilder.create().from().to(new VideoSink(file, { fps: 25 })).build();
+        await model.push(frames());
+        await model.destroy();
+        class Source extends VideoSource {
+            get file() {
+                return this.reader!;
+            }
+        }
+        const source = new Source(new CameraObject('cam'), { backend: backend(), fps: 10 }).load(file);
+        const read: VideoFrame[] = [];
+        const m2 = await ModelBuilder.create().addService(new VirtualTimeService()).from(source)
+            .to(new CallbackSinkNode((f) => void read.push(f as VideoFrame), { persistence: false })).build();
+        await m2.pull();
+        await m2.pull();
+        await m2.whenIdle();
+        expect(read.map((f) => [f.frameIndex, f.fps, f.createdTimestamp])).to.deep.equal([[0, 10, 0], [1, 10, 100]]);
+        const reader = source.file;
+        expect(reader.framesRead).to.equal(2);
+        await m2.destroy();
+        expect(await reader.read()).to.equal(undefined); // closed: the three frames left are not read
+        expect(reader.framesRead).to.equal(2);
+    });
+
+    it('a sink that got no frame writes no file and closes cleanly', async () => {
+        const file = path.join(dir, 'none.mkv');
+        const model = await ModelBuilder.create().from().to(new VideoSink(file)).build();
+        await model.destroy();
+        expect(fs.existsSync(file)).to.equal(false);
+    });
+
     it('a missing ffmpeg given as the ffmpegPath option fails the build with FFMPEG_MISSING', async function () {
         this.timeout(30000);
         const file = path.join(dir, 'in.mkv');
