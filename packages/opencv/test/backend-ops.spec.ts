@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import {
     assertRawImage, BACKEND_ENV, BackendUnavailableError, CHAIN_APPROX_NONE, CHAIN_APPROX_SIMPLE, CvImage, Homography, ImageTypeError, loadBackend,
-    Point2, RawImage, RETR_EXTERNAL, RETR_LIST, WasmBackend,
+    OpenCVError, Point2, RawImage, RETR_EXTERNAL, RETR_LIST, WasmBackend, WasmImage,
 } from '../src';
 import { describeEachBackend } from './backends';
 
@@ -13,7 +13,7 @@ function errorOf(fn: () => unknown): { message: string; input: string } | undefi
     try {
         fn();
     } catch (e) {
-        expect(e).to.be.instanceOf(ImageTypeError);
+        expect(e).to.be.instanceOf(OpenCVError);
         return { message: (e as Error).message, input: (e as ImageTypeError).input as string };
     }
     return undefined;
@@ -132,6 +132,58 @@ describeEachBackend('backend operations in detail', (backend) => {
             message: `image belongs to the ${b.name === 'wasm' ? 'native' : 'wasm'} backend, not the ${b.name} one`,
             input: 'image',
         });
+    });
+});
+
+describeEachBackend('backend refusals name the operation and the input', (backend) => {
+    it('each operation checks its arguments under its own name', () => {
+        const b = backend();
+        const gray = b.create(6, 4, 1);
+        const bgr = b.create(6, 4, 3);
+        const bgra = b.create(6, 4, 4);
+        const M = new Homography([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+        const size = (op: string, w: number, h: number) => ({ message: `${op}: the target size ${w}x${h} is empty or not whole pixels`, input: 'size' });
+        const kernel = (op: string, k: number) => ({ message: `${op}: kernel size must be an integer from 1 to 255, got ${k}`, input: 'kernelSize' });
+        const channels = (op: string, want: string, got: CvImage) => ({
+            message: `${op} expects a ${want} image as image, got a ${got.channels}-channel 6x4 image`, input: 'image',
+        });
+        expect(errorOf(() => b.create(0, 2, 1))).to.deep.equal(size('create', 0, 2));
+        expect(errorOf(() => b.create(2, 2, 3, []))).to.deep.equal({ message: 'fill must have 1 values, got []', input: 'fill' });
+        expect(errorOf(() => b.create(2, 2, 3, ['x' as unknown as number]))).to.deep.equal({ message: 'fill[0] is not a number', input: 'fill' });
+        expect(errorOf(() => b.warpPerspective(bgr, M, 3, 0))).to.deep.equal(size('warpPerspective', 3, 0));
+        expect(errorOf(() => b.resize(bgr, 0, 3))).to.deep.equal(size('resize', 0, 3));
+        expect(errorOf(() => b.inRange(bgra, [0, 0, 0], [1, 1, 1]))).to.deep.equal(channels('inRange', '1-channel or 3-channel', bgra));
+        expect(errorOf(() => b.inRange(bgr, [0, 0, 0], [1]))).to.deep.equal({ message: 'max must have 3 values, got [1]', input: 'max' });
+        expect(errorOf(() => b.findContours(bgr, RETR_EXTERNAL, CHAIN_APPROX_SIMPLE))).to.deep.equal(channels('findContours', '1-channel', bgr));
+        expect(errorOf(() => b.erode(gray, 0))).to.deep.equal(kernel('erode', 0));
+        expect(errorOf(() => b.dilate(gray, 256))).to.deep.equal(kernel('dilate', 256));
+        expect(errorOf(() => b.blur(gray, 2.5))).to.deep.equal(kernel('blur', 2.5));
+        expect(errorOf(() => b.circle(gray, new Point2(1, 1), 1, []))).to.deep.equal({ message: 'color must have 1 values, got []', input: 'color' });
+        expect(errorOf(() => b.rectangle(gray, new Point2(1, 1), new Point2(2, 2), [NaN]))).to.deep.equal({ message: 'color[0] is not a number', input: 'color' });
+        expect(errorOf(() => b.fillPoly(gray, [[new Point2(1, 1), new Point2(2, 1), new Point2(2, 2)]], []))).to.deep.equal({ message: 'color must have 1 values, got []', input: 'color' });
+        expect(b.isImage({ backend: b, width: 6, height: 4, channels: 3, released: false })).to.equal(false);
+        [gray, bgr, bgra].forEach((i) => i.release());
+    });
+
+    it('erosion and dilation are centred on the kernel', () => {
+        const b = backend();
+        const img = b.create(40, 30, 1);
+        b.rectangle(img, new Point2(10, 10), new Point2(19, 19), [255]);
+        const box = (i: CvImage) => i.findContours()[0].boundingRect();
+        expect(box(b.erode(img, 5))).to.deep.equal({ x: 12, y: 12, width: 6, height: 6 });
+        expect(box(b.dilate(img, 5))).to.deep.equal({ x: 8, y: 8, width: 14, height: 14 });
+        img.release();
+    });
+});
+
+describe('WasmImage', () => {
+    it('its matrix is refused once released, naming the image', async () => {
+        const b = (await loadBackend({ backend: 'wasm', log: false })) as WasmBackend;
+        const img = b.create(2, 2, 3) as WasmImage;
+        expect(img.mat.rows).to.equal(2);
+        img.release();
+        expect(errorOf(() => img.mat)).to.deep.equal({ message: 'the image has been released', input: 'image' });
+        expect(errorOf(() => img.channels)).to.deep.equal({ message: 'the image has been released', input: 'image' });
     });
 });
 

@@ -50,8 +50,7 @@ export function assertRawImage(raw: unknown, input = 'image'): RawImage {
     return r as RawImage;
 }
 
+// what a value that is not an object is (assertRawImage's first check lets every other object through)
 function describe(x: unknown): string {
-    if (x === null) return 'null';
-    if (typeof x !== 'object') return typeof x;
-    return (x as object).constructor?.name ?? 'object';
+    return x === null ? 'null' : typeof x;
 }
