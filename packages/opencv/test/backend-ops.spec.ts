@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import {
     assertRawImage, BACKEND_ENV, BackendUnavailableError, CHAIN_APPROX_NONE, CHAIN_APPROX_SIMPLE, CvImage, Homography, ImageTypeError, loadBackend,
-    OpenCVError, Point2, RawImage, RETR_EXTERNAL, RETR_LIST, WasmBackend, WasmImage,
+    NativeBackend, OpenCVError, Point2, RawImage, RETR_EXTERNAL, RETR_LIST, WasmBackend, WasmImage,
 } from '../src';
 import { describeEachBackend } from './backends';
 
@@ -271,13 +271,19 @@ describe('loadBackend in this process', () => {
         expect(await loadBackend({ log: false })).to.equal(wasm);
         process.env[BACKEND_ENV] = '';
         const auto = await loadBackend({ log: false });
-        const native = await loadBackend({ backend: 'native', log: false }).then(
-            (b) => b,
-            () => undefined,
-        );
+        let native: NativeBackend | undefined; // asked of the native backend itself, not of loadBackend
+        try {
+            native = NativeBackend.load();
+        } catch {
+            native = undefined;
+        }
         expect(auto).to.equal(native ?? wasm);
         expect(await loadBackend({ backend: 'auto', log: false })).to.equal(auto);
+        // forced native: that backend or an error, never WASM
         process.env[BACKEND_ENV] = 'native';
-        if (!native) await failure(loadBackend({ log: false }));
+        if (native) expect(await loadBackend({ log: false })).to.equal(native);
+        else await failure(loadBackend({ log: false }));
+        if (native) expect(await loadBackend({ backend: 'native', log: false })).to.equal(native);
+        else await failure(loadBackend({ backend: 'native', log: false }));
     });
 });
