@@ -282,7 +282,7 @@ describe('loadBackend in this process', () => {
         // forced native: that backend or an error, never WASM
         process.env[BACKEND_ENV] = 'native';
         if (native) expect(await loadBackend({ log: false })).to.equal(native);
-        else await failure(loadBackend({ log: false }));
+        else expect((await failure(loadBackend({ log: false }))).message).to.contain('the native OpenCV backend (@u4/opencv4nodejs) is not available');
         if (native) expect(await loadBackend({ backend: 'native', log: false })).to.equal(native);
         else await failure(loadBackend({ backend: 'native', log: false }));
     });
