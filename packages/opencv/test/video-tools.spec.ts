@@ -51,6 +51,15 @@ describe('parseFfmpegInfo', () => {
         const zero = parseFfmpegInfo(input('rawvideo, bgr24, 320x240, 0 fps', 'Duration: 00:00:00.00'))!;
         expect([zero.fps, zero.frameCount]).to.deep.equal([NaN, undefined]);
         expect(parseFfmpegInfo(input(', 320x240, 10 fps'))!.codec).to.equal('unknown');
+        // a rate without a length, a length without a rate: no count
+        expect(parseFfmpegInfo(input('rawvideo, bgr24, 320x240, 10 fps', 'Duration: 00:00:00.00'))!.frameCount).to.equal(undefined);
+        expect(parseFfmpegInfo(input('rawvideo, bgr24, 320x240, 0 fps', 'Duration: 00:00:02.00'))!.frameCount).to.equal(undefined);
+        // whole seconds, and fractions of more than one digit
+        expect(parseFfmpegInfo(input('rawvideo, bgr24, 320x240, 10 fps', 'Duration: 00:00:02, start: 0'))!.frameCount).to.equal(20);
+        expect(parseFfmpegInfo(input('rawvideo, bgr24, 320x240, 100 fps', 'Duration: 00:00:01.25, start: 0'))!.frameCount).to.equal(125);
+        // streams numbered past 9
+        expect(parseFfmpegInfo('  Stream #0:12: Video: ffv1, bgr0, 32x16, 5 fps\n')!.width).to.equal(32);
+        expect(parseFfmpegInfo('  Stream #12:0: Video: ffv1, bgr0, 32x16, 5 fps\n')!.width).to.equal(32);
     });
 
     it('no video stream, or one without a size (or of size 0): undefined', () => {
@@ -132,6 +141,7 @@ describe('writer options', () => {
         try {
             fn();
         } catch (e) {
+            if (e instanceof VideoSourceError) expect(e.code).to.equal('WRITE_FAILED');
             return [(e as Error).constructor.name, (e as Error).message, (e as VideoSourceError).input as string];
         }
         return ['none', '', ''];
@@ -160,6 +170,7 @@ describe('writer options', () => {
         expect(err(() => checkFrame(raw(4, 3, 3), opts, 'a.mkv'))).to.deep.equal(msg(4, 3, 3));
         expect(err(() => checkFrame({ width: 4, height: 2, channels: 3, data: new Uint8Array(5) }, opts, 'a.mkv'))[0]).to.equal('ImageTypeError');
         expect(err(() => checkFrame(null as never, opts, 'a.mkv'))).to.deep.equal(['ImageTypeError', 'frame is not an image (got null)', 'frame']);
+        expect(err(() => checkFrame(5 as never, opts, 'a.mkv'))).to.deep.equal(['ImageTypeError', 'frame is not an image (got number)', 'frame']);
         const b = await loadBackend({ backend: 'wasm', log: false });
         const img = b.create(4, 2, 3);
         expect(() => checkFrame(img, opts, 'a.mkv')).to.not.throw();
