@@ -600,8 +600,8 @@ describe('FloorScene options', () => {
         const half = FloorScene.scaled(0.5, { floorWidth: 50 });
         expect([half.frameWidth, half.frameHeight, half.floorWidth, half.markers[2].x]).to.deep.equal([960, 540, 50, 1899 / 2]);
         const line = d.linePath(11);
-        expect([line(0).x, line(10).x, line(5).y]).to.deep.equal([1040 * 0.15, 1040 * 0.85, 400]);
-        expect(d.linePath(1)(0).x).to.equal(1040 * 0.15);
+        expect([line(0)!.x, line(10)!.x, line(5)!.y]).to.deep.equal([1040 * 0.15, 1040 * 0.85, 400]);
+        expect(d.linePath(1)(0)!.x).to.equal(1040 * 0.15);
     });
 });
 
