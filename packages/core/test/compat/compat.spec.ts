@@ -24,27 +24,13 @@ import {
     DataSerializer,
     DataObject,
     DataFrame,
-    ModelBuilder,
-    CallbackSinkNode,
-    VirtualTimeService,
-    Model,
     InvalidValueError,
     generateUUID,
     RelativeDistance,
 } from '../../src';
 import { positioned } from '../shapes/helpers';
+import { mergeModel } from './helpers';
 
-async function mergeModel(node: MergeNode): Promise<{ model: Model; time: VirtualTimeService; out: DataFrame[] }> {
-    const time = new VirtualTimeService();
-    const out: DataFrame[] = [];
-    const model = await ModelBuilder.create()
-        .addService(time)
-        .from('a', 'b')
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    return { model, time, out };
-}
 
 describe('compat (upstream 1.x names)', () => {
     it('renamed classes are the same classes', () => {

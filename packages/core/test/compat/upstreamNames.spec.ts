@@ -2,7 +2,6 @@ import { expect } from 'chai';
 import {
     AngleUnit,
     CallbackNode,
-    CallbackSinkNode,
     DataFrame,
     DataObject,
     DataObjectService,
@@ -13,7 +12,6 @@ import {
     InvalidValueError,
     LengthUnit,
     MemoryDataService,
-    Model,
     ModelBuilder,
     ObjectMergeNode,
     ReferenceSpace,
@@ -29,23 +27,11 @@ import {
     TimeService,
     TimeUnit,
     UUID,
-    VirtualTimeService,
     generateUUID,
 } from '../../src';
 import { positioned } from '../shapes/helpers';
+import { mergeModel } from './helpers';
 
-/** A model from two named inputs through a merge node to a sink, on virtual time. */
-async function mergeModel(node: FrameMergeNode): Promise<{ model: Model; time: VirtualTimeService; out: DataFrame[] }> {
-    const time = new VirtualTimeService();
-    const out: DataFrame[] = [];
-    const model = await ModelBuilder.create()
-        .addService(time)
-        .from('a', 'b')
-        .via(node)
-        .to(new CallbackSinkNode((f) => void out.push(f as DataFrame)))
-        .build();
-    return { model, time, out };
-}
 
 @SerializableObject({ name: 'CompatRule' })
 class Rule {
