@@ -1,0 +1,294 @@
+import { expect } from 'chai';
+import { Client } from 'pg';
+import { Absolute2DPosition, DataObject, TrajectoryEntry } from '@openhps/core';
+import { PostgresDataServiceDriver, PostgresDriverOptions, PostgresTrajectoryDriver, StorageError } from '../src';
+import { PG, uniqueSchema, usePostgres } from './shared/postgres';
+
+usePostgres();
+
+/** The pool settings, the tables and indexes the drivers make, and the typed columns of the dialect, read back from the server. */
+describe('PostgresDataServiceDriver: what the server holds after open', () => {
+    const schema = uniqueSchema.create();
+    let n = 0;
+    const drivers: PostgresDataServiceDriver<string, any>[] = [];
+    let admin: Client;
+
+    function driver(options: PostgresDriverOptions = {}): PostgresDataServiceDriver<string, DataObject> {
+        const d = new PostgresDataServiceDriver<string, DataObject>(DataObject, { connection: PG, schema, table: `d${++n}`, ...options });
+        drivers.push(d);
+        return d;
+    }
+
+    async function show(d: PostgresDataServiceDriver<string, any>, setting: string): Promise<string> {
+        const r = await d.pool!.query(`SHOW ${setting}`);
+        return r.rows[0][setting];
+    }
+
+    /** The definitions of a table's indexes, the table's own name replaced by `T`, sorted. */
+    async function indexes(table: string): Promise<string[]> {
+        const r = await admin.query('SELECT indexdef FROM pg_indexes WHERE schemaname = $1 AND tablename = $2', [schema, table]);
+        return r.rows.map((x) => (x.indexdef as string).replace(/INDEX \S+ ON \S+/, 'INDEX ON T')).sort();
+    }
+
+    async function reloptions(table: string): Promise<string[]> {
+        const r = await admin.query(
+            `SELECT c.reloptions FROM pg_index i JOIN pg_class c ON c.oid = i.indexrelid JOIN pg_am a ON a.oid = c.relam
+             WHERE i.indrelid = to_regclass($1) AND a.amname = 'gin'`,
+            [`"${schema}"."${table}"`],
+        );
+        return r.rows.map((x) => x.reloptions).flat();
+    }
+
+    const expectStorageError = (e: unknown, code: string): StorageError => {
+        expect(e).to.be.instanceOf(StorageError);
+        expect((e as StorageError).code, (e as Error).message).to.equal(code);
+        return e as StorageError;
+    };
+
+    before(async () => {
+        admin = new Client(PG);
+        await admin.connect();
+    });
+    afterEach(async () => {
+        for (const d of drivers.splice(0)) await d.close();
+    });
+    after(async () => {
+        await admin.end();
+        await uniqueSchema.drop(schema);
+    });
+
+    describe('pool settings', () => {
+        it('without readonly or lockTimeout the sessions keep the server defaults', async () => {
+            const d = driver();
+            await d.open();
+            expect(await show(d, 'default_transaction_read_only')).to.equal('off');
+            expect(await show(d, 'lock_timeout')).to.equal('0');
+        });
+
+        it('lockTimeout is applied to every session, in whole milliseconds, at least 1', async () => {
+            const d = driver({ lockTimeout: 250.9 });
+            await d.open();
+            expect(await show(d, 'lock_timeout')).to.equal('250ms');
+            expect(await show(d, 'default_transaction_read_only')).to.equal('off');
+            const small = driver({ lockTimeout: 0.4 });
+            await small.open();
+            expect(await show(small, 'lock_timeout')).to.equal('1ms');
+        });
+
+        it('readonly sets default_transaction_read_only, and a write is refused with READ_ONLY', async () => {
+            const w = driver();
+            await w.insert('a', new DataObject('a'));
+            const ro = driver({ table: w.tableName, readonly: true });
+            await ro.open();
+            expect(await show(ro, 'default_transaction_read_only')).to.equal('on');
+            expect(await show(ro, 'lock_timeout')).to.equal('0');
+            const e = expectStorageError(await ro.insert('b', new DataObject('b')).catch((x) => x), 'READ_ONLY');
+            expect(e.dbCode).to.equal('25006');
+            expect(await w.count()).to.equal(1);
+        });
+
+        it("both, added to the connection's own options, from a config object or a connection string", async () => {
+            const d = driver({ connection: { ...PG, options: '-c statement_timeout=4321' } as any, readonly: true, lockTimeout: 75 });
+            // readonly needs the table
+            await driver({ table: `d${n}` }).open();
+            await d.open();
+            expect(await show(d, 'statement_timeout')).to.equal('4321ms');
+            expect(await show(d, 'default_transaction_read_only')).to.equal('on');
+            expect(await show(d, 'lock_timeout')).to.equal('75ms');
+            const c = PG as { connectionString?: string; host?: string; port?: number; user?: string; database?: string };
+            const url =
+                c.connectionString ??
+                `postgres://${c.user ?? 'postgres'}@${c.host ?? '127.0.0.1'}:${c.port ?? 5432}/${c.database ?? 'test'}`;
+            const s = driver({ connection: url, lockTimeout: 40 });
+            await s.open();
+            expect(await show(s, 'lock_timeout')).to.equal('40ms');
+        });
+    });
+
+    describe('schema and indexes', () => {
+        it('a table of seq, uid and doc with the seq, GIN (fastupdate off) and default numeric indexes', async () => {
+            const d = driver();
+            await d.open();
+            const cols = await admin.query(
+                `SELECT column_name, data_type, is_nullable FROM information_schema.columns
+                 WHERE table_schema = $1 AND table_name = $2 ORDER BY ordinal_position`,
+                [schema, d.tableName],
+            );
+            expect(cols.rows).to.deep.equal([
+                { column_name: 'seq', data_type: 'bigint', is_nullable: 'NO' },
+                { column_name: 'uid', data_type: 'text', is_nullable: 'NO' },
+                { column_name: 'doc', data_type: 'jsonb', is_nullable: 'NO' },
+            ]);
+            expect(await indexes(d.tableName)).to.deep.equal([
+                "CREATE INDEX ON T USING btree ((\nCASE\n    WHEN (jsonb_typeof((doc #> '{position,timestamp}'::text[])) = 'number'::text) THEN ((doc #> '{position,timestamp}'::text[]))::numeric\n    ELSE NULL::numeric\nEND))",
+                'CREATE INDEX ON T USING btree (seq)',
+                'CREATE INDEX ON T USING gin (doc jsonb_path_ops) WITH (fastupdate=off)',
+                'CREATE UNIQUE INDEX ON T USING btree (uid)',
+            ]);
+            expect(await reloptions(d.tableName)).to.deep.equal(['fastupdate=off']);
+        });
+
+        it('ginFastUpdate turns fastupdate on; given indexes replace the defaults, a list is one composite index', async () => {
+            const d = driver({ ginFastUpdate: true, indexes: [['position.x', 'createdTimestamp']] });
+            await d.open();
+            expect(await reloptions(d.tableName)).to.deep.equal(['fastupdate=on']);
+            const defs = await indexes(d.tableName);
+            expect(defs).to.have.length(4);
+            const composite = defs.filter((x) => x.includes('position,x'));
+            expect(composite).to.have.length(1);
+            expect(composite[0]).to.include("'{createdTimestamp}'");
+            expect(defs.some((x) => x.includes('position,timestamp'))).to.equal(false);
+            const none = driver({ indexes: [] });
+            await none.open();
+            expect(await indexes(none.tableName)).to.have.length(3);
+        });
+
+        it('the numeric index serves a range query (the planner uses it when sequential scans are off)', async () => {
+            const d = driver();
+            await d.insertMany(
+                Array.from({ length: 50 }, (_, i) => {
+                    const o = new DataObject(`o${i}`);
+                    o.setPosition(new Absolute2DPosition(i, 0));
+                    o.position.timestamp = 1000 + i;
+                    return [o.uid, o] as [string, DataObject];
+                }),
+            );
+            const found = await d.findAll({ 'position.timestamp': { $gte: 1045 } } as any);
+            expect(found.map((o) => o.uid).sort()).to.deep.equal(['o45', 'o46', 'o47', 'o48', 'o49']);
+            const c = await d.pool!.connect();
+            try {
+                await c.query('SET enable_seqscan = off');
+                const plan = await c.query(
+                    `EXPLAIN SELECT uid FROM "${schema}"."${d.tableName}" WHERE ${d['dialect'].numeric(['position', 'timestamp'])} >= 1045`,
+                );
+                expect(plan.rows.map((r) => r['QUERY PLAN']).join('\n')).to.match(/Index|Bitmap/);
+            } finally {
+                await c.query('RESET enable_seqscan');
+                c.release();
+            }
+        });
+
+        it('an index on a path that is not stored: SCHEMA naming it, and nothing is created', async () => {
+            const d = driver({ indexes: ['position.timestamp', 'noSuchMember'] });
+            const e = expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
+            expect(e.message).to.equal('Cannot index "noSuchMember": it is not a stored member of DataObject');
+            expect(e.table).to.equal(`${schema}.${d.tableName}`);
+            const t = await admin.query('SELECT to_regclass($1) AS t', [`"${schema}"."${d.tableName}"`]);
+            expect(t.rows[0].t).to.equal(null);
+        });
+
+        it('a table that lacks one of seq, uid, doc: SCHEMA naming the column', async () => {
+            await admin.query(`CREATE SCHEMA IF NOT EXISTS "${schema}"`);
+            for (const [table, cols, missing] of [
+                ['noseq', 'uid text PRIMARY KEY, doc jsonb NOT NULL', 'seq'],
+                ['nodoc', 'seq bigserial, uid text PRIMARY KEY', 'doc'],
+            ]) {
+                await admin.query(`CREATE TABLE "${schema}"."${table}" (${cols})`);
+                const e = expectStorageError(
+                    await driver({ table })
+                        .open()
+                        .catch((x) => x),
+                    'SCHEMA',
+                );
+                expect(e.message).to.equal(`Table ${schema}.${table} exists without a ${missing} column`);
+            }
+        });
+
+        it("opening again keeps the table's rows and indexes", async () => {
+            const d = driver();
+            await d.insert('a', new DataObject('a', 'A'));
+            const before = await indexes(d.tableName);
+            await d.close();
+            const again = driver({ table: d.tableName });
+            expect((await again.findByUID('a'))!.displayName).to.equal('A');
+            expect(await indexes(d.tableName)).to.deep.equal(before);
+        });
+    });
+
+    describe('the trajectory driver', () => {
+        function trajectory(): PostgresTrajectoryDriver {
+            const d = new PostgresTrajectoryDriver({ connection: PG, schema, table: `t${++n}`, postgis: false });
+            drivers.push(d);
+            return d;
+        }
+
+        async function filled(): Promise<PostgresTrajectoryDriver> {
+            const d = trajectory();
+            const entries: [string, string, number][] = [
+                ['a', 'a', 1000],
+                ['a', 'a', 1100],
+                ['5', '5', 1000],
+                ['B', 'B', 1200],
+                ['b', 'b', 1300],
+            ];
+            let i = 0;
+            for (const [uid, obj, ts] of entries) {
+                const e = new TrajectoryEntry();
+                e.objectUID = obj;
+                e.timestamp = ts;
+                e.position = new Absolute2DPosition(i++, 0);
+                await d.insert(`${uid}-${ts}`, e);
+            }
+            return d;
+        }
+        const keys = (es: TrajectoryEntry[]) => es.map((e) => `${e.objectUID}@${e.timestamp}`).sort();
+
+        it('has the (object, time), time and (x, y) indexes and no geometry without PostGIS', async () => {
+            const d = await filled();
+            expect(d.usesPostGIS).to.equal(false);
+            const defs = await indexes(d.tableName);
+            expect(defs).to.include.members([
+                'CREATE INDEX ON T USING btree (object_uid, ts)',
+                'CREATE INDEX ON T USING btree (ts)',
+                'CREATE INDEX ON T USING btree (x, y)',
+            ]);
+            expect(defs).to.have.length(6);
+        });
+
+        it('$in over the typed columns: only values of the column type match, as in memory', async () => {
+            const d = await filled();
+            expect(keys(await d.findAll({ objectUID: { $in: ['a', 'b'] } }))).to.deep.equal(['a@1000', 'a@1100', 'b@1300']);
+            expect(keys(await d.findAll({ timestamp: { $in: [1000, 1300] } }))).to.deep.equal(['5@1000', 'a@1000', 'b@1300']);
+            // a number is not the string '5', a string is not a timestamp
+            expect(keys(await d.findAll({ objectUID: { $in: ['b', 5] } } as any))).to.deep.equal(['b@1300']);
+            expect(keys(await d.findAll({ objectUID: 5 } as any))).to.deep.equal([]);
+            expect(keys(await d.findAll({ timestamp: { $in: [1200, '1000'] } } as any))).to.deep.equal(['B@1200']);
+            expect(keys(await d.findAll({ objectUID: { $in: ['5'] } }))).to.deep.equal(['5@1000']);
+            expect(await d.count({ objectUID: 'a', timestamp: 1100 })).to.equal(1);
+        });
+
+        it('the typed columns answer comparisons and sorts in code point order', async () => {
+            const d = await filled();
+            expect(keys(await d.findAll({ objectUID: { $gt: 'B' } }))).to.deep.equal(['a@1000', 'a@1100', 'b@1300']);
+            expect(keys(await d.findAll({ timestamp: { $gt: 1000, $lt: 1300 } }))).to.deep.equal(['B@1200', 'a@1100']);
+            const sorted = await d.findAll({}, {
+                sort: [
+                    ['timestamp', -1],
+                    ['objectUID', 1],
+                ],
+            } as any);
+            expect(sorted.map((e) => `${e.objectUID}@${e.timestamp}`)).to.deep.equal(['b@1300', 'B@1200', 'a@1100', '5@1000', 'a@1000']);
+        });
+
+        it('$in over a typed column is answered with = ANY on the column (the plan reads its index)', async () => {
+            const d = await filled();
+            const dialect = d['dialect'];
+            const params: unknown[] = [];
+            const bind = (v: unknown) => `$${params.push(v)}`;
+            const sql = dialect.in({ keys: ['objectUID'], column: { sql: 'object_uid', type: 'string' } }, ['a', 'b'], bind);
+            expect(sql).to.equal('object_uid = ANY($1::text[])');
+            expect(params).to.deep.equal([['a', 'b']]);
+            const num = dialect.in({ keys: ['timestamp'], column: { sql: 'ts', type: 'number' } }, [1000], bind);
+            expect(num).to.equal('ts = ANY($2::float8[])');
+            const c = await d.pool!.connect();
+            try {
+                await c.query('SET enable_seqscan = off');
+                const plan = await c.query(`EXPLAIN SELECT uid FROM ${d['q']} WHERE ${sql}`, [['a', 'b']]);
+                expect(plan.rows.map((r) => r['QUERY PLAN']).join('\n')).to.match(/object_uid = ANY/);
+            } finally {
+                await c.query('RESET enable_seqscan');
+                c.release();
+            }
+        });
+    });
+});
