@@ -1,6 +1,6 @@
 import { expect } from 'chai';
 import { Client } from 'pg';
-import { Absolute2DPosition, DataObject, TrajectoryEntry } from '@openhps/core';
+import { Absolute2DPosition, Absolute3DPosition, DataObject, LengthUnit, TrajectoryEntry } from '@openhps/core';
 import { PostgresDataServiceDriver, PostgresDriverOptions, PostgresTrajectoryDriver, StorageError } from '../src';
 import { PG, uniqueSchema, usePostgres } from './shared/postgres';
 
@@ -268,6 +268,42 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
                 ],
             } as any);
             expect(sorted.map((e) => `${e.objectUID}@${e.timestamp}`)).to.deep.equal(['b@1300', 'B@1200', 'a@1100', '5@1000', 'a@1000']);
+        });
+
+        it('x, y, z are the position in metres, NULL without a finite position; a replaced entry updates them', async () => {
+            const d = trajectory();
+            const at = (obj: string, ts: number, p?: Absolute2DPosition | Absolute3DPosition) => {
+                const e = new TrajectoryEntry();
+                e.objectUID = obj;
+                e.timestamp = ts;
+                if (p) e.position = p;
+                return e;
+            };
+            await d.insert('cm', at('a', 1, new Absolute3DPosition(150, 250, 50, LengthUnit.CENTIMETER)));
+            await d.insert('none', at('a', 2));
+            await d.insert('nan', at('a', 3, new Absolute2DPosition(NaN, 1)));
+            await d.insert('m', at('b', 4, new Absolute2DPosition(1, 2)));
+            await d.insert('m', at('b', 5, new Absolute2DPosition(7, 8)));
+            const r = await admin.query(`SELECT uid, object_uid, ts, x, y, z FROM ${d['q']} ORDER BY seq`);
+            expect(r.rows).to.deep.equal([
+                { uid: 'cm', object_uid: 'a', ts: 1, x: 1.5, y: 2.5, z: 0.5 },
+                { uid: 'none', object_uid: 'a', ts: 2, x: null, y: null, z: null },
+                { uid: 'nan', object_uid: 'a', ts: 3, x: null, y: null, z: null },
+                { uid: 'm', object_uid: 'b', ts: 5, x: 7, y: 8, z: 0 },
+            ]);
+            // a box never finds the entries without a position
+            const inBox = await d.findInBoundingBox({ min: { x: -1e9, y: -1e9 }, max: { x: 1e9, y: 1e9 } });
+            expect(inBox.map((e) => e.timestamp)).to.deep.equal([1, 5]);
+        });
+
+        it('a bounding box limit of 0 finds nothing; a negative or fractional limit is no limit', async () => {
+            const d = await filled();
+            const box = { min: { x: 0, y: 0 }, max: { x: 10, y: 0 } };
+            expect(await d.findInBoundingBox(box, { limit: 0 })).to.deep.equal([]);
+            expect(await d.findInBoundingBox(box, { limit: 1 })).to.have.length(1);
+            expect(await d.findInBoundingBox(box, { limit: -1 })).to.have.length(5);
+            expect(await d.findInBoundingBox(box, { limit: 2.5 })).to.have.length(5);
+            expect(keys(await d.findInBoundingBox(box, { start: 1100, end: 1200 }))).to.deep.equal(['B@1200', 'a@1100']);
         });
 
         it('$in over a typed column is answered with = ANY on the column (the plan reads its index)', async () => {
