@@ -1,5 +1,5 @@
 import { expect } from 'chai';
-import { Client } from 'pg';
+import { Client, Pool } from 'pg';
 import { Absolute2DPosition, Absolute3DPosition, DataObject, LengthUnit, TrajectoryEntry } from '@openhps/core';
 import { PostgresDataServiceDriver, PostgresDriverOptions, PostgresTrajectoryDriver, StorageError } from '../src';
 import { PG, uniqueSchema, usePostgres } from './shared/postgres';
@@ -102,6 +102,59 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             const s = driver({ connection: url, lockTimeout: 40 });
             await s.open();
             expect(await show(s, 'lock_timeout')).to.equal('40ms');
+        });
+    });
+
+    describe('the own pool', () => {
+        const app = (tag: string) => `openhps_${process.pid}_${tag}_${++n}`;
+        async function backends(name: string): Promise<number> {
+            const r = await admin.query('SELECT count(*)::int AS n FROM pg_stat_activity WHERE application_name = $1', [name]);
+            return r.rows[0].n;
+        }
+
+        it('the client that made the schema goes back to the pool', async () => {
+            const d = driver({ connection: { ...PG, max: 1 } as any });
+            await d.open();
+            expect(d.pool!.totalCount).to.equal(1);
+            expect(d.pool!.idleCount).to.equal(1);
+            expect(await d.count()).to.equal(0);
+        });
+
+        it('an open that fails ends its own pool (no connection is left), but not a shared one', async () => {
+            const name = app('fail');
+            const d = driver({ connection: { ...PG, application_name: name } as any, readonly: true });
+            const e = expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
+            expect(e.message).to.equal(`Table ${schema}.${d.tableName} does not exist`);
+            expect(e.table).to.equal(`${schema}.${d.tableName}`);
+            expect(d.pool).to.equal(undefined);
+            expect(await backends(name)).to.equal(0);
+            const shared = new Pool({ ...PG, application_name: app('shared') } as any);
+            try {
+                const s = driver({ pool: shared, readonly: true });
+                expectStorageError(await s.open().catch((x) => x), 'SCHEMA');
+                expect((await shared.query('SELECT 1 AS one')).rows).to.deep.equal([{ one: 1 }]);
+            } finally {
+                await shared.end();
+            }
+        });
+
+        it('an idle connection killed by the server is reported as an error event (CONNECTION, 57P01), and the pool goes on', async () => {
+            const d = driver({ connection: { ...PG, max: 1 } as any });
+            await d.open();
+            const pid = (await d.pool!.query('SELECT pg_backend_pid() AS pid')).rows[0].pid;
+            const reported = new Promise<unknown>((resolve) => d.once('error', resolve));
+            await admin.query('SELECT pg_terminate_backend($1)', [pid]);
+            const e = expectStorageError(await reported, 'CONNECTION');
+            expect(e.dbCode).to.equal('57P01');
+            expect(await d.count()).to.equal(0);
+        });
+
+        it('drivers opening one new table at once all succeed (the schema is made under a lock)', async () => {
+            const table = `race${++n}`;
+            const all = Array.from({ length: 4 }, () => driver({ table }));
+            await Promise.all(all.map((d) => d.open()));
+            await all[0].insert('a', new DataObject('a'));
+            expect(await Promise.all(all.map((d) => d.count()))).to.deep.equal([1, 1, 1, 1]);
         });
     });
 
