@@ -359,6 +359,40 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             expect(keys(await d.findInBoundingBox(box, { start: 1100, end: 1200 }))).to.deep.equal(['B@1200', 'a@1100']);
         });
 
+        it('equality, comparisons and numeric sorts on a typed column read the column, and the plan its index', async () => {
+            const d = await filled();
+            const dialect = d['dialect'];
+            const uidField = { keys: ['objectUID'], column: { sql: 'object_uid', type: 'string' as const } };
+            const tsField = { keys: ['timestamp'], column: { sql: 'ts', type: 'number' as const } };
+            const params: unknown[] = [];
+            const bind = (v: unknown) => `$${params.push(v)}`;
+            const eq = dialect.eq(uidField, 'a', bind);
+            const gt = dialect.cmp(tsField, '>', 1000, bind);
+            const sgt = dialect.cmp(uidField, '>', 'B', bind);
+            expect([eq, gt, sgt]).to.deep.equal(['object_uid = $1', 'ts > $2', '(object_uid COLLATE "C") > $3']);
+            expect(params).to.deep.equal(['a', 1000, 'B']);
+            expect(dialect.orderBy(tsField, -1, true)).to.deep.equal(['ts DESC']);
+            // an operand of the other type reads the document
+            expect(dialect.eq(tsField, 'x', () => '$9')).to.equal('doc @> $9::jsonb');
+            expect(dialect.cmp(tsField, '<', 'x', () => '$9')).to.equal(`${dialect.text(['timestamp'])} < $9`);
+            expect(dialect.cmp(uidField, '<', 3, () => '$9')).to.equal(`${dialect.numeric(['objectUID'])} < $9::numeric`);
+            const c = await d.pool!.connect();
+            try {
+                await c.query('SET enable_seqscan = off');
+                await c.query('SET enable_bitmapscan = off');
+                for (const [where, p] of [
+                    [eq, ['a']],
+                    [gt.replace('$2', '$1'), [1000]],
+                ] as [string, unknown[]][]) {
+                    const plan = await c.query(`EXPLAIN SELECT uid FROM ${d['q']} WHERE ${where}`, p);
+                    expect(plan.rows.map((r) => r['QUERY PLAN']).join('\n')).to.match(/Index (Only )?Scan using \S*(object_uid|ts)/);
+                }
+            } finally {
+                await c.query('RESET ALL');
+                c.release();
+            }
+        });
+
         it('$in over a typed column is answered with = ANY on the column (the plan reads its index)', async () => {
             const d = await filled();
             const dialect = d['dialect'];
