@@ -201,8 +201,9 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             await d.insertMany(
                 Array.from({ length: 50 }, (_, i) => {
                     const o = new DataObject(`o${i}`);
-                    o.setPosition(new Absolute2DPosition(i, 0));
-                    o.position.timestamp = 1000 + i;
+                    const p = new Absolute2DPosition(i, 0);
+                    p.timestamp = 1000 + i;
+                    o.setPosition(p);
                     return [o.uid, o] as [string, DataObject];
                 }),
             );
