@@ -248,6 +248,42 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             }
         });
 
+        it('a failed schema transaction is rolled back before its client goes back to a shared pool', async () => {
+            const shared = new Pool({ ...PG, max: 1 } as any);
+            try {
+                const d = driver({ pool: shared, indexes: ['noSuchMember'] });
+                expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
+                // the pool's one client is usable (not left in an aborted transaction)
+                expect((await shared.query('SELECT 1 AS one')).rows).to.deep.equal([{ one: 1 }]);
+                expect((await shared.query('SELECT to_regclass($1) AS t', [d['q']])).rows).to.deep.equal([{ t: null }]);
+            } finally {
+                await shared.end();
+            }
+        });
+
+        it('a subclass column with an invalid name: SCHEMA naming the column', async () => {
+            class Odd extends PostgresDataServiceDriver<string, DataObject> {
+                protected columns() {
+                    return [{ name: 'Bad-Name', type: 'text', value: () => null }];
+                }
+            }
+            const d = new Odd(DataObject, { connection: PG, schema, table: `odd${++n}` });
+            drivers.push(d);
+            const e = expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
+            expect(e.message).to.equal('Invalid column name "Bad-Name": use letters, digits and _ (at most 63)');
+        });
+
+        it('equality with an infinite number matches nothing, not the documents holding null', async () => {
+            const d = driver();
+            const o = new DataObject('n');
+            (o as any).displayName = null;
+            await d.insert('n', o);
+            const raw = await admin.query(`SELECT jsonb_typeof(doc->'displayName') AS t FROM ${d['q']}`);
+            expect(raw.rows).to.deep.equal([{ t: 'null' }]);
+            expect(await d.findAll({ displayName: Infinity } as any)).to.deep.equal([]);
+            expect(await d.count({ displayName: { $in: [-Infinity, 'x'] } } as any)).to.equal(0);
+        });
+
         it("opening again keeps the table's rows and indexes", async () => {
             const d = driver();
             await d.insert('a', new DataObject('a', 'A'));
