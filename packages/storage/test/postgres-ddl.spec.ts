@@ -130,6 +130,11 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             expect(await backends(name)).to.equal(0);
             const shared = new Pool({ ...PG, application_name: app('shared') } as any);
             try {
+                const used = driver({ pool: shared });
+                await used.open();
+                expect(used.pool).to.equal(shared);
+                await used.close();
+                expect((await shared.query('SELECT 1 AS one')).rows).to.deep.equal([{ one: 1 }]);
                 const s = driver({ pool: shared, readonly: true });
                 expectStorageError(await s.open().catch((x) => x), 'SCHEMA');
                 expect((await shared.query('SELECT 1 AS one')).rows).to.deep.equal([{ one: 1 }]);
@@ -245,6 +250,7 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
                     'SCHEMA',
                 );
                 expect(e.message).to.equal(`Table ${schema}.${table} exists without a ${missing} column`);
+                expect(e.table).to.equal(`${schema}.${table}`);
             }
         });
 
