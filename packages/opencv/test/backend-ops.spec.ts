@@ -19,6 +19,9 @@ function errorOf(fn: () => unknown): { message: string; input: string } | undefi
     return undefined;
 }
 
+
+/** A Rect's four fields (the native backend returns OpenCV's own Rect class). */
+const plain = (r: { x: number; y: number; width: number; height: number }) => ({ x: r.x, y: r.y, width: r.width, height: r.height });
 describeEachBackend('backend operations in detail', (backend) => {
     /** A 40x30 mask with a 10x10 square at (10, 10) and a 10x10 ring (2 px wide) at (25, 5). */
     function shapes(): CvImage {
@@ -38,11 +41,11 @@ describeEachBackend('backend operations in detail', (backend) => {
         expect(square.area).to.equal(81);
         expect(square.numPoints).to.equal(4);
         expect(square.getPoints().map((p) => [p.x, p.y]).sort()).to.deep.equal([[10, 10], [10, 19], [19, 10], [19, 19]].sort());
-        expect(square.boundingRect()).to.deep.equal({ x: 10, y: 10, width: 10, height: 10 });
+        expect(plain(square.boundingRect())).to.deep.equal({ x: 10, y: 10, width: 10, height: 10 });
         const m = square.moments();
         expect([m.m00, m.m10 / m.m00, m.m01 / m.m00]).to.deep.equal([81, 14.5, 14.5]);
         const ring = outer.find((c) => c.boundingRect().x === 25)!;
-        expect(ring.boundingRect()).to.deep.equal({ x: 25, y: 5, width: 10, height: 10 });
+        expect(plain(ring.boundingRect())).to.deep.equal({ x: 25, y: 5, width: 10, height: 10 });
         // every boundary pixel: 4 sides of 10 pixels, corners once
         expect(img.findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE).map((c) => c.numPoints).sort()).to.deep.equal([36, 36]);
         // the hole of the ring is a contour of its own when all contours are listed
@@ -169,7 +172,7 @@ describeEachBackend('backend refusals name the operation and the input', (backen
         const b = backend();
         const img = b.create(40, 30, 1);
         b.rectangle(img, new Point2(10, 10), new Point2(19, 19), [255]);
-        const box = (i: CvImage) => i.findContours()[0].boundingRect();
+        const box = (i: CvImage) => plain(i.findContours()[0].boundingRect());
         expect(box(b.erode(img, 5))).to.deep.equal({ x: 12, y: 12, width: 6, height: 6 });
         expect(box(b.dilate(img, 5))).to.deep.equal({ x: 8, y: 8, width: 14, height: 14 });
         img.release();

@@ -8,7 +8,7 @@ import { describeEachBackend, useFfmpeg } from './backends';
 
 useFfmpeg();
 
-describeEachBackend('VideoSink and VideoSource on files', (backend) => {
+describeEachBackend('VideoSink and VideoSource on files', (backend, name) => {
     let dir: string;
     beforeEach(() => (dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-videonodes-'))));
     afterEach(() => dir && fs.rmSync(dir, { recursive: true, force: true }));
@@ -98,7 +98,8 @@ describeEachBackend('VideoSink and VideoSource on files', (backend) => {
         expect(fs.existsSync(file)).to.equal(false);
     });
 
-    it('a missing ffmpeg given as the ffmpegPath option fails the build with FFMPEG_MISSING', async function () {
+    // the native backend reads files with its own VideoCapture; ffmpeg is used only without one
+    if (name === 'wasm') it('a missing ffmpeg given as the ffmpegPath option fails the build with FFMPEG_MISSING', async function () {
         this.timeout(30000);
         const file = path.join(dir, 'in.mkv');
         const model = await ModelBuilder.create().from().to(new VideoSink(file)).build();

@@ -147,7 +147,8 @@ export class ImageFrame extends DataFrame {
         try {
             const copy = super.clone();
             copy._image = image?.clone();
-            copy._raw = raw ? { ...raw, data: raw.data.slice() } : undefined;
+            // a copy of the bytes (Buffer's slice() would be a view of the same memory)
+            copy._raw = raw ? { ...raw, data: new Uint8Array(raw.data) } : undefined;
             return copy;
         } finally {
             this._image = image;

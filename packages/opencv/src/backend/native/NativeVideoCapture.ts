@@ -25,7 +25,7 @@ export class NativeVideoCapture implements VideoReader {
      * Opens `source`.
      * @param backend the native backend
      * @param source a file path, a device path (`/dev/video2`) or a device index
-     * @throws VideoSourceError `NOT_FOUND` for a missing file or device, `CORRUPT` when OpenCV cannot open it
+     * @throws VideoSourceError `NOT_FOUND` for a missing file or device (a device index OpenCV cannot open), `CORRUPT` when OpenCV cannot open a file
      */
     constructor(
         private readonly backend: NativeBackend,
@@ -44,12 +44,15 @@ export class NativeVideoCapture implements VideoReader {
         try {
             cap = new cv.VideoCapture(source as string);
         } catch (e) {
-            throw new VideoSourceError('CORRUPT', `OpenCV cannot open ${this.source}: ${firstLine(e)}`, this.source, { cause: e });
+            const code = typeof source === 'number' ? 'NOT_FOUND' : 'CORRUPT';
+            throw new VideoSourceError(code, `OpenCV cannot open ${this.source}: ${firstLine(e)}`, this.source, { cause: e });
         }
         this.width = cap.get(cv.CAP_PROP_FRAME_WIDTH);
         this.height = cap.get(cv.CAP_PROP_FRAME_HEIGHT);
         if (!(this.width > 0 && this.height > 0)) {
             cap.release();
+            // a device index OpenCV cannot open is a device that is not there
+            if (typeof source === 'number') throw new VideoSourceError('NOT_FOUND', `video device ${source} not found`, this.source);
             throw new VideoSourceError('CORRUPT', `OpenCV opened ${this.source} but found no video frames`, this.source);
         }
         const fps = cap.get(cv.CAP_PROP_FPS);
