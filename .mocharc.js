@@ -11,8 +11,9 @@ module.exports = {
   spec: named ? [] : ['packages/*/test/**/*.spec.ts', 'test/**/*.spec.ts'],
   timeout: 20000,
   recursive: true,
-  // exit when the run is done, after the root hooks have stopped the test services: since stop 34 a
-  // handle left open by some spec (not found yet; a socket and a read stream of server.spec's floor
-  // image were still open) kept the process alive after the summary, so `npm test` never returned
+  // exit when the run is done, after the root hooks have stopped the test services. At stop 34 an
+  // EmbeddedBroker whose listen failed kept its aedes timers running (fixed, transports.spec), and
+  // the process never returned after the summary; this keeps a leak of that kind from hanging CI.
+  // To look for one: `npx mocha --no-exit <specs>` must return by itself.
   exit: true,
 };

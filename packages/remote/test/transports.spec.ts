@@ -419,10 +419,14 @@ describe('EmbeddedBroker', () => {
             expect(broker.url).to.equal(`mqtt://127.0.0.1:${broker.port}`);
             const port = broker.port;
             const taken = new EmbeddedBroker({ port });
+            const timers = () => process.getActiveResourcesInfo().filter((r) => r === 'Timeout').length;
+            const before = timers();
             await expect(taken.listen()).to.be.rejectedWith(
                 RemoteError,
                 /^EmbeddedBroker cannot listen: listen EADDRINUSE: address already in use 127\.0\.0\.1:\d+$/,
             );
+            // nothing of the failed listen is left running (its broker's timers kept the process alive)
+            expect(timers()).to.equal(before);
             await broker.close();
             await broker.listen();
             expect(broker.port).to.equal(port);

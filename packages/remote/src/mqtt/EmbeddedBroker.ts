@@ -58,10 +58,18 @@ export class EmbeddedBroker {
         this.aedes = await Aedes.createBroker();
         const net = await import('net');
         const server = net.createServer({ noDelay: true }, this.aedes.handle);
-        await new Promise<void>((resolve, reject) => {
-            server.once('error', (e) => reject(new RemoteError(`EmbeddedBroker cannot listen: ${e.message}`, undefined, e)));
-            server.listen(this._server ? this.port : (this._options.port ?? 1883), this._options.host ?? '127.0.0.1', () => resolve());
-        });
+        try {
+            await new Promise<void>((resolve, reject) => {
+                server.once('error', (e) => reject(new RemoteError(`EmbeddedBroker cannot listen: ${e.message}`, undefined, e)));
+                server.listen(this._server ? this.port : (this._options.port ?? 1883), this._options.host ?? '127.0.0.1', () => resolve());
+            });
+        } catch (e) {
+            // the broker made for this listen is closed again: its timers would keep the process alive
+            const aedes = this.aedes;
+            this.aedes = undefined;
+            await new Promise<void>((resolve) => aedes.close(() => resolve()));
+            throw e;
+        }
         this._options.port = (server.address() as AddressInfo).port;
         this._server = server;
     }
