@@ -1,23 +1,16 @@
 import { expect } from 'chai';
-import { Client, Pool } from 'pg';
+import { Pool } from 'pg';
 import { Absolute2DPosition, Absolute3DPosition, DataObject, LengthUnit, TrajectoryEntry } from '@openhps/core';
-import { PostgresDataServiceDriver, PostgresDriverOptions, PostgresTrajectoryDriver, StorageError } from '../src';
-import { PG, uniqueSchema, usePostgres } from './shared/postgres';
+import { PostgresDataServiceDriver, PostgresTrajectoryDriver } from '../src';
+import { expectStorageError } from './shared/errors';
+import { PG, postgresHarness, usePostgres } from './shared/postgres';
 
 usePostgres();
 
 /** The pool settings, the tables and indexes the drivers make, and the typed columns of the dialect, read back from the server. */
 describe('PostgresDataServiceDriver: what the server holds after open', () => {
-    const schema = uniqueSchema.create();
-    let n = 0;
-    const drivers: PostgresDataServiceDriver<string, any>[] = [];
-    let admin: Client;
-
-    function driver(options: PostgresDriverOptions = {}): PostgresDataServiceDriver<string, DataObject> {
-        const d = new PostgresDataServiceDriver<string, DataObject>(DataObject, { connection: PG, schema, table: `d${++n}`, ...options });
-        drivers.push(d);
-        return d;
-    }
+    const pg = postgresHarness('d');
+    const { schema, driver } = pg;
 
     async function show(d: PostgresDataServiceDriver<string, any>, setting: string): Promise<string> {
         const r = await d.pool!.query(`SHOW ${setting}`);
@@ -26,36 +19,18 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
 
     /** The definitions of a table's indexes, the table's own name replaced by `T`, sorted. */
     async function indexes(table: string): Promise<string[]> {
-        const r = await admin.query('SELECT indexdef FROM pg_indexes WHERE schemaname = $1 AND tablename = $2', [schema, table]);
+        const r = await pg.admin.query('SELECT indexdef FROM pg_indexes WHERE schemaname = $1 AND tablename = $2', [schema, table]);
         return r.rows.map((x) => (x.indexdef as string).replace(/INDEX \S+ ON \S+/, 'INDEX ON T')).sort();
     }
 
     async function reloptions(table: string): Promise<string[]> {
-        const r = await admin.query(
+        const r = await pg.admin.query(
             `SELECT c.reloptions FROM pg_index i JOIN pg_class c ON c.oid = i.indexrelid JOIN pg_am a ON a.oid = c.relam
              WHERE i.indrelid = to_regclass($1) AND a.amname = 'gin'`,
             [`"${schema}"."${table}"`],
         );
         return r.rows.map((x) => x.reloptions).flat();
     }
-
-    const expectStorageError = (e: unknown, code: string): StorageError => {
-        expect(e).to.be.instanceOf(StorageError);
-        expect((e as StorageError).code, (e as Error).message).to.equal(code);
-        return e as StorageError;
-    };
-
-    before(async () => {
-        admin = new Client(PG);
-        await admin.connect();
-    });
-    afterEach(async () => {
-        for (const d of drivers.splice(0)) await d.close();
-    });
-    after(async () => {
-        await admin.end();
-        await uniqueSchema.drop(schema);
-    });
 
     describe('pool settings', () => {
         it('without readonly or lockTimeout the sessions keep the server defaults', async () => {
@@ -90,7 +65,7 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
         it("both, added to the connection's own options, from a config object or a connection string", async () => {
             const d = driver({ connection: { ...PG, options: '-c statement_timeout=4321' } as any, readonly: true, lockTimeout: 75 });
             // readonly needs the table
-            await driver({ table: `d${n}` }).open();
+            await driver({ table: d.tableName }).open();
             await d.open();
             expect(await show(d, 'statement_timeout')).to.equal('4321ms');
             expect(await show(d, 'default_transaction_read_only')).to.equal('on');
@@ -106,10 +81,19 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
     });
 
     describe('the own pool', () => {
-        const app = (tag: string) => `openhps_${process.pid}_${tag}_${++n}`;
-        async function backends(name: string): Promise<number> {
-            const r = await admin.query('SELECT count(*)::int AS n FROM pg_stat_activity WHERE application_name = $1', [name]);
-            return r.rows[0].n;
+        const app = (tag: string) => `openhps_${process.pid}_${pg.table(tag)}`;
+        /**
+         * The server's sessions of this application name, once those whose client has gone have ended:
+         * a server process ends a moment after its client closes the socket, so the count is read
+         * again until it is 0 or 5 s have passed (a session whose client is still there never ends).
+         */
+        async function backendsLeft(name: string): Promise<number> {
+            const deadline = Date.now() + 5000;
+            for (;;) {
+                const r = await pg.admin.query('SELECT count(*)::int AS n FROM pg_stat_activity WHERE application_name = $1', [name]);
+                if (r.rows[0].n === 0 || Date.now() > deadline) return r.rows[0].n;
+                await new Promise((resolve) => setTimeout(resolve, 10));
+            }
         }
 
         it('the client that made the schema goes back to the pool', async () => {
@@ -127,7 +111,7 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             expect(e.message).to.equal(`Table ${schema}.${d.tableName} does not exist`);
             expect(e.table).to.equal(`${schema}.${d.tableName}`);
             expect(d.pool).to.equal(undefined);
-            expect(await backends(name)).to.equal(0);
+            expect(await backendsLeft(name)).to.equal(0);
             const shared = new Pool({ ...PG, application_name: app('shared') } as any);
             try {
                 const used = driver({ pool: shared });
@@ -148,14 +132,14 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             await d.open();
             const pid = (await d.pool!.query('SELECT pg_backend_pid() AS pid')).rows[0].pid;
             const reported = new Promise<unknown>((resolve) => d.once('error', resolve));
-            await admin.query('SELECT pg_terminate_backend($1)', [pid]);
+            await pg.admin.query('SELECT pg_terminate_backend($1)', [pid]);
             const e = expectStorageError(await reported, 'CONNECTION');
             expect(e.dbCode).to.equal('57P01');
             expect(await d.count()).to.equal(0);
         });
 
         it('drivers opening one new table at once all succeed (the schema is made under a lock)', async () => {
-            const table = `race${++n}`;
+            const table = pg.table('race');
             const all = Array.from({ length: 4 }, () => driver({ table }));
             await Promise.all(all.map((d) => d.open()));
             await all[0].insert('a', new DataObject('a'));
@@ -167,7 +151,7 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
         it('a table of seq, uid and doc with the seq, GIN (fastupdate off) and default numeric indexes', async () => {
             const d = driver();
             await d.open();
-            const cols = await admin.query(
+            const cols = await pg.admin.query(
                 `SELECT column_name, data_type, is_nullable FROM information_schema.columns
                  WHERE table_schema = $1 AND table_name = $2 ORDER BY ordinal_position`,
                 [schema, d.tableName],
@@ -232,17 +216,17 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             const e = expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
             expect(e.message).to.equal('Cannot index "noSuchMember": it is not a stored member of DataObject');
             expect(e.table).to.equal(`${schema}.${d.tableName}`);
-            const t = await admin.query('SELECT to_regclass($1) AS t', [`"${schema}"."${d.tableName}"`]);
+            const t = await pg.admin.query('SELECT to_regclass($1) AS t', [`"${schema}"."${d.tableName}"`]);
             expect(t.rows[0].t).to.equal(null);
         });
 
         it('a table that lacks one of seq, uid, doc: SCHEMA naming the column', async () => {
-            await admin.query(`CREATE SCHEMA IF NOT EXISTS "${schema}"`);
+            await pg.admin.query(`CREATE SCHEMA IF NOT EXISTS "${schema}"`);
             for (const [table, cols, missing] of [
                 ['noseq', 'uid text PRIMARY KEY, doc jsonb NOT NULL', 'seq'],
                 ['nodoc', 'seq bigserial, uid text PRIMARY KEY', 'doc'],
             ]) {
-                await admin.query(`CREATE TABLE "${schema}"."${table}" (${cols})`);
+                await pg.admin.query(`CREATE TABLE "${schema}"."${table}" (${cols})`);
                 const e = expectStorageError(
                     await driver({ table })
                         .open()
@@ -273,8 +257,8 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
                     return [{ name: 'Bad-Name', type: 'text', value: () => null }];
                 }
             }
-            const d = new Odd(DataObject, { connection: PG, schema, table: `odd${++n}` });
-            drivers.push(d);
+            const d = new Odd(DataObject, { connection: PG, schema, table: pg.table('odd') });
+            pg.track(d);
             const e = expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
             expect(e.message).to.equal('Invalid column name "Bad-Name": use letters, digits and _ (at most 63)');
         });
@@ -284,7 +268,7 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             const o = new DataObject('n');
             (o as any).displayName = null;
             await d.insert('n', o);
-            const raw = await admin.query(`SELECT jsonb_typeof(doc->'displayName') AS t FROM ${d['q']}`);
+            const raw = await pg.admin.query(`SELECT jsonb_typeof(doc->'displayName') AS t FROM ${d['q']}`);
             expect(raw.rows).to.deep.equal([{ t: 'null' }]);
             expect(await d.findAll({ displayName: Infinity } as any)).to.deep.equal([]);
             expect(await d.count({ displayName: { $in: [-Infinity, 'x'] } } as any)).to.equal(0);
@@ -303,8 +287,8 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
 
     describe('the trajectory driver', () => {
         function trajectory(): PostgresTrajectoryDriver {
-            const d = new PostgresTrajectoryDriver({ connection: PG, schema, table: `t${++n}`, postgis: false });
-            drivers.push(d);
+            const d = new PostgresTrajectoryDriver({ connection: PG, schema, table: pg.table('t'), postgis: false });
+            pg.track(d);
             return d;
         }
 
@@ -380,7 +364,7 @@ describe('PostgresDataServiceDriver: what the server holds after open', () => {
             await d.insert('nan', at('a', 3, new Absolute2DPosition(NaN, 1)));
             await d.insert('m', at('b', 4, new Absolute2DPosition(1, 2)));
             await d.insert('m', at('b', 5, new Absolute2DPosition(7, 8)));
-            const r = await admin.query(`SELECT uid, object_uid, ts, x, y, z FROM ${d['q']} ORDER BY seq`);
+            const r = await pg.admin.query(`SELECT uid, object_uid, ts, x, y, z FROM ${d['q']} ORDER BY seq`);
             expect(r.rows).to.deep.equal([
                 { uid: 'cm', object_uid: 'a', ts: 1, x: 1.5, y: 2.5, z: 0.5 },
                 { uid: 'none', object_uid: 'a', ts: 2, x: null, y: null, z: null },

@@ -1,47 +1,21 @@
 import { expect } from 'chai';
-import { Client, Pool } from 'pg';
+import { Pool } from 'pg';
 import { DataObject, DataObjectService, ModelBuilder, QueryError, SerializationError } from '@openhps/core';
-import { PostgresDataServiceDriver, PostgresDriverOptions, StorageError } from '../src';
-import { PG, uniqueSchema, usePostgres } from './shared/postgres';
+import { PostgresDataServiceDriver, PostgresDriverOptions } from '../src';
+import { expectStorageError } from './shared/errors';
+import { PG, postgresHarness, usePostgres } from './shared/postgres';
 
 usePostgres();
 
 describe('PostgresDataServiceDriver: bad input gives typed errors, never an empty answer', () => {
-    const schema = uniqueSchema.create();
-    let n = 0;
-    const drivers: PostgresDataServiceDriver<string, DataObject>[] = [];
-    let admin: Client;
-
-    function driver(options: PostgresDriverOptions = {}): PostgresDataServiceDriver<string, DataObject> {
-        const d = new PostgresDataServiceDriver<string, DataObject>(DataObject, { connection: PG, schema, table: `e${++n}`, ...options });
-        drivers.push(d);
-        return d;
-    }
+    const pg = postgresHarness('e');
+    const { schema, driver } = pg;
 
     async function filled(options: PostgresDriverOptions = {}): Promise<PostgresDataServiceDriver<string, DataObject>> {
         const d = driver(options);
         await d.insertMany(['a', 'b', 'c'].map((u) => [u, new DataObject(u, u.toUpperCase())] as [string, DataObject]));
         return d;
     }
-
-    function expectStorageError(e: unknown, code: string): StorageError {
-        expect(e).to.be.instanceOf(StorageError);
-        const s = e as StorageError;
-        expect(s.code, s.message).to.equal(code);
-        return s;
-    }
-
-    before(async () => {
-        admin = new Client(PG);
-        await admin.connect();
-    });
-    afterEach(async () => {
-        for (const d of drivers.splice(0)) await d.close();
-    });
-    after(async () => {
-        await admin.end();
-        await uniqueSchema.drop(schema);
-    });
 
     describe('no server', () => {
         it('a refused connection (127.0.0.1 port 1): build rejects with CONNECTION and the ECONNREFUSED cause', async () => {
@@ -74,15 +48,15 @@ describe('PostgresDataServiceDriver: bad input gives typed errors, never an empt
     describe('locks and read-only sessions', () => {
         it('a table locked by another session: LOCKED (55P03) after lockTimeout, for reads and writes', async () => {
             const d = await filled({ lockTimeout: 20 });
-            await admin.query('BEGIN');
+            await pg.admin.query('BEGIN');
             try {
-                await admin.query(`LOCK TABLE "${schema}"."${d.tableName}" IN ACCESS EXCLUSIVE MODE`);
+                await pg.admin.query(`LOCK TABLE "${schema}"."${d.tableName}" IN ACCESS EXCLUSIVE MODE`);
                 const read = expectStorageError(await d.findAll().catch((x) => x), 'LOCKED');
                 expect(read.dbCode).to.equal('55P03');
                 expectStorageError(await d.insert('x', new DataObject('x')).catch((x) => x), 'LOCKED');
                 expectStorageError(await d.count({ displayName: 'A' }).catch((x) => x), 'LOCKED');
             } finally {
-                await admin.query('ROLLBACK');
+                await pg.admin.query('ROLLBACK');
             }
             expect(await d.count()).to.equal(3);
         });
@@ -108,7 +82,7 @@ describe('PostgresDataServiceDriver: bad input gives typed errors, never an empt
         it('a document of the wrong shape or an unknown type: MALFORMED_DOCUMENT naming the uid', async () => {
             const d = await filled();
             for (const doc of ['{"__type":"NoSuchType"}', '{"__type":"DataObject","uid":5}', '[1,2]', '"text"']) {
-                await admin.query(`UPDATE "${schema}"."${d.tableName}" SET doc = $1::jsonb WHERE uid = 'b'`, [doc]);
+                await pg.admin.query(`UPDATE "${schema}"."${d.tableName}" SET doc = $1::jsonb WHERE uid = 'b'`, [doc]);
                 const e = expectStorageError(await d.findByUID('b').catch((x) => x), 'MALFORMED_DOCUMENT');
                 expect(e.uid).to.equal('b');
                 expect(e.table).to.equal(`${schema}.${d.tableName}`);
@@ -120,8 +94,8 @@ describe('PostgresDataServiceDriver: bad input gives typed errors, never an empt
         });
 
         it('a table of another shape: SCHEMA', async () => {
-            await admin.query(`CREATE SCHEMA IF NOT EXISTS "${schema}"`);
-            await admin.query(`CREATE TABLE "${schema}"."odd" (id int)`);
+            await pg.admin.query(`CREATE SCHEMA IF NOT EXISTS "${schema}"`);
+            await pg.admin.query(`CREATE TABLE "${schema}"."odd" (id int)`);
             const d = driver({ table: 'odd' });
             expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
         });
@@ -151,7 +125,7 @@ describe('PostgresDataServiceDriver: bad input gives typed errors, never an empt
                     ['bad', bad],
                 ]),
             ).to.be.rejectedWith(SerializationError);
-            await admin.query(`ALTER TABLE "${schema}"."${d.tableName}" ADD CONSTRAINT refuse CHECK (uid <> 'refused')`);
+            await pg.admin.query(`ALTER TABLE "${schema}"."${d.tableName}" ADD CONSTRAINT refuse CHECK (uid <> 'refused')`);
             const rows = ['ok1', 'ok2', 'ok3', 'refused', 'ok4'].map((u) => [u, new DataObject(u)] as [string, DataObject]);
             const e = expectStorageError(await d.insertMany(rows).catch((x) => x), 'QUERY');
             expect(e.dbCode).to.equal('23514');

@@ -4,20 +4,18 @@ import * as os from 'os';
 import * as path from 'path';
 import Database from 'better-sqlite3';
 import { DataObject, DataObjectService, DataFrame, DataSerializer, ModelBuilder, QueryError, SerializationError } from '@openhps/core';
-import { SQLiteDataServiceDriver, StorageError } from '../src';
+import { SQLiteDataServiceDriver } from '../src';
 import { runFixture } from './fixtures/run';
+import { expectStorageError } from './shared/errors';
+import { sqliteFiles } from './shared/sqlite';
 
 describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty answer', () => {
-    let dir: string;
-    let n = 0;
-    const drivers: SQLiteDataServiceDriver<string, DataObject>[] = [];
-    const file = () => path.join(dir, `db-${++n}.db`);
+    const sqlite = sqliteFiles('openhps-sqlite-errors-');
 
     async function open(
         options: Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]> = {},
     ): Promise<SQLiteDataServiceDriver<string, DataObject>> {
-        const d = new SQLiteDataServiceDriver<string, DataObject>(DataObject, { file: file(), ...options });
-        drivers.push(d);
+        const d = sqlite.driver<string, DataObject>(DataObject, options);
         await d.open();
         return d;
     }
@@ -30,20 +28,6 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
         return d;
     }
 
-    before(() => {
-        dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-sqlite-errors-'));
-    });
-    afterEach(async () => {
-        for (const d of drivers.splice(0)) await d.close();
-    });
-    after(() => fs.rmSync(dir, { recursive: true, force: true }));
-
-    function expectStorageError(e: unknown, code: string): StorageError {
-        expect(e).to.be.instanceOf(StorageError);
-        const s = e as StorageError;
-        expect(s.code, s.message).to.equal(code);
-        return s;
-    }
 
     describe('a locked database', () => {
         it('rejects writes with LOCKED (and the SQLITE_BUSY cause) while another connection writes, then works again', async () => {
@@ -76,7 +60,7 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
             other.exec('BEGIN EXCLUSIVE');
             try {
                 const reader = new SQLiteDataServiceDriver(DataObject, { file: d.options.file, busyTimeout: 0 });
-                drivers.push(reader);
+                sqlite.track(reader);
                 expectStorageError(await reader.open().catch((x) => x), 'LOCKED');
                 expectStorageError(await reader.findAll().catch((x) => x), 'LOCKED');
                 expectStorageError(await reader.count().catch((x) => x), 'LOCKED');
@@ -101,15 +85,14 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
 
         it('a file and folder the process may not write: build rejects with READ_ONLY', async function () {
             this.timeout(60000); // a child process that loads the TypeScript sources
-            const sub = path.join(dir, `ro-${++n}`);
-            fs.mkdirSync(sub);
+            const sub = fs.mkdtempSync(path.join(sqlite.dir, 'ro-'));
             const f = path.join(sub, 'objects.db');
             const d = new SQLiteDataServiceDriver(DataObject, { file: f });
             await d.insert('a', new DataObject('a'));
             await d.close();
             fs.chmodSync(f, 0o444);
             fs.chmodSync(sub, 0o555);
-            fs.chmodSync(dir, 0o755);
+            fs.chmodSync(sqlite.dir, 0o755);
             try {
                 // root ignores file modes: run the driver as an unprivileged user then
                 const asUser = process.getuid?.() === 0 ? { uid: 65534, gid: 65534, env: { HOME: os.tmpdir() } } : {};
@@ -127,18 +110,18 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
         });
 
         it('read-only on a file without the table: SCHEMA, not an empty store', async () => {
-            const f = file();
+            const f = sqlite.file();
             new Database(f).close();
             const d = new SQLiteDataServiceDriver(DataObject, { file: f, readonly: true });
-            drivers.push(d);
+            sqlite.track(d);
             expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
             expectStorageError(await d.findAll().catch((x) => x), 'SCHEMA');
         });
 
         it('read-only on a missing file, or a file in a missing folder: CONNECTION', async () => {
-            for (const f of [path.join(dir, 'missing.db'), path.join(dir, 'no', 'such', 'dir', 'x.db')]) {
+            for (const f of [path.join(sqlite.dir, 'missing.db'), path.join(sqlite.dir, 'no', 'such', 'dir', 'x.db')]) {
                 const d = new SQLiteDataServiceDriver(DataObject, { file: f, readonly: f.endsWith('missing.db') });
-                drivers.push(d);
+                sqlite.track(d);
                 const e = expectStorageError(await d.findByUID('a').catch((x) => x), 'CONNECTION');
                 expect(e.cause).to.be.instanceOf(Error);
             }
@@ -147,10 +130,10 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
 
     describe('a damaged database or document', () => {
         it('a file that is not a database: CORRUPT_DATABASE from build, and from every call', async () => {
-            const f = file();
+            const f = sqlite.file();
             fs.writeFileSync(f, Buffer.alloc(8192, 0x42));
             const d = new SQLiteDataServiceDriver(DataObject, { file: f });
-            drivers.push(d);
+            sqlite.track(d);
             const service = new DataObjectService(d);
             const built = await ModelBuilder.create()
                 .addService(service)
@@ -202,10 +185,10 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
 
     describe('misuse', () => {
         it('an unknown operator is a QueryError before the database is touched', async () => {
-            const d = new SQLiteDataServiceDriver(DataObject, { file: path.join(dir, 'never-created.db') });
-            drivers.push(d);
+            const d = new SQLiteDataServiceDriver(DataObject, { file: path.join(sqlite.dir, 'never-created.db') });
+            sqlite.track(d);
             await expect(d.findAll({ uid: { $regex: '^a' } } as any)).to.be.rejectedWith(QueryError, '$regex');
-            expect(fs.existsSync(path.join(dir, 'never-created.db'))).to.equal(false);
+            expect(fs.existsSync(path.join(sqlite.dir, 'never-created.db'))).to.equal(false);
         });
 
         it('after destroy every call rejects with CLOSED', async () => {
@@ -254,8 +237,8 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
         });
 
         it('an index on a path that is not stored is refused with SCHEMA', async () => {
-            const d = new SQLiteDataServiceDriver(DataObject, { file: file(), indexes: ['relativeObjectUIDs'] });
-            drivers.push(d);
+            const d = new SQLiteDataServiceDriver(DataObject, { file: sqlite.file(), indexes: ['relativeObjectUIDs'] });
+            sqlite.track(d);
             expectStorageError(await d.open().catch((x) => x), 'SCHEMA');
         });
     });

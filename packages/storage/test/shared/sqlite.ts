@@ -1,8 +1,7 @@
-import { expect } from 'chai';
 import * as fs from 'fs';
 import * as os from 'os';
 import * as path from 'path';
-import { SQLiteDataServiceDriver, StorageError } from '../../src';
+import { SQLiteDataServiceDriver } from '../../src';
 
 type SQLiteOptions = Partial<ConstructorParameters<typeof SQLiteDataServiceDriver>[1]>;
 
@@ -29,26 +28,26 @@ export function sqliteFiles(prefix: string) {
         for (const d of drivers.splice(0)) await d.close();
     });
     after(() => fs.rmSync(dir, { recursive: true, force: true }));
-    const file = () => path.join(dir, `db-${++n}.db`);
+    const file = (name = 'db') => path.join(dir, `${name}-${++n}.db`);
+    const track = <D extends SQLiteDataServiceDriver<any, any>>(d: D): D => {
+        drivers.push(d);
+        return d;
+    };
     return {
+        /** The folder (made in the `before` hook). */
+        get dir(): string {
+            return dir;
+        },
         /** A new file name in the folder. */
         file,
+        /** Closes `d` after the test, and returns it. */
+        track,
         /** A driver of `type` on a new file (closed after the test). */
         driver<K, T>(type: new (...args: any[]) => T, options: SQLiteOptions = {}): SQLiteDataServiceDriver<K, T> {
-            const d = new SQLiteDataServiceDriver<K, T>(type, { file: file(), ...options });
-            drivers.push(d);
-            return d;
+            return track(new SQLiteDataServiceDriver<K, T>(type, { file: file(), ...options }));
         },
     };
 }
 
-/** Expect `p` to reject with a StorageError of this code, and return it. */
-export async function storageError(p: Promise<unknown>, code: string): Promise<StorageError> {
-    const e = await p.then(
-        () => undefined,
-        (x) => x,
-    );
-    expect(e).to.be.instanceOf(StorageError);
-    expect((e as StorageError).code, (e as StorageError).message).to.equal(code);
-    return e as StorageError;
-}
+/** Expect `p` to reject with a StorageError of this code, and return it (shared with the PostgreSQL specs). */
+export { storageError } from './errors';
