@@ -28,7 +28,6 @@ describe('SQLiteDataServiceDriver: bad input gives typed errors, never an empty 
         return d;
     }
 
-
     describe('a locked database', () => {
         it('rejects writes with LOCKED (and the SQLITE_BUSY cause) while another connection writes, then works again', async () => {
             const d = await filled({ busyTimeout: 0 });

@@ -88,7 +88,14 @@ export function postgresHarness(prefix: string): {
             return resource;
         },
         driver(options: PostgresDriverOptions = {}): PostgresDataServiceDriver<string, DataObject> {
-            return harness.track(new PostgresDataServiceDriver<string, DataObject>(DataObject, { connection: PG, schema, table: harness.table(), ...options }));
+            return harness.track(
+                new PostgresDataServiceDriver<string, DataObject>(DataObject, {
+                    connection: PG,
+                    schema,
+                    table: harness.table(),
+                    ...options,
+                }),
+            );
         },
     };
     return harness;
