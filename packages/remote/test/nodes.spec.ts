@@ -12,6 +12,7 @@ import {
     MemoryDataService,
     Model,
     ModelBuilder,
+    Node,
     PullOptions,
     VirtualTimeService,
 } from '@openhps/core';
@@ -116,6 +117,19 @@ for (const [name, makeLink] of [
             models.push(model);
             return model;
         };
+        /**
+         * Two models on the link: a, `from() -> sender`, and b, `receiver -> ...via -> a sink that
+         * records the source uid of every frame` (in `seen`).
+         */
+        const sendTo = async (sender: Node<any, any>, receiver: Node<any, any>, ...via: Node<any, any>[]) => {
+            const seen: string[] = [];
+            const a = await build(ModelBuilder.create().from().to(sender).build());
+            const chain = ModelBuilder.create().from(receiver);
+            const b = await build(
+                (via.length > 0 ? chain.via(...via) : chain).to(new CallbackSinkNode((f) => void seen.push(f.source!.uid))).build(),
+            );
+            return { a, b, seen };
+        };
 
         beforeEach(async () => {
             link = await makeLink();
@@ -128,23 +142,12 @@ for (const [name, makeLink] of [
         });
 
         it("a push resolves after the remote model's sink handled the frame; its completed comes back; a remote error rejects the push", async () => {
-            const seen: string[] = [];
-            const a = await build(
-                ModelBuilder.create()
-                    .from()
-                    .to(new RemoteSinkNode({ uid: 'out', transport: link.a }))
-                    .build(),
-            );
-            await build(
-                ModelBuilder.create()
-                    .from(new RemoteSourceNode({ uid: 'out', transport: link.b }))
-                    .via(
-                        new CallbackNode((frame) => {
-                            if (frame.source!.displayName === 'boom') throw new Error('boom at b');
-                        }),
-                    )
-                    .to(new CallbackSinkNode((f) => void seen.push(f.source!.uid)))
-                    .build(),
+            const { a, seen } = await sendTo(
+                new RemoteSinkNode({ uid: 'out', transport: link.a }),
+                new RemoteSourceNode({ uid: 'out', transport: link.b }),
+                new CallbackNode((frame) => {
+                    if (frame.source!.displayName === 'boom') throw new Error('boom at b');
+                }),
             );
             const frame = new DataFrame(new DataObject('phone', 'phone'));
             const completed = next<{ frameUID: string }>(a, 'completed', (e) => e.frameUID === frame.uid);
@@ -162,15 +165,8 @@ for (const [name, makeLink] of [
         });
 
         it('a push of several frames sends each one; the remote model gets them all before the push resolves', async () => {
-            const seen: string[] = [];
             const sink = new RemoteSinkNode({ uid: 'out', transport: link.a });
-            await build(ModelBuilder.create().from().to(sink).build());
-            await build(
-                ModelBuilder.create()
-                    .from(new RemoteSourceNode({ uid: 'out', transport: link.b }))
-                    .to(new CallbackSinkNode((f) => void seen.push(f.source!.uid)))
-                    .build(),
-            );
+            const { seen } = await sendTo(sink, new RemoteSourceNode({ uid: 'out', transport: link.b }));
             await sink.push([new DataFrame(new DataObject('x1')), new DataFrame(new DataObject('x2'))]);
             expect(seen.sort()).to.deep.equal(['x1', 'x2']);
         });
@@ -236,18 +232,9 @@ for (const [name, makeLink] of [
         });
 
         it('frames pushed by the remote end come out of a RemoteNode; their completed goes back to the sender', async () => {
-            const seen: string[] = [];
-            const a = await build(
-                ModelBuilder.create()
-                    .from()
-                    .to(new RemoteNode({ uid: 'mid', transport: link.a }))
-                    .build(),
-            );
-            await build(
-                ModelBuilder.create()
-                    .from(new RemoteNode({ uid: 'mid', transport: link.b }))
-                    .to(new CallbackSinkNode((f) => void seen.push(f.source!.uid)))
-                    .build(),
+            const { a, seen } = await sendTo(
+                new RemoteNode({ uid: 'mid', transport: link.a }),
+                new RemoteNode({ uid: 'mid', transport: link.b }),
             );
             const frame = new DataFrame(new DataObject('through'));
             const completed = next<{ frameUID: string }>(a, 'completed', (e) => e.frameUID === frame.uid);
@@ -257,19 +244,8 @@ for (const [name, makeLink] of [
         });
 
         it("an error that reaches the remote source travels back as an error event of the sender's model", async () => {
-            const a = await build(
-                ModelBuilder.create()
-                    .from()
-                    .to(new RemoteSinkNode({ uid: 'out', transport: link.a }))
-                    .build(),
-            );
             const source = new RemoteSourceNode({ uid: 'out', transport: link.b });
-            await build(
-                ModelBuilder.create()
-                    .from(source)
-                    .to(new CallbackSinkNode(() => undefined))
-                    .build(),
-            );
+            const { a } = await sendTo(new RemoteSinkNode({ uid: 'out', transport: link.a }), source);
             const error = next<Error>(a, 'error');
             source.emitUpstream('error', new TypeError('broken sensor'));
             const got = await error;
@@ -279,7 +255,6 @@ for (const [name, makeLink] of [
         });
 
         it('remoteUID is the key both ends agree on, whatever the node uids', async () => {
-            const seen: string[] = [];
             const sink = new RemoteSinkNode({ uid: 'left', remoteUID: 'shared', transport: link.a });
             expect(sink.remoteUID).to.equal('shared');
             expect(sink.transport).to.equal(link.a);
@@ -287,29 +262,15 @@ for (const [name, makeLink] of [
             expect(source.remoteUID).to.equal('shared');
             expect(source.transport).to.equal(link.b);
             expect(new RemoteSourceNode({ uid: 'plain', transport: link.b }).remoteUID).to.equal('plain');
-            await build(ModelBuilder.create().from().to(sink).build());
-            await build(
-                ModelBuilder.create()
-                    .from(source)
-                    .to(new CallbackSinkNode((f) => void seen.push(f.source!.uid)))
-                    .build(),
-            );
+            const { seen } = await sendTo(sink, source);
             await sink.push(new DataFrame(new DataObject('keyed')));
             expect(seen).to.deep.equal(['keyed']);
         });
 
         it('forwardEvents false: completed stays at the receiving end; the push still resolves', async () => {
-            const a = await build(
-                ModelBuilder.create()
-                    .from()
-                    .to(new RemoteSinkNode({ uid: 'out', transport: link.a }))
-                    .build(),
-            );
-            await build(
-                ModelBuilder.create()
-                    .from(new RemoteSourceNode({ uid: 'out', transport: link.b, forwardEvents: false }))
-                    .to(new CallbackSinkNode(() => undefined))
-                    .build(),
+            const { a } = await sendTo(
+                new RemoteSinkNode({ uid: 'out', transport: link.a }),
+                new RemoteSourceNode({ uid: 'out', transport: link.b, forwardEvents: false }),
             );
             const events: string[] = [];
             a.on('completed', () => events.push('completed'));
