@@ -687,5 +687,6 @@ declare module '../graph/Node' {
 
 // ---- upstream's abstract remote transport layer (RemoteService and its nodes; helper upR) ----
 export * from './remote';
+export * from './remoteNodes';
 export * from './distance';
 export * from './ActuatorObject';
