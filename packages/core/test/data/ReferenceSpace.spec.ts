@@ -1,7 +1,7 @@
 import { expect } from 'chai';
 import {
     ReferenceSpace, Absolute2DPosition, Absolute3DPosition, DataObject, AngleUnit, LengthUnit, Orientation, Euler, Matrix4,
-    LinearVelocity, AngularVelocity, Vector3, Accuracy1D, InvalidValueError, GeographicalPosition, Accuracy2D,
+    LinearVelocity, AngularVelocity, Vector3, Accuracy1D, InvalidValueError, GeographicalPosition, Accuracy2D, Accuracy3D,
 } from '../../src';
 import * as THREE from 'three';
 
@@ -271,6 +271,18 @@ describe('ReferenceSpace: arguments, chains and what a transform carries', () =>
         const back = s.transform(out, { inverse: true });
         expect([(back.accuracy as Accuracy2D).x, (back.accuracy as Accuracy2D).y]).to.eql([1, 1]);
         expect(s.transform(new Absolute2DPosition(1, 1)).hasAccuracy).to.equal(false);
+    });
+
+    it('the space scale scales a 3D accuracy on z too, and back', () => {
+        // scale (2, 3, 4): the accuracy (1, 1, 1) m becomes (1 * 2, 1 * 3, 1 * 4); the inverse divides again
+        const s = new ReferenceSpace(undefined, 'acc-3d').scale(2, 3, 4);
+        const p = new Absolute3DPosition(1, 1, 1);
+        p.accuracy = new Accuracy3D(1, 1, 1, LengthUnit.METER);
+        const out = s.transform(p);
+        const a = out.accuracy as Accuracy3D;
+        expect([a.x, a.y, a.z]).to.eql([2, 3, 4]);
+        const b = s.transform(out, { inverse: true }).accuracy as Accuracy3D;
+        expect([b.x, b.y, b.z]).to.eql([1, 1, 1]);
     });
 
     it('the result names the space it is in: this one forward, the root (or none) back', () => {

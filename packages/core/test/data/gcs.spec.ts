@@ -54,4 +54,10 @@ describe('geographic coordinate systems (GCS)', () => {
         expect(new Absolute2DPosition(1, 1).setAccuracy(0.5).accuracy.valueOf()).to.equal(0.5);
         expect(() => Orientation.fromBearing(NaN)).to.throw(InvalidValueError);
     });
+
+    it('a GCS prints as its EPSG code', () => {
+        expect(String(GCS.WGS84)).to.equal('EPSG:4326');
+        expect(`${GCS.ECEF}`).to.equal('EPSG:4978');
+        expect(GCS.EPSG3857.toString()).to.equal('EPSG:3857');
+    });
 });

@@ -143,4 +143,9 @@ describe('positions: relative kinds, dead reckoning and Cartesian helpers', () =
         expect(g.z).to.be.closeTo(9.80665, 1e-9);
         expect(Acceleration.fromArray([1, 2]).toArray()).to.eql([1, 2, 0]);
     });
+
+    it('dimensions: 2 for an Absolute2DPosition, 3 for an Absolute3DPosition', () => {
+        expect(new Absolute2DPosition(1, 2).dimensions).to.equal(2);
+        expect(new Absolute3DPosition(1, 2, 3).dimensions).to.equal(3);
+    });
 });
