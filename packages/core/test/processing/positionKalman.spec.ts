@@ -240,6 +240,11 @@ describe('PositionKalmanFilterNode in detail', () => {
         expect(new PositionKalmanFilterNode({ predictionInterval: 100 }).breaksCycles).to.equal(false);
         expect(new PositionKalmanFilterNode().breaksCycles).to.equal(false);
         expect(new PositionKalmanFilterNode({ breaksCycles: true }).breaksCycles).to.equal(true);
+        expect(new PositionKalmanFilterNode({ breaksCycles: true, predictionInterval: 100 }).breaksCycles).to.equal(true);
+        // the node keeps a copy of its options, with nothing added
+        const given = { predictionInterval: 100, processNoise: 0.2 };
+        const node = new PositionKalmanFilterNode(given);
+        expect(node.options).to.eql({ predictionInterval: 100, processNoise: 0.2 }).and.not.equal(given);
         // without prediction nothing is remembered: outside a model, a frame whose objects are all filtered out just passes
         const frame = frameAt(0, new Absolute2DPosition(1, 2));
         expect(await new PositionKalmanFilterNode({ objectFilter: () => false }).process(frame)).to.equal(frame);

@@ -71,7 +71,7 @@ export class PositionKalmanFilterNode<In extends DataFrame = DataFrame> extends 
     protected stopPrediction?: () => void;
 
     constructor(options: PositionKalmanFilterOptions = {}) {
-        super({ breaksCycles: options.predictionInterval === undefined ? options.breaksCycles : false, ...options });
+        super({ ...options }); // a copy; prediction does not make it break cycles (Node.breaksCycles: false unless given)
         this.on('build', () => {
             if (!this.model!.findDataService(NodeData)) throw new ServiceNotFoundError('PositionKalmanFilterNode needs a NodeDataService');
         });
