@@ -252,7 +252,7 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
 
     /**
      * The data services whose type is `dataType` or one of its superclasses, the most specific
-     * type first and, for the same type, the highest priority first.
+     * type first and, for the same type, the highest priority first (then in the order they were added).
      *
      * @example
      * ```ts
@@ -265,10 +265,11 @@ export class Model<In extends DataFrame = DataFrame, Out extends DataFrame = In>
             for (let p = dataType; p && p !== Function.prototype; p = Object.getPrototypeOf(p), d++) if (p === t) return d;
             return -1;
         };
+        // Array.prototype.sort is stable (ES2019): services of the same depth and priority keep their order
         return this._services
             .filter((s): s is S => s instanceof DataService && depth(s.dataType) >= 0)
-            .map((s, i) => ({ s, i, d: depth(s.dataType) }))
-            .sort((a, b) => a.d - b.d || b.s.priority - a.s.priority || a.i - b.i)
+            .map((s) => ({ s, d: depth(s.dataType) }))
+            .sort((a, b) => a.d - b.d || b.s.priority - a.s.priority)
             .map((e) => e.s);
     }
 

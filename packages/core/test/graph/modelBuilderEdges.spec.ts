@@ -20,12 +20,19 @@ import {
     NodeDataService,
     ReferenceSpace,
     ReferenceSpaceConversionNode,
+    SerializableObject,
     ServiceNotFoundError,
     TimeService,
     VirtualTimeService,
     defaultLogger,
 } from '../../src';
 import { nextMacrotask } from '../../src/utils/macrotask';
+
+/** Registered under the name 'EdgeSpecPlainName', which is the class name of the next class. */
+@SerializableObject({ name: 'EdgeSpecPlainName' })
+class RegisteredUnderAnotherName {}
+/** Not registered; its class name is the name the class above is registered under. */
+class EdgeSpecPlainName {}
 
 async function rejection(p: Promise<unknown>): Promise<Error> {
     return p.then(
@@ -290,6 +297,15 @@ describe('Model: lookups, pulls, events and destroy', () => {
         expect(model.findDataService(DataService)).to.equal(model.findAllServices(DataService)[0]);
         expect(model.findDataService(DataObjectService)).to.equal(objects);
         expect(model.findDataSerice(DataObject)).to.equal(objects);
+        await model.destroy();
+    });
+
+    it('findDataService by name: a registered type name comes before a later service whose class has that name', async () => {
+        const registered = new DataService(new MemoryDataService(RegisteredUnderAnotherName));
+        const namesake = new DataService(new MemoryDataService(EdgeSpecPlainName));
+        const model = await ModelBuilder.create().addService(registered, namesake).build();
+        expect(model.findDataService('EdgeSpecPlainName')).to.equal(registered);
+        expect(model.findDataService('RegisteredUnderAnotherName')).to.equal(registered); // its class name
         await model.destroy();
     });
 
