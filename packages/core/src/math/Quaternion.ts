@@ -28,16 +28,15 @@ export class Quaternion extends THREE.Quaternion {
      * A quaternion from Euler angles: an Euler, or the angles about X, Y and Z in radians as a
      * vector, `{ x, y, z }` or `[x, y, z]`, applied in `order` (default the Euler's own, else 'XYZ').
      *
+     * @throws {InvalidValueError} When an angle is not a finite number (an Euler's too)
+     *
      * @example
      * ```ts
      * Quaternion.fromEuler([Math.PI / 4, Math.PI / 2, 0]); // same as fromEuler(new Euler(PI/4, PI/2, 0))
      * ```
      */
     public static fromEuler(euler: THREE.Euler | XYZ, order?: THREE.EulerOrder): Quaternion {
-        if (euler instanceof THREE.Euler) {
-            return new this().setFromEuler(order && order !== euler.order ? new THREE.Euler(euler.x, euler.y, euler.z, order) : euler);
-        }
-        const [x, y, z] = xyz(euler, 'Quaternion.fromEuler');
+        const [x, y, z] = xyz(euler, 'Quaternion.fromEuler'); // an Euler is read (and checked) as { x, y, z, order }
         return new this().setFromEuler(new THREE.Euler(x, y, z, order ?? (euler as any).order ?? 'XYZ'));
     }
 

@@ -27,6 +27,14 @@ describe('math conversions between rotations', () => {
             close(Quaternion.fromEuler(new Euler(Math.PI / 2, 0, Math.PI / 2, 'ZYX'), 'ZYX').toArray(), zyx.toArray());
         });
 
+        it('an Euler with an angle that is not finite is refused like a vector', () => {
+            expect(() => Quaternion.fromEuler(new Euler(NaN, 0, 0))).to.throw(InvalidValueError, 'Quaternion.fromEuler needs three finite numbers');
+            expect(() => Quaternion.fromEuler(new Euler(0, 0, Infinity, 'ZYX'), 'XYZ')).to.throw(
+                InvalidValueError,
+                'Quaternion.fromEuler needs three finite numbers',
+            );
+        });
+
         it("a vector or array is read in the order given, else an object's own order, else XYZ", () => {
             close(Quaternion.fromEuler([Math.PI / 2, 0, Math.PI / 2]).toArray(), xyz.toArray());
             close(Quaternion.fromEuler([Math.PI / 2, 0, Math.PI / 2], 'ZYX').toArray(), zyx.toArray());
