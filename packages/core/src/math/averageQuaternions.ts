@@ -6,6 +6,7 @@ import { jacobiEigenInPlace } from './jacobiEigen';
  * The weighted average of unit quaternions (Markley et al., 2007): the eigenvector of the
  * largest eigenvalue of M = sum(w_i q_i q_i^T). Unlike a component-wise mean it respects that
  * q and -q are the same rotation and stays a unit quaternion. Weights need not be normalised.
+ * The result has the sign of the first quaternion (of the first one not orthogonal to the mean).
  *
  * @example
  * ```ts
@@ -27,8 +28,11 @@ export function averageQuaternions(quaternions: THREE.Quaternion[], weights?: nu
     let best = 0;
     for (let i = 1; i < 4; i++) if (m[i * 5] > m[best * 5]) best = i;
     const e = [vectors[best], vectors[4 + best], vectors[8 + best], vectors[12 + best]];
-    // keep the sign of the (weighted) first quaternion for a stable result
-    const ref = quaternions[0];
-    if (e[0] * ref.x + e[1] * ref.y + e[2] * ref.z + e[3] * ref.w < 0) for (let i = 0; i < 4; i++) e[i] = -e[i];
+    // keep the sign of the first quaternion that is not orthogonal to the mean (one of weight 0 may be)
+    for (const ref of quaternions) {
+        const dot = e[0] * ref.x + e[1] * ref.y + e[2] * ref.z + e[3] * ref.w;
+        if (dot < 0) for (let i = 0; i < 4; i++) e[i] = -e[i];
+        if (dot !== 0) break;
+    }
     return new Quaternion(e[0], e[1], e[2], e[3]).normalize();
 }

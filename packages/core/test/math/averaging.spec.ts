@@ -57,6 +57,16 @@ describe('averageQuaternions and fitSimilarity2D', () => {
             ]);
         });
 
+        it('the sign of the first quaternion that is not orthogonal to the mean', () => {
+            // weights 0, 1, 0: M = (1,0,0,0)(1,0,0,0)^T, whose top eigenvector is +-(1,0,0,0); the first
+            // quaternion (the identity) is orthogonal to it, so the second (-1,0,0,0) gives the sign,
+            // and the third (1,0,0,0) is not looked at
+            const avg = averageQuaternions([q(0, 0, 0, 1), q(-1, 0, 0, 0), q(1, 0, 0, 0)], [0, 1, 0]);
+            expect(avg.toArray().map((v) => v + 0)).to.deep.equal([-1, 0, 0, 0]); // + 0: -0 as 0
+            const flipped = averageQuaternions([q(0, 0, 0, 1), q(1, 0, 0, 0), q(-1, 0, 0, 0)], [0, 1, 0]);
+            expect(flipped.toArray().map((v) => v + 0)).to.deep.equal([1, 0, 0, 0]);
+        });
+
         it('the largest eigenvalue is found on every axis', () => {
             close(averageQuaternions([q(1, 0, 0, 0), q(1, 0, 0, 0)]).toArray(), [1, 0, 0, 0]);
             close(averageQuaternions([q(0, 1, 0, 0), q(0, -1, 0, 0)]).toArray(), [0, 1, 0, 0]);
