@@ -2,6 +2,7 @@ import { expect } from 'chai';
 import * as path from 'path';
 import * as units from '../../src/units';
 import { AngularVelocityUnit, LengthUnit, TimeUnit, Unit, UnitPrefix } from '../../src/units';
+import { fresh } from './fresh';
 
 describe('units: one table per process', () => {
     it('is shared by a second copy of the module', () => {
@@ -34,6 +35,11 @@ describe('units: one table per process', () => {
             expect(copy.UnitPrefix.MILLI).to.not.equal(UnitPrefix.MILLI);
             expect(LengthUnit.METER.specifier(copy.UnitPrefix.MILLI)).to.equal(LengthUnit.MILLIMETER);
             expect(() => copy.LengthUnit.METER.convert(1, TimeUnit.SECOND)).to.throw(/different base names/);
+
+            // the copy's classes accept every prefix family, also the binary one that no unit table uses
+            const bit = new copy.Unit(fresh('copy bit'), { baseName: 'test copy information', prefixes: 'binary' });
+            expect(bit.prefixes).to.equal('binary');
+            expect(bit.specifier(copy.UnitPrefix.KIBI).convert(1, bit)).to.equal(1024);
         } finally {
             for (const key of Object.keys(require.cache)) {
                 if (key.startsWith(dir)) delete require.cache[key];
