@@ -416,3 +416,69 @@ describe('LevenbergMarquardt on a direction the residuals hardly see (anchors in
         });
     }
 });
+
+describe('LevenbergMarquardt: the stopping tests at their boundaries', () => {
+    /** r = 2x + c (a Jacobian of 2), NaN below `floor` (a trial there is rejected). */
+    const line =
+        (c: number, floor = -Infinity) =>
+        (x: readonly number[], out: number[]) => {
+            out[0] = x[0] >= floor ? 2 * x[0] + c : NaN;
+        };
+    const two = (_x: readonly number[], J: DenseMatrix) => {
+        J.set(0, 0, 2);
+    };
+
+    it('a cost of 0 stops before the gradient is formed (a Jacobian that is infinite there gives a NaN gradient)', () => {
+        // r = sqrt(|x|) from 0: cost 0 at once; dr/dx = 1 / (2 sqrt(|x|)) is Infinity at 0, and Infinity * 0 is NaN
+        const r = new LevenbergMarquardt().minimize(
+            1,
+            (x, out) => {
+                out[0] = Math.sqrt(Math.abs(x[0]));
+            },
+            [0],
+            (x, J) => {
+                J.set(0, 0, 1 / (2 * Math.sqrt(Math.abs(x[0]))));
+            },
+        );
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([0, 0, 1, true]);
+    });
+
+    it('the gradient test leaves out a variable held by its bound', () => {
+        // r = (x0 + 1, x1 - 1) from (0, 0.9), x0 >= 0, tolerance 0.5: g = (1, -0.1); x0 is held (on its bound,
+        // g0 > 0 pushes it below), so the largest entry is |g1| = 0.1 <= 0.5 * max(1, cost 0.505): no step at all
+        const r = new LevenbergMarquardt({ tolerance: 0.5, lower: [0, -Infinity] }).minimize(2, offset(-1, 1), [0, 0.9], identity);
+        expect([r.x[0], r.x[1], r.iterations, r.converged]).to.eql([0, 0.9, 1, true]);
+    });
+
+    it('a step exactly at tolerance * (|x| + tolerance) converges', () => {
+        // r = 2x + 1 from 0, tolerance 0.5, lambda 1: g = 2 > 0.5; A = 4 + 1 * 4 = 8, the step -2 / 8 = -0.25
+        // equals 0.5 * (0 + 0.5); the decrease 0.5 - 0.125 is above 0.5 * 0.125
+        const r = new LevenbergMarquardt({ tolerance: 0.5, initialDamping: 1 }).minimize(1, line(1), [0], two);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([-0.25, 0.125, 1, true]);
+    });
+
+    it('a decrease exactly at tolerance times the new cost converges', () => {
+        // r = x + 2.5 from 0, tolerance 0.5625, lambda 4: g = 2.5 > 0.5625 * 3.125; A = 1 + 4 = 5, the step -0.5
+        // (above 0.5625 * 0.5625) lowers the cost from 3.125 to 2: a decrease of 1.125 = 0.5625 * 2
+        const r = new LevenbergMarquardt({ tolerance: 0.5625, initialDamping: 4 }).minimize(1, offset(-2.5), [0], identity);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([-0.5, 2, 1, true]);
+    });
+
+    it('a rejected step exactly at tolerance * (|x| + tolerance) converges where it is', () => {
+        // as above, r = 2x + 1 from 0, but NaN below -0.2: the trial -0.25 is rejected, and its length 0.25
+        // is 0.5 * (0 + 0.5): converged at 0
+        const r = new LevenbergMarquardt({ tolerance: 0.5, initialDamping: 1 }).minimize(1, line(1, -0.2), [0], two);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([0, 0.5, 1, true]);
+    });
+
+    it('a longer rejected step is retried with more damping', () => {
+        // r = 2x + 2 from 0, NaN below -0.4, tolerance 0.5, lambda 1: g = 4 > 0.5 * 2.
+        // Iteration 1: A = 8, the trial -0.5 is rejected; 0.5 > 0.5 * (0 + 0.5), so lambda 2: A = 12,
+        // the trial -4 / 12 = -1/3 lowers the cost to 8/9 (rho = 1, lambda / 3 = 2/3).
+        // Iteration 2: g = 8/3; A = 4 + 8/3, the trial -1/3 - 0.4 is rejected; 0.4 <= 0.5 * (1/3 + 0.5): converged
+        const r = new LevenbergMarquardt({ tolerance: 0.5, initialDamping: 1 }).minimize(1, line(2, -0.4), [0], two);
+        expect(r.x[0]).to.be.closeTo(-1 / 3, 1e-15);
+        expect(r.cost).to.be.closeTo(8 / 9, 1e-15);
+        expect([r.iterations, r.converged]).to.eql([2, true]);
+    });
+});
