@@ -756,6 +756,11 @@ describe('StateEstimationNode', () => {
                 [(s) => void (s.commands = [{ input: 0, t: 0, idx: [1e9], u: [1] }]), 'a command is malformed'],
                 [(s) => void (s.commands = [{ input: 1, t: 0, idx: [3], u: [1] }]), 'a command is malformed'],
                 [(s) => void (s.references = { 'input:0': { t: 0, vars: 'x', z: [], r: [] } }), 'a reference is malformed'],
+                // input 0 is not differential, there is no input 1, and a reference is only kept under input:<i>
+                [(s) => void (s.references = { 'input:0': { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "input:0" is not one of a differential input'],
+                [(s) => void (s.references = { 'input:1': { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "input:1" is not one of a differential input'],
+                [(s) => void (s.references = { 'input:00': { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "input:00" is not one of a differential input'],
+                [(s) => void (s.references = { odometry: { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "odometry" is not one of a differential input'],
                 [(s) => void delete s.initialised, 'its t, seq or initialised is missing'],
                 [() => 'state', 'it is "state"'],
             ];

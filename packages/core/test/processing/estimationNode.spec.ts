@@ -996,12 +996,16 @@ describe('StateEstimationNode (node internals)', () => {
         });
 
         it('accepts a well-formed state with commands, and drops each malformed one with a reset event', async () => {
-            const s = await setup(opts());
+            // input 0 absolute, input 1 differential: a reference is kept under input:1 only
+            const s = await setup(
+                { model: still2D(), inputs: [{ source: 'a', measure: ['x', 'y'] }, { source: 'b', measure: ['x', 'y'], differential: true }] },
+                ['a', 'b'],
+            );
             await s.push('a', 0, p2(1, 2));
             const good = JSON.parse(JSON.stringify(await s.stored()));
             const service = s.model.findDataService<NodeDataService>(NodeData)!;
             good.commands = [{ input: 0, t: 0, idx: [0, 5], u: [1, 2] }];
-            good.references = { 'input:0': { t: 0, vars: ['x'], z: [1], r: [0.01] } };
+            good.references = { 'input:1': { t: 0, vars: ['x', 'y'], z: [1, 2], r: [0.01, 0.01] } };
             const check = async (state: any): Promise<unknown[][]> => {
                 s.resets.length = 0;
                 await service.insertData(s.node.uid, 'obj', JSON.parse(JSON.stringify(state)));
@@ -1020,16 +1024,18 @@ describe('StateEstimationNode (node internals)', () => {
                 'initialised missing': (g) => delete g.initialised,
                 'references null': (g) => (g.references = null),
                 'references a number': (g) => (g.references = 5),
-                'reference null': (g) => (g.references['input:0'] = null),
-                'reference t a string': (g) => (g.references['input:0'].t = '0'),
-                'reference vars missing': (g) => delete g.references['input:0'].vars,
-                'reference z not numbers': (g) => (g.references['input:0'].z = ['a']),
-                'reference r not numbers': (g) => (g.references['input:0'].r = ['a']),
+                'reference null': (g) => (g.references['input:1'] = null),
+                'reference t a string': (g) => (g.references['input:1'].t = '0'),
+                'reference vars missing': (g) => delete g.references['input:1'].vars,
+                'reference z not numbers': (g) => (g.references['input:1'].z = ['a']),
+                'reference r not numbers': (g) => (g.references['input:1'].r = ['a']),
+                'reference of the absolute input': (g) => (g.references = { 'input:0': g.references['input:1'] }),
+                'reference of no input': (g) => (g.references = { 'input:2': g.references['input:1'] }),
                 'commands an object': (g) => (g.commands = {}),
                 'command null': (g) => (g.commands = [null]),
                 'command input 0.5': (g) => (g.commands[0].input = 0.5),
                 'command input -1': (g) => (g.commands[0].input = -1),
-                'command input = inputs': (g) => (g.commands[0].input = 1),
+                'command input = inputs': (g) => (g.commands[0].input = 2),
                 'command t a string': (g) => (g.commands[0].t = '0'),
                 'command idx not numbers': (g) => (g.commands[0].idx = ['a', 5]),
                 'command idx 0.5': (g) => (g.commands[0].idx = [0.5, 5]),

@@ -867,7 +867,7 @@ export class StateEstimationNode<In extends DataFrame = DataFrame> extends Objec
     private async stored(objectUID: string): Promise<ObjectState | undefined> {
         const s = await this.model!.findDataService<NodeDataService>(NodeData)!.findData<ObjectState>(this.uid, objectUID);
         if (s === undefined || s === null) return undefined;
-        const problem = stateProblem(s, this.motionModel.size, this.options.inputs.length);
+        const problem = stateProblem(s, this.motionModel.size, this.options.inputs);
         if (problem === undefined) return s;
         this.model?.logger(
             'warn',

@@ -1,3 +1,4 @@
+import type { EstimatorInput } from './EstimatorInput';
 import { historyProblem } from './EstimatorHistory';
 import { StateVariable } from './StateVariable';
 
@@ -51,26 +52,29 @@ const isNumbers = (a: unknown, length?: number): boolean =>
     Array.isArray(a) && (length === undefined || a.length === length) && a.every((v) => typeof v === 'number');
 
 /**
- * What is wrong with a stored state for n state variables and this many inputs, or undefined when
- * it is a state of such an estimator: its fields, references and commands here, its history by
- * {@link historyProblem}. @internal
+ * What is wrong with a stored state for n state variables and these inputs, or undefined when it
+ * is a state of such an estimator: its fields, references (each under `input:<i>` of a
+ * differential input i) and commands here, its history by {@link historyProblem}. @internal
  */
-export function stateProblem(s: ObjectState, n: number, inputs: number): string | undefined {
+export function stateProblem(s: ObjectState, n: number, inputs: readonly Pick<EstimatorInput, 'differential'>[]): string | undefined {
     if (typeof s !== 'object') return `it is ${JSON.stringify(s)}`;
     if (typeof s.t !== 'number' || typeof s.seq !== 'number' || typeof s.initialised !== 'boolean')
         return 'its t, seq or initialised is missing';
     if (!isNumbers(s.x, n)) return `its state is not ${n} numbers`;
     if (!isNumbers(s.P, n * n)) return `its covariance is not ${n * n} numbers`;
     if (typeof s.references !== 'object' || s.references === null) return 'its references are missing';
-    for (const r of Object.values(s.references))
+    for (const [key, r] of Object.entries(s.references)) {
         if (typeof r?.t !== 'number' || !Array.isArray(r.vars) || !isNumbers(r.z) || !isNumbers(r.r)) return 'a reference is malformed';
+        const i = /^input:(0|[1-9][0-9]*)$/.exec(key);
+        if (i === null || !inputs[Number(i[1])]?.differential) return `its reference ${JSON.stringify(key)} is not one of a differential input`;
+    }
     if (s.commands !== undefined) {
         if (!Array.isArray(s.commands)) return 'its commands are not an array';
         for (const c of s.commands)
             if (
                 !Number.isInteger(c?.input) ||
                 c.input < 0 ||
-                c.input >= inputs ||
+                c.input >= inputs.length ||
                 typeof c.t !== 'number' ||
                 !isNumbers(c.idx) ||
                 !c.idx.every((i) => Number.isInteger(i) && i >= 0 && i < n) ||
