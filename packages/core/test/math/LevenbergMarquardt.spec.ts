@@ -428,19 +428,21 @@ describe('LevenbergMarquardt: the stopping tests at their boundaries', () => {
         J.set(0, 0, 2);
     };
 
-    it('a cost of 0 stops before the gradient is formed (a Jacobian that is infinite there gives a NaN gradient)', () => {
-        // r = sqrt(|x|) from 0: cost 0 at once; dr/dx = 1 / (2 sqrt(|x|)) is Infinity at 0, and Infinity * 0 is NaN
+    it('a cost of 0 stops at once, also when it underflowed from residuals that are not 0', () => {
+        // r = sqrt(|x|) from the smallest double 5e-324: r = 2.2e-162, whose square 5e-324 halves to 0 (ties to
+        // even): cost 0, converged without a step. (The gradient J r = 0.5 would not stop it, and the curvature
+        // J^2 = (1 / (2 r))^2 overflows to Infinity, so no damped step could be solved.)
         const r = new LevenbergMarquardt().minimize(
             1,
             (x, out) => {
                 out[0] = Math.sqrt(Math.abs(x[0]));
             },
-            [0],
+            [5e-324],
             (x, J) => {
                 J.set(0, 0, 1 / (2 * Math.sqrt(Math.abs(x[0]))));
             },
         );
-        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([0, 0, 1, true]);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([5e-324, 0, 1, true]);
     });
 
     it('the gradient test leaves out a variable held by its bound', () => {
@@ -448,6 +450,12 @@ describe('LevenbergMarquardt: the stopping tests at their boundaries', () => {
         // g0 > 0 pushes it below), so the largest entry is |g1| = 0.1 <= 0.5 * max(1, cost 0.505): no step at all
         const r = new LevenbergMarquardt({ tolerance: 0.5, lower: [0, -Infinity] }).minimize(2, offset(-1, 1), [0, 0.9], identity);
         expect([r.x[0], r.x[1], r.iterations, r.converged]).to.eql([0, 0.9, 1, true]);
+    });
+
+    it('a variable above its lower bound is free, whatever its gradient', () => {
+        // r = x - 0.5 from 1, x >= 0: g = 0.5 points down, but x is not on its bound: one step to 1 - 0.5 / 1.001
+        const r = new LevenbergMarquardt({ maxIterations: 1, lower: [0] }).minimize(1, offset(0.5), [1], identity);
+        expect(r.x[0]).to.be.closeTo(1 - 0.5 / 1.001, 1e-15);
     });
 
     it('a step exactly at tolerance * (|x| + tolerance) converges', () => {
