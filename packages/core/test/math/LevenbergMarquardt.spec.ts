@@ -458,6 +458,30 @@ describe('LevenbergMarquardt: the stopping tests at their boundaries', () => {
         expect(r.x[0]).to.be.closeTo(1 - 0.5 / 1.001, 1e-15);
     });
 
+    it('a step the bounds clip so that the model predicts no decrease, while the cost falls, doubles lambda', () => {
+        // r = k(y) (x + y - 2, y / 2 - 8) with k = 1 below y = 1 and 1/2 from there, y <= 1, lambda 1/4, from (0, 0):
+        // g = (-2, -6), H = [[1, 1], [1, 5/4]], A = H + (1/4)(5/4) I; the step (-736/269, 5.59) is clipped to y = 1,
+        // s = (-736/269, 1): the model predicts -g.s - s'Hs/2 = -1.10 (a rise), the cost falls from 34 to 8.78.
+        // Counted as rho = 0, lambda doubles to 1/2. Second step: y is held (g_y < 0 at its upper bound), and
+        // x moves by -(x - 1)/4 / ((1/4)(1 + 1/2)): to (x + 2) / 3 = -66/269
+        const k = (y: number) => (y >= 1 ? 0.5 : 1);
+        const res = (x: readonly number[], out: number[]) => {
+            out[0] = k(x[1]) * (x[0] + x[1] - 2);
+            out[1] = k(x[1]) * (0.5 * x[1] - 8);
+        };
+        const jac = (x: readonly number[], J: DenseMatrix) => {
+            J.set(0, 0, k(x[1])).set(0, 1, k(x[1])).set(1, 0, 0).set(1, 1, 0.5 * k(x[1]));
+        };
+        const lm = (maxIterations: number) => new LevenbergMarquardt({ upper: [Infinity, 1], initialDamping: 0.25, maxIterations });
+        const one = lm(1).minimize(2, res, [0, 0], jac);
+        expect(one.x[0]).to.be.closeTo(-736 / 269, 1e-12);
+        expect(one.x[1]).to.equal(1);
+        expect(one.cost).to.be.closeTo(0.5 * (0.25 * (-736 / 269 - 1) ** 2 + 3.75 ** 2), 1e-12);
+        const two = lm(2).minimize(2, res, [0, 0], jac);
+        expect(two.x[0]).to.be.closeTo(-66 / 269, 1e-12);
+        expect(two.x[1]).to.equal(1);
+    });
+
     it('a step exactly at tolerance * (|x| + tolerance) converges', () => {
         // r = 2x + 1 from 0, tolerance 0.5, lambda 1: g = 2 > 0.5; A = 4 + 1 * 4 = 8, the step -2 / 8 = -0.25
         // equals 0.5 * (0 + 0.5); the decrease 0.5 - 0.125 is above 0.5 * 0.125
