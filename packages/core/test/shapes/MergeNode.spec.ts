@@ -11,6 +11,7 @@ import {
     MergeOptions,
     Model,
     ModelBuilder,
+    Node,
     RelativeAngle,
     RelativeDistance,
     TimeUnit,
@@ -63,6 +64,35 @@ describe('MergeNode groups and merged frames', () => {
         expect(out).to.have.length(1);
         expect(out[0].uid).to.equal(f.uid);
         expect(x(out[0])).to.be.closeTo(2, 1e-12);
+        await model.destroy();
+    });
+
+    it('a frame that a same-slot flush feeds back at once (through a cycle) opens the next group', async () => {
+        // s -> merge -> loop -> sink, and loop -> merge: the merge expects a frame from s and one from loop.
+        // The second push of f from s finds s filled: the group {s: f} is flushed (out[0]), loop feeds the copy
+        // straight back, where it opens the next group {loop: copy}; f then joins that group, which is full
+        // (out[1], the mean of x = 0 and x = 4 is 2), and its copy opens the next one again
+        const time = new VirtualTimeService();
+        const out: DataFrame[] = [];
+        const merge = new MergeNode(undefined, { breaksCycles: true });
+        const loop = new Node({ name: 'loop' });
+        const model = await ModelBuilder.create()
+            .addService(time)
+            .from('s')
+            .via(merge)
+            .via(loop)
+            .to(new CallbackSinkNode((f: DataFrame) => void out.push(f)))
+            .from(loop)
+            .to(merge)
+            .build();
+        const f = positioned('obj', 0, 0, 1, 0);
+        await model.findNodeByName('s')!.push(f);
+        expect([out.length, merge.pendingGroups]).to.eql([0, 1]);
+        const again = f.clone();
+        (again.source!.position as Absolute2DPosition).x = 4;
+        await model.findNodeByName('s')!.push(again);
+        expect(out.map((o) => x(o))).to.eql([0, 2]);
+        expect(merge.pendingGroups).to.equal(1);
         await model.destroy();
     });
 
