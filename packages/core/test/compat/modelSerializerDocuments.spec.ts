@@ -25,6 +25,7 @@ import {
     TimeService,
     VirtualTimeService,
 } from '../../src';
+import { nextMacrotask } from '../../src/utils/macrotask';
 
 /** An object nested `levels` deep ({ a: { a: ... 1 } }), or an array nested so ([[... 1]]). */
 const nested = (levels: number, array = false): unknown => {
@@ -627,6 +628,29 @@ describe('ModelSerializer documents (upstream 1.x): what is written, what is rea
             copy.push(new DataFrame());
             await time.whenIdle();
             expect(out).to.have.length(1);
+        });
+
+        it('a destroyed model is no longer tracked: a push it left unfinished does not hold whenIdle', async () => {
+            const time = new VirtualTimeService();
+            let release!: () => void;
+            const hang = () => new Promise<void>((resolve) => (release = resolve));
+            const copy = keep(ModelSerializer.deserialize(document(), { services: [time], callbacks: { cb: hang, end: () => undefined } }));
+            await ModelSerializer.whenBuilt(copy);
+            const pushed = copy.push(new DataFrame()).catch(() => undefined);
+            await nextMacrotask();
+            await copy.destroy();
+            expect(copy.pendingCount()).to.be.above(0); // destroy does not wait for the push: its work is still counted
+            // untracked, whenIdle resolves after one macrotask; still tracked, it would wait for the push
+            const turns = async () => {
+                for (let i = 0; i < 3; i++) await nextMacrotask();
+                return 'waiting';
+            };
+            try {
+                expect(await Promise.race([time.whenIdle().then(() => 'idle'), turns()])).to.equal('idle');
+            } finally {
+                release(); // the push ends (rejected by the destroyed sink), so nothing is left waiting
+                await pushed;
+            }
         });
     });
 });
