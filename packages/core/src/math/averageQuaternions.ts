@@ -7,6 +7,7 @@ import { jacobiEigenInPlace } from './jacobiEigen';
  * largest eigenvalue of M = sum(w_i q_i q_i^T). Unlike a component-wise mean it respects that
  * q and -q are the same rotation and stays a unit quaternion. Weights need not be normalised.
  * The result has the sign of the first quaternion (of the first one not orthogonal to the mean).
+ * Without a positive weight (all 0) it is the identity.
  *
  * @example
  * ```ts
@@ -27,6 +28,9 @@ export function averageQuaternions(quaternions: THREE.Quaternion[], weights?: nu
     const vectors = jacobiEigenInPlace(m, 4);
     let best = 0;
     for (let i = 1; i < 4; i++) if (m[i * 5] > m[best * 5]) best = i;
+    // no weight (all 0): the identity, as for no quaternion. Otherwise e'Me = sum(w (q.e)^2 / |q|^2) > 0, so
+    // some quaternion is not orthogonal to the mean
+    if (!(m[best * 5] > 0)) return new Quaternion();
     const e = [vectors[best], vectors[4 + best], vectors[8 + best], vectors[12 + best]];
     // keep the sign of the first quaternion that is not orthogonal to the mean (one of weight 0 may be)
     for (const ref of quaternions) {

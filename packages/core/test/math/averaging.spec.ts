@@ -67,6 +67,12 @@ describe('averageQuaternions and fitSimilarity2D', () => {
             expect(flipped.toArray().map((v) => v + 0)).to.deep.equal([1, 0, 0, 0]);
         });
 
+        it('without a positive weight the mean is the identity', () => {
+            // M = 0: every vector is an eigenvector of the eigenvalue 0, none is a mean
+            expect(averageQuaternions([q(0, 0, 0, 1), q(0, 0, 1, 0)], [0, 0]).toArray()).to.deep.equal([0, 0, 0, 1]);
+            expect(averageQuaternions([q(0, 0, s45, s45), q(1, 0, 0, 0)], [-1, -2]).toArray()).to.deep.equal([0, 0, 0, 1]);
+        });
+
         it('the largest eigenvalue is found on every axis', () => {
             close(averageQuaternions([q(1, 0, 0, 0), q(1, 0, 0, 0)]).toArray(), [1, 0, 0, 0]);
             close(averageQuaternions([q(0, 1, 0, 0), q(0, -1, 0, 0)]).toArray(), [0, 1, 0, 0]);
