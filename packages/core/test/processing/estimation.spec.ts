@@ -761,6 +761,7 @@ describe('StateEstimationNode', () => {
                 [(s) => void (s.references = { 'input:1': { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "input:1" is not one of a differential input'],
                 [(s) => void (s.references = { 'input:00': { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "input:00" is not one of a differential input'],
                 [(s) => void (s.references = { odometry: { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "odometry" is not one of a differential input'],
+                [(s) => void (s.references = { 'input:0.5': { t: 0, vars: ['x'], z: [1], r: [1] } }), 'its reference "input:0.5" is not one of a differential input'],
                 [(s) => void delete s.initialised, 'its t, seq or initialised is missing'],
                 [() => 'state', 'it is "state"'],
             ];

@@ -65,8 +65,9 @@ export function stateProblem(s: ObjectState, n: number, inputs: readonly Pick<Es
     if (typeof s.references !== 'object' || s.references === null) return 'its references are missing';
     for (const [key, r] of Object.entries(s.references)) {
         if (typeof r?.t !== 'number' || !Array.isArray(r.vars) || !isNumbers(r.z) || !isNumbers(r.r)) return 'a reference is malformed';
-        const i = /^input:(0|[1-9][0-9]*)$/.exec(key);
-        if (i === null || !inputs[Number(i[1])]?.differential) return `its reference ${JSON.stringify(key)} is not one of a differential input`;
+        // input:<i> as the node writes it (not input:01 or input:1e1), of a differential input i
+        const i = Number(key.slice('input:'.length));
+        if (`input:${i}` !== key || !inputs[i]?.differential) return `its reference ${JSON.stringify(key)} is not one of a differential input`;
     }
     if (s.commands !== undefined) {
         if (!Array.isArray(s.commands)) return 'its commands are not an array';
