@@ -416,3 +416,101 @@ describe('LevenbergMarquardt on a direction the residuals hardly see (anchors in
         });
     }
 });
+
+describe('LevenbergMarquardt: the stopping tests at their boundaries', () => {
+    /** r = 2x + c (a Jacobian of 2), NaN below `floor` (a trial there is rejected). */
+    const line =
+        (c: number, floor = -Infinity) =>
+        (x: readonly number[], out: number[]) => {
+            out[0] = x[0] >= floor ? 2 * x[0] + c : NaN;
+        };
+    const two = (_x: readonly number[], J: DenseMatrix) => {
+        J.set(0, 0, 2);
+    };
+
+    it('a cost of 0 stops at once, also when it underflowed from residuals that are not 0', () => {
+        // r = sqrt(|x|) from the smallest double 5e-324: r = 2.2e-162, whose square 5e-324 halves to 0 (ties to
+        // even): cost 0, converged without a step. (The gradient J r = 0.5 would not stop it, and the curvature
+        // J^2 = (1 / (2 r))^2 overflows to Infinity, so no damped step could be solved.)
+        const r = new LevenbergMarquardt().minimize(
+            1,
+            (x, out) => {
+                out[0] = Math.sqrt(Math.abs(x[0]));
+            },
+            [5e-324],
+            (x, J) => {
+                J.set(0, 0, 1 / (2 * Math.sqrt(Math.abs(x[0]))));
+            },
+        );
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([5e-324, 0, 1, true]);
+    });
+
+    it('the gradient test leaves out a variable held by its bound', () => {
+        // r = (x0 + 1, x1 - 1) from (0, 0.9), x0 >= 0, tolerance 0.5: g = (1, -0.1); x0 is held (on its bound,
+        // g0 > 0 pushes it below), so the largest entry is |g1| = 0.1 <= 0.5 * max(1, cost 0.505): no step at all
+        const r = new LevenbergMarquardt({ tolerance: 0.5, lower: [0, -Infinity] }).minimize(2, offset(-1, 1), [0, 0.9], identity);
+        expect([r.x[0], r.x[1], r.iterations, r.converged]).to.eql([0, 0.9, 1, true]);
+    });
+
+    it('a variable above its lower bound is free, whatever its gradient', () => {
+        // r = x - 0.5 from 1, x >= 0: g = 0.5 points down, but x is not on its bound: one step to 1 - 0.5 / 1.001
+        const r = new LevenbergMarquardt({ maxIterations: 1, lower: [0] }).minimize(1, offset(0.5), [1], identity);
+        expect(r.x[0]).to.be.closeTo(1 - 0.5 / 1.001, 1e-15);
+    });
+
+    it('a step the bounds clip so that the model predicts no decrease, while the cost falls, doubles lambda', () => {
+        // r = k(y) (x + y - 2, y / 2 - 8) with k = 1 below y = 1 and 1/2 from there, y <= 1, lambda 1/4, from (0, 0):
+        // g = (-2, -6), H = [[1, 1], [1, 5/4]], A = H + (1/4)(5/4) I; the step (-736/269, 5.59) is clipped to y = 1,
+        // s = (-736/269, 1): the model predicts -g.s - s'Hs/2 = -1.10 (a rise), the cost falls from 34 to 8.78.
+        // Counted as rho = 0, lambda doubles to 1/2. Second step: y is held (g_y < 0 at its upper bound), and
+        // x moves by -(x - 1)/4 / ((1/4)(1 + 1/2)): to (x + 2) / 3 = -66/269
+        const k = (y: number) => (y >= 1 ? 0.5 : 1);
+        const res = (x: readonly number[], out: number[]) => {
+            out[0] = k(x[1]) * (x[0] + x[1] - 2);
+            out[1] = k(x[1]) * (0.5 * x[1] - 8);
+        };
+        const jac = (x: readonly number[], J: DenseMatrix) => {
+            J.set(0, 0, k(x[1])).set(0, 1, k(x[1])).set(1, 0, 0).set(1, 1, 0.5 * k(x[1]));
+        };
+        const lm = (maxIterations: number) => new LevenbergMarquardt({ upper: [Infinity, 1], initialDamping: 0.25, maxIterations });
+        const one = lm(1).minimize(2, res, [0, 0], jac);
+        expect(one.x[0]).to.be.closeTo(-736 / 269, 1e-12);
+        expect(one.x[1]).to.equal(1);
+        expect(one.cost).to.be.closeTo(0.5 * (0.25 * (-736 / 269 - 1) ** 2 + 3.75 ** 2), 1e-12);
+        const two = lm(2).minimize(2, res, [0, 0], jac);
+        expect(two.x[0]).to.be.closeTo(-66 / 269, 1e-12);
+        expect(two.x[1]).to.equal(1);
+    });
+
+    it('a step exactly at tolerance * (|x| + tolerance) converges', () => {
+        // r = 2x + 1 from 0, tolerance 0.5, lambda 1: g = 2 > 0.5; A = 4 + 1 * 4 = 8, the step -2 / 8 = -0.25
+        // equals 0.5 * (0 + 0.5); the decrease 0.5 - 0.125 is above 0.5 * 0.125
+        const r = new LevenbergMarquardt({ tolerance: 0.5, initialDamping: 1 }).minimize(1, line(1), [0], two);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([-0.25, 0.125, 1, true]);
+    });
+
+    it('a decrease exactly at tolerance times the new cost converges', () => {
+        // r = x + 2.5 from 0, tolerance 0.5625, lambda 4: g = 2.5 > 0.5625 * 3.125; A = 1 + 4 = 5, the step -0.5
+        // (above 0.5625 * 0.5625) lowers the cost from 3.125 to 2: a decrease of 1.125 = 0.5625 * 2
+        const r = new LevenbergMarquardt({ tolerance: 0.5625, initialDamping: 4 }).minimize(1, offset(-2.5), [0], identity);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([-0.5, 2, 1, true]);
+    });
+
+    it('a rejected step exactly at tolerance * (|x| + tolerance) converges where it is', () => {
+        // as above, r = 2x + 1 from 0, but NaN below -0.2: the trial -0.25 is rejected, and its length 0.25
+        // is 0.5 * (0 + 0.5): converged at 0
+        const r = new LevenbergMarquardt({ tolerance: 0.5, initialDamping: 1 }).minimize(1, line(1, -0.2), [0], two);
+        expect([r.x[0], r.cost, r.iterations, r.converged]).to.eql([0, 0.5, 1, true]);
+    });
+
+    it('a longer rejected step is retried with more damping', () => {
+        // r = 2x + 2 from 0, NaN below -0.4, tolerance 0.5, lambda 1: g = 4 > 0.5 * 2.
+        // Iteration 1: A = 8, the trial -0.5 is rejected; 0.5 > 0.5 * (0 + 0.5), so lambda 2: A = 12,
+        // the trial -4 / 12 = -1/3 lowers the cost to 8/9 (rho = 1, lambda / 3 = 2/3).
+        // Iteration 2: g = 8/3; A = 4 + 8/3, the trial -1/3 - 0.4 is rejected; 0.4 <= 0.5 * (1/3 + 0.5): converged
+        const r = new LevenbergMarquardt({ tolerance: 0.5, initialDamping: 1 }).minimize(1, line(2, -0.4), [0], two);
+        expect(r.x[0]).to.be.closeTo(-1 / 3, 1e-15);
+        expect(r.cost).to.be.closeTo(8 / 9, 1e-15);
+        expect([r.iterations, r.converged]).to.eql([2, true]);
+    });
+});
