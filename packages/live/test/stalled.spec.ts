@@ -24,7 +24,9 @@ describe('LiveServer: a page that never reads', function () {
 
     it('keeps at most its window of updates for the stalled page, and its heap flat', async () => {
         const f = await FusionModel.build(new VirtualTimeService(), undefined, false);
-        const live = new LiveServer({ port: 0, logger: () => undefined, updateHz: 50 });
+        // the page must stay connected for the whole run: the default stall timeout (30 s of wall time) is
+        // shorter than this loop on a loaded machine, and the next test is the one about the timeout
+        const live = new LiveServer({ port: 0, logger: () => undefined, updateHz: 50, stallTimeout: 3_600_000 });
         await live.start();
         live.attach(f.model);
         const page = new TestPage(live.url, { ack: false });
@@ -43,6 +45,7 @@ describe('LiveServer: a page that never reads', function () {
             if (i % 250 === 0) {
                 await new Promise((r) => setTimeout(r, 1)); // the server's ticks happen while the model runs
                 const channel = live.pages[0];
+                expect(channel, `the stalled page is still connected at frame ${i}`).to.not.equal(undefined);
                 maxInFlight = Math.max(maxInFlight, channel.bytesInFlight);
                 maxBuffered = Math.max(maxBuffered, buffered(live));
             }

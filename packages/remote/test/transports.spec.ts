@@ -116,7 +116,10 @@ describe('MQTTClient: options, topics and the mqtt.js client', () => {
     });
 
     it('gives mqtt.js its options: defaults, and credentials, TLS and mqttOptions as given (mqttOptions win)', async () => {
-        const url = (await testServices.mqtt()).url;
+        const { url, kind } = await testServices.mqtt();
+        // a protocol version other than the default 4 (MQTT 3.1.1): 5 where the broker has it; aedes has
+        // only 3 and 4 (Mosquitto refuses 3.1 here)
+        const version = kind === 'aedes' ? 3 : 5;
         const plain = new MQTTClient({ url, id: `plain-${newPrefix()}`, prefix: newPrefix(), logger: quiet });
         const cid = `cid-${process.pid}-${++seq}`;
         const tuned = new MQTTClient({
@@ -127,7 +130,7 @@ describe('MQTTClient: options, topics and the mqtt.js client', () => {
             clean: false,
             reconnectPeriod: 250,
             connectTimeout: 4000,
-            protocolVersion: 5,
+            protocolVersion: version,
             tls: { rejectUnauthorized: false, servername: 'broker.test' },
             mqttOptions: { keepalive: 17, reconnectPeriod: 300 },
             logger: quiet,
@@ -152,7 +155,7 @@ describe('MQTTClient: options, topics and the mqtt.js client', () => {
                 false,
                 300,
                 4000,
-                5,
+                version,
                 17,
             ]);
             expect([t.rejectUnauthorized, t.servername]).to.deep.equal([false, 'broker.test']);
@@ -330,7 +333,10 @@ describe('MQTTClient: options, topics and the mqtt.js client', () => {
             expect((await cut).detail).to.equal(
                 `a message on the topic ${JSON.stringify(`${prefix}/${long}`.slice(0, 300))}, which is not of the layout`,
             );
-            // a retained message reaches a new subscription with its retain flag: dropped, its long topic cut
+            // a retained message reaches a new subscription with its retain flag: dropped, its long topic cut.
+            // Without the caller's own subscriptions, so that the publish itself does not reach c (it would,
+            // as a message without the flag, before or after publishAsync resolves, as the broker likes)
+            await c.client!.unsubscribeAsync([`${prefix}/#`, `other-${prefix}/#`]);
             const uid = 'u'.repeat(256);
             const topic = `${prefix}/${uid}/event/raw`;
             await raw.publishAsync(topic, body, { qos: 1, retain: true });
