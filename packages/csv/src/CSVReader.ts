@@ -150,11 +150,13 @@ export class CSVReader {
     private _parserOptions: ParseOptions;
     private _headerRow: boolean;
     private _stream?: fs.ReadStream;
+    private _parser?: Parser;
     private _iterator?: AsyncIterator<Parsed>;
     private _queue: CSVReadResult[] = [];
     private _skipped: CSVError[] = [];
     private _limit?: CSVError;
     private _limitSent = false;
+    private _inputStopped = false;
     private _header?: string[];
     private _headerSeen = false;
     private _expected?: number;
@@ -286,6 +288,8 @@ export class CSVReader {
         this._skipped = [];
         this._limit = undefined;
         this._limitSent = false;
+        this._inputStopped = false;
+        this._parser = undefined;
         this._header = this.options.headers?.slice();
         this._headerSeen = false;
         this._expected = undefined;
@@ -360,6 +364,7 @@ export class CSVReader {
                         line,
                         error,
                     );
+                    this.stopInput();
                     return;
                 }
                 const line = typeof (error as any).lines === 'number' ? (error as any).lines : undefined;
@@ -369,6 +374,7 @@ export class CSVReader {
         this.limitFields(parser);
         const stream = fs.createReadStream(this.path, { highWaterMark: this.options.highWaterMark ?? 64 * 1024 });
         this._stream = stream;
+        this._parser = parser;
         // errors reach the parser (pipeline destroys it with them) and so the iterator
         pipeline(stream, parser, () => undefined);
         this._iterator = parser[Symbol.asyncIterator]() as AsyncIterator<Parsed>;
@@ -392,9 +398,28 @@ export class CSVReader {
             if ((this.state?.record?.length ?? 0) < max) return onField.call(this);
             // past the limit: the field is dropped (memory stays flat); the row ends the reading
             reader._limit ??= reader.limitError(`a row has more than ${max} fields (maxFields)`, startLine(this, this.info?.lines));
+            reader.stopInput();
             this.__resetField!();
             return undefined;
         };
+    }
+
+    /**
+     * After a row passed a limit: no more of the file reaches the parser, which parses what it holds
+     * (the rows before are handed out, the row is cut) and ends. Without this the parser would read
+     * the rest of the row first, all of a 200 MB line of commas. Deferred to the next tick: it runs
+     * from inside the parser's own write.
+     */
+    private stopInput(): void {
+        const stream = this._stream;
+        const parser = this._parser;
+        if (!stream || !parser || this._inputStopped) return;
+        this._inputStopped = true;
+        process.nextTick(() => {
+            stream.unpipe(parser);
+            stream.pause();
+            if (!parser.writableEnded) parser.end();
+        });
     }
 
     private limitError(what: string, line: unknown, cause?: unknown): CSVError {

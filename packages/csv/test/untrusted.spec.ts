@@ -67,7 +67,10 @@ describe('CSV with untrusted input', function () {
         fs.closeSync(fd);
         expect(fs.statSync(file).size).to.be.greaterThan(200 * 1000 * 1000);
         const heapBefore = process.memoryUsage().heapUsed;
-        const results = await readAll(new CSVReader(file));
+        const reader = new CSVReader(file);
+        const results = await readAll(reader);
+        // the reading stops at the row that passed the limit: a few 64 KiB chunks, not the rest of its 200 MB
+        expect(reader.bytesRead).to.be.below(1024 * 1024);
         expect(results).to.have.length(2);
         expect(results[0].row).to.deep.equal({ a: '1', b: '2' });
         const error = results[1].error!;
@@ -77,6 +80,24 @@ describe('CSV with untrusted input', function () {
         expect(results[1].fatal).to.equal(true);
         expect(error.message).to.contain('more than 10000 fields (maxFields)');
         expect((process.memoryUsage().heapUsed - heapBefore) / 1024 / 1024).to.be.lessThan(100);
+        fs.unlinkSync(file);
+    });
+
+    it('a 40 MB row past maxRecordSize: the rows before it are handed out, then CSV_LIMIT, and the rest is not read', async () => {
+        const file = path.join(dir, 'long-row.csv');
+        const fd = fs.openSync(file, 'w');
+        fs.writeSync(fd, 'a,b\n1,2\n3,4\n');
+        const chunk = Buffer.alloc(8 * 1024 * 1024, 'x');
+        for (let i = 0; i < 5; i++) fs.writeSync(fd, chunk);
+        fs.writeSync(fd, ',5\n6,7\n');
+        fs.closeSync(fd);
+        const reader = new CSVReader(file); // maxRecordSize: 1 MiB by default
+        const results = await readAll(reader);
+        expect(results.map((r) => r.row ?? r.error!.code)).to.deep.equal([{ a: '1', b: '2' }, { a: '3', b: '4' }, 'CSV_LIMIT']);
+        expect(results[2].fatal).to.equal(true);
+        expect(results[2].error!.line).to.equal(4);
+        // the limit is passed 1 MiB into the row: the reading ends a chunk or two later, not 40 MB later
+        expect(reader.bytesRead).to.be.below(2 * 1024 * 1024);
         fs.unlinkSync(file);
     });
 
