@@ -198,6 +198,15 @@ describe('rf: exact cases for the surviving mutants', () => {
         });
     });
 
+    it('Triangulation.total: the robot on the line through the three references is undetermined', () => {
+        // beacons at (1, 0), (2, 0), (-1, 0), seen at 0, 0 and π: every point of the segment from (-1, 0)
+        // to (1, 0) explains them with heading 0 ((0, 0) and (0.5, 0) alike), so there is no position
+        const m = seen(0, 0, 0, [[1, 0], [2, 0], [-1, 0]], [0.01, 0.01, 0.01]);
+        expect(Triangulation.rms(m, { x: 0.5, y: 0, heading: 0 })).to.equal(0);
+        expect(Triangulation.total(m)).to.equal(undefined);
+        expect(Triangulation.total([m[2], m[0], m[1]])).to.equal(undefined);
+    });
+
     describe('Triangulation.refine: the Jacobian is the derivative of the weighted angle residuals', () => {
         // exact bearings with accuracies 0.05 to 0.2 rad: from 1.4 mm and 1 mrad off, Gauss-Newton
         // converges quadratically (errors about 1.7e-4, 1e-5, 2e-7, 1.4e-9 after one to four steps).
@@ -267,6 +276,14 @@ describe('rf: exact cases for the surviving mutants', () => {
             expect(p!.x).to.be.closeTo(0, 1e-12);
             expect(p!.y).to.be.closeTo(0, 1e-12);
             expect(yaw).to.be.closeTo(0, 1e-12);
+        });
+
+        it('three beacons on a line through the robot: a degenerate geometry, unchanged', async () => {
+            // (the direct solution was a point of the line with an infinite accuracy bound: 'no-solution')
+            const m = seen(0, 0, 0, [[1, 0], [2, 0], [-1, 0]], [0.01, 0.01, 0.01]);
+            const { p, causes } = await triangulate(m);
+            expect(p).to.equal(undefined);
+            expect(causes).to.deep.equal(['degenerate-geometry']);
         });
 
         it('two bearings that cross at a reference: no finite accuracy (the bearing from a reference is undefined): unchanged', async () => {

@@ -93,6 +93,10 @@ export class Triangulation {
      */
     public static total(refs: BearingMeasurement[]): Pose2D | undefined {
         if (refs.length !== 3) return undefined;
+        // two angle differences of 0 or π make the third one so too: the object on the line through
+        // all three references, anywhere on a segment of it (the cotangents' stand-in BIG gave a point)
+        const singular = [0, 1, 2].filter((k) => Math.abs(Math.sin(refs[(k + 1) % 3].angle - refs[k].angle)) < 1e-12).length;
+        if (singular >= 2) return undefined;
         // the cotangents become infinite for some orders of the references (angle differences
         // of 0 or π): solve for the three cyclic orders and keep the most consistent result
         let best: Pose2D | undefined;
