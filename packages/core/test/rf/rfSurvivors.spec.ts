@@ -199,12 +199,51 @@ describe('rf: exact cases for the surviving mutants', () => {
     });
 
     it('Triangulation.total: the robot on the line through the three references is undetermined', () => {
-        // beacons at (1, 0), (2, 0), (-1, 0), seen at 0, 0 and π: every point of the segment from (-1, 0)
-        // to (1, 0) explains them with heading 0 ((0, 0) and (0.5, 0) alike), so there is no position
-        const m = seen(0, 0, 0, [[1, 0], [2, 0], [-1, 0]], [0.01, 0.01, 0.01]);
-        expect(Triangulation.rms(m, { x: 0.5, y: 0, heading: 0 })).to.equal(0);
+        // beacons at (1, 0), (2, 0), (-1, 0), seen at -0.3, -0.3 and π - 0.3 (heading 0.3): every point of
+        // the segment from (-1, 0) to (1, 0) explains them ((0, 0) and (0.5, 0) alike): there is no position.
+        // (The angle differences 0, π, -π are what tells it; their sums would not.)
+        const m = seen(0, 0, 0.3, [[1, 0], [2, 0], [-1, 0]], [0.01, 0.01, 0.01]);
+        expect(Triangulation.rms(m, { x: 0.5, y: 0, heading: 0.3 })).to.be.below(1e-15);
         expect(Triangulation.total(m)).to.equal(undefined);
         expect(Triangulation.total([m[2], m[0], m[1]])).to.equal(undefined);
+    });
+
+    describe('Triangulation.total: the polish of a stand-in cotangent', () => {
+        // two beacons in one direction from the robot (an angle difference of 0) make a cotangent infinite:
+        // each cyclic order of ToTal uses the stand-in 1e8 for it (or for T31) and is off by 1e-8 to 1e-7 of
+        // the distances. The polish, Levenberg-Marquardt on the bearing lines within 1e-6 of the mean
+        // distance, solves the three equations exactly.
+        it('the third bearing reversed: the polish on bearing lines (where the reversed one fits) finds the pose to 1e-12', () => {
+            // the robot at (1, 2), heading 0.1; beacons (4, 6) and (7, 10) on one ray from it, (-3, 2) seen
+            // reversed. Rays cannot all be fitted: a polish on them, or a choice by the RMS of rays, keeps 1e-7.
+            const m = seen(1, 2, 0.1, [[4, 6], [7, 10], [-3, 2]], [0.01, 0.01, 0.01]);
+            m[2].angle = Triangulation.wrap(m[2].angle + Math.PI);
+            const p = Triangulation.total(m)!;
+            expect(Math.hypot(p.x - 1, p.y - 2)).to.be.below(1e-12);
+            expect(Math.abs(Triangulation.wrap(p.heading - 0.1))).to.be.below(1e-12);
+        });
+
+        it('a hundred times larger: the box of the polish, 1e-6 times the mean distance (6.3e-4 m here), reaches the pose', () => {
+            // the errors before the polish grow with the geometry (about 1e-5 m here): a box of 1e-6 / scale
+            // would hold it there. Within 1e-11 m (the rounding of 1e2-metre coordinates is about 1e-14 m).
+            const m = seen(100, 200, 0.1, [[400, 600], [700, 1000], [-300, 200]], [0.01, 0.01, 0.01]);
+            const p = Triangulation.total(m)!;
+            expect(Math.hypot(p.x - 100, p.y - 200)).to.be.below(1e-11);
+        });
+    });
+
+    it('Triangulation.total near the circle through the references: the same answer at 1 m and at 1 km', () => {
+        // beacons at (R, 0), (0, -R), (-R, 0) on the circle of radius R around (0, 0); the robot ε R outside it
+        // above (0.6 R, 0.8 R). ToTal's determinant D is a squared length: compared with 1e-10 of the squared
+        // size of the circle centres it decides the same for every R. 1e-3 R off is solved (to 1e-9 R),
+        // 1e-5 R and 1e-7 R off are refused (an absolute threshold of 1e-10 solves them at R = 1000 only).
+        for (const R of [1, 1000]) {
+            const at = (eps: number) => Triangulation.total(seen(0.6 * R, 0.8 * R + eps * R, 0.3, [[R, 0], [0, -R], [-R, 0]], [0.01, 0.01, 0.01]));
+            const solved = at(1e-3)!;
+            expect(Math.hypot(solved.x - 0.6 * R, solved.y - (0.8 + 1e-3) * R)).to.be.below(1e-9 * R);
+            expect(at(1e-5)).to.equal(undefined);
+            expect(at(1e-7)).to.equal(undefined);
+        }
     });
 
     describe('Triangulation.refine: the Jacobian is the derivative of the weighted angle residuals', () => {
