@@ -5,6 +5,9 @@ import {
     BearingMeasurement,
     DataFrame,
     DataObject,
+    Fingerprint,
+    FingerprintingNode,
+    FingerprintService,
     LengthUnit,
     Multilateration,
     MultilaterationFallback,
@@ -12,6 +15,7 @@ import {
     Orientation,
     RelativeAngle,
     RelativeDistance,
+    RelativeRSSI,
     Triangulation,
     TriangulationNode,
     TriangulationOptions,
@@ -206,6 +210,62 @@ describe('rf: exact cases for the surviving mutants', () => {
         expect(Triangulation.rms(m, { x: 0.5, y: 0, heading: 0.3 })).to.be.below(1e-15);
         expect(Triangulation.total(m)).to.equal(undefined);
         expect(Triangulation.total([m[2], m[0], m[1]])).to.equal(undefined);
+    });
+
+    describe('positions without a finite accuracy are not set', () => {
+        class ProbeMultilateration extends MultilaterationNode {
+            public causes(): string[] {
+                return Array.from(this.warned).sort();
+            }
+        }
+        const beaconsAt = (points: number[][]) => points.map(([x, y], i) => new DataObject(`b${i}`).setPosition(new Absolute2DPosition(x, y)));
+
+        it('MultilaterationNode, one reference 1e200 m away: the fallback has no finite accuracy (r² overflows): unchanged, one warning', async () => {
+            // (it warned that the reference's position was set "with an accuracy of Infinity m", then did not set it)
+            const node = new ProbeMultilateration();
+            const { push, warnings } = await harness(node);
+            const out = (await push(rangeFrame(beaconsAt([[0, 0]]), [1e200])))!;
+            expect(out.source!.getPosition()).to.equal(undefined);
+            expect(node.causes()).to.deep.equal(['non-finite-solve']);
+            expect(warnings).to.have.length(1);
+            expect(warnings[0]).to.match(
+                /: object "phone": the fallback for 1 usable reference has no finite accuracy \(largest range 1\.00e\+200 m\): frame passed on unchanged$/,
+            );
+        });
+
+        it('MultilaterationNode, two of five ranges 1.3e154 m: the RMS residual overflows: unchanged, no-solution', async () => {
+            // the three others fix (3, 4); the two absurd ranges weigh nothing in the linear solve, and their
+            // squared residuals (1.69e308 each) sum to Infinity: no accuracy, so no position
+            const node = new ProbeMultilateration();
+            const { push, warnings } = await harness(node);
+            const ranges = [5, Math.hypot(7, 4), Math.hypot(3, 6), 1.3e154, 1.3e154];
+            const out = (await push(rangeFrame(beaconsAt([[0, 0], [10, 0], [0, 10], [10, 10], [5, 5]]), ranges)))!;
+            expect(out.source!.getPosition()).to.equal(undefined);
+            expect(node.causes()).to.deep.equal(['no-solution']);
+            expect(warnings).to.have.length(1);
+            expect(warnings[0]).to.match(/: the solver did not find a finite position: frame passed on unchanged$/);
+        });
+
+        it('FingerprintingNode, neighbours at x = 1e308 and 1.5e308: their weighted mean overflows: unchanged, no-solution', async () => {
+            // feature distances 0.5 to both: weights 2 and 2, and 2 · 1e308 is already Infinity
+            class ProbeFingerprinting extends FingerprintingNode {
+                public causes(): string[] {
+                    return Array.from(this.warned).sort();
+                }
+            }
+            const service = new FingerprintService();
+            await service.insert('f1', new Fingerprint(new Absolute2DPosition(1e308, 0), 'f1').addSample(new Map([['a', -60.5]])));
+            await service.insert('f2', new Fingerprint(new Absolute2DPosition(1.5e308, 1), 'f2').addSample(new Map([['a', -59.5]])));
+            const node = new ProbeFingerprinting({ k: 2 });
+            const { push, warnings } = await harness(node, [service]);
+            const phone = new DataObject('phone');
+            phone.addRelativePosition(new RelativeRSSI('a', -60));
+            const out = (await push(new DataFrame(phone)))!;
+            expect(out.source!.getPosition()).to.equal(undefined);
+            expect(node.causes()).to.deep.equal(['no-solution']);
+            expect(warnings).to.have.length(1);
+            expect(warnings[0]).to.match(/: the estimate is not a finite position: frame passed on unchanged$/);
+        });
     });
 
     describe('Triangulation.total: the polish of a stand-in cotangent', () => {

@@ -265,6 +265,14 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         const prior = previous ? local.toLocal(previous) : undefined;
         const solution = MultilaterationFallback.solve(measurements, dims, prior, local.meanZ);
         if (!solution) return object;
+        if (!Number.isFinite(solution.accuracy)) {
+            const count = `${measurements.length} usable reference${measurements.length === 1 ? '' : 's'}`;
+            this.warnOnce(
+                'non-finite-solve',
+                `object "${object.uid}": the fallback for ${count} has no finite accuracy (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
+            );
+            return object;
+        }
         const { lower, upper } = this.searchBox(measurements, dims, local);
         const point = solution.point;
         (['x', 'y', 'z'] as const).slice(0, dims).forEach((key, k) => (point[key] = Math.min(Math.max(point[key], lower[k]), upper[k])));
