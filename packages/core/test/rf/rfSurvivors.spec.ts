@@ -198,7 +198,9 @@ describe('rf: exact cases for the surviving mutants', () => {
             const out = (await push(rangeFrame(beacons, [5, 5, 1e100])))!;
             expect(out.source!.getPosition()).to.equal(undefined);
             expect(warnings).to.have.length(1);
-            expect(warnings[0]).to.match(/: the linear solve of the ranges is not finite \(largest range 1\.00e\+100 m\): frame passed on unchanged$/);
+            expect(warnings[0]).to.match(
+                /: the linear solve of the ranges is not finite \(largest range 1\.00e\+100 m\): frame passed on unchanged$/,
+            );
         });
     });
 
@@ -206,7 +208,17 @@ describe('rf: exact cases for the surviving mutants', () => {
         // beacons at (1, 0), (2, 0), (-1, 0), seen at -0.3, -0.3 and π - 0.3 (heading 0.3): every point of
         // the segment from (-1, 0) to (1, 0) explains them ((0, 0) and (0.5, 0) alike): there is no position.
         // (The angle differences 0, π, -π are what tells it; their sums would not.)
-        const m = seen(0, 0, 0.3, [[1, 0], [2, 0], [-1, 0]], [0.01, 0.01, 0.01]);
+        const m = seen(
+            0,
+            0,
+            0.3,
+            [
+                [1, 0],
+                [2, 0],
+                [-1, 0],
+            ],
+            [0.01, 0.01, 0.01],
+        );
         expect(Triangulation.rms(m, { x: 0.5, y: 0, heading: 0.3 })).to.be.below(1e-15);
         expect(Triangulation.total(m)).to.equal(undefined);
         expect(Triangulation.total([m[2], m[0], m[1]])).to.equal(undefined);
@@ -218,7 +230,8 @@ describe('rf: exact cases for the surviving mutants', () => {
                 return Array.from(this.warned).sort();
             }
         }
-        const beaconsAt = (points: number[][]) => points.map(([x, y], i) => new DataObject(`b${i}`).setPosition(new Absolute2DPosition(x, y)));
+        const beaconsAt = (points: number[][]) =>
+            points.map(([x, y], i) => new DataObject(`b${i}`).setPosition(new Absolute2DPosition(x, y)));
 
         it('MultilaterationNode, one reference 1e200 m away: the fallback has no finite accuracy (r² overflows): unchanged, one warning', async () => {
             // (it warned that the reference's position was set "with an accuracy of Infinity m", then did not set it)
@@ -229,7 +242,7 @@ describe('rf: exact cases for the surviving mutants', () => {
             expect(node.causes()).to.deep.equal(['non-finite-solve']);
             expect(warnings).to.have.length(1);
             expect(warnings[0]).to.match(
-                /: object "phone": the fallback for 1 usable reference has no finite accuracy \(largest range 1\.00e\+200 m\): frame passed on unchanged$/,
+                /: object "phone" has 1 usable references: their fallback has no finite accuracy \(largest range 1\.00e\+200 m\): frame passed on unchanged$/,
             );
         });
 
@@ -239,7 +252,18 @@ describe('rf: exact cases for the surviving mutants', () => {
             const node = new ProbeMultilateration();
             const { push, warnings } = await harness(node);
             const ranges = [5, Math.hypot(7, 4), Math.hypot(3, 6), 1.3e154, 1.3e154];
-            const out = (await push(rangeFrame(beaconsAt([[0, 0], [10, 0], [0, 10], [10, 10], [5, 5]]), ranges)))!;
+            const out = (await push(
+                rangeFrame(
+                    beaconsAt([
+                        [0, 0],
+                        [10, 0],
+                        [0, 10],
+                        [10, 10],
+                        [5, 5],
+                    ]),
+                    ranges,
+                ),
+            ))!;
             expect(out.source!.getPosition()).to.equal(undefined);
             expect(node.causes()).to.deep.equal(['no-solution']);
             expect(warnings).to.have.length(1);
@@ -276,7 +300,17 @@ describe('rf: exact cases for the surviving mutants', () => {
         it('the third bearing reversed: the polish on bearing lines (where the reversed one fits) finds the pose to 1e-12', () => {
             // the robot at (1, 2), heading 0.1; beacons (4, 6) and (7, 10) on one ray from it, (-3, 2) seen
             // reversed. Rays cannot all be fitted: a polish on them, or a choice by the RMS of rays, keeps 1e-7.
-            const m = seen(1, 2, 0.1, [[4, 6], [7, 10], [-3, 2]], [0.01, 0.01, 0.01]);
+            const m = seen(
+                1,
+                2,
+                0.1,
+                [
+                    [4, 6],
+                    [7, 10],
+                    [-3, 2],
+                ],
+                [0.01, 0.01, 0.01],
+            );
             m[2].angle = Triangulation.wrap(m[2].angle + Math.PI);
             const p = Triangulation.total(m)!;
             expect(Math.hypot(p.x - 1, p.y - 2)).to.be.below(1e-12);
@@ -286,7 +320,17 @@ describe('rf: exact cases for the surviving mutants', () => {
         it('a hundred times larger: the box of the polish, 1e-6 times the mean distance (6.3e-4 m here), reaches the pose', () => {
             // the errors before the polish grow with the geometry (about 1e-5 m here): a box of 1e-6 / scale
             // would hold it there. Within 1e-11 m (the rounding of 1e2-metre coordinates is about 1e-14 m).
-            const m = seen(100, 200, 0.1, [[400, 600], [700, 1000], [-300, 200]], [0.01, 0.01, 0.01]);
+            const m = seen(
+                100,
+                200,
+                0.1,
+                [
+                    [400, 600],
+                    [700, 1000],
+                    [-300, 200],
+                ],
+                [0.01, 0.01, 0.01],
+            );
             const p = Triangulation.total(m)!;
             expect(Math.hypot(p.x - 100, p.y - 200)).to.be.below(1e-11);
         });
@@ -298,7 +342,20 @@ describe('rf: exact cases for the surviving mutants', () => {
         // size of the circle centres it decides the same for every R. 1e-3 R off is solved (to 1e-9 R),
         // 1e-5 R and 1e-7 R off are refused (an absolute threshold of 1e-10 solves them at R = 1000 only).
         for (const R of [1, 1000]) {
-            const at = (eps: number) => Triangulation.total(seen(0.6 * R, 0.8 * R + eps * R, 0.3, [[R, 0], [0, -R], [-R, 0]], [0.01, 0.01, 0.01]));
+            const at = (eps: number) =>
+                Triangulation.total(
+                    seen(
+                        0.6 * R,
+                        0.8 * R + eps * R,
+                        0.3,
+                        [
+                            [R, 0],
+                            [0, -R],
+                            [-R, 0],
+                        ],
+                        [0.01, 0.01, 0.01],
+                    ),
+                );
             const solved = at(1e-3)!;
             expect(Math.hypot(solved.x - 0.6 * R, solved.y - (0.8 + 1e-3) * R)).to.be.below(1e-9 * R);
             expect(at(1e-5)).to.equal(undefined);
@@ -311,7 +368,18 @@ describe('rf: exact cases for the surviving mutants', () => {
         // converges quadratically (errors about 1.7e-4, 1e-5, 2e-7, 1.4e-9 after one to four steps).
         // Row i of J is (dy/d², -dx/d², -1) / σᵢ; a column multiplied by σᵢ instead scales it by σᵢ²
         // (1/400 to 1/25) per reference, a direction that no longer lands near the pose.
-        const refs = seen(1, 1, 0.3, [[3, 1], [1, 4], [-2, 1], [5, 5]], [0.1, 0.2, 0.05, 0.1]);
+        const refs = seen(
+            1,
+            1,
+            0.3,
+            [
+                [3, 1],
+                [1, 4],
+                [-2, 1],
+                [5, 5],
+            ],
+            [0.1, 0.2, 0.05, 0.1],
+        );
 
         it('with the heading: four steps from (1.001, 1.001, 0.301) reach (1, 1, 0.3) within 1e-8', () => {
             const p = Triangulation.refine(refs, { x: 1.001, y: 1.001, heading: 0.301 }, true, { maxIterations: 4 });
@@ -334,7 +402,18 @@ describe('rf: exact cases for the surviving mutants', () => {
             // 0.001 rad, the last one 0.3 rad off. ToTal on the first three is exact: (4, 2). The nearest
             // beacon, (2, 2), is 2 m away: the box is 4 ± 1 by 2 ± 1. The heavy fourth bearing pulls the
             // refinement to x ≈ 2.5 (trustRadius 10): with the default it stops at the bound x = 3.
-            const m = seen(4, 2, 0, [[10, 2], [4, 10], [2, 2], [4, -6]], [0.1, 0.1, 0.1, 0.001]);
+            const m = seen(
+                4,
+                2,
+                0,
+                [
+                    [10, 2],
+                    [4, 10],
+                    [2, 2],
+                    [4, -6],
+                ],
+                [0.1, 0.1, 0.1, 0.001],
+            );
             m[3].angle += 0.3;
             const held = await triangulate(m);
             expect(held.p!.x).to.be.closeTo(3, 1e-9);
@@ -350,7 +429,18 @@ describe('rf: exact cases for the surviving mutants', () => {
             // nothing may be dropped, so the direct solution (ToTal on the first three, exact) is reported.
             // There the residuals are 0, 0, 0, 1: rms 1/2; the geometry's bound sqrt(Cxx + Cyy) = 0.01 m (four
             // unit rows dy/d², -dx/d² of weight 1e4) times rms/angle scale = 50 is 0.5 m; max(1/2, 1) · 1 m = 1 m.
-            const m = seen(0, 0, 0, [[1, 0], [0, 1], [-1, 0], [0, -1]], [0.01, 0.01, 0.01, 0.01]);
+            const m = seen(
+                0,
+                0,
+                0,
+                [
+                    [1, 0],
+                    [0, 1],
+                    [-1, 0],
+                    [0, -1],
+                ],
+                [0.01, 0.01, 0.01, 0.01],
+            );
             m[3].angle += 1;
             const { p, warnings } = await triangulate(m, { minReferences: 4, inconsistencyThreshold: 0.3 });
             expect(p!.x).to.be.closeTo(0, 1e-12);
@@ -366,7 +456,18 @@ describe('rf: exact cases for the surviving mutants', () => {
             // bearing of beacon 2 is reversed (π off) with σ 0.001 rad against 0.01 for the others: on bearing
             // lines every triple finds (0, 0), but a triple with beacon 2 takes the heading from weights
             // 1e4 + 1e4 - 1e6 < 0: π. 'linear' reports the direct solution, that of (0, 1, 3): heading 0.
-            const m = seen(0, 0, 0, [[2, 0], [1, 1], [1, -1], [-1, 0.5]], [0.01, 0.01, 0.001, 0.01]);
+            const m = seen(
+                0,
+                0,
+                0,
+                [
+                    [2, 0],
+                    [1, 1],
+                    [1, -1],
+                    [-1, 0.5],
+                ],
+                [0.01, 0.01, 0.001, 0.01],
+            );
             m[2].angle = Triangulation.wrap(m[2].angle + Math.PI);
             expect(Triangulation.total([m[0], m[1], m[2]])).to.equal(undefined);
             expect(Triangulation.total([m[0], m[2], m[3]])!.heading).to.be.closeTo(Math.PI, 1e-12);
@@ -379,7 +480,17 @@ describe('rf: exact cases for the surviving mutants', () => {
 
         it('three beacons on a line through the robot: a degenerate geometry, unchanged', async () => {
             // (the direct solution was a point of the line with an infinite accuracy bound: 'no-solution')
-            const m = seen(0, 0, 0, [[1, 0], [2, 0], [-1, 0]], [0.01, 0.01, 0.01]);
+            const m = seen(
+                0,
+                0,
+                0,
+                [
+                    [1, 0],
+                    [2, 0],
+                    [-1, 0],
+                ],
+                [0.01, 0.01, 0.01],
+            );
             const { p, causes } = await triangulate(m);
             expect(p).to.equal(undefined);
             expect(causes).to.deep.equal(['degenerate-geometry']);

@@ -266,10 +266,9 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         const solution = MultilaterationFallback.solve(measurements, dims, prior, local.meanZ);
         if (!solution) return object;
         if (!Number.isFinite(solution.accuracy)) {
-            const count = `${measurements.length} usable reference${measurements.length === 1 ? '' : 's'}`;
             this.warnOnce(
                 'non-finite-solve',
-                `object "${object.uid}": the fallback for ${count} has no finite accuracy (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
+                `object "${object.uid}" has ${measurements.length} usable references: their fallback has no finite accuracy (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
             );
             return object;
         }
