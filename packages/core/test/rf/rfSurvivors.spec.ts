@@ -336,6 +336,25 @@ describe('rf: exact cases for the surviving mutants', () => {
         });
     });
 
+    it('Triangulation.total at 1e103 m: a solve whose products overflow gives no pose, never an infinite coordinate', () => {
+        // the robot at (1e103, 2e103); k31 (a squared length, about 1e206) times a length (1e103) overflows
+        // while the determinant D (about 1e206) does not: x or y is infinite, so that order has no pose
+        const m = seen(
+            1e103,
+            2e103,
+            0.2,
+            [
+                [4e103, 6e103],
+                [1e103, 7e103],
+                [-3e103, 2e103],
+            ],
+            [0.01, 0.01, 0.01],
+        );
+        const p = Triangulation.total(m);
+        if (p) for (const v of [p.x, p.y, p.heading]) expect(Number.isFinite(v)).to.equal(true);
+        expect(p).to.equal(undefined);
+    });
+
     it('Triangulation.total near the circle through the references: the same answer at 1 m and at 1 km', () => {
         // beacons at (R, 0), (0, -R), (-R, 0) on the circle of radius R around (0, 0); the robot ε R outside it
         // above (0.6 R, 0.8 R). ToTal's determinant D is a squared length: compared with 1e-10 of the squared
