@@ -355,6 +355,41 @@ describe('rf: exact cases for the surviving mutants', () => {
         expect(p).to.equal(undefined);
     });
 
+    it('Triangulation.total: the box of the polish is 1e-6 of the mean distance from the pose, wherever the origin is', () => {
+        // the robot at (10, 0) (then at (0, 10)), beacons in one direction at (-10, 0) and (-12, 0) and one at
+        // (-10, 2): mean distance 20.7 m, a box of 2.1e-5 m around ToTal's point (1e-6 m off). Distances
+        // taken to the mirror image (-10, 0) of the pose would be 0, 2 and 2 m: a box of 1.3e-6 m that
+        // holds the polish short of the pose.
+        const a = Triangulation.total(
+            seen(
+                10,
+                0,
+                0.2,
+                [
+                    [-10, 0],
+                    [-12, 0],
+                    [-10, 2],
+                ],
+                [0.01, 0.01, 0.01],
+            ),
+        )!;
+        expect(Math.hypot(a.x - 10, a.y)).to.be.below(1e-11);
+        const b = Triangulation.total(
+            seen(
+                0,
+                10,
+                0.2,
+                [
+                    [0, -10],
+                    [0, -12],
+                    [2, -10],
+                ],
+                [0.01, 0.01, 0.01],
+            ),
+        )!;
+        expect(Math.hypot(b.x, b.y - 10)).to.be.below(1e-11);
+    });
+
     it('Triangulation.total near the circle through the references: the same answer at 1 m and at 1 km', () => {
         // beacons at (R, 0), (0, -R), (-R, 0) on the circle of radius R around (0, 0); the robot ε R outside it
         // above (0.6 R, 0.8 R). ToTal's determinant D is a squared length: compared with 1e-10 of the squared
