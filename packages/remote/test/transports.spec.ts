@@ -117,9 +117,17 @@ describe('MQTTClient: options, topics and the mqtt.js client', () => {
 
     it('gives mqtt.js its options: defaults, and credentials, TLS and mqttOptions as given (mqttOptions win)', async () => {
         const { url, kind } = await testServices.mqtt();
-        // a protocol version other than the default 4 (MQTT 3.1.1): 5 where the broker has it; aedes has
-        // only 3 and 4 (Mosquitto refuses 3.1 here)
-        const version = kind === 'aedes' ? 3 : 5;
+        // protocol version 5 where the broker has it. The embedded aedes broker (a machine without
+        // Mosquitto) has MQTT 3.1.1 only: it refuses 5, which shows the option reached it, and the
+        // rest is checked at version 4
+        const version: 4 | 5 = kind === 'aedes' ? 4 : 5;
+        if (kind === 'aedes') {
+            const v5 = new MQTTClient({ url, id: `v5-${newPrefix()}`, prefix: newPrefix(), protocolVersion: 5, logger: quiet });
+            const refused = await v5.connect().catch((e) => e);
+            expect(refused).to.be.instanceOf(RemoteError);
+            expect(refused.message).to.contain('Unacceptable protocol version');
+            await v5.close();
+        }
         const plain = new MQTTClient({ url, id: `plain-${newPrefix()}`, prefix: newPrefix(), logger: quiet });
         const cid = `cid-${process.pid}-${++seq}`;
         const tuned = new MQTTClient({
