@@ -14,6 +14,18 @@ describe('CSV with untrusted input', function () {
     this.timeout(60000);
     let dir: string;
     before(() => (dir = tmpDir()));
+
+    /** A file of `head`, then `chunks` times 8 MiB of the character `fill`, then `tail`. */
+    function bigFile(name: string, head: string, fill: string, chunks: number, tail: string): string {
+        const file = path.join(dir, name);
+        const fd = fs.openSync(file, 'w');
+        fs.writeSync(fd, head);
+        const chunk = Buffer.alloc(8 * 1024 * 1024, fill);
+        for (let i = 0; i < chunks; i++) fs.writeSync(fd, chunk);
+        fs.writeSync(fd, tail);
+        fs.closeSync(fd);
+        return file;
+    }
     after(() => cleanup());
 
     it('escapeFormula escapes = + - @ tab CR starts; numbers and numeric text stay as they are', () => {
@@ -58,13 +70,7 @@ describe('CSV with untrusted input', function () {
     });
 
     it('a 200 MB line of commas gives a fatal CSVError CSV_LIMIT (maxFields) and the process lives', async () => {
-        const file = path.join(dir, 'commas.csv');
-        const fd = fs.openSync(file, 'w');
-        fs.writeSync(fd, 'a,b\n1,2\n');
-        const chunk = Buffer.alloc(8 * 1024 * 1024, ',');
-        for (let i = 0; i < 25; i++) fs.writeSync(fd, chunk);
-        fs.writeSync(fd, '\n3,4\n');
-        fs.closeSync(fd);
+        const file = bigFile('commas.csv', 'a,b\n1,2\n', ',', 25, '\n3,4\n');
         expect(fs.statSync(file).size).to.be.greaterThan(200 * 1000 * 1000);
         const heapBefore = process.memoryUsage().heapUsed;
         const reader = new CSVReader(file);
@@ -84,13 +90,7 @@ describe('CSV with untrusted input', function () {
     });
 
     it('a 40 MB row past maxRecordSize: the rows before it are handed out, then CSV_LIMIT, and the rest is not read', async () => {
-        const file = path.join(dir, 'long-row.csv');
-        const fd = fs.openSync(file, 'w');
-        fs.writeSync(fd, 'a,b\n1,2\n3,4\n');
-        const chunk = Buffer.alloc(8 * 1024 * 1024, 'x');
-        for (let i = 0; i < 5; i++) fs.writeSync(fd, chunk);
-        fs.writeSync(fd, ',5\n6,7\n');
-        fs.closeSync(fd);
+        const file = bigFile('long-row.csv', 'a,b\n1,2\n3,4\n', 'x', 5, ',5\n6,7\n');
         const reader = new CSVReader(file); // maxRecordSize: 1 MiB by default
         const results = await readAll(reader);
         expect(results.map((r) => r.row ?? r.error!.code)).to.deep.equal([{ a: '1', b: '2' }, { a: '3', b: '4' }, 'CSV_LIMIT']);
