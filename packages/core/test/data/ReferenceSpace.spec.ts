@@ -212,6 +212,18 @@ describe('ReferenceSpace: arguments, chains and what a transform carries', () =>
         expect(() => s.rotation({ yaw: 90, speed: 1 } as any)).to.throw(InvalidValueError, 'Invalid rotation {"yaw":90,"speed":1}');
         expect(() => s.rotation({ yaw: 'north' } as any)).to.throw(InvalidValueError);
         expect(() => s.rotation({ yaw: 90, unit: 'degree' } as any)).to.throw(InvalidValueError);
+        // angles that are not finite, in every form the rotation takes
+        s.rotation(0, 0, 1);
+        const before = s.rotationQuaternion.toArray();
+        expect(() => s.rotation({ yaw: NaN })).to.throw(InvalidValueError, 'Invalid rotation {"yaw":null}');
+        expect(() => s.rotation({ x: 0, y: Infinity, z: 0 })).to.throw(InvalidValueError);
+        expect(() => s.rotation(new Euler(NaN, 0, 0))).to.throw(InvalidValueError, 'Invalid rotation: Euler angles (NaN, 0, 0)');
+        expect(() => s.rotation(new THREE.Quaternion(0, 0, NaN, 1))).to.throw(
+            InvalidValueError,
+            'Invalid rotation: the quaternion (0, 0, NaN, 1) is not finite',
+        );
+        expect(s.rotationQuaternion.toArray()).to.eql(before);
+        s.rotation(0, 0, 0);
         expect(() => s.unit('meter' as any)).to.throw(InvalidValueError, "A reference space's unit must be a LengthUnit, not meter");
         expect(() => s.unit({ name: 'furlong' } as any)).to.throw(InvalidValueError, "A reference space's unit must be a LengthUnit, not furlong");
         // nothing was changed by the refused calls

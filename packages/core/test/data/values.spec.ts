@@ -21,6 +21,17 @@ const threeQ = (x: number, y: number, z: number, order: THREE.EulerOrder) =>
     components(new THREE.Quaternion().setFromEuler(new THREE.Euler(x, y, z, order)));
 
 describe('orientation and sensor values', () => {
+    it('fromEuler refuses an angle that is not a finite number, in each form, with an InvalidValueError naming it', () => {
+        expect(() => Orientation.fromEuler({ yaw: NaN })).to.throw(InvalidValueError, 'Orientation.fromEuler: an angle must be a finite number, got NaN');
+        expect(() => Orientation.fromEuler({ roll: 0, pitch: -Infinity })).to.throw(InvalidValueError, 'got -Infinity');
+        expect(() => Orientation.fromEuler({ x: 0, y: 0, z: Infinity })).to.throw(InvalidValueError, 'got Infinity');
+        expect(() => Orientation.fromEuler({ yaw: '90' as any })).to.throw(InvalidValueError, 'got 90');
+        expect(() => Orientation.fromEuler(new THREE.Euler(0, NaN, 0))).to.throw(InvalidValueError);
+        expect(() => Orientation.fromEuler([0, 0, NaN])).to.throw(InvalidValueError);
+        // undefined angles are 0
+        expect(Orientation.fromEuler({ yaw: undefined }).toArray()).to.eql([0, 0, 0, 1]);
+    });
+
     it('fromEuler takes arrays and typed arrays as x, y, z in radians (order XYZ)', () => {
         const expected = threeQ(0.1, 0.2, 0.3, 'XYZ');
         expect(components(Orientation.fromEuler([0.1, 0.2, 0.3]))).to.eql(expected);

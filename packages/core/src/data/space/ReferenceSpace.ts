@@ -123,9 +123,15 @@ export class ReferenceSpace extends DataObject {
         z = 0,
         unit: AngleUnit = AngleUnit.RADIAN,
     ): this {
-        if (a instanceof THREE.Quaternion) this._rotation.copy(a).normalize();
-        else if (a instanceof THREE.Euler) this._rotation.setFromEuler(a);
-        else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        if (a instanceof THREE.Quaternion) {
+            if (![a.x, a.y, a.z, a.w].every(Number.isFinite))
+                throw new InvalidValueError(`Invalid rotation: the quaternion (${a.x}, ${a.y}, ${a.z}, ${a.w}) is not finite`);
+            this._rotation.copy(a).normalize();
+        } else if (a instanceof THREE.Euler) {
+            if (![a.x, a.y, a.z].every(Number.isFinite))
+                throw new InvalidValueError(`Invalid rotation: Euler angles (${a.x}, ${a.y}, ${a.z})`);
+            this._rotation.setFromEuler(a);
+        } else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
         else if (isYawPitchRoll(a)) this._rotation.copy(Orientation.fromEuler(a));
         else throw new InvalidValueError(`Invalid rotation ${typeof a === 'object' ? JSON.stringify(a) : [a, y, z]}`);
         return this.changed();

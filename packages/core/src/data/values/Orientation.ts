@@ -44,7 +44,7 @@ export class Orientation extends Quaternion {
      * components `{ x, y, z, order }` (upstream 1.x's form, rotations about X, Y and Z in `order`,
      * default 'XYZ') or from an Euler.
      *
-     * @throws {InvalidValueError} When yaw/pitch/roll and x/y/z are mixed
+     * @throws {InvalidValueError} When yaw/pitch/roll and x/y/z are mixed, or an angle is not a finite number
      */
     public static fromEuler(
         value: YawPitchRoll | EulerComponents | THREE.Euler | ArrayLike<number>,
@@ -52,7 +52,12 @@ export class Orientation extends Quaternion {
     ): Orientation {
         if (value instanceof THREE.Euler || isArrayLike(value)) return Orientation.fromQuaternion(Quaternion.fromEuler(value, order));
         const unit = value.unit ?? AngleUnit.RADIAN;
-        const c = (v: number | undefined) => (v === undefined ? 0 : unit.convert(v, AngleUnit.RADIAN));
+        const c = (v: number | undefined) => {
+            if (v === undefined) return 0;
+            if (typeof v !== 'number' || !Number.isFinite(v))
+                throw new InvalidValueError(`Orientation.fromEuler: an angle must be a finite number, got ${String(v)}`);
+            return unit.convert(v, AngleUnit.RADIAN);
+        };
         const e = value as EulerComponents;
         const v = value as YawPitchRoll;
         if (e.x !== undefined || e.y !== undefined || e.z !== undefined) {
