@@ -364,7 +364,12 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
             position.accuracy = LengthUnit.METER.convert(accuracy, position.unit);
             object.setPosition(position);
         } catch {
-            this.warnOnce('no-solution', 'the solver did not find a finite position: frame passed on unchanged');
+            this.warnOnce(
+                'no-solution',
+                Number.isFinite(accuracy)
+                    ? 'the solver did not find a finite position: frame passed on unchanged'
+                    : `the solution has no finite accuracy (${accuracy} m): frame passed on unchanged`,
+            );
         }
         return object;
     }

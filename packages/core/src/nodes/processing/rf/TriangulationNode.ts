@@ -218,7 +218,12 @@ export class TriangulationNode<In extends DataFrame = DataFrame> extends Relativ
             position.accuracy = LengthUnit.METER.convert(accuracyMeters, position.unit);
             object.setPosition(position);
         } catch {
-            this.warnOnce('no-solution', 'the solver did not find a finite position: frame passed on unchanged');
+            this.warnOnce(
+                'no-solution',
+                Number.isFinite(accuracyMeters)
+                    ? 'the solver did not find a finite position: frame passed on unchanged'
+                    : `the solution has no finite accuracy (${accuracyMeters} m): frame passed on unchanged`,
+            );
         }
         return object;
     }
