@@ -247,7 +247,7 @@ describe('rf: exact cases for the surviving mutants', () => {
         });
 
         it('MultilaterationNode, two of five ranges 1.3e154 m: the RMS residual overflows: unchanged, no-solution', async () => {
-            // the three others fix (3, 4); the two absurd ranges weigh nothing in the linear solve, and their
+            // the two absurd ranges pull the solution about 1e153 m away (the warning names it), and the
             // squared residuals (1.69e308 each) sum to Infinity: no accuracy, so no position
             const node = new ProbeMultilateration();
             const { push, warnings } = await harness(node);
@@ -267,7 +267,7 @@ describe('rf: exact cases for the surviving mutants', () => {
             expect(out.source!.getPosition()).to.equal(undefined);
             expect(node.causes()).to.deep.equal(['no-solution']);
             expect(warnings).to.have.length(1);
-            expect(warnings[0]).to.match(/: the solution has no finite accuracy \(Infinity m\): frame passed on unchanged$/);
+            expect(warnings[0]).to.match(/: the solution \(\S+, \S+\) with an accuracy of Infinity m is not finite: frame passed on unchanged$/);
         });
 
         it('FingerprintingNode, neighbours at x = 1e308 and 1.5e308: their weighted mean overflows: unchanged, no-solution', async () => {
@@ -567,7 +567,7 @@ describe('rf: exact cases for the surviving mutants', () => {
             // taken for a contradiction first, and the direct solution is the one reported)
             expect(warnings).to.have.length(2);
             expect(warnings[0]).to.contain('the angles of arrival contradict each other');
-            expect(warnings[1]).to.match(/: the solution has no finite accuracy \((Infinity|NaN) m\): frame passed on unchanged$/);
+            expect(warnings[1]).to.match(/: the solution \(\S+, \S+\) with an accuracy of (Infinity|NaN) m is not finite: frame passed on unchanged$/);
         });
     });
 });

@@ -54,7 +54,8 @@ export class Orientation extends Quaternion {
         const unit = value.unit ?? AngleUnit.RADIAN;
         const c = (v: number | undefined) => {
             if (v === undefined) return 0;
-            if (typeof v !== 'number' || !Number.isFinite(v))
+            if (!Number.isFinite(v))
+                // false for anything but a finite number
                 throw new InvalidValueError(`Orientation.fromEuler: an angle must be a finite number, got ${String(v)}`);
             return unit.convert(v, AngleUnit.RADIAN);
         };

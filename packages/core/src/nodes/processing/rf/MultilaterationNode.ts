@@ -364,11 +364,10 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
             position.accuracy = LengthUnit.METER.convert(accuracy, position.unit);
             object.setPosition(position);
         } catch {
+            const at = (['x', 'y', 'z'] as const).slice(0, dims).map((k) => point[k]);
             this.warnOnce(
                 'no-solution',
-                Number.isFinite(accuracy)
-                    ? 'the solver did not find a finite position: frame passed on unchanged'
-                    : `the solution has no finite accuracy (${accuracy} m): frame passed on unchanged`,
+                `the solution (${at.join(', ')}) with an accuracy of ${accuracy} m is not finite: frame passed on unchanged`,
             );
         }
         return object;

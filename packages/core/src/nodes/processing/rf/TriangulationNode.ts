@@ -220,9 +220,7 @@ export class TriangulationNode<In extends DataFrame = DataFrame> extends Relativ
         } catch {
             this.warnOnce(
                 'no-solution',
-                Number.isFinite(accuracyMeters)
-                    ? 'the solver did not find a finite position: frame passed on unchanged'
-                    : `the solution has no finite accuracy (${accuracyMeters} m): frame passed on unchanged`,
+                `the solution (${pose.x}, ${pose.y}) with an accuracy of ${accuracyMeters} m is not finite: frame passed on unchanged`,
             );
         }
         return object;
