@@ -122,7 +122,7 @@ export class PageChannel {
             this._cursors[id] = total;
         }
         const update: UpdateMessage = {
-            seq: ++this._seq,
+            seq: this._seq + 1, // counted below, once the update is known to go out
             now: shared.now,
             state: shared.state,
             nodes: shared.nodes,
@@ -144,6 +144,8 @@ export class PageChannel {
             if (this._endedSent && samples.length === 0 && !update.frame && !update.newTracks) return undefined;
             this._endedSent = true;
         }
+        // seq numbers the updates a page gets, without gaps: a page can tell a lost one
+        this._seq = update.seq;
         return update;
     }
 }

@@ -107,6 +107,7 @@ export const NODE_COUNTERS = ['in', 'out', 'inRate', 'outRate', 'queue', 'drops'
 
 /** About 20 times a second. */
 export interface UpdateMessage {
+    /** 1, 2, 3, ... for the updates this page got, without gaps (a gap is a lost update). */
     seq: number;
     now: number;
     state: 'running' | 'ended';

@@ -196,6 +196,8 @@ describe('PageChannel (one page: its window, cursors and budget, without a serve
         c.page.reset();
         c.tick(0, 'ended');
         expect(c.socket.updates.length).to.equal(6);
+        // the ticks that sent nothing took no number: the page sees 1, 2, 3 ... without a gap
+        expect(c.socket.updates.map((u) => u.update.seq)).to.deep.equal([1, 2, 3, 4, 5, 6]);
     });
 
     it('a reset after the model ended sends the ended state again, also when there is nothing else to send', () => {
