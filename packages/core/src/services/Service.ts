@@ -5,7 +5,8 @@ import type { Model } from '../model/Model';
 /**
  * A service is shared by every node of a model: data storage, time, workers, remote links.
  * Services are added with `ModelBuilder.addService()` and built before the nodes. A subclass
- * can listen to `build` (async listeners are awaited) and `destroy`.
+ * can listen to `build` (async listeners are awaited) and `destroy`. A `new Service()` of its
+ * own (as upstream 1.x allows) is a named event emitter the model's nodes can find by uid or name.
  *
  * @example
  * ```ts
@@ -14,7 +15,7 @@ import type { Model } from '../model/Model';
  * }
  * ```
  */
-export abstract class Service extends EventEmitter {
+export class Service extends EventEmitter {
     /** Unique identifier of the service. */
     public uid: string = generateUUID();
     /** The model this service belongs to (set when the model is built). */

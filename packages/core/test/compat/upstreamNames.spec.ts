@@ -208,7 +208,7 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
     });
 
     it("service.logger: an assigned logger is the service's own field (replaced again, listed, removed back to the model's)", async () => {
-        const service = new (Service as unknown as new () => Service)(); // upstream's Service is not abstract
+        const service = new Service(); // upstream's Service is not abstract, nor is this one
         const logs: string[] = [];
         const model = await ModelBuilder.create().addService(service).from().to().build();
         model.logger = (_level, message) => void logs.push(`model: ${message}`);
@@ -223,7 +223,7 @@ describe('compat (upstream 1.x names): behaviour behind the old names', () => {
     });
 
     it("model.emit('destroy') tells a failed destroy through the model's logger", async () => {
-        const service = new (Service as unknown as new () => Service)();
+        const service = new Service();
         service.on('destroy', () => {
             throw new Error('stuck');
         });
