@@ -33,10 +33,13 @@ function isPlain(value: unknown, depth = 0): boolean {
     return Object.values(value as object).every((v) => isPlain(v, depth + 1));
 }
 
-/** Whether a property of a node crosses to the workers: plain data, registered objects, arrays of them. */
-function crosses(value: unknown): boolean {
+/**
+ * Whether a property of a node crosses to the workers: plain data, registered objects, arrays of
+ * them (nested at most 32 deep: an array that contains itself does not cross).
+ */
+function crosses(value: unknown, depth = 0): boolean {
     if (isPlain(value)) return true;
-    if (Array.isArray(value)) return value.every(crosses);
+    if (Array.isArray(value)) return depth < 32 && value.every((v) => crosses(v, depth + 1));
     return typeof value === 'object' && DataSerializer.isRegistered((value as object).constructor);
 }
 
