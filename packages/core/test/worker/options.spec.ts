@@ -1,0 +1,110 @@
+import { expect } from 'chai';
+import * as os from 'os';
+import { DataFrame, DataObject, GraphShapeBuilder, InvalidValueError, ModelBuilder, Service, WorkerNode, WorkerNodeOptions } from '../../src';
+import { workerModel } from './helpers';
+
+// The options a WorkerNode checks on the main thread, before any worker thread starts: the pool
+// size when it is created, the queueing and fault options when its model is built (the build
+// fails before the pool starts a worker), and what its getters say before it is built.
+
+/** The error a model with this WorkerNode fails to build with (its cause, when the build wraps it). */
+async function buildError(options: WorkerNodeOptions): Promise<Error | undefined> {
+    const worker = new WorkerNode(() => undefined, { poolSize: 1, ...options });
+    const error = await ModelBuilder.create()
+        .from()
+        .via(worker)
+        .to()
+        .build()
+        .then(
+            (model) => model.destroy().then(() => undefined),
+            (e) => e,
+        );
+    return error?.cause ?? error;
+}
+
+describe('WorkerNode options checked on the main thread', () => {
+    it('poolSize must be an integer >= 1; without one it is the number of CPUs minus one, at least 1', () => {
+        for (const poolSize of [0, -1, 1.5, NaN])
+            expect(() => new WorkerNode(() => undefined, { poolSize })).to.throw(
+                InvalidValueError,
+                `WorkerNode poolSize must be an integer >= 1 (got ${poolSize})`,
+            );
+        expect(new WorkerNode(() => undefined, { poolSize: 1 }).poolSize).to.equal(1);
+        expect(new WorkerNode(() => undefined, { poolSize: 3 }).poolSize).to.equal(3);
+        const cpus = typeof os.availableParallelism === 'function' ? os.availableParallelism() : os.cpus().length;
+        expect(new WorkerNode(() => undefined).poolSize).to.equal(Math.max(1, cpus - 1));
+    });
+
+    it('before it is built a WorkerNode has no workers, no restarts and answers no pulls', () => {
+        const worker = new WorkerNode(() => undefined, { poolSize: 2 });
+        expect(worker.workers).to.deep.equal([]);
+        expect(worker.restarts).to.equal(0);
+        expect(worker.answersPull).to.equal(false);
+        expect(worker.kind).to.equal('function');
+        expect(() => new WorkerNode(undefined)).to.throw(
+            InvalidValueError,
+            'WorkerNode needs a builder function, the path of a graph file or a node instance',
+        );
+        expect(() => new WorkerNode(42 as any, { worker: 'fixtures/graph.js' })).to.throw(InvalidValueError, /needs a builder function/);
+    });
+
+    it('workerBatchTime must be >= 0', async () => {
+        for (const workerBatchTime of [-1, -0.5, NaN]) {
+            const error = await buildError({ workerBatchTime });
+            expect(error).to.be.instanceOf(InvalidValueError);
+            expect(error!.message).to.equal(`WorkerNode workerBatchTime must be >= 0 (got ${workerBatchTime})`);
+        }
+    });
+
+    it('workerConcurrency must be an integer >= 1, workerQueueSize, maxRetries and maxRestarts integers >= 0', async () => {
+        const cases: Array<[WorkerNodeOptions, string]> = [
+            [{ workerConcurrency: 0 }, 'WorkerNode workerConcurrency must be an integer >= 1 (got 0)'],
+            [{ workerConcurrency: 2.5 }, 'WorkerNode workerConcurrency must be an integer >= 1 (got 2.5)'],
+            [{ workerQueueSize: -1 }, 'WorkerNode workerQueueSize must be an integer >= 0 (got -1)'],
+            [{ workerQueueSize: 0.5 }, 'WorkerNode workerQueueSize must be an integer >= 0 (got 0.5)'],
+            [{ maxRetries: -1 }, 'WorkerNode maxRetries must be an integer >= 0 (got -1)'],
+            [{ maxRetries: NaN }, 'WorkerNode maxRetries must be an integer >= 0 (got NaN)'],
+            [{ maxRestarts: -2 }, 'WorkerNode maxRestarts must be an integer >= 0 (got -2)'],
+            [{ maxRestarts: 1.5 }, 'WorkerNode maxRestarts must be an integer >= 0 (got 1.5)'],
+        ];
+        for (const [options, message] of cases) {
+            const error = await buildError(options);
+            expect(error, message).to.be.instanceOf(InvalidValueError);
+            expect(error!.message).to.equal(message);
+        }
+    });
+});
+
+describe('WorkerNode options that reach the workers (one worker thread each)', () => {
+    class Calculator extends Service {}
+    const graph = (builder: GraphShapeBuilder): void => {
+        const { CallbackNode } = require('@openhps/core');
+        builder.via(new CallbackNode());
+    };
+    const methods = [{ name: 'has', handler: (model: any, name: string): boolean => model.findService(name) !== undefined }];
+
+    it("the smallest allowed values (0, and 1 for workerConcurrency) are accepted; by default a worker finds the main thread's services", async () => {
+        const worker = new WorkerNode(graph, {
+            poolSize: 1,
+            workerConcurrency: 1,
+            workerQueueSize: 0,
+            workerBatchTime: 0,
+            maxRetries: 0,
+            maxRestarts: 0,
+            methods,
+        });
+        const { model, done } = await workerModel(worker, { count: 1, services: [new Calculator()] });
+        expect(worker.workers.map((w) => w.state)).to.deep.equal(['ready']);
+        await model.push(new DataFrame(new DataObject('a')));
+        expect((await done).map((f) => f.source!.uid)).to.deep.equal(['a']);
+        expect(await worker.invokeMethod('has', 'Calculator')).to.equal(true);
+        await model.destroy();
+    });
+
+    it("proxyServices false: a worker finds none of the main thread's services", async () => {
+        const worker = new WorkerNode(graph, { poolSize: 1, proxyServices: false, methods });
+        const { model } = await workerModel(worker, { services: [new Calculator()] });
+        expect(await worker.invokeMethod('has', 'Calculator')).to.equal(false);
+        await model.destroy();
+    });
+});
