@@ -197,7 +197,7 @@ describe('WorkerNode: faults and back-pressure', () => {
     });
 
     describe('a bounded queue per worker', () => {
-        async function gatedModel(overflow: OverflowPolicy | 'block') {
+        async function gatedModel(overflow: OverflowPolicy | 'block' | undefined) {
             const gate = new Gate();
             const worker = new WorkerNode(
                 (builder: GraphShapeBuilder) => {
@@ -240,8 +240,8 @@ describe('WorkerNode: faults and back-pressure', () => {
             await model.destroy();
         });
 
-        for (const policy of ['queue', 'block'] as const)
-            it(`${policy}: the push waits until there is room${policy === 'block' ? ' (the deprecated name of queue)' : ''}`, async () => {
+        for (const policy of ['queue', 'block', undefined] as const)
+            it(`${policy ?? 'no workerOverflow (queue, the default)'}: the push waits until there is room${policy === 'block' ? ' (the deprecated name of queue)' : ''}`, async () => {
                 const { gate, worker, model, frames, received } = await gatedModel(policy);
                 const settled: string[] = [];
                 const pushes = frames.map((f) => model.push(f).then(() => settled.push(f.source!.uid)));

@@ -33,7 +33,17 @@ describe('WorkerNode environment (environment.ts)', () => {
 
     before(() => {
         dir = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-env-'));
-        for (const file of ['g.ts', 'g.js', 'only.cjs', 'plain', 'pkg/index.js', 'tspkg/index.ts', 'tspkg/index.js', 'second/g.js', 'second/x.js']) {
+        for (const file of [
+            'g.ts',
+            'g.js',
+            'only.cjs',
+            'plain',
+            'pkg/index.js',
+            'tspkg/index.ts',
+            'tspkg/index.js',
+            'second/g.js',
+            'second/x.js',
+        ]) {
             fs.mkdirSync(path.dirname(path.join(dir, file)), { recursive: true });
             fs.writeFileSync(path.join(dir, file), '');
         }
@@ -71,7 +81,14 @@ describe('WorkerNode environment (environment.ts)', () => {
             expect(workerExecArgv(false, [], false)).to.deep.equal(argv);
             expect(workerExecArgv(false)).to.deep.equal(['-r', 'my-preload', '--loader=custom', '--max-old-space-size=100']);
         });
-        const hooks = ['--loader', 'esbuild-register', '--experimental-loader=@swc/register', '--require=ts-node/register', '--import', 'tsx'];
+        const hooks = [
+            '--loader',
+            'esbuild-register',
+            '--experimental-loader=@swc/register',
+            '--require=ts-node/register',
+            '--import',
+            'tsx',
+        ];
         withExecArgv(hooks, () => expect(workerExecArgv(false)).to.deep.equal([]));
         withExecArgv(['--experimental-loader', 'x'], () => expect(workerExecArgv(false)).to.deep.equal(['--experimental-loader', 'x']));
         // a preload option at the end has no value

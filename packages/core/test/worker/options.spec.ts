@@ -1,6 +1,15 @@
 import { expect } from 'chai';
 import * as os from 'os';
-import { DataFrame, DataObject, GraphShapeBuilder, InvalidValueError, ModelBuilder, Service, WorkerNode, WorkerNodeOptions } from '../../src';
+import {
+    DataFrame,
+    DataObject,
+    GraphShapeBuilder,
+    InvalidValueError,
+    ModelBuilder,
+    Service,
+    WorkerNode,
+    WorkerNodeOptions,
+} from '../../src';
 import { workerModel } from './helpers';
 
 // The options a WorkerNode checks on the main thread, before any worker thread starts: the pool
@@ -56,7 +65,7 @@ describe('WorkerNode options checked on the main thread', () => {
         }
     });
 
-    it('workerConcurrency must be an integer >= 1, workerQueueSize, maxRetries and maxRestarts integers >= 0', async () => {
+    it('workerConcurrency must be an integer >= 1, workerQueueSize, maxRetries and maxRestarts integers >= 0, workerOverflow a policy', async () => {
         const cases: Array<[WorkerNodeOptions, string]> = [
             [{ workerConcurrency: 0 }, 'WorkerNode workerConcurrency must be an integer >= 1 (got 0)'],
             [{ workerConcurrency: 2.5 }, 'WorkerNode workerConcurrency must be an integer >= 1 (got 2.5)'],
@@ -66,6 +75,10 @@ describe('WorkerNode options checked on the main thread', () => {
             [{ maxRetries: NaN }, 'WorkerNode maxRetries must be an integer >= 0 (got NaN)'],
             [{ maxRestarts: -2 }, 'WorkerNode maxRestarts must be an integer >= 0 (got -2)'],
             [{ maxRestarts: 1.5 }, 'WorkerNode maxRestarts must be an integer >= 0 (got 1.5)'],
+            [
+                { workerOverflow: 'drop' as any },
+                'WorkerNode workerOverflow must be one of queue, drop-oldest, drop-newest, reject (got "drop")',
+            ],
         ];
         for (const [options, message] of cases) {
             const error = await buildError(options);

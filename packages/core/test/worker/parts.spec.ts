@@ -54,6 +54,10 @@ describe('JobQueue: first in, first out, with unshift to the front', () => {
         expect(queue.shift()).to.equal(undefined);
         queue.push('e');
         expect(queue.drain()).to.deep.equal(['e']);
+        // items put in front of a queue that had none shifted yet
+        queue.push('g');
+        queue.unshift('f');
+        expect(queue.drain()).to.deep.equal(['f', 'g']);
     });
 
     it('keeps its order across the compaction of a long queue (more than 1024 shifted, over half of the array)', () => {
@@ -100,7 +104,9 @@ describe('WorkerError and the errors that name a worker (workerErrors.ts)', () =
         expect(error.message).to.equal('Worker 2 of "pool" failed to start: no such file');
         expect([error.nodeUID, error.frameUID, error.cause]).to.deep.equal(['node-1', undefined, cause]);
         expect([error.workerIndex, error.threadId, error.remoteName, error.remoteStack]).to.deep.equal([2, 7, 'TypeError', cause.stack]);
-        expect(error.stack).to.equal('WorkerError: Worker 2 of "pool" failed to start: no such file\n    TypeError: no such file\n    at load (a.js:1:2)');
+        expect(error.stack).to.equal(
+            'WorkerError: Worker 2 of "pool" failed to start: no such file\n    TypeError: no such file\n    at load (a.js:1:2)',
+        );
         const fromString = startError(context, 'timed out');
         expect(fromString.message).to.equal('Worker 2 of "pool" failed to start: timed out');
         expect(fromString.cause).to.be.instanceOf(Error);
@@ -122,7 +128,12 @@ describe('WorkerError and the errors that name a worker (workerErrors.ts)', () =
         expect(error).to.be.instanceOf(WorkerError);
         expect(error.message).to.equal('Worker 2 of "pool" crashed: out of range');
         expect([error.nodeUID, error.frameUID, error.remoteNodeUID]).to.deep.equal(['node-1', 'frame-w', 'node-w']);
-        expect([error.workerIndex, error.threadId, error.remoteName, error.remoteStack]).to.deep.equal([2, 7, 'RangeError', serialized.stack]);
+        expect([error.workerIndex, error.threadId, error.remoteName, error.remoteStack]).to.deep.equal([
+            2,
+            7,
+            'RangeError',
+            serialized.stack,
+        ]);
         expect(error.stack).to.equal(
             'WorkerError: Worker 2 of "pool" crashed: out of range\n    in worker 2 (thread 7):\n    RangeError: out of range\n    at f (w.js:3:4)',
         );
@@ -137,12 +148,27 @@ describe('WorkerError and the errors that name a worker (workerErrors.ts)', () =
 describe('WorkerInvocations: the calls of invokeMethod', () => {
     /** A fake worker slot that records what is posted to it. */
     function handle(index: number, state: string, load: number): any {
-        return { index, state, load, threadId: 10 + index, posted: [] as any[], post(m: unknown) { this.posted.push(m); } };
+        return {
+            index,
+            state,
+            load,
+            threadId: 10 + index,
+            posted: [] as any[],
+            post(m: unknown) {
+                this.posted.push(m);
+            },
+        };
     }
     const owner = { name: 'pool', uid: 'node-1' };
 
     it('goes to the least busy ready worker, with encoded arguments, and resolves with the decoded result', async () => {
-        const handles = [handle(0, 'ready', 3), handle(1, 'starting', 0), handle(2, 'ready', 1), handle(3, 'ready', 1), handle(4, 'dead', 0)];
+        const handles = [
+            handle(0, 'ready', 3),
+            handle(1, 'starting', 0),
+            handle(2, 'ready', 1),
+            handle(3, 'ready', 1),
+            handle(4, 'dead', 0),
+        ];
         const calls = new WorkerInvocations({ handles } as any, owner);
         const first = calls.invoke('scale', [2, undefined]);
         // handle 2 and 3 both have load 1: the first of them wins (a strictly lower load replaces it)
@@ -177,13 +203,24 @@ describe('WorkerInvocations: the calls of invokeMethod', () => {
                 (e) => e,
             );
         const failed = settle(calls.invoke('a', []));
-        calls.onReturn(handles[0], { t: 'ret', id: 1, ok: false, error: { name: 'TypeError', message: 'bad argument', stack: 'TypeError: bad argument' } });
+        calls.onReturn(handles[0], {
+            t: 'ret',
+            id: 1,
+            ok: false,
+            error: { name: 'TypeError', message: 'bad argument', stack: 'TypeError: bad argument' },
+        });
         const e1 = (await failed) as WorkerError;
         expect(e1).to.be.instanceOf(WorkerError);
-        expect([e1.message, e1.remoteName, e1.workerIndex, e1.threadId]).to.deep.equal(['Worker 0 of "pool" bad argument', 'TypeError', 0, 10]);
+        expect([e1.message, e1.remoteName, e1.workerIndex, e1.threadId]).to.deep.equal([
+            'Worker 0 of "pool" bad argument',
+            'TypeError',
+            0,
+            10,
+        ]);
         const noError = settle(calls.invoke('a', []));
         calls.onReturn(handles[0], { t: 'ret', id: 2, ok: false });
-        expect(((await noError) as WorkerError).message).to.equal('Worker 0 of "pool" the method failed');
+        const e2 = (await noError) as WorkerError;
+        expect([e2.message, e2.remoteName]).to.deep.equal(['Worker 0 of "pool" the method failed', 'Error']);
 
         const onFirst = settle(calls.invoke('a', [])); // id 3, worker 0
         handles[0].load = 9;

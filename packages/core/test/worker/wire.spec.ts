@@ -160,7 +160,10 @@ describe('worker node instances: describeNode and nodeFromDescription (nodeInsta
     });
 
     it('a node of Node itself or of an unnamed class cannot be described', () => {
-        expect(() => describeNode(new Node(), [])).to.throw(InvalidValueError, 'WorkerNode: a node instance must be of a named subclass of Node');
+        expect(() => describeNode(new Node(), [])).to.throw(
+            InvalidValueError,
+            'WorkerNode: a node instance must be of a named subclass of Node',
+        );
         expect(() => describeNode(new (class extends Node<any, any> {})(), [])).to.throw(InvalidValueError, /named subclass of Node/);
     });
 
@@ -234,7 +237,11 @@ describe('worker graph: rewireEnds, evaluate and describe (workerGraph.ts)', () 
     it("evaluate gives the builder the environment's require, __filename, __dirname and path", () => {
         const pathModule = { sep: '/' };
         const env = { require: (id: string) => (id === 'path' ? pathModule : `module ${id}`), dirname: '/caller' };
-        const fn = evaluate('(builder, modelBuilder, args) => [require("x"), __filename, __dirname, path, args * 2]', '/caller/file.ts', env);
+        const fn = evaluate(
+            '(builder, modelBuilder, args) => [require("x"), __filename, __dirname, path, args * 2]',
+            '/caller/file.ts',
+            env,
+        );
         expect(fn(undefined as any, undefined as any, 21)).to.deep.equal(['module x', '/caller/file.ts', '/caller', pathModule, 42]);
         expect((fn(undefined as any, undefined as any, 1) as unknown[])[3]).to.equal(pathModule);
         // where require('path') throws (browsers), path is undefined
