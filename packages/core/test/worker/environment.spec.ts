@@ -2,6 +2,7 @@ import { expect } from 'chai';
 import * as fs from 'fs';
 import * as os from 'os';
 import * as path from 'path';
+import * as vm from 'vm';
 import {
     callerFile,
     cpuCount,
@@ -114,6 +115,46 @@ describe('WorkerNode environment (environment.ts)', () => {
         expect(rememberInvalidExecArgv(undefined)).to.equal(false);
         expect(rememberInvalidExecArgv({ code: refused.code, message: `invalid execArgv flags: ${t}-c,${t}-d` })).to.equal(true);
         withExecArgv([`${t}-c`, `${t}-d`, `${t}-e`], () => expect(workerExecArgv(false)).to.deep.equal([`${t}-e`]));
+    });
+
+    it('workerExecArgv takes only whole option names as preloads', () => {
+        // "-r" and "--import=" inside a longer option are not the preload options
+        withExecArgv(['--title-r', 'ts-node', '--no--import=tsx'], () =>
+            expect(workerExecArgv(false)).to.deep.equal(['--title-r', 'ts-node', '--no--import=tsx']),
+        );
+    });
+
+    it('rememberInvalidExecArgv reads the list with or without a space after "flags:", and around the commas', () => {
+        const t = `--openhps-test-${process.hrtime.bigint()}`;
+        expect(
+            rememberInvalidExecArgv({ code: 'ERR_WORKER_INVALID_EXEC_ARGV', message: `invalid execArgv flags:${t}-a , ${t}-b` }),
+        ).to.equal(true);
+        withExecArgv([`${t}-a`, `${t}-b`, `${t}-c`], () => expect(workerExecArgv(false)).to.deep.equal([`${t}-c`]));
+    });
+
+    it('callerFile skips frames without an absolute file (Function code, relative names) and reads file:// URLs and Windows paths; the stack API is left as it was', () => {
+        /** Call callerFile from a function compiled as if it were in the file `filename`. */
+        const from = (filename: string): string | undefined =>
+            vm.runInThisContext('(function (f) { return f(); })', { filename })(callerFile);
+        expect(new Function('f', 'return f()')(callerFile)).to.equal(__filename); // no file name: skipped
+        expect(from('relative/graph.js')).to.equal(__filename); // not absolute: skipped
+        expect(from('/abs/graph.js')).to.equal('/abs/graph.js');
+        expect(from('C:/graphs/graph.js')).to.equal('C:/graphs/graph.js');
+        expect(from('D:\\graphs\\graph.js')).to.equal('D:\\graphs\\graph.js');
+        if (process.platform !== 'win32') expect(from('file:///tmp/openhps-caller.js')).to.equal('/tmp/openhps-caller.js');
+        const limit = Error.stackTraceLimit;
+        const prepare = Error.prepareStackTrace; // source-map-support's, under ts-node
+        Error.stackTraceLimit = 7;
+        try {
+            expect(callerFile()).to.equal(__filename);
+            expect(Error.stackTraceLimit).to.equal(7);
+            expect(Error.prepareStackTrace).to.equal(prepare);
+            expect(new Error('after').stack)
+                .to.be.a('string')
+                .that.matches(/^Error: after\n/);
+        } finally {
+            Error.stackTraceLimit = limit;
+        }
     });
 
     it('the caller is the first file on the stack outside src/worker; the runner, cache folder and CPUs are where they should be', () => {

@@ -1,5 +1,6 @@
 import { expect } from 'chai';
 import * as os from 'os';
+import * as path from 'path';
 import {
     DataFrame,
     DataObject,
@@ -57,6 +58,29 @@ describe('WorkerNode options checked on the main thread', () => {
         expect(() => new WorkerNode(42 as any, { worker: 'fixtures/graph.js' })).to.throw(InvalidValueError, /needs a builder function/);
     });
 
+    it('methods must be an array of named functions; invokeMethod rejects an unknown name and a node that is not built', async () => {
+        expect(() => new WorkerNode(() => undefined, { methods: {} as any })).to.throw(
+            InvalidValueError,
+            'WorkerNode methods must be an array of { name, handler }',
+        );
+        expect(() => new WorkerNode(() => undefined, { methods: [null as any] })).to.throw(
+            InvalidValueError,
+            'WorkerNode methods need a name and a handler function each (got undefined)',
+        );
+        const worker = new WorkerNode(() => undefined, { name: 'pool', methods: [{ name: 'has', handler: () => true }] });
+        const settle = (p: Promise<unknown>): Promise<unknown> =>
+            p.then(
+                () => undefined,
+                (e) => e,
+            );
+        const unknown = (await settle(worker.invokeMethod('other'))) as Error;
+        expect(unknown).to.be.instanceOf(InvalidValueError);
+        expect(unknown.message).to.equal('WorkerNode "pool" has no method "other" (options.methods)');
+        const notBuilt = (await settle(worker.invokeMethod('has'))) as Error;
+        expect(notBuilt).to.be.instanceOf(InvalidValueError);
+        expect(notBuilt.message).to.equal('WorkerNode "pool" is not built: its workers are not running');
+    });
+
     it('workerBatchTime must be >= 0', async () => {
         for (const workerBatchTime of [-1, -0.5, NaN]) {
             const error = await buildError({ workerBatchTime });
@@ -90,9 +114,15 @@ describe('WorkerNode options checked on the main thread', () => {
 
 describe('WorkerNode options that reach the workers (one worker thread each)', () => {
     class Calculator extends Service {}
+    // the builder's __filename: the file that created the WorkerNode, or "[worker builder]" in options.directory
     const graph = (builder: GraphShapeBuilder): void => {
         const { CallbackNode } = require('@openhps/core');
-        builder.via(new CallbackNode());
+        const file = __filename;
+        builder.via(
+            new CallbackNode((frame: any) => {
+                frame.source.displayName = file;
+            }),
+        );
     };
     const methods = [{ name: 'has', handler: (model: any, name: string): boolean => model.findService(name) !== undefined }];
 
@@ -109,15 +139,18 @@ describe('WorkerNode options that reach the workers (one worker thread each)', (
         const { model, done } = await workerModel(worker, { count: 1, services: [new Calculator()] });
         expect(worker.workers.map((w) => w.state)).to.deep.equal(['ready']);
         await model.push(new DataFrame(new DataObject('a')));
-        expect((await done).map((f) => f.source!.uid)).to.deep.equal(['a']);
+        expect((await done).map((f) => [f.source!.uid, f.source!.displayName])).to.deep.equal([['a', __filename]]);
         expect(await worker.invokeMethod('has', 'Calculator')).to.equal(true);
         await model.destroy();
     });
 
-    it("proxyServices false: a worker finds none of the main thread's services", async () => {
-        const worker = new WorkerNode(graph, { poolSize: 1, proxyServices: false, methods });
-        const { model } = await workerModel(worker, { services: [new Calculator()] });
+    it("proxyServices false: a worker finds none of the main thread's services (and options.directory is its builder's folder)", async () => {
+        const directory = path.join(__dirname, 'fixtures');
+        const worker = new WorkerNode(graph, { poolSize: 1, proxyServices: false, methods, directory });
+        const { model, done } = await workerModel(worker, { count: 1, services: [new Calculator()] });
         expect(await worker.invokeMethod('has', 'Calculator')).to.equal(false);
+        await model.push(new DataFrame(new DataObject('b')));
+        expect((await done).map((f) => f.source!.displayName)).to.deep.equal([path.join(directory, '[worker builder]')]);
         await model.destroy();
     });
 });
