@@ -9,6 +9,7 @@ import {
     defaultTsCacheDir,
     loadWorkerThreads,
     rememberInvalidExecArgv,
+    tsSetup,
     resolveWorkerFile,
     runnerPath,
     runsFromSources,
@@ -44,6 +45,7 @@ describe('WorkerNode environment (environment.ts)', () => {
             'tspkg/index.js',
             'second/g.js',
             'second/x.js',
+            'node_modules/openhps-env-fixture/index.js',
         ]) {
             fs.mkdirSync(path.dirname(path.join(dir, file)), { recursive: true });
             fs.writeFileSync(path.join(dir, file), '');
@@ -60,6 +62,11 @@ describe('WorkerNode environment (environment.ts)', () => {
         expect(resolveWorkerFile('pkg', [dir])).to.equal(path.join(dir, 'pkg', 'index.js')); // a folder is not a file
         expect(resolveWorkerFile('tspkg', [dir])).to.equal(path.join(dir, 'tspkg', 'index.ts'));
         expect(resolveWorkerFile(path.join(dir, 'g.js'), ['/nowhere'])).to.equal(path.join(dir, 'g.js')); // absolute
+        expect(resolveWorkerFile(path.join(dir, 'g'), ['/nowhere'])).to.equal(path.join(dir, 'g.ts')); // absolute, with the variants
+        expect(resolveWorkerFile(path.join(dir, 'only'), ['/nowhere'])).to.equal(path.join(dir, 'only.cjs'));
+        // a module name is resolved from the bases (a package only they can reach)
+        expect(resolveWorkerFile('openhps-env-fixture', [dir])).to.equal(path.join(dir, 'node_modules', 'openhps-env-fixture', 'index.js'));
+        expect(resolveWorkerFile('openhps-env-fixture', [__dirname])).to.equal(undefined);
         expect(resolveWorkerFile('g', [path.join(dir, 'second'), dir])).to.equal(path.join(dir, 'second', 'g.js')); // first base wins
         expect(resolveWorkerFile('x', [dir, path.join(dir, 'second')])).to.equal(path.join(dir, 'second', 'x.js'));
         expect(resolveWorkerFile('chai', [__dirname])).to.equal(require.resolve('chai'));
@@ -155,6 +162,20 @@ describe('WorkerNode environment (environment.ts)', () => {
         } finally {
             Error.stackTraceLimit = limit;
         }
+    });
+
+    it("tsSetup with the main thread's ts-node: its tsconfig, a fingerprint key, and the cache folder (none for false)", () => {
+        const main = (process as any)[Symbol.for('ts-node.register.instance')];
+        expect(main, 'the specs run under ts-node').to.not.equal(undefined);
+        const setup = tsSetup(__dirname, '/tmp/openhps-cache')!;
+        expect(setup.tsNode).to.equal(require.resolve('ts-node'));
+        expect(setup.project).to.equal(main.configFilePath);
+        expect(setup.searchDir).to.equal(undefined);
+        expect(setup.compilerOptions).to.equal(undefined);
+        expect(setup.cacheDir).to.equal('/tmp/openhps-cache');
+        expect(setup.key).to.match(/^[0-9a-f]{40}$/);
+        expect(tsSetup(dir, false)!.cacheDir).to.equal(undefined);
+        expect(tsSetup(dir, false)!.key).to.equal(setup.key); // the same compiler and options wherever the file is
     });
 
     it('the caller is the first file on the stack outside src/worker; the runner, cache folder and CPUs are where they should be', () => {

@@ -154,6 +154,10 @@ describe('worker node instances: describeNode and nodeFromDescription (nodeInsta
         };
         node.positions = around(32);
         node.tooDeepPositions = around(33);
+        // a function is not data, even one without a prototype (Object.values of it would be empty)
+        const bare = (): number => 1;
+        Object.setPrototypeOf(bare, null);
+        node.bareFunction = bare;
         const description = describeNode(node, ['/abs/ScaleNode.js']);
         expect(Object.keys(description.state).sort()).to.deep.equal(['deepList', 'factor', 'label', 'lists', 'positions']);
         expect(decode(description.state.lists)).to.deep.equal([[1], [[2]]]);
