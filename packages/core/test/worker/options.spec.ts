@@ -12,6 +12,7 @@ import {
     WorkerNodeOptions,
 } from '../../src';
 import { workerModel } from './helpers';
+import { ScaleNode } from './fixtures/ScaleNode';
 
 // The options a WorkerNode checks on the main thread, before any worker thread starts: the pool
 // size when it is created, the queueing and fault options when its model is built (the build
@@ -79,6 +80,22 @@ describe('WorkerNode options checked on the main thread', () => {
         const notBuilt = (await settle(worker.invokeMethod('has'))) as Error;
         expect(notBuilt).to.be.instanceOf(InvalidValueError);
         expect(notBuilt.message).to.equal('WorkerNode "pool" is not built: its workers are not running');
+    });
+
+    it('a graph file, an options.worker and imports must be paths of files that exist', () => {
+        expect(() => new WorkerNode('fixtures/nothing-here.ts')).to.throw(
+            InvalidValueError,
+            `WorkerNode: cannot find the graph file "fixtures/nothing-here.ts" (looked in ${__dirname} and ${process.cwd()})`,
+        );
+        // options.worker is a path only: a function given there is not a builder
+        expect(() => new WorkerNode(undefined, { worker: (() => undefined) as any })).to.throw(
+            InvalidValueError,
+            'WorkerNode needs a builder function, the path of a graph file or a node instance',
+        );
+        expect(() => new WorkerNode(new ScaleNode(), { imports: [42 as any] })).to.throw(
+            InvalidValueError,
+            `WorkerNode: cannot find the module "42" of imports (looked in ${__dirname} and ${process.cwd()})`,
+        );
     });
 
     it('workerBatchTime must be >= 0', async () => {
