@@ -46,12 +46,13 @@ describe('WorkerNode options checked on the main thread', () => {
         expect(new WorkerNode(() => undefined).poolSize).to.equal(Math.max(1, cpus - 1));
     });
 
-    it('before it is built a WorkerNode has no workers, no restarts and answers no pulls', () => {
+    it('before it is built a WorkerNode has no workers, no restarts, answers no pulls and can be destroyed', async () => {
         const worker = new WorkerNode(() => undefined, { poolSize: 2 });
         expect(worker.workers).to.deep.equal([]);
         expect(worker.restarts).to.equal(0);
         expect(worker.answersPull).to.equal(false);
         expect(worker.kind).to.equal('function');
+        await worker.destroy(); // no pool to stop
         expect(() => new WorkerNode(undefined)).to.throw(
             InvalidValueError,
             'WorkerNode needs a builder function, the path of a graph file or a node instance',
