@@ -142,7 +142,14 @@ describe('WorkerNode options that reach the workers (one worker thread each)', (
             }),
         );
     };
-    const methods = [{ name: 'has', handler: (model: any, name: string): boolean => model.findService(name) !== undefined }];
+    const methods = [
+        { name: 'has', handler: (model: any, name: string): boolean => model.findService(name) !== undefined },
+        // the worker's own view of its thread: its old-generation limit and command-line options
+        {
+            name: 'thread',
+            handler: (): unknown => ({ limit: require('worker_threads').resourceLimits.maxOldGenerationSizeMb, argv: process.execArgv }),
+        },
+    ];
 
     it("the smallest allowed values (0, and 1 for workerConcurrency) are accepted; by default a worker finds the main thread's services", async () => {
         const worker = new WorkerNode(graph, {
@@ -152,6 +159,8 @@ describe('WorkerNode options that reach the workers (one worker thread each)', (
             workerBatchTime: 0,
             maxRetries: 0,
             maxRestarts: 0,
+            execArgv: ['--no-deprecation'],
+            resourceLimits: { maxOldGenerationSizeMb: 512 },
             methods,
         });
         const { model, done } = await workerModel(worker, { count: 1, services: [new Calculator()] });
@@ -159,6 +168,11 @@ describe('WorkerNode options that reach the workers (one worker thread each)', (
         await model.push(new DataFrame(new DataObject('a')));
         expect((await done).map((f) => [f.source!.uid, f.source!.displayName])).to.deep.equal([['a', __filename]]);
         expect(await worker.invokeMethod('has', 'Calculator')).to.equal(true);
+        // execArgv and resourceLimits reach the worker thread
+        const thread = await worker.invokeMethod('thread');
+        expect(thread.limit).to.equal(512);
+        expect(thread.argv).to.include('--no-deprecation');
+        expect(thread.argv).to.include('--conditions=openhps-src');
         await model.destroy();
     });
 
