@@ -40,7 +40,7 @@ const banner = `/*! @openhps/core ${pkg.version} | ${pkg.license} | https://open
 const WORKER_NODE_STUB = `
 import { Node } from '../graph/Node';
 import { WorkerNotSupportedError } from './WorkerNotSupportedError';
-export const WORKER_NOT_SUPPORTED = 'WorkerNode is not supported in this environment: in browsers it runs on Web Workers with the worker add-on (load openhps-core-worker.min.js after openhps-core.min.js)';
+export const WORKER_NOT_SUPPORTED = 'WorkerNode is not supported here: in browsers it runs on Web Workers with the worker add-on (load openhps-core-worker.min.js after openhps-core.min.js)';
 /** Browser build without the worker add-on: the constructor throws. */
 export class WorkerNode extends Node {
     constructor() {

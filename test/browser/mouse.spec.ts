@@ -56,7 +56,7 @@ describe('examples/browser in headless Chromium', function () {
             };
         });
         expect(info).to.include({ type: 'object', modelBuilder: 'function', sma: 'function', propertyFilter: 'function', supported: false });
-        expect(info.worker).to.match(/^WorkerNotSupportedError: WorkerNode is not supported in this environment/);
+        expect(info.worker).to.match(/^WorkerNotSupportedError: WorkerNode is not supported here: in browsers it runs on Web Workers/);
     });
 
     it('follows the mouse through the reference space and the SMA filter', async function () {

@@ -217,11 +217,8 @@ describe('ReferenceSpace: arguments, chains and what a transform carries', () =>
         const before = s.rotationQuaternion.toArray();
         expect(() => s.rotation({ yaw: NaN })).to.throw(InvalidValueError, 'Invalid rotation {"yaw":null}');
         expect(() => s.rotation({ x: 0, y: Infinity, z: 0 })).to.throw(InvalidValueError);
-        expect(() => s.rotation(new Euler(NaN, 0, 0))).to.throw(InvalidValueError, 'Invalid rotation: Euler angles (NaN, 0, 0)');
-        expect(() => s.rotation(new THREE.Quaternion(0, 0, NaN, 1))).to.throw(
-            InvalidValueError,
-            'Invalid rotation: the quaternion (0, 0, NaN, 1) is not finite',
-        );
+        expect(() => s.rotation(new Euler(NaN, 0, 0))).to.throw(InvalidValueError, 'Invalid rotation {"isEuler":true,"_x":null,"_y":0,"_z":0');
+        expect(() => s.rotation(new THREE.Quaternion(0, 0, NaN, 1))).to.throw(InvalidValueError, 'Invalid rotation [0,0,null,1]');
         expect(s.rotationQuaternion.toArray()).to.eql(before);
         s.rotation(0, 0, 0);
         expect(() => s.unit('meter' as any)).to.throw(InvalidValueError, "A reference space's unit must be a LengthUnit, not meter");

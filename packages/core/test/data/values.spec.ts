@@ -22,10 +22,10 @@ const threeQ = (x: number, y: number, z: number, order: THREE.EulerOrder) =>
 
 describe('orientation and sensor values', () => {
     it('fromEuler refuses an angle that is not a finite number, in each form, with an InvalidValueError naming it', () => {
-        expect(() => Orientation.fromEuler({ yaw: NaN })).to.throw(InvalidValueError, 'Orientation.fromEuler: an angle must be a finite number, got NaN');
-        expect(() => Orientation.fromEuler({ roll: 0, pitch: -Infinity })).to.throw(InvalidValueError, 'got -Infinity');
-        expect(() => Orientation.fromEuler({ x: 0, y: 0, z: Infinity })).to.throw(InvalidValueError, 'got Infinity');
-        expect(() => Orientation.fromEuler({ yaw: '90' as any })).to.throw(InvalidValueError, 'got 90');
+        expect(() => Orientation.fromEuler({ yaw: NaN })).to.throw(InvalidValueError, 'Orientation.fromEuler: angle NaN is not finite');
+        expect(() => Orientation.fromEuler({ roll: 0, pitch: -Infinity })).to.throw(InvalidValueError, 'angle -Infinity is not finite');
+        expect(() => Orientation.fromEuler({ x: 0, y: 0, z: Infinity })).to.throw(InvalidValueError, 'angle Infinity is not finite');
+        expect(() => Orientation.fromEuler({ yaw: '90' as any })).to.throw(InvalidValueError, 'angle 90 is not finite');
         expect(() => Orientation.fromEuler(new THREE.Euler(0, NaN, 0))).to.throw(InvalidValueError);
         expect(() => Orientation.fromEuler([0, 0, NaN])).to.throw(InvalidValueError);
         // undefined angles are 0

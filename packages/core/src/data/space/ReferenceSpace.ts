@@ -123,15 +123,12 @@ export class ReferenceSpace extends DataObject {
         z = 0,
         unit: AngleUnit = AngleUnit.RADIAN,
     ): this {
-        if (a instanceof THREE.Quaternion) {
-            if (![a.x, a.y, a.z, a.w].every(Number.isFinite))
-                throw new InvalidValueError(`Invalid rotation: the quaternion (${a.x}, ${a.y}, ${a.z}, ${a.w}) is not finite`);
-            this._rotation.copy(a).normalize();
-        } else if (a instanceof THREE.Euler) {
-            if (![a.x, a.y, a.z].every(Number.isFinite))
-                throw new InvalidValueError(`Invalid rotation: Euler angles (${a.x}, ${a.y}, ${a.z})`);
-            this._rotation.setFromEuler(a);
-        } else if (typeof a === 'number' && [a, y, z].every(Number.isFinite)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        const finite = (...v: number[]) => v.every(Number.isFinite);
+        // a quaternion or an Euler with a value that is not finite falls through to the error
+        if (a instanceof THREE.Quaternion && finite(a.x, a.y, a.z, a.w)) this._rotation.copy(a).normalize();
+        else if (a instanceof THREE.Euler && finite(a.x, a.y, a.z)) this._rotation.setFromEuler(a);
+        else if (typeof a === 'number' && finite(a, y, z)) this._rotation.setFromEuler(new Euler(a, y, z, 'XYZ', unit));
+        // (yaw, pitch, roll and unit as own keys only: never a Quaternion or an Euler)
         else if (isYawPitchRoll(a)) this._rotation.copy(Orientation.fromEuler(a));
         else throw new InvalidValueError(`Invalid rotation ${typeof a === 'object' ? JSON.stringify(a) : [a, y, z]}`);
         return this.changed();

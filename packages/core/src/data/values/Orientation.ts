@@ -53,11 +53,10 @@ export class Orientation extends Quaternion {
         if (value instanceof THREE.Euler || isArrayLike(value)) return Orientation.fromQuaternion(Quaternion.fromEuler(value, order));
         const unit = value.unit ?? AngleUnit.RADIAN;
         const c = (v: number | undefined) => {
-            if (v === undefined) return 0;
-            if (!Number.isFinite(v))
-                // false for anything but a finite number
-                throw new InvalidValueError(`Orientation.fromEuler: an angle must be a finite number, got ${String(v)}`);
-            return unit.convert(v, AngleUnit.RADIAN);
+            // Number.isFinite is false for anything but a finite number
+            if (v !== undefined && !Number.isFinite(v))
+                throw new InvalidValueError(`Orientation.fromEuler: angle ${String(v)} is not finite`);
+            return v === undefined ? 0 : unit.convert(v, AngleUnit.RADIAN);
         };
         const e = value as EulerComponents;
         const v = value as YawPitchRoll;
