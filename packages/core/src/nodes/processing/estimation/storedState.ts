@@ -67,7 +67,8 @@ export function stateProblem(s: ObjectState, n: number, inputs: readonly Pick<Es
         if (typeof r?.t !== 'number' || !Array.isArray(r.vars) || !isNumbers(r.z) || !isNumbers(r.r)) return 'a reference is malformed';
         // input:<i> as the node writes it (not input:01 or input:1e1), of a differential input i
         const i = Number(key.slice('input:'.length));
-        if (`input:${i}` !== key || !inputs[i]?.differential) return `its reference ${JSON.stringify(key)} is not one of a differential input`;
+        if (`input:${i}` !== key || !inputs[i]?.differential)
+            return `its reference ${JSON.stringify(key)} is not one of a differential input`;
     }
     if (s.commands !== undefined) {
         if (!Array.isArray(s.commands)) return 'its commands are not an array';
