@@ -128,7 +128,9 @@ export class ModelMonitor extends EventEmitter {
             }
             this._watched.push(this.watch(node, edgeTo, taps.has(node)));
         }
-        model.on('destroy', this._onDestroy);
+        // a model destroyed before it is watched has ended: it sends no 'destroy' any more
+        if (model.isDestroyed) this.end = this.start;
+        else model.on('destroy', this._onDestroy);
     }
 
     /** Whether the model is still running. */

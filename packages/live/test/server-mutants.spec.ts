@@ -1,7 +1,8 @@
 import { expect } from 'chai';
 import * as http from 'http';
 import * as net from 'net';
-import { VirtualTimeService } from '@openhps/core';
+import WebSocket from 'ws';
+import { VirtualTimeService, ReferenceSpace } from '@openhps/core';
 import { LiveServer, LiveConfigError, LiveError, PROTOCOL_VERSION, NODE_COUNTERS, SAMPLE_SIZE } from '../src';
 import { FusionModel, TestPage, until } from './helpers';
 
@@ -453,5 +454,106 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         expect(await p.closed()).to.be.oneOf(['io server disconnect', 'transport close']);
         expect([live.http, live.io, live.pages.length, (live as any)._connections.size]).to.deep.equal([undefined, undefined, 0, 0]);
         await live.stop(); // twice is fine
+    });
+
+    it('a refused socket: engine.io hears the refusal as its message; the client library is not served', async () => {
+        const live = await start({ maxPages: 1 });
+        const heard: unknown[] = [];
+        live.io!.engine.on('connection_error', (e: any) => heard.push(e.context.message));
+        await page(live.url);
+        const second = new TestPage(live.url);
+        pages.push(second);
+        expect(await second.connected().then(() => 'connected', () => 'refused')).to.equal('refused');
+        expect(heard).to.deep.equal(['more than 1 pages']);
+        expect((await request(live.port, '/socket.io/socket.io.js')).status).to.not.equal(200);
+    });
+
+    it('a closed HTTP connection is forgotten; an error of the HTTP server after the start is logged', async () => {
+        const live = await start();
+        const connections = (live as any)._connections as Set<unknown>;
+        expect((await request(live.port, '/', { connection: 'close' })).status).to.equal(200);
+        await until(() => connections.size === 0, 'the closed connection forgotten');
+        live.http!.emit('error', new Error('EMFILE: too many open files'));
+        expect(logs).to.deep.equal(['error: @openhps/live: EMFILE: too many open files']);
+    });
+
+    it('a server that is not started: attach (with a floor space), the model ending and flush do not throw', async () => {
+        const f = await model();
+        const live = new LiveServer({ port: 0, logger, floorPlan: { space: new ReferenceSpace(undefined, 'plan') } });
+        const monitor = live.attach(f.model);
+        await f.step(1);
+        live.flush();
+        const ended = new Promise<number>((r) => monitor.once('ended', r));
+        await f.model.destroy();
+        expect(await ended).to.equal(0);
+        expect(logs).to.deep.equal([]);
+    });
+
+    it('flush without pages samples nothing; without a model it logs nothing', async () => {
+        const f = await model();
+        const live = await start();
+        const monitor = live.attach(f.model);
+        let sampled = 0;
+        const sample = monitor.sample.bind(monitor);
+        monitor.sample = () => {
+            sampled++;
+            sample();
+        };
+        live.flush();
+        expect(sampled).to.equal(0);
+        await page(live.url);
+        live.flush();
+        expect(sampled).to.equal(1);
+        live.detach();
+        live.flush();
+        expect(sampled).to.equal(1);
+        expect(logs).to.deep.equal([]);
+    });
+
+    it('a model attached after it was destroyed is shown as ended (it was shown as running, forever)', async () => {
+        const time = new VirtualTimeService({ start: 300 });
+        const f = await model(time);
+        await f.model.destroy();
+        const live = await start();
+        const monitor = live.attach(f.model);
+        expect([monitor.running, monitor.end]).to.deep.equal([false, 300]);
+        const p = await page(live.url);
+        await until(() => p.models.length === 1, 'the model message');
+        expect(p.models[0].state).to.equal('ended');
+    });
+
+    /** A raw engine.io WebSocket joined to the main namespace, which never acknowledges anything. */
+    async function rawPage(live: LiveServer): Promise<{ ws: WebSocket; messages: string[]; closed: Promise<void> }> {
+        const ws = new WebSocket(`ws://127.0.0.1:${live.port}/socket.io/?EIO=4&transport=websocket`);
+        const messages: string[] = [];
+        const closed = new Promise<void>((resolve) => ws.once('close', () => resolve()));
+        await new Promise<void>((resolve) =>
+            ws.on('message', (m) => {
+                messages.push(String(m));
+                if (String(m).startsWith('0{')) ws.send('40');
+                if (String(m).startsWith('40{')) resolve();
+            }),
+        );
+        return { ws, messages, closed };
+    }
+
+    it('a page closed for a bad message or a stall loses its connection, not only its namespace', async () => {
+        const f = await model();
+        const live = await start({ stallTimeout: 10 });
+        live.attach(f.model);
+        const bad = await rawPage(live);
+        bad.ws.send('42["eval"]');
+        await bad.closed; // a client that would stay: the server closes the WebSocket itself
+        expect(bad.messages.some((m) => m.startsWith('42["live:error"'))).to.equal(true);
+        await withClock(async (set) => {
+            const stalled = await rawPage(live);
+            await until(() => live.pages.length === 1, 'the raw page');
+            set(1_000_100);
+            for (let i = 0; i < 3; i++) live.flush();
+            set(1_000_111);
+            live.flush();
+            await stalled.closed;
+        });
+        expect(live.pages).to.deep.equal([]);
     });
 });
