@@ -1,3 +1,4 @@
+import * as http from 'http';
 import {
     ModelBuilder,
     Model,
@@ -148,4 +149,23 @@ export async function until(check: () => boolean, what = 'the condition', timeou
         if (Date.now() - started > timeout) throw new Error(`timed out waiting for ${what}`);
         await new Promise((r) => setTimeout(r, 5));
     }
+}
+
+/** A GET (or another method) on loopback with explicit headers; resolves the status, headers and body. */
+export function request(
+    port: number,
+    path: string,
+    headers: Record<string, string> = {},
+    method = 'GET',
+): Promise<{ status: number; headers: http.IncomingHttpHeaders; body: string }> {
+    return new Promise((resolve, reject) => {
+        const req = http.request({ host: '127.0.0.1', port, path, method, headers: { host: `127.0.0.1:${port}`, ...headers } }, (res) => {
+            let body = '';
+            res.setEncoding('utf8');
+            res.on('data', (c) => (body += c));
+            res.on('end', () => resolve({ status: res.statusCode!, headers: res.headers, body }));
+        });
+        req.on('error', reject);
+        req.end();
+    });
 }

@@ -1,24 +1,9 @@
 import { expect } from 'chai';
-import * as http from 'http';
 import * as net from 'net';
 import WebSocket from 'ws';
 import { VirtualTimeService, ReferenceSpace } from '@openhps/core';
 import { LiveServer, LiveConfigError, LiveError, PROTOCOL_VERSION, NODE_COUNTERS, SAMPLE_SIZE } from '../src';
-import { FusionModel, TestPage, until } from './helpers';
-
-/** A GET (or other method) on loopback; resolves status, headers and body. */
-function request(port: number, path: string, headers: Record<string, string> = {}): Promise<{ status: number; headers: http.IncomingHttpHeaders; body: string }> {
-    return new Promise((resolve, reject) => {
-        const req = http.request({ host: '127.0.0.1', port, path, headers: { host: `127.0.0.1:${port}`, ...headers } }, (res) => {
-            let body = '';
-            res.setEncoding('utf8');
-            res.on('data', (c) => (body += c));
-            res.on('end', () => resolve({ status: res.statusCode!, headers: res.headers, body }));
-        });
-        req.on('error', reject);
-        req.end();
-    });
-}
+import { FusionModel, TestPage, request, until } from './helpers';
 
 /**
  * The LiveServer's own decisions, each at its boundary: the options it refuses, the URL it prints,

@@ -1,25 +1,10 @@
 import { expect } from 'chai';
 import * as fs from 'fs';
-import * as http from 'http';
 import * as os from 'os';
 import * as path from 'path';
 import { VirtualTimeService, DestroyedError, ReferenceSpace, DataSerializer, Absolute2DPosition } from '@openhps/core';
 import { LiveServer, LiveConfigError, LivePortInUseError, SAMPLE_SIZE } from '../src';
-import { FusionModel, TestPage, until } from './helpers';
-
-/** A GET (or other method) with explicit headers; resolves status, headers and body. */
-function request(port: number, path: string, headers: Record<string, string> = {}, method = 'GET'): Promise<{ status: number; headers: http.IncomingHttpHeaders; body: string }> {
-    return new Promise((resolve, reject) => {
-        const req = http.request({ host: '127.0.0.1', port, path, method, headers: { host: `127.0.0.1:${port}`, ...headers } }, (res) => {
-            let body = '';
-            res.setEncoding('utf8');
-            res.on('data', (c) => (body += c));
-            res.on('end', () => resolve({ status: res.statusCode!, headers: res.headers, body }));
-        });
-        req.on('error', reject);
-        req.end();
-    });
-}
+import { FusionModel, TestPage, request, until } from './helpers';
 
 const quiet = () => undefined;
 
