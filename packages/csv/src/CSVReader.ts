@@ -150,13 +150,11 @@ export class CSVReader {
     private _parserOptions: ParseOptions;
     private _headerRow: boolean;
     private _stream?: fs.ReadStream;
-    private _parser?: Parser;
     private _iterator?: AsyncIterator<Parsed>;
     private _queue: CSVReadResult[] = [];
     private _skipped: CSVError[] = [];
     private _limit?: CSVError;
     private _limitSent = false;
-    private _inputStopped = false;
     private _header?: string[];
     private _headerSeen = false;
     private _expected?: number;
@@ -288,8 +286,6 @@ export class CSVReader {
         this._skipped = [];
         this._limit = undefined;
         this._limitSent = false;
-        this._inputStopped = false;
-        this._parser = undefined;
         this._header = this.options.headers?.slice();
         this._headerSeen = false;
         this._expected = undefined;
@@ -359,12 +355,13 @@ export class CSVReader {
                 if (error.code === 'CSV_MAX_RECORD_SIZE') {
                     // the parser's line is where the row passed the limit; the row may start lines before
                     const line = startLine(parserApi(parser), (error as any).lines);
-                    this._limit ??= this.limitError(
-                        `a row is larger than ${this._parserOptions.max_record_size} characters (maxRecordSize)`,
-                        line,
-                        error,
+                    this.passLimit(parser, () =>
+                        this.limitError(
+                            `a row is larger than ${this._parserOptions.max_record_size} characters (maxRecordSize)`,
+                            line,
+                            error,
+                        ),
                     );
-                    this.stopInput();
                     return;
                 }
                 const line = typeof (error as any).lines === 'number' ? (error as any).lines : undefined;
@@ -374,7 +371,6 @@ export class CSVReader {
         this.limitFields(parser);
         const stream = fs.createReadStream(this.path, { highWaterMark: this.options.highWaterMark ?? 64 * 1024 });
         this._stream = stream;
-        this._parser = parser;
         // errors reach the parser (pipeline destroys it with them) and so the iterator
         pipeline(stream, parser, () => undefined);
         this._iterator = parser[Symbol.asyncIterator]() as AsyncIterator<Parsed>;
@@ -397,24 +393,24 @@ export class CSVReader {
         api.__onField = function (this: ParserApi) {
             if ((this.state?.record?.length ?? 0) < max) return onField.call(this);
             // past the limit: the field is dropped (memory stays flat); the row ends the reading
-            reader._limit ??= reader.limitError(`a row has more than ${max} fields (maxFields)`, startLine(this, this.info?.lines));
-            reader.stopInput();
+            reader.passLimit(parser, () =>
+                reader.limitError(`a row has more than ${max} fields (maxFields)`, startLine(this, this.info?.lines)),
+            );
             this.__resetField!();
             return undefined;
         };
     }
 
     /**
-     * After a row passed a limit: no more of the file reaches the parser, which parses what it holds
-     * (the rows before are handed out, the row is cut) and ends. Without this the parser would read
-     * the rest of the row first, all of a 200 MB line of commas. Deferred to the next tick: it runs
-     * from inside the parser's own write.
+     * The first row past a limit (`error` makes its error, once): reading ends there. No more of the
+     * file reaches the parser, which parses what it holds (the rows before are handed out, the row
+     * is cut) and ends. Without this the parser would read the rest of the row first, all of a 200 MB
+     * line of commas. Deferred to the next tick: it runs from inside the parser's own write.
      */
-    private stopInput(): void {
-        const stream = this._stream;
-        const parser = this._parser;
-        if (!stream || !parser || this._inputStopped) return;
-        this._inputStopped = true;
+    private passLimit(parser: Parser, error: () => CSVError): void {
+        if (this._limit) return;
+        this._limit = error();
+        const stream = this._stream!;
         process.nextTick(() => {
             stream.unpipe(parser);
             stream.pause();
