@@ -266,9 +266,9 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         const solution = MultilaterationFallback.solve(measurements, dims, prior, local.meanZ);
         if (!solution) return object;
         if (!Number.isFinite(solution.accuracy)) {
-            this.warnOnce(
-                'non-finite-solve',
-                `object "${object.uid}" has ${measurements.length} usable references: their fallback has no finite accuracy (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
+            this.warnNonFinite(
+                `object "${object.uid}" has ${measurements.length} usable references: their fallback has no finite accuracy`,
+                measurements,
             );
             return object;
         }
@@ -316,10 +316,7 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         );
         const accuracy = Math.hypot(spread, sigma);
         if (!Number.isFinite(accuracy)) {
-            this.warnOnce(
-                'non-finite-solve',
-                `object "${object.uid}": the weighted centroid of its references has no finite accuracy (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
-            );
+            this.warnNonFinite(`object "${object.uid}": the weighted centroid of its references has no finite accuracy`, measurements);
             return object;
         }
         this.warnOnce(
@@ -327,6 +324,14 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
             `object "${object.uid}": its references do not fix a position: the weighted centroid of the references, with an accuracy of ${accuracy.toPrecision(3)} m`,
         );
         return this.setSolution(object, point, accuracy, measurements, dims, local);
+    }
+
+    /** Warn (once) that `what` is not finite, naming the largest range of the measurements: the frame passes on unchanged. */
+    protected warnNonFinite(what: string, measurements: RangeMeasurement[]): void {
+        this.warnOnce(
+            'non-finite-solve',
+            `${what} (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
+        );
     }
 
     /** The largest range of the measurements (metres), for warnings. */
@@ -388,10 +393,7 @@ export class MultilaterationNode<In extends DataFrame = DataFrame> extends Relat
         const spread = conditioning >= (o.degeneracyThreshold ?? 0.01);
         const linear = spread ? Multilateration.linear(measurements, dims, local.meanZ) : undefined;
         if (!linear && spread) {
-            this.warnOnce(
-                'non-finite-solve',
-                `the linear solve of the ranges is not finite (largest range ${MultilaterationNode.largestRange(measurements)} m): frame passed on unchanged`,
-            );
+            this.warnNonFinite('the linear solve of the ranges is not finite', measurements);
             return 'non-finite';
         }
         if (!linear) {
