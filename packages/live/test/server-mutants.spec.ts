@@ -42,9 +42,17 @@ describe('LiveServer: its options, defaults and life cycle', function () {
     });
 
     it('the port and updateHz are checked at their bounds', () => {
-        for (const bad of [-1, 65536, 1.5, NaN]) expect(() => new LiveServer({ port: bad }), String(bad)).to.throw(LiveConfigError, `port must be a whole number from 0 to 65535, not ${bad}`);
+        for (const bad of [-1, 65536, 1.5, NaN])
+            expect(() => new LiveServer({ port: bad }), String(bad)).to.throw(
+                LiveConfigError,
+                `port must be a whole number from 0 to 65535, not ${bad}`,
+            );
         for (const ok of [0, 65535]) expect(new LiveServer({ port: ok }).port).to.equal(0); // the bound port, before start
-        for (const bad of [-1, 100.5, NaN]) expect(() => new LiveServer({ updateHz: bad }), String(bad)).to.throw(LiveConfigError, `updateHz must be from 0 (updates only on flush()) to 100, not ${bad}`);
+        for (const bad of [-1, 100.5, NaN])
+            expect(() => new LiveServer({ updateHz: bad }), String(bad)).to.throw(
+                LiveConfigError,
+                `updateHz must be from 0 (updates only on flush()) to 100, not ${bad}`,
+            );
         for (const ok of [0, 100]) expect(new LiveServer({ updateHz: ok }).options.updateHz).to.equal(ok);
         // a space without an image, or neither, is fine
         expect(new LiveServer({ floorPlan: {} }).options.floorPlan).to.deep.equal({});
@@ -83,11 +91,17 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         await never.stop(); // nothing to close
         const live = await start();
         expect(logs).to.deep.equal([]); // the core bundle given exists: nothing missing
-        const again = await live.start().then(() => undefined, (e) => e);
+        const again = await live.start().then(
+            () => undefined,
+            (e) => e,
+        );
         expect(again).to.be.instanceOf(LiveError);
         expect(again.message).to.equal('the live server is already started');
         const far = new LiveServer({ port: 0, host: '192.0.2.1', token: 'a-secret-token', logger }); // TEST-NET-1: on no interface here
-        const err = await far.start().then(() => undefined, (e) => e);
+        const err = await far.start().then(
+            () => undefined,
+            (e) => e,
+        );
         expect(err).to.be.instanceOf(LiveError).and.not.instanceOf(LiveConfigError);
         expect(err.message).to.match(/^cannot listen on 192\.0\.2\.1:0: listen EADDRNOTAVAIL/);
         expect(err.cause.code).to.equal('EADDRNOTAVAIL');
@@ -122,7 +136,15 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         live.attach(f.model);
         await until(() => p.models.length === 1, 'the model message');
         const m = p.models[0];
-        expect([m.version, m.name, m.uid, m.state, m.timeUnit, m.start, m.now]).to.deep.equal([PROTOCOL_VERSION, 'fusion-test', f.model.uid, 'running', time.unit.name, 700, 700]);
+        expect([m.version, m.name, m.uid, m.state, m.timeUnit, m.start, m.now]).to.deep.equal([
+            PROTOCOL_VERSION,
+            'fusion-test',
+            f.model.uid,
+            'running',
+            time.unit.name,
+            700,
+            700,
+        ]);
         expect(m.floor).to.deep.equal({});
         expect(m.tracks).to.deep.equal([]);
         expect(m.counters).to.deep.equal(NODE_COUNTERS);
@@ -143,7 +165,10 @@ describe('LiveServer: its options, defaults and life cycle', function () {
 
     it("a page's window is 2 by default, or the option; each flush sends at most that many unacknowledged updates", async () => {
         const f = await model();
-        for (const [window, expected] of [[undefined, 2], [3, 3]]) {
+        for (const [window, expected] of [
+            [undefined, 2],
+            [3, 3],
+        ]) {
             const live = await start(window === undefined ? {} : { window });
             live.attach(f.model);
             const p = await page(live.url, { ack: false });
@@ -240,6 +265,38 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         live.flush();
         expect(live.pages[0].sent).to.equal(sent);
         expect(p.disconnected).to.equal(undefined);
+    });
+
+    it('select finds the node by its uid wherever it is in the list (the last node, not the first)', async () => {
+        const f = await model();
+        const live = await start();
+        const monitor = live.attach(f.model);
+        const p = await page(live.url);
+        await until(() => p.models.length === 1, 'the model message');
+        const last = monitor.nodes.length - 1;
+        expect(last).to.be.greaterThan(0);
+        expect(await p.request('select', { node: monitor.nodes[last].uid })).to.deep.equal({ ok: true });
+        expect(live.pages[0].selected).to.equal(last);
+    });
+
+    it("the monitor of attach takes the server's options, and attach's own options over them", async () => {
+        const f = await model();
+        const live = await start({ historySize: 7, maxTracks: 3 });
+        expect([live.attach(f.model).tracks.capacity, live.monitor!.tracks.maxTracks]).to.deep.equal([7, 3]);
+        expect(live.attach(f.model, { historySize: 5 }).tracks.capacity).to.equal(5);
+        expect(live.monitor!.tracks.maxTracks).to.equal(3);
+    });
+
+    it("a core bundle that is not there is a warning at start, and the page's request for it a 503 that says what to run", async () => {
+        const live = await start({ coreBundle: `${__filename}.missing.js` });
+        expect(logs).to.deep.equal([
+            `warn: @openhps/live: the core's browser bundle ${__filename}.missing.js is missing: run \`npm run build:web\``,
+        ]);
+        const answer = await request(live.port, '/openhps-core.min.js');
+        expect([answer.status, answer.body]).to.deep.equal([
+            503,
+            `the core's browser bundle ${__filename}.missing.js is missing: run \`npm run build:web\``,
+        ]);
     });
 
     it('attach replaces the model: the first one ending later does not end the second', async () => {
@@ -358,7 +415,8 @@ describe('LiveServer: its options, defaults and life cycle', function () {
             const t0 = 1_000_000;
             set(t0);
             const p = await page(live.url); // its bucket: 2 * 5 = 10 tokens at t0
-            const burst = async (n: number) => (await Promise.all(Array.from({ length: n }, () => p.request('select', { node: null })))).filter((a) => a.ok).length;
+            const burst = async (n: number) =>
+                (await Promise.all(Array.from({ length: n }, () => p.request('select', { node: null })))).filter((a) => a.ok).length;
             expect(await burst(10)).to.equal(10);
             set(t0 + 200);
             setTimeout(() => console.log('D', p.disconnected, p.errors, logs), 500); // 200 ms * 5 / s = 1 token
@@ -395,7 +453,12 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         expect(live.pages.length).to.equal(2);
         const third = new TestPage(live.url);
         pages.push(third);
-        expect(await third.connected().then(() => 'connected', () => 'refused')).to.equal('refused');
+        expect(
+            await third.connected().then(
+                () => 'connected',
+                () => 'refused',
+            ),
+        ).to.equal('refused');
         expect(live.refused).to.equal(1);
         expect(logs).to.deep.equal(['warn: @openhps/live: refused a connection from 127.0.0.1: more than 2 pages']);
         a.close();
@@ -407,8 +470,16 @@ describe('LiveServer: its options, defaults and life cycle', function () {
     it('HTTP: the headers of every answer, 400 for a URL that cannot be parsed, 404 with its text, the cookie only with a token', async () => {
         const live = await start();
         const missing = await request(live.port, '/nothing-here');
-        expect([missing.status, missing.headers['content-type'], missing.body]).to.deep.equal([404, 'text/plain; charset=utf-8', 'not found']);
-        expect([missing.headers['x-content-type-options'], missing.headers['referrer-policy'], missing.headers['cache-control']]).to.deep.equal(['nosniff', 'no-referrer', 'no-store']);
+        expect([missing.status, missing.headers['content-type'], missing.body]).to.deep.equal([
+            404,
+            'text/plain; charset=utf-8',
+            'not found',
+        ]);
+        expect([
+            missing.headers['x-content-type-options'],
+            missing.headers['referrer-policy'],
+            missing.headers['cache-control'],
+        ]).to.deep.equal(['nosniff', 'no-referrer', 'no-store']);
         const bad = await request(live.port, '//');
         expect([bad.status, bad.headers['content-type'], bad.body]).to.deep.equal([400, 'text/plain; charset=utf-8', 'bad request']);
         expect(bad.headers['cache-control']).to.equal('no-store');
@@ -419,10 +490,15 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         const ok = await request(guarded.port, `/?token=${encodeURIComponent('a+secret/token')}`);
         expect(ok.headers['set-cookie']).to.deep.equal(['openhps-live=a%2Bsecret%2Ftoken; HttpOnly; SameSite=Strict; Path=/']);
         const refused = await request(guarded.port, '/');
-        expect([refused.status, refused.headers['content-type'], refused.body]).to.deep.equal([403, 'text/plain; charset=utf-8', 'a token is required (open the URL the server printed, with its ?token=)']);
+        expect([refused.status, refused.headers['content-type'], refused.body]).to.deep.equal([
+            403,
+            'text/plain; charset=utf-8',
+            'a token is required (open the URL the server printed, with its ?token=)',
+        ]);
         expect(guarded.refused).to.equal(1);
-        // the cookie set works for the page's other requests
-        expect((await request(guarded.port, '/live.js', { cookie: 'openhps-live=a%2Bsecret%2Ftoken' })).status).to.equal(200);
+        // the cookie set works for the page's other requests, and such a request sets no cookie again
+        const byCookie = await request(guarded.port, '/live.js', { cookie: 'openhps-live=a%2Bsecret%2Ftoken' });
+        expect([byCookie.status, byCookie.headers['set-cookie']]).to.deep.equal([200, undefined]);
     });
 
     it('stop: pages are disconnected, a connection that never finished its request is cut, and stop returns', async () => {
@@ -448,7 +524,12 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         await page(live.url);
         const second = new TestPage(live.url);
         pages.push(second);
-        expect(await second.connected().then(() => 'connected', () => 'refused')).to.equal('refused');
+        expect(
+            await second.connected().then(
+                () => 'connected',
+                () => 'refused',
+            ),
+        ).to.equal('refused');
         expect(heard).to.deep.equal(['more than 1 pages']);
         expect((await request(live.port, '/socket.io/socket.io.js')).status).to.not.equal(200);
     });
