@@ -90,7 +90,8 @@ function stackFiles(): string[] {
     const stack = new Error().stack ?? '';
     Error.stackTraceLimit = limit2;
     for (const line of stack.split('\n').slice(1)) {
-        const m = /\(?((?:file:\/\/)?(?:\/|[A-Za-z]:[\\/])[^():]*?):\d+:\d+\)?\s*$/.exec(line);
+        // the location starts a frame's text, after "at ", "(" or "@": not inside a relative name
+        const m = /(?:^|[\s(@])((?:file:\/\/)?(?:\/|[A-Za-z]:[\\/])[^():]*?):\d+:\d+\)?\s*$/.exec(line);
         const file = m ? absoluteFile(m[1]) : undefined;
         if (file) files.push(file);
     }

@@ -3,11 +3,14 @@ import * as fs from 'fs';
 import * as os from 'os';
 import * as path from 'path';
 import * as vm from 'vm';
+import * as crypto from 'crypto';
 import {
     callerFile,
     cpuCount,
     defaultTsCacheDir,
     loadWorkerThreads,
+    mainRunsTsNode,
+    prewarmTsCache,
     rememberInvalidExecArgv,
     tsSetup,
     resolveWorkerFile,
@@ -148,7 +151,10 @@ describe('WorkerNode environment (environment.ts)', () => {
         expect(from('/abs/graph.js')).to.equal('/abs/graph.js');
         expect(from('C:/graphs/graph.js')).to.equal('C:/graphs/graph.js');
         expect(from('D:\\graphs\\graph.js')).to.equal('D:\\graphs\\graph.js');
-        if (process.platform !== 'win32') expect(from('file:///tmp/openhps-caller.js')).to.equal('/tmp/openhps-caller.js');
+        if (process.platform !== 'win32') {
+            expect(from('file:///tmp/openhps-caller.js')).to.equal('/tmp/openhps-caller.js');
+            expect(from('file://another-host/graph.js')).to.equal(__filename); // a URL fileURLToPath refuses: skipped
+        }
         const limit = Error.stackTraceLimit;
         const prepare = Error.prepareStackTrace; // source-map-support's, under ts-node
         Error.stackTraceLimit = 7;
@@ -164,6 +170,43 @@ describe('WorkerNode environment (environment.ts)', () => {
         }
     });
 
+    it('callerFile without V8 call sites reads the text of the stack, with the same rules', () => {
+        const from = (filename: string): string | undefined =>
+            vm.runInThisContext('(function (f) { return f(); })', { filename })(callerFile);
+        const capture = Error.captureStackTrace;
+        const limit = Error.stackTraceLimit;
+        // an engine without the V8 stack API: captureStackTrace leaves a text, as `new Error().stack` is
+        Error.captureStackTrace = (holder: { stack?: unknown }) => void (holder.stack = 'Error\n    at somewhere');
+        Error.stackTraceLimit = 3; // fewer frames than the parser needs: it asks for 30, then restores the limit
+        try {
+            expect(callerFile()).to.equal(__filename);
+            expect(new Function('f', 'return f()')(callerFile)).to.equal(__filename);
+            expect(from('relative/graph.js')).to.equal(__filename);
+            expect(from('/abs/graph.js')).to.equal('/abs/graph.js');
+            expect(from('C:/graphs/graph.js')).to.equal('C:/graphs/graph.js');
+            expect(from('D:\\graphs\\graph.js')).to.equal('D:\\graphs\\graph.js');
+            if (process.platform !== 'win32') {
+                expect(from('file:///tmp/openhps-caller.js')).to.equal('/tmp/openhps-caller.js');
+            }
+            expect(Error.stackTraceLimit).to.equal(3);
+        } finally {
+            Error.captureStackTrace = capture;
+            Error.stackTraceLimit = limit;
+        }
+    });
+
+    it('mainRunsTsNode: whether the main thread has a ts-node instance', () => {
+        const INSTANCE = Symbol.for('ts-node.register.instance');
+        const saved = (process as any)[INSTANCE];
+        try {
+            expect(mainRunsTsNode()).to.equal(true); // the specs run under ts-node
+            (process as any)[INSTANCE] = undefined;
+            expect(mainRunsTsNode()).to.equal(false);
+        } finally {
+            (process as any)[INSTANCE] = saved;
+        }
+    });
+
     it("tsSetup with the main thread's ts-node: its tsconfig, a fingerprint key, and the cache folder (none for false)", () => {
         const main = (process as any)[Symbol.for('ts-node.register.instance')];
         expect(main, 'the specs run under ts-node').to.not.equal(undefined);
@@ -173,7 +216,14 @@ describe('WorkerNode environment (environment.ts)', () => {
         expect(setup.searchDir).to.equal(undefined);
         expect(setup.compilerOptions).to.equal(undefined);
         expect(setup.cacheDir).to.equal('/tmp/openhps-cache');
-        expect(setup.key).to.match(/^[0-9a-f]{40}$/);
+        const tsNodeVersion = fs.readFileSync(path.join(path.dirname(require.resolve('ts-node')), '..', 'package.json'), 'utf8');
+        const parts = ['main', main.ts.version, tsNodeVersion, JSON.stringify(main.config.options)];
+        expect(setup.key).to.equal(
+            crypto
+                .createHash('sha1')
+                .update(parts.map((p) => `${p}\0`).join(''))
+                .digest('hex'),
+        );
         expect(tsSetup(dir, false)!.cacheDir).to.equal(undefined);
         expect(tsSetup(dir, false)!.key).to.equal(setup.key); // the same compiler and options wherever the file is
     });
@@ -186,5 +236,192 @@ describe('WorkerNode environment (environment.ts)', () => {
         const cpus = typeof os.availableParallelism === 'function' ? os.availableParallelism() : os.cpus().length;
         expect(cpuCount()).to.equal(cpus);
         expect(loadWorkerThreads()).to.equal(require('worker_threads'));
+    });
+    describe('prewarmTsCache: the core sources compiled into the cache folder by the main thread', () => {
+        const INSTANCE = Symbol.for('ts-node.register.instance');
+        const src = path.join(__dirname, '..', '..', 'src');
+        let cache: string;
+        let compiled: string[];
+
+        /** Every .ts file under packages/core/src, as the cache should hold them. */
+        function sources(dir = src): string[] {
+            return fs
+                .readdirSync(dir, { withFileTypes: true })
+                .flatMap((e) => (e.isDirectory() ? sources(path.join(dir, e.name)) : [path.join(dir, e.name)]));
+        }
+        /** The name the workers' bootstrap looks for: sha1(key \0 filename \0 code).js. */
+        function cached(key: string, file: string): string {
+            const code = fs.readFileSync(file, 'utf8');
+            return path.join(cache, `${crypto.createHash('sha1').update(`${key}\0${file}\0${code}`).digest('hex')}.js`);
+        }
+        /** Run prewarmTsCache with a fake ts-node service of the main thread (restored after). */
+        function prewarm(
+            key: string,
+            service: object | null = { options: { transpileOnly: true }, compile },
+            cacheDir: string | null = cache,
+        ): void {
+            const saved = (process as any)[INSTANCE];
+            (process as any)[INSTANCE] = service;
+            try {
+                prewarmTsCache({ tsNode: 'ts-node', key, cacheDir: cacheDir ?? undefined });
+            } finally {
+                (process as any)[INSTANCE] = saved;
+            }
+        }
+        function compile(code: string, file: string): string {
+            compiled.push(file);
+            return `// ${path.basename(file)}: ${typeof code}, ${code.length} characters`; // the text, not a Buffer
+        }
+
+        beforeEach(() => {
+            cache = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-prewarm-')), 'cache');
+            compiled = [];
+        });
+        afterEach(() => fs.rmSync(path.dirname(cache), { recursive: true, force: true }));
+
+        it('compiles every source once, under the name the bootstrap reads, with no temporary file left', () => {
+            const files = sources();
+            expect(files.length).to.be.greaterThan(200);
+            prewarm('key-1');
+            expect(compiled.slice().sort()).to.deep.equal(files.slice().sort());
+            const expected = files.map((f) => path.basename(cached('key-1', f))).sort();
+            expect(fs.readdirSync(cache).sort()).to.deep.equal(expected);
+            const one = path.join(src, 'worker', 'environment.ts');
+            expect(fs.readFileSync(cached('key-1', one), 'utf8')).to.equal(
+                `// environment.ts: string, ${fs.readFileSync(one, 'utf8').length} characters`,
+            );
+        });
+
+        it('runs once per folder and key; a new key compiles again, but not the files already there', () => {
+            prewarm('key-2');
+            const count = compiled.length;
+            fs.rmSync(cache, { recursive: true });
+            prewarm('key-2'); // the same folder and key: done already, even though the folder is gone
+            expect(compiled.length).to.equal(count);
+            expect(fs.existsSync(cache)).to.equal(false);
+            const kept = path.join(src, 'index.ts');
+            fs.mkdirSync(cache);
+            fs.writeFileSync(cached('key-3', kept), 'kept');
+            compiled = [];
+            prewarm('key-3');
+            expect(compiled.length).to.equal(count - 1);
+            expect(compiled).to.not.include(kept);
+            expect(fs.readFileSync(cached('key-3', kept), 'utf8')).to.equal('kept');
+        });
+
+        it('does nothing without a transpile-only ts-node in the main thread, or without a cache folder', () => {
+            prewarm('key-4', null); // no ts-node instance
+            prewarm('key-4', { options: { transpileOnly: false }, compile });
+            prewarm('key-4', { options: {}, compile });
+            prewarm('key-4', { options: { transpileOnly: true }, compile }, null); // no cache folder
+            expect(compiled).to.deep.equal([]);
+            expect(fs.existsSync(cache)).to.equal(false);
+        });
+
+        it('a file that does not compile ends the prewarming quietly: the files compiled before it stay, the workers compile the rest', () => {
+            let left = 3;
+            const failing = (code: string, file: string) => {
+                if (left-- === 0) throw new Error(`cannot compile ${file}`);
+                return compile(code, file);
+            };
+            expect(() => prewarm('key-5', { options: { transpileOnly: true }, compile: failing })).to.not.throw();
+            expect(compiled.length).to.equal(3);
+            expect(fs.readdirSync(cache).sort()).to.deep.equal(compiled.map((f) => path.basename(cached('key-5', f))).sort());
+        });
+    });
+    describe('tsSetup when the main thread does not run ts-node: the tsconfig found from the folder', () => {
+        const INSTANCE = Symbol.for('ts-node.register.instance');
+        let root: string;
+        const tsNode = require.resolve('ts-node');
+        const text = (file: string) => fs.readFileSync(file, 'utf8');
+        /** The key the workers' cache uses: sha1 of the parts, each followed by \0. */
+        const key = (...parts: string[]) => {
+            const h = crypto.createHash('sha1');
+            for (const p of parts) h.update(p).update('\0');
+            return h.digest('hex');
+        };
+        const versions = () => [
+            text(require.resolve('typescript/package.json', { paths: [path.dirname(tsNode)] })),
+            text(path.join(path.dirname(tsNode), '..', 'package.json')),
+        ];
+        function withoutTsNode<T>(fn: () => T): T {
+            const saved = (process as any)[INSTANCE];
+            (process as any)[INSTANCE] = undefined;
+            try {
+                return fn();
+            } finally {
+                (process as any)[INSTANCE] = saved;
+            }
+        }
+        beforeEach(() => (root = fs.mkdtempSync(path.join(os.tmpdir(), 'openhps-tssetup-'))));
+        afterEach(() => fs.rmSync(root, { recursive: true, force: true }));
+
+        it('the nearest tsconfig above the folder and the relative configs it extends (with or without .json) make the key', () => {
+            const graphs = path.join(root, 'app', 'graphs');
+            fs.mkdirSync(graphs, { recursive: true });
+            const config = path.join(root, 'app', 'tsconfig.json');
+            const base = path.join(root, 'base.json');
+            const common = path.join(root, 'common.json');
+            fs.writeFileSync(config, '{ "extends": "../base", "compilerOptions": { "strict": true } }');
+            fs.writeFileSync(base, '{"extends" : "./common.json"}');
+            fs.writeFileSync(common, '{ "extends": "@tsconfig/node20/tsconfig.json" }');
+            const setup = withoutTsNode(() => tsSetup(graphs, '/tmp/openhps-cache'))!;
+            const fingerprint = [config, text(config), base, text(base), common, text(common)].join('\0');
+            expect(setup).to.deep.equal({
+                tsNode,
+                searchDir: graphs,
+                compilerOptions: undefined,
+                key: key('search', ...versions(), fingerprint, 'null'),
+                cacheDir: '/tmp/openhps-cache',
+            });
+            // a change in an extended config changes the key; none for false
+            fs.writeFileSync(common, '{ "compilerOptions": { "strict": false } }');
+            const changed = withoutTsNode(() => tsSetup(graphs, false))!;
+            expect(changed.cacheDir).to.equal(undefined);
+            expect(changed.key).to.not.equal(setup.key);
+            // the main thread's ts-node makes its own key
+            expect(tsSetup(graphs, false)!.key).to.not.equal(changed.key);
+        });
+
+        it('a chain of extended configs is read at most 8 deep', () => {
+            for (let i = 0; i < 10; i++)
+                fs.writeFileSync(path.join(root, i === 0 ? 'tsconfig.json' : `c${i}.json`), `{"extends":"./c${i + 1}"}`);
+            const first = withoutTsNode(() => tsSetup(root, false))!.key;
+            fs.writeFileSync(path.join(root, 'c8.json'), '{}'); // the 9th: not read
+            expect(withoutTsNode(() => tsSetup(root, false))!.key).to.equal(first);
+            fs.writeFileSync(path.join(root, 'c7.json'), '{}'); // the 8th
+            expect(withoutTsNode(() => tsSetup(root, false))!.key).to.not.equal(first);
+        });
+
+        it('an extended config that is not there counts as empty', () => {
+            const config = path.join(root, 'tsconfig.json');
+            fs.writeFileSync(config, '{ "extends": "./missing" }');
+            const fingerprint = [config, text(config), path.join(root, 'missing.json'), ''].join('\0');
+            expect(withoutTsNode(() => tsSetup(root, false))!.key).to.equal(key('search', ...versions(), fingerprint, 'null'));
+        });
+
+        it('without a tsconfig: CommonJS with decorator metadata, as the core needs, in the key too', () => {
+            expect(
+                fs.existsSync(path.join(os.tmpdir(), 'tsconfig.json')) || fs.existsSync('/tsconfig.json'),
+                'no tsconfig above the temporary folder',
+            ).to.equal(false);
+            const setup = withoutTsNode(() => tsSetup(root, false))!;
+            const options = {
+                module: 'commonjs',
+                moduleResolution: 'node',
+                target: 'es2020',
+                experimentalDecorators: true,
+                emitDecoratorMetadata: true,
+                useDefineForClassFields: false,
+                esModuleInterop: true,
+            };
+            expect(setup).to.deep.equal({
+                tsNode,
+                searchDir: root,
+                compilerOptions: options,
+                key: key('search', ...versions(), '', JSON.stringify(options)),
+                cacheDir: undefined,
+            });
+        });
     });
 });
