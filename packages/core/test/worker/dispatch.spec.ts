@@ -114,7 +114,11 @@ describe('WorkerDispatcher: which worker gets a push or pull', () => {
         expect(sent(handles[2])).to.deep.equal([3, 6]);
         // 0: 2, 1: 3 (2 held, 1 queued), 2: 2: the turn is 0's, the least loaded
         dispatcher.dispatch(push(7));
-        expect(handles.map(sent)).to.deep.equal([[1, 4, 7], [2, 5], [3, 6]]);
+        expect(handles.map(sent)).to.deep.equal([
+            [1, 4, 7],
+            [2, 5],
+            [3, 6],
+        ]);
         // 0: 3, 1: 3, 2: 2; the turn is 1's, but 2 is less loaded
         dispatcher.dispatch(push(8));
         expect(sent(handles[2])).to.deep.equal([3, 6, 8]);
@@ -289,13 +293,15 @@ describe('WorkerDispatcher: which worker gets a push or pull', () => {
         const payload = DataSerializer.serialize(one.frames);
         expect(handles[1].posted).to.deep.equal([{ t: 'push', id: 2, frames: payload, options: { uid: 'x' } }]);
         expect(handles[1].inFlight.get(2)).to.equal(one);
-        expect(one.payload).to.equal((handles[1].posted[0] as { frames: unknown }).frames);
+        const first = one.payload;
+        expect(first).to.equal((handles[1].posted[0] as { frames: unknown }).frames);
         // the worker crashed: the pool retries the job on the other worker with the same payload
         handles[1].inFlight.clear();
         handles[1].state = 'restarting';
         dispatcher.dispatch(one, true);
         expect(handles[0].posted.length).to.equal(2);
-        expect((handles[0].posted[1] as { frames: unknown }).frames).to.equal(one.payload);
+        expect((handles[0].posted[1] as { frames: unknown }).frames).to.equal(first);
+        expect(one.payload).to.equal(first);
     });
 
     it('frames that cannot be serialised reject their job, which is neither held nor sent', () => {
@@ -448,20 +454,26 @@ describe('WorkerHandle: one worker slot of a pool', () => {
     /** The timers made while the test ran (fake ones, that can tell whether they were unref'd). */
     let made: Array<{ hasRef(): boolean }>;
     let host: FakeHost;
+    let fakeSetTimeout: typeof setTimeout;
+    /** Timers as a browser has them: numbers, without unref. */
+    let numericTimers: boolean;
 
     beforeEach(() => {
         clock = FakeTimers.install({ toFake: ['setTimeout', 'clearTimeout'], now: 0 });
         made = [];
-        const fakeSetTimeout = globalThis.setTimeout;
+        numericTimers = false;
+        fakeSetTimeout = globalThis.setTimeout;
         globalThis.setTimeout = ((...args: Parameters<typeof setTimeout>) => {
             const timer = fakeSetTimeout(...args);
             made.push(timer as unknown as { hasRef(): boolean });
-            return timer;
+            return numericTimers ? Number(timer) : timer;
         }) as typeof setTimeout;
         host = new FakeHost();
     });
 
     afterEach(() => {
+        // the clock puts back the host's setTimeout only in place of its own fake
+        globalThis.setTimeout = fakeSetTimeout;
         clock.uninstall();
     });
 
@@ -489,6 +501,8 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         h.inFlight.set(2, push(2));
         for (const id of [3, 4, 5]) h.queue.push(push(id));
         expect(h.load).to.equal(5);
+        // what it knows before its worker reports: a graph with an inlet and no sources; nothing held for it
+        expect([h.info, h.subscriptions, h.timers.size, h.accepted.size]).to.deep.equal([{ hasInlet: true, hasSources: false }, [], 0, 0]);
         const alive = (['starting', 'ready', 'restarting', 'dead', 'stopped'] as WorkerState[]).map((state) => {
             h.state = state;
             return h.alive;
@@ -700,6 +714,19 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         expect([...host.seen]).to.deep.equal([h]);
     });
 
+    it('one flush per batch: what later microtasks post before it runs goes with it', async () => {
+        const { h, thread } = await ready();
+        const fire = (id: number): ToWorker => ({ t: 'fire', id });
+        h.post(fire(1)); // at once
+        h.post(fire(2)); // the flush of batch 2 is due
+        queueMicrotask(() => h.post(fire(4))); // after batch 2: due for batch 3
+        h.post(fire(3)); // with batch 2, no flush of its own
+        queueMicrotask(() => h.post(fire(5))); // before batch 3 is flushed: with it
+        await microtasks();
+        expect(thread.posted.map((b) => b.m.map((m) => (m as { id: number }).id))).to.deep.equal([[1], [2, 3], [4, 5]]);
+        expect(thread.posted.map((b) => b.s)).to.deep.equal([1, 2, 3]);
+    });
+
     it('a batch that waits for its microtask is not sent once the thread is gone', async () => {
         const { h, thread } = await ready();
         h.post({ t: 'fire', id: 1 });
@@ -766,6 +793,22 @@ describe('WorkerHandle: one worker slot of a pool', () => {
             [2, [{ t: 'fire', id: 3 }]],
         ]);
         expect(host.log.length).to.equal(3);
+    });
+
+    it('where timers are numbers without unref (a browser), start and stop work the same', async () => {
+        numericTimers = true;
+        const h = new WorkerHandle(host, 0);
+        const thread = new FakeThread(7);
+        const started = watch(h.start(() => thread, init, 500));
+        clock.tick(500);
+        await microtasks();
+        expect((started.settled?.value as Error).message).to.equal('did not become ready within 500 ms');
+        const { h: other, thread: second } = await ready(new FakeThread(8));
+        const stopped = watch(other.stop(2000));
+        clock.tick(2000);
+        await microtasks();
+        expect(stopped.settled).to.deep.equal({ ok: true, value: undefined });
+        expect([thread.terminated, second.terminated, clock.countTimers()]).to.deep.equal([1, 1, 0]);
     });
 
     it('stop without a thread only marks the slot stopped', async () => {
