@@ -285,9 +285,10 @@ export class WorkerPool implements WorkerHandleHost {
         job.attempts++;
         if (job.attempts > this.settings.maxRetries) {
             const uid = frameUID(job);
+            const held = uid ? `frame ${uid}` : job.frames ? `${(job.frames as DataFrame[]).length} frames` : 'a pull';
             job.reject(
                 new WorkerError(
-                    `Worker ${h.index} of "${this.owner.name}" crashed while holding ${uid ? `frame ${uid}` : 'a pull'} ` +
+                    `Worker ${h.index} of "${this.owner.name}" crashed while holding ${held} ` +
                         `(given to a worker ${job.attempts} time${job.attempts > 1 ? 's' : ''})`,
                     this.owner.uid,
                     uid,

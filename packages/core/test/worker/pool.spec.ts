@@ -177,7 +177,10 @@ async function setup(settings: Partial<WorkerPoolSettings> = {}, options: { hasO
 }
 
 /** A started pool: every worker reported ready. */
-async function started(settings: Partial<WorkerPoolSettings> = {}, options: { hasOutlets?: boolean; services?: any[] } = {}): Promise<Setup> {
+async function started(
+    settings: Partial<WorkerPoolSettings> = {},
+    options: { hasOutlets?: boolean; services?: any[] } = {},
+): Promise<Setup> {
     const s = await setup(settings, options);
     const start = s.pool.start();
     for (const t of s.threads) t.ready();
@@ -229,6 +232,11 @@ describe('WorkerPool: starting the workers', () => {
         expect(start.state).to.equal('resolved');
         expect(s.pool.handles.map((h) => h.state)).to.deep.equal(['ready', 'ready', 'ready']);
         expect(s.owner.upstream).to.deep.equal([]);
+    });
+
+    it('has no sources before it is started (no slots)', async () => {
+        const s = await setup();
+        expect([s.pool.hasSources, s.pool.handles.length]).to.deep.equal([false, 0]);
     });
 
     it('a real-time clock and a node without outlets: virtual false, the real time, forwardOutputs false; no sources', async () => {
@@ -339,7 +347,12 @@ describe('WorkerPool: pushes and pulls', () => {
             { s: 1, time: 2500, m: [{ t: 'push', id: 1, frames: DataSerializer.serialize(a), options: { x: 1 } }] },
             { s: 2, time: 2500, m: [{ t: 'pull', id: 3, options: { y: 'z' } }] },
         ]);
-        expect(s.thread(1).of('push').map((m) => [m.id, (m.frames as any[]).map((f) => f.uid)])).to.deep.equal([[2, ['b', 'c']]]);
+        expect(
+            s
+                .thread(1)
+                .of('push')
+                .map((m) => [m.id, (m.frames as any[]).map((f) => f.uid)]),
+        ).to.deep.equal([[2, ['b', 'c']]]);
         expect([first.state, second.state, pull.state]).to.deep.equal(['pending', 'pending', 'pending']);
         s.thread(0).send({ t: 'ack', id: 3 }, { t: 'ack', id: 1 });
         s.thread(1).send({ t: 'ack', id: 2 });
@@ -347,6 +360,11 @@ describe('WorkerPool: pushes and pulls', () => {
         expect([first.state, second.state, pull.state]).to.deep.equal(['resolved', 'resolved', 'resolved']);
         // the frames the workers accepted are reported if they crash before they are idle
         expect([Array.from(s.pool.handles[0].accepted), Array.from(s.pool.handles[1].accepted)]).to.deep.equal([['a'], ['b', 'c']]);
+        const d = s.pool.push(frame('d')); // slot 1: both hold nothing, slot 1 comes first in the round
+        await turn();
+        s.thread(1).send({ t: 'ack', id: 4 });
+        await d;
+        expect(Array.from(s.pool.handles[1].accepted)).to.deep.equal(['b', 'c', 'd']);
         // an ack of nothing held (a late one) is ignored
         s.thread(0).send({ t: 'ack', id: 1, error: { name: 'Error', message: 'late' } });
         expect(s.owner.upstream).to.deep.equal([]);
@@ -356,7 +374,11 @@ describe('WorkerPool: pushes and pulls', () => {
         const s = await started();
         const push = s.pool.push(frame('f1'));
         await turn();
-        s.thread(0).send({ t: 'ack', id: 1, error: { name: 'RangeError', message: 'too far', stack: 'RangeError: too far\n  at n', nodeUID: 'n-w' } });
+        s.thread(0).send({
+            t: 'ack',
+            id: 1,
+            error: { name: 'RangeError', message: 'too far', stack: 'RangeError: too far\n  at n', nodeUID: 'n-w' },
+        });
         const error = await rejection(push);
         expect(error).to.be.instanceOf(WorkerError);
         expect([error.message, error.frameUID, error.nodeUID, error.remoteNodeUID, error.remoteName, error.threadId]).to.deep.equal([
@@ -377,12 +399,22 @@ describe('WorkerPool: pushes and pulls', () => {
         const first = watch(s.pool.push(frame('p1')));
         const second = watch(s.pool.push(frame('p2')));
         await turn();
-        expect(s.thread(0).of('push').map((m) => m.id)).to.deep.equal([1]);
+        expect(
+            s
+                .thread(0)
+                .of('push')
+                .map((m) => m.id),
+        ).to.deep.equal([1]);
         s.thread(0).send({ t: 'ack', id: 1 });
         await turn();
         expect(first.state).to.equal('resolved');
         expect(second.state).to.equal('pending');
-        expect(s.thread(0).of('push').map((m) => m.id)).to.deep.equal([1, 2]);
+        expect(
+            s
+                .thread(0)
+                .of('push')
+                .map((m) => m.id),
+        ).to.deep.equal([1, 2]);
         expect(h.accepted.size).to.equal(10000);
         expect([h.accepted.has('old-0'), h.accepted.has('old-1'), h.accepted.has('p1')]).to.deep.equal([false, true, true]);
     });
@@ -490,6 +522,7 @@ describe('WorkerPool: a worker that exits', () => {
         old.emit('exit', 9);
         // the crash
         expect(s.owner.upstream.length).to.equal(1);
+        expect(s.owner.upstream[0][0]).to.equal('error');
         const error = s.owner.upstream[0][1];
         expect(error).to.be.instanceOf(WorkerError);
         expect([error.message, error.nodeUID, error.workerIndex, error.threadId, error.exitCode, error.frameUIDs]).to.deep.equal([
@@ -508,7 +541,12 @@ describe('WorkerPool: a worker that exits', () => {
         expect(s.time.pendingTimers).to.equal(0);
         expect(s.model.pendingCount()).to.equal(1);
         await turn();
-        expect(s.thread(1).of('push').map((m) => m.id)).to.deep.equal([2, 3]);
+        expect(
+            s
+                .thread(1)
+                .of('push')
+                .map((m) => m.id),
+        ).to.deep.equal([2, 3]);
         // a new thread in slot 0, started with slot 0's init data
         expect(s.threads.length).to.equal(3);
         expect(s.threads[2].init.index).to.equal(0);
@@ -573,14 +611,31 @@ describe('WorkerPool: a worker that exits', () => {
         expect(s.thread(1).messages).to.deep.equal([]);
     });
 
+    it('a push of several frames that is given up names how many frames it held (not "a pull")', async () => {
+        const s = await started({ poolSize: 1, maxRetries: 0 });
+        const several = watch(s.pool.push([frame('a'), frame('b')]));
+        await turn();
+        s.thread(0).emit('exit', 1);
+        await turn();
+        expect(several.state).to.equal('rejected');
+        expect(several.value).to.be.instanceOf(WorkerError);
+        expect([several.value.message, several.value.frameUID]).to.deep.equal([
+            'Worker 0 of "pool" crashed while holding 2 frames (given to a worker 1 time)',
+            undefined,
+        ]);
+    });
+
     it('restarts: a failed start is retried up to maxRestarts in a row (a ready worker starts counting again), then the slot is dead', async () => {
         const s = await started({ poolSize: 1, maxRestarts: 1 });
-        const errors = () => s.owner.upstream.map(([, e]) => e.message);
+        const errors = () => s.owner.upstream.map(([event, e]) => `${event}: ${e.message}`);
         s.thread(0).emit('exit', 1); // crash, restart 1
         s.threads[1].send({ t: 'init-error', error: { name: 'Error', message: 'no graph' } });
         s.threads[1].emit('exit', 1); // after its init-error: nothing more
         await turn();
-        expect(errors()).to.deep.equal(['Worker 0 of "pool" exited with code 1', 'Worker 0 of "pool" failed to start: no graph']);
+        expect(errors()).to.deep.equal([
+            'error: Worker 0 of "pool" exited with code 1',
+            'error: Worker 0 of "pool" failed to start: no graph',
+        ]);
         expect(s.pool.handles[0].failures).to.equal(1);
         expect(s.pool.handles[0].state).to.equal('restarting');
         expect(s.threads.length).to.equal(3); // started again
@@ -601,7 +656,7 @@ describe('WorkerPool: a worker that exits', () => {
         expect(s.pool.handles[0].state).to.equal('dead');
         expect(s.threads.length).to.equal(5);
         expect(s.pool.restarts).to.equal(2);
-        expect(errors().slice(-1)).to.deep.equal(['Worker 0 of "pool" failed to start: still no graph']);
+        expect(errors().slice(-1)).to.deep.equal(['error: Worker 0 of "pool" failed to start: still no graph']);
         // what waited for it is given to the others: there are none
         expect(held.state).to.equal('rejected');
         expect(held.value.message).to.equal('No worker of "pool" is running');
@@ -619,18 +674,23 @@ describe('WorkerPool: a worker that exits', () => {
         s.threads[2].ready(); // slot 1 takes a
         await turn();
         expect(s.threads[2].of('push').map((m) => m.id)).to.deep.equal([1]);
+        const c = watch(s.pool.push(frame('c'))); // queued for slot 1, the ready one
         s.threads[3].send({ t: 'init-error', error: { name: 'Error', message: 'no' } });
         await turn();
         expect(s.pool.handles[0].state).to.equal('dead');
-        expect(s.pool.handles.map((h) => h.queue.length)).to.deep.equal([0, 1]); // b waits for slot 1
-        expect(b.state).to.equal('pending');
+        // b, which waited longer, goes first in slot 1's queue
+        expect(s.pool.handles.map((h) => h.queue.length)).to.deep.equal([0, 2]);
+        expect([b.state, c.state]).to.deep.equal(['pending', 'pending']);
         s.threads[2].send({ t: 'ack', id: 1 });
         await turn();
         expect(a.state).to.equal('resolved');
         expect(s.threads[2].of('push').map((m) => m.id)).to.deep.equal([1, 2]);
         s.threads[2].send({ t: 'ack', id: 2 });
         await turn();
-        expect(b.state).to.equal('resolved');
+        expect(s.threads[2].of('push').map((m) => m.id)).to.deep.equal([1, 2, 3]);
+        s.threads[2].send({ t: 'ack', id: 3 });
+        await turn();
+        expect([b.state, c.state]).to.deep.equal(['resolved', 'resolved']);
     });
 });
 
@@ -762,7 +822,12 @@ describe('WorkerServiceHost: the main-thread services of the workers', () => {
         models.push(model);
         const described = new WorkerServiceHost(() => model).describe();
         const own = (uid: string) => described.find((d) => d.uid === uid);
-        expect(own(greeter.uid)).to.deep.equal({ uid: greeter.uid, name: 'Greeter', kind: 'service', methods: ['greet', 'fail', 'later', 'insert'] });
+        expect(own(greeter.uid)).to.deep.equal({
+            uid: greeter.uid,
+            name: 'Greeter',
+            kind: 'service',
+            methods: ['greet', 'fail', 'later', 'insert'],
+        });
         const data = (s: Service, base: string, dataType: string) => ({ uid: s.uid, name: s.name, kind: 'data', base, dataType });
         expect(own('settings')).to.deep.equal(data(settings, 'KeyValueDataService', 'Object'));
         expect(own(trajectories.uid)).to.deep.equal(data(trajectories, 'TrajectoryService', 'TrajectoryEntry'));
@@ -812,14 +877,61 @@ describe('WorkerServiceHost: the main-thread services of the workers', () => {
         expect(res.get(4)!.ok).to.equal(false);
         expect([res.get(4)!.error!.name, res.get(4)!.error!.message]).to.deep.equal(['RangeError', 'no greeting']);
         const refused = (id: number) => [res.get(id)!.ok, res.get(id)!.error!.name, res.get(id)!.error!.message];
-        expect(refused(5)).to.deep.equal([false, 'ServiceCallForbiddenError', 'Method emit of service Greeter cannot be called by a worker']);
-        expect(refused(6)).to.deep.equal([false, 'ServiceCallForbiddenError', 'Method _hidden of service Greeter cannot be called by a worker']);
+        expect(refused(5)).to.deep.equal([
+            false,
+            'ServiceCallForbiddenError',
+            'Method emit of service Greeter cannot be called by a worker',
+        ]);
+        expect(refused(6)).to.deep.equal([
+            false,
+            'ServiceCallForbiddenError',
+            'Method _hidden of service Greeter cannot be called by a worker',
+        ]);
         expect(refused(7)).to.deep.equal([false, 'ServiceCallForbiddenError', 'No service nope on the main thread']);
         const found = res.get(8)!;
         expect(found.ok).to.equal(true);
         expect(found.value!.k).to.equal(1);
         expect(DataSerializer.deserialize((found.value as any).v).displayName).to.equal('phone');
         expect(new ServiceCallForbiddenError('x')).to.be.instanceOf(Error);
+    });
+
+    it('a worker may call the methods described to it when it started (a method added later is not)', async () => {
+        const greeter = new Greeter();
+        const s = await started({ poolSize: 1 }, { services: [greeter] });
+        expect(s.thread(0).init.services.find((d) => d.uid === greeter.uid)!.methods).to.deep.equal(['greet', 'fail', 'later', 'insert']);
+        (greeter as any).shout = (x: string) => x.toUpperCase(); // a public own method, after the start
+        s.thread(0).send({ t: 'call', id: 1, service: greeter.uid, method: 'shout', args: [encode('a')] });
+        await turn();
+        const [res] = s.thread(0).of('res');
+        expect([res.ok, res.error!.message]).to.deep.equal([false, 'Method shout of service Greeter cannot be called by a worker']);
+    });
+
+    it('runs timers on any TimeService of the model: set and cleared through its scheduler, an unknown timer not', async () => {
+        const scheduled: Array<{ cb: () => void; delay: number; handle: number }> = [];
+        const cleared: unknown[] = [];
+        const time = new TimeService({
+            clock: () => 5,
+            scheduler: {
+                setTimeout: (cb, delay) => scheduled[scheduled.push({ cb, delay, handle: 40 + scheduled.length }) - 1].handle,
+                clearTimeout: (handle) => cleared.push(handle),
+            },
+        });
+        const model = await ModelBuilder.create().addService(time).from().to().build();
+        models.push(model);
+        const host = new WorkerServiceHost(() => model);
+        const posted: unknown[] = [];
+        const h = { generation: 1, timers: new Map(), subscriptions: [], post: (m: unknown) => posted.push(m) } as unknown as WorkerHandle;
+        host.setTimer(h, 1, 30);
+        host.setTimer(h, 2, 60);
+        expect(scheduled.map((x) => x.delay)).to.deep.equal([30, 60]);
+        host.clearTimer(h, 2);
+        host.clearTimer(h, 3);
+        expect(cleared).to.deep.equal([41]);
+        scheduled[0].cb();
+        expect(posted).to.deep.equal([{ t: 'fire', id: 1 }]);
+        expect(h.timers.size).to.equal(0);
+        host.release(h);
+        expect(cleared).to.deep.equal([41]);
     });
 
     it('an answer to a thread that is gone is dropped, also when a new thread took its slot', async () => {
