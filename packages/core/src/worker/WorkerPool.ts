@@ -332,6 +332,7 @@ export class WorkerPool implements WorkerHandleHost {
         await Promise.all(
             this.handles.map(async (h) => {
                 await h.stop(2000);
+                h.state = 'stopped'; // also if a restarted thread reported ready meanwhile
                 this.release(h);
             }),
         );

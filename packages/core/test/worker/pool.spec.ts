@@ -21,6 +21,7 @@ import {
     WorkerError,
 } from '../../src';
 import { WorkerServiceHost } from '../../src/worker/WorkerServiceHost';
+import { WorkerInvocations } from '../../src/worker/WorkerInvocations';
 import { WorkerPool, WorkerPoolOwner, WorkerPoolSettings } from '../../src/worker/WorkerPool';
 import { WorkerHandle } from '../../src/worker/WorkerHandle';
 import { FromWorker, ThreadLike, ToWorker, ToWorkerBatch, WorkerInit, encode, serializeError } from '../../src/worker/protocol';
@@ -775,6 +776,10 @@ describe('WorkerPool: stop', () => {
         await turn();
         expect(stop.state).to.equal('resolved');
         expect([s.owner.upstream.length, s.pool.restarts, s.threads.length]).to.deep.equal([1, 1, 2]);
+        // the slot is stopped: invokeMethod finds no worker (it does not wait for ever on a slot without a thread)
+        expect(s.pool.handles[0].state).to.equal('stopped');
+        const call = await rejection(new WorkerInvocations(s.pool, s.owner).invoke('scale', []));
+        expect(call.message).to.equal('No worker of "pool" is running');
     });
 });
 
