@@ -24,7 +24,7 @@ import { WorkerServiceHost } from '../../src/worker/WorkerServiceHost';
 import { WorkerInvocations } from '../../src/worker/WorkerInvocations';
 import { WorkerPool, WorkerPoolOwner, WorkerPoolSettings } from '../../src/worker/WorkerPool';
 import { WorkerHandle } from '../../src/worker/WorkerHandle';
-import { FromWorker, ThreadLike, ToWorker, ToWorkerBatch, WorkerInit, encode, serializeError } from '../../src/worker/protocol';
+import { FromWorker, ThreadLike, ToWorker, ToWorkerBatch, WorkerInit, encode } from '../../src/worker/protocol';
 
 // The main-thread side of a WorkerNode's pool (WorkerPool, with its WorkerServiceHost) against
 // fake worker threads: each records the batches the pool posts to it, and the test sends it the
@@ -246,7 +246,6 @@ describe('WorkerPool: starting the workers', () => {
         const threads: FakeThread[] = [];
         const owner = fakeOwner(model, false);
         const pool = new WorkerPool(owner as WorkerPoolOwner, {
-            ...({} as WorkerPoolSettings),
             poolSize: 1,
             concurrency: 1,
             queueSize: 1,
