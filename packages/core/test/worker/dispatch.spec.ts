@@ -1,12 +1,12 @@
 import { expect } from 'chai';
-import { EventEmitter } from 'events';
 import FakeTimers from '@sinonjs/fake-timers';
 import { BackpressureError, DataFrame, DataSerializer, WorkerError } from '../../src';
 import type { OverflowPolicy } from '../../src/graph/options';
 import { WorkerDispatcher, frameUID } from '../../src/worker/WorkerDispatcher';
 import { WorkerHandle } from '../../src/worker/WorkerHandle';
 import type { WorkerHandleHost, WorkerJob } from '../../src/worker/WorkerHandle';
-import type { FromWorker, ThreadLike, ToWorker, ToWorkerBatch, WorkerInit } from '../../src/worker/protocol';
+import type { FromWorker, ToWorker, WorkerInit } from '../../src/worker/protocol';
+import { FakeThread } from './fakeThread';
 import type { WorkerState } from '../../src/worker/WorkerNodeOptions';
 
 // The main-thread side of a worker pool that needs no worker thread: which worker gets a push or
@@ -389,27 +389,6 @@ describe('WorkerDispatcher: which worker gets a push or pull', () => {
     });
 });
 
-/** A thread that records what it is sent and how often it is terminated. */
-class FakeThread extends EventEmitter implements ThreadLike {
-    public posted: ToWorkerBatch[] = [];
-    public terminated = 0;
-    /** When set, terminate() rejects with it. */
-    public terminateError?: Error;
-
-    constructor(public readonly threadId: number) {
-        super();
-    }
-
-    public postMessage(message: unknown): void {
-        this.posted.push(message as ToWorkerBatch);
-    }
-
-    public terminate(): Promise<number> {
-        this.terminated++;
-        return this.terminateError ? Promise.reject(this.terminateError) : Promise.resolve(1);
-    }
-}
-
 /** A pool that records what its slot tells it. */
 class FakeHost implements WorkerHandleHost {
     public time = 100;
@@ -478,7 +457,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
     });
 
     /** A slot whose thread has started and is ready. */
-    async function ready(thread = new FakeThread(7)): Promise<{ h: WorkerHandle; thread: FakeThread }> {
+    async function ready(thread = new FakeThread({ threadId: 7 })): Promise<{ h: WorkerHandle; thread: FakeThread }> {
         const h = new WorkerHandle(host, 0);
         const started = h.start(() => thread, init, 500);
         h.resolveReady();
@@ -512,7 +491,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
 
     it('start creates the thread with the init data, takes its id, and resolves when the worker is ready', async () => {
         const h = new WorkerHandle(host, 0);
-        const thread = new FakeThread(7);
+        const thread = new FakeThread({ threadId: 7 });
         let given: WorkerInit | undefined;
         const started = watch(
             h.start(
@@ -543,7 +522,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
 
     it('the watchdog: not ready within the timeout rejects the start and terminates the thread (a rejected terminate is swallowed)', async () => {
         const h = new WorkerHandle(host, 0);
-        const thread = new FakeThread(7);
+        const thread = new FakeThread({ threadId: 7 });
         thread.terminateError = new Error('already gone');
         const started = watch(h.start(() => thread, init, 500));
         clock.tick(499);
@@ -562,7 +541,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
 
     it('the watchdog of a thread that exited before it was ready still rejects, with nothing to terminate', async () => {
         const h = new WorkerHandle(host, 0);
-        const thread = new FakeThread(7);
+        const thread = new FakeThread({ threadId: 7 });
         const started = watch(h.start(() => thread, init, 200));
         thread.emit('exit', 1);
         expect(h.thread).to.equal(undefined);
@@ -575,7 +554,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
 
     it('rejectReady rejects the start with its error and clears the watchdog', async () => {
         const h = new WorkerHandle(host, 0);
-        const thread = new FakeThread(7);
+        const thread = new FakeThread({ threadId: 7 });
         const started = watch(h.start(() => thread, init, 500));
         const error = new Error('no graph');
         h.rejectReady(error);
@@ -636,7 +615,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         old.emit('error', new Error('dying'));
         old.emit('exit', 1);
         host.log = [];
-        const thread = new FakeThread(8);
+        const thread = new FakeThread({ threadId: 8 });
         const started = h.start(() => thread, init, 500);
         expect([h.generation, h.threadId, h.lastError]).to.deep.equal([2, 8, undefined]);
         h.resolveReady();
@@ -651,7 +630,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         h.post({ t: 'fire', id: 3 });
         h.post({ t: 'fire', id: 4 });
         await microtasks();
-        expect(thread.posted.map((b) => [b.s, b.m])).to.deep.equal([
+        expect(thread.batches.map((b) => [b.s, b.m])).to.deep.equal([
             [1, [{ t: 'fire', id: 3 }]],
             [2, [{ t: 'fire', id: 4 }]],
         ]);
@@ -673,11 +652,11 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         h.post({ t: 'fire', id: 1 }); // at once
         h.post({ t: 'fire', id: 2 }); // waits for the microtask
         old.emit('exit', 1);
-        const thread = new FakeThread(8);
+        const thread = new FakeThread({ threadId: 8 });
         const started = h.start(() => thread, init, 500).catch((e: Error) => e.message);
         await microtasks();
-        expect(old.posted.map((b) => b.m)).to.deep.equal([[{ t: 'fire', id: 1 }]]);
-        expect(thread.posted).to.deep.equal([]);
+        expect(old.batches.map((b) => b.m)).to.deep.equal([[{ t: 'fire', id: 1 }]]);
+        expect(thread.batches).to.deep.equal([]);
         h.rejectReady(new Error('done'));
         expect(await started).to.equal('done');
     });
@@ -690,14 +669,14 @@ describe('WorkerHandle: one worker slot of a pool', () => {
 
         const { h, thread } = await ready();
         h.post({ t: 'fire', id: 1 });
-        expect(thread.posted).to.deep.equal([{ s: 1, time: 100, m: [{ t: 'fire', id: 1 }] }]);
+        expect(thread.batches).to.deep.equal([{ s: 1, time: 100, m: [{ t: 'fire', id: 1 }] }]);
         expect([h.busy, host.log]).to.deep.equal([true, [['busy', true]]]);
         h.post({ t: 'fire', id: 2 });
         host.time = 150;
         h.post({ t: 'fire', id: 3 });
-        expect(thread.posted.length).to.equal(1);
+        expect(thread.batches.length).to.equal(1);
         await microtasks();
-        expect(thread.posted[1]).to.deep.equal({
+        expect(thread.batches[1]).to.deep.equal({
             s: 2,
             time: 150,
             m: [
@@ -707,9 +686,9 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         });
         host.time = 160;
         h.post({ t: 'fire', id: 4 }); // still busy: the next microtask
-        expect(thread.posted.length).to.equal(2);
+        expect(thread.batches.length).to.equal(2);
         await microtasks();
-        expect(thread.posted[2]).to.deep.equal({ s: 3, time: 160, m: [{ t: 'fire', id: 4 }] });
+        expect(thread.batches[2]).to.deep.equal({ s: 3, time: 160, m: [{ t: 'fire', id: 4 }] });
         expect(host.log).to.deep.equal([['busy', true]]);
         expect([...host.seen]).to.deep.equal([h]);
     });
@@ -723,8 +702,8 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         h.post(fire(3)); // with batch 2, no flush of its own
         queueMicrotask(() => h.post(fire(5))); // before batch 3 is flushed: with it
         await microtasks();
-        expect(thread.posted.map((b) => b.m.map((m) => (m as { id: number }).id))).to.deep.equal([[1], [2, 3], [4, 5]]);
-        expect(thread.posted.map((b) => b.s)).to.deep.equal([1, 2, 3]);
+        expect(thread.batches.map((b) => b.m.map((m) => (m as { id: number }).id))).to.deep.equal([[1], [2, 3], [4, 5]]);
+        expect(thread.batches.map((b) => b.s)).to.deep.equal([1, 2, 3]);
     });
 
     it('a batch that waits for its microtask is not sent once the thread is gone', async () => {
@@ -733,7 +712,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         h.post({ t: 'fire', id: 2 });
         thread.emit('exit', 0);
         await microtasks();
-        expect(thread.posted.length).to.equal(1);
+        expect(thread.batches.length).to.equal(1);
     });
 
     it('idle(s): busy ends once the worker was idle after the last batch sent, and nothing waits to be sent', async () => {
@@ -757,7 +736,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         h.idle(2); // already idle
         expect(host.log.length).to.equal(2);
         h.post({ t: 'fire', id: 3 }); // batch 3, at once
-        expect(thread.posted.map((b) => b.s)).to.deep.equal([1, 2, 3]);
+        expect(thread.batches.map((b) => b.s)).to.deep.equal([1, 2, 3]);
         h.idle(2);
         expect(h.busy).to.equal(true);
         h.idle(3);
@@ -786,9 +765,9 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         ]);
         h.post({ t: 'fire', id: 3 }); // idle again, but a flush is due on this microtask: it goes with it
         expect(h.busy).to.equal(true);
-        expect(thread.posted.length).to.equal(1);
+        expect(thread.batches.length).to.equal(1);
         await microtasks();
-        expect(thread.posted.map((b) => [b.s, b.m])).to.deep.equal([
+        expect(thread.batches.map((b) => [b.s, b.m])).to.deep.equal([
             [1, [{ t: 'fire', id: 1 }]],
             [2, [{ t: 'fire', id: 3 }]],
         ]);
@@ -798,12 +777,12 @@ describe('WorkerHandle: one worker slot of a pool', () => {
     it('where timers are numbers without unref (a browser), start and stop work the same', async () => {
         numericTimers = true;
         const h = new WorkerHandle(host, 0);
-        const thread = new FakeThread(7);
+        const thread = new FakeThread({ threadId: 7 });
         const started = watch(h.start(() => thread, init, 500));
         clock.tick(500);
         await microtasks();
         expect((started.settled?.value as Error).message).to.equal('did not become ready within 500 ms');
-        const { h: other, thread: second } = await ready(new FakeThread(8));
+        const { h: other, thread: second } = await ready(new FakeThread({ threadId: 8 }));
         const stopped = watch(other.stop(2000));
         clock.tick(2000);
         await microtasks();
@@ -823,7 +802,7 @@ describe('WorkerHandle: one worker slot of a pool', () => {
         const { h, thread } = await ready();
         const stopped = watch(h.stop(2000));
         expect(h.state).to.equal('stopped');
-        expect(thread.posted).to.deep.equal([{ s: 1, time: 100, m: [{ t: 'destroy' }] }]);
+        expect(thread.batches).to.deep.equal([{ s: 1, time: 100, m: [{ t: 'destroy' }] }]);
         expect(clock.countTimers()).to.equal(1);
         expect(made.length).to.equal(2); // the watchdog of the start, the grace timer
         expect(made[1].hasRef()).to.equal(false);

@@ -1,5 +1,4 @@
 import { expect } from 'chai';
-import { EventEmitter } from 'events';
 import {
     DataFrame,
     DataFrameService,
@@ -24,56 +23,14 @@ import { WorkerServiceHost } from '../../src/worker/WorkerServiceHost';
 import { WorkerInvocations } from '../../src/worker/WorkerInvocations';
 import { WorkerPool, WorkerPoolOwner, WorkerPoolSettings } from '../../src/worker/WorkerPool';
 import { WorkerHandle } from '../../src/worker/WorkerHandle';
-import { FromWorker, ThreadLike, ToWorker, ToWorkerBatch, WorkerInit, encode } from '../../src/worker/protocol';
+import { encode } from '../../src/worker/protocol';
+import { FakeThread } from './fakeThread';
 
 // The main-thread side of a WorkerNode's pool (WorkerPool, with its WorkerServiceHost) against
 // fake worker threads: each records the batches the pool posts to it, and the test sends it the
 // messages a worker's runner (WorkerRunnerCore) sends. The owner is a fake WorkerNode around a
 // real model on a virtual clock. Everything runs on promises and the microtask queue: `turn()`
 // waits for one macrotask, so that every promise chained so far has settled.
-
-/** A worker thread as the pool sees it, driven by the test. */
-class FakeThread extends EventEmitter implements ThreadLike {
-    private static nextId = 100;
-    public readonly threadId = FakeThread.nextId++;
-    public batches: ToWorkerBatch[] = [];
-    public terminated = 0;
-    /** Answer a `destroy` with `destroyed` (as a worker does), on the next microtask. */
-    public answerDestroy = true;
-
-    constructor(public readonly init: WorkerInit) {
-        super();
-    }
-
-    postMessage(batch: ToWorkerBatch): void {
-        this.batches.push(batch);
-        if (this.answerDestroy && batch.m.some((m) => m.t === 'destroy')) queueMicrotask(() => this.send({ t: 'destroyed' }));
-    }
-
-    terminate(): Promise<number> {
-        this.terminated++;
-        return Promise.resolve(1);
-    }
-
-    /** A batch from the worker. */
-    send(...messages: FromWorker[]): void {
-        this.emit('message', messages);
-    }
-
-    ready(hasSources = false): void {
-        this.send({ t: 'ready', info: { hasInlet: true, hasSources } });
-    }
-
-    /** Every message posted to the thread, in order. */
-    get messages(): ToWorker[] {
-        return this.batches.flatMap((b) => b.m);
-    }
-
-    /** The messages of one kind. */
-    of<T extends ToWorker['t']>(t: T): Array<Extract<ToWorker, { t: T }>> {
-        return this.messages.filter((m) => m.t === t) as any;
-    }
-}
 
 /** A WorkerNode as the pool sees it: it records what the pool gives it. */
 function fakeOwner(model: Model<any, any> | undefined, hasOutlets = true) {
@@ -168,7 +125,7 @@ async function setup(settings: Partial<WorkerPoolSettings> = {}, options: { hasO
         startupTimeout: 60000,
         init: INIT,
         createThread: (init) => {
-            const t = new FakeThread(init);
+            const t = new FakeThread({ init, answerDestroy: true });
             threads.push(t);
             return t;
         },
@@ -209,7 +166,7 @@ describe('WorkerPool: starting the workers', () => {
             [1, 'starting', s.threads[1].threadId],
             [2, 'starting', s.threads[2].threadId],
         ]);
-        const services = s.threads[0].init.services;
+        const services = s.threads[0].init!.services;
         expect(services.map((d) => d.base).sort()).to.deep.equal(['DataObjectService', 'DataService', 'NodeDataService']);
         for (const [i, t] of s.threads.entries()) {
             expect(t.init).to.deep.equal({
@@ -256,13 +213,13 @@ describe('WorkerPool: starting the workers', () => {
             startupTimeout: 60000,
             init: INIT,
             createThread: (init) => {
-                threads.push(new FakeThread(init));
+                threads.push(new FakeThread({ init, answerDestroy: true }));
                 return threads[threads.length - 1];
             },
         });
         const before = Date.now();
         const start = pool.start();
-        const { time, forwardOutputs, proxyServices } = threads[0].init;
+        const { time, forwardOutputs, proxyServices } = threads[0].init!;
         expect(model.timeService).to.be.instanceOf(TimeService);
         expect([time.unit, time.virtual, forwardOutputs, proxyServices]).to.deep.equal([TimeUnit.MILLISECOND.name, false, false, true]);
         expect(time.now).to.be.within(before, Date.now());
@@ -549,7 +506,7 @@ describe('WorkerPool: a worker that exits', () => {
         ).to.deep.equal([2, 3]);
         // a new thread in slot 0, started with slot 0's init data
         expect(s.threads.length).to.equal(3);
-        expect(s.threads[2].init.index).to.equal(0);
+        expect(s.threads[2].init!.index).to.equal(0);
         expect(s.pool.handles[0].thread).to.equal(s.threads[2]);
         s.threads[2].ready();
         await turn();
@@ -902,7 +859,7 @@ describe('WorkerServiceHost: the main-thread services of the workers', () => {
     it('a worker may call the methods described to it when it started (a method added later is not)', async () => {
         const greeter = new Greeter();
         const s = await started({ poolSize: 1 }, { services: [greeter] });
-        expect(s.thread(0).init.services.find((d) => d.uid === greeter.uid)!.methods).to.deep.equal(['greet', 'fail', 'later', 'insert']);
+        expect(s.thread(0).init!.services.find((d) => d.uid === greeter.uid)!.methods).to.deep.equal(['greet', 'fail', 'later', 'insert']);
         (greeter as any).shout = (x: string) => x.toUpperCase(); // a public own method, after the start
         s.thread(0).send({ t: 'call', id: 1, service: greeter.uid, method: 'shout', args: [encode('a')] });
         await turn();
