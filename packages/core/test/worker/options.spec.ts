@@ -10,6 +10,7 @@ import {
     Service,
     WorkerNode,
     WorkerNodeOptions,
+    WorkerNotSupportedError,
 } from '../../src';
 import { workerModel } from './helpers';
 import { ScaleNode } from './fixtures/ScaleNode';
@@ -44,6 +45,20 @@ describe('WorkerNode options checked on the main thread', () => {
         expect(new WorkerNode(() => undefined, { poolSize: 3 }).poolSize).to.equal(3);
         const cpus = typeof os.availableParallelism === 'function' ? os.availableParallelism() : os.cpus().length;
         expect(new WorkerNode(() => undefined).poolSize).to.equal(Math.max(1, cpus - 1));
+    });
+
+    it('where isSupported() says no, the constructor throws a WorkerNotSupportedError before anything else', () => {
+        class NoThreads extends WorkerNode {
+            public static isSupported(): boolean {
+                return false;
+            }
+        }
+        expect(() => new NoThreads(() => undefined)).to.throw(
+            WorkerNotSupportedError,
+            'WorkerNode is not supported in this environment: it needs Node.js worker_threads (Web Workers are not supported yet)',
+        );
+        expect(() => new NoThreads(undefined)).to.throw(WorkerNotSupportedError); // before the check of the worker
+        expect(WorkerNode.isSupported()).to.equal(true);
     });
 
     it('before it is built a WorkerNode has no workers, no restarts, answers no pulls and can be destroyed', async () => {
@@ -174,6 +189,28 @@ describe('WorkerNode options that reach the workers (one worker thread each)', (
         expect(thread.argv).to.include('--no-deprecation');
         expect(thread.argv).to.include('--conditions=openhps-src');
         await model.destroy();
+    });
+
+    it('an option of the main thread that workers refuse is left out of theirs, and the worker starts', async () => {
+        // a per-process flag (worker threads refuse --title); a new one per run, since refused
+        // flags are remembered for the process
+        const flag = `--title=openhps-options-spec-${process.hrtime.bigint()}`;
+        const saved = process.execArgv;
+        process.execArgv = [...saved, flag];
+        let built: Awaited<ReturnType<typeof workerModel>>;
+        const worker = new WorkerNode(graph, { poolSize: 1, methods });
+        try {
+            built = await workerModel(worker, { count: 1 });
+        } finally {
+            process.execArgv = saved;
+        }
+        expect(worker.workers.map((w) => w.state)).to.deep.equal(['ready']);
+        const thread = await worker.invokeMethod('thread');
+        expect(thread.argv).to.not.include(flag);
+        expect(thread.argv).to.include('--conditions=openhps-src');
+        await built.model.push(new DataFrame(new DataObject('c')));
+        expect((await built.done).map((f) => f.source!.uid)).to.deep.equal(['c']);
+        await built.model.destroy();
     });
 
     it("proxyServices false: a worker finds none of the main thread's services (and options.directory is its builder's folder)", async () => {
