@@ -1,6 +1,7 @@
 import { DataObject, DataObjectService, DataServiceDriver, InvalidValueError } from '@openhps/core';
 import { CSVError } from './CSVError';
-import { CSVReader, CSVReaderOptions, CSVRow, CSVRowInfo } from './CSVReader';
+import { CSVReader } from './CSVReader';
+import type { CSVReaderOptions, CSVRow, CSVRowInfo } from './CSVReaderOptions';
 
 /**
  * Turns a row into the object(s) to store. Return `undefined` (or `null`) to store nothing for

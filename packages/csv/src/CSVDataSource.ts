@@ -9,7 +9,8 @@ import {
     InvalidValueError,
 } from '@openhps/core';
 import { CSVError } from './CSVError';
-import { CSVReader, CSVReaderOptions, CSVRow, CSVRowInfo } from './CSVReader';
+import { CSVReader } from './CSVReader';
+import type { CSVReaderOptions, CSVRow, CSVRowInfo } from './CSVReaderOptions';
 
 /**
  * Turns a row into a frame. Return `undefined` (or `null`) to push nothing for the row: the

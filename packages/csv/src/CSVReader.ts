@@ -5,115 +5,8 @@ import { parse, normalize_options, Options as ParseOptions, Parser, CsvError, In
 import { InvalidValueError } from '@openhps/core';
 import { CSVError } from './CSVError';
 import { unescapeFormula } from './CSVWriter';
-
-/**
- * How a typed column converts its field: `'string'` (as is), `'number'` (any finite number,
- * surrounding spaces allowed), `'integer'`, `'boolean'` (`true/false`, `1/0`, `yes/no`, any case),
- * or a function that converts the field and throws for a bad one. An empty field of a number,
- * integer or boolean column becomes `undefined`; a field that does not convert is a
- * {@link CSVError} (`CSV_TYPE`) and the row is malformed.
- */
-export type CSVColumnType = 'string' | 'number' | 'integer' | 'boolean' | ((value: string, column: string) => unknown);
-
-/**
- * A row as the row callback receives it: an object keyed by column name when the file has a
- * header row (or `headers` are given), otherwise an array of fields. Fields are strings, except
- * in typed columns (see {@link CSVReaderOptions.types}).
- */
-export type CSVRow = Record<string, any>;
-
-/** Where a row comes from, given to a row callback next to the row. */
-export interface CSVRowInfo {
-    /** The file, as given. */
-    file: string;
-    /** The line on which the row starts (1-based, comment and empty lines counted). */
-    line: number;
-    /** The index of the row among the file's data rows (0-based, header excluded). */
-    index: number;
-    /**
-     * Every field of the row in file order, unconverted, also the ones beyond the header with
-     * `relaxColumnCount`. Read a row whose unquoted commas shift its columns from the end here.
-     */
-    fields: string[];
-    /** The column names (from the header row or `headers`), undefined for a file without them. */
-    header: string[] | undefined;
-}
-
-/** Options for reading a CSV file, shared by {@link CSVDataSource} and {@link CSVDataObjectService}. */
-export interface CSVReaderOptions {
-    /**
-     * Whether the first row of the file is a header row. Default `true`, or `false` when
-     * `headers` are given. With both `header: true` and `headers`, the file's header row is
-     * skipped and `headers` name the columns instead.
-     */
-    header?: boolean;
-    /**
-     * Column names, in file order. Rows become objects keyed by these names. Without a header
-     * row and without `headers`, rows are arrays of fields.
-     */
-    headers?: string[];
-    /** Field separator (one or more strings, e.g. `';'` or `['\t', ';']`). Default `','`. */
-    delimiter?: string | string[];
-    /** Quote character, or `false` to read quotes as ordinary characters. Default `'"'`. */
-    quote?: string | false;
-    /** Escape character inside quoted fields. Default `'"'` (a doubled quote). */
-    escape?: string;
-    /** Lines starting with this string are comments and skipped (e.g. `'#'`). Default: none. */
-    comment?: string;
-    /** Skip empty lines. Default `true` (an empty line would otherwise be a one-field row). */
-    skipEmptyLines?: boolean;
-    /** Trim spaces around fields (outside quotes). Default `false`. */
-    trim?: boolean;
-    /** Start reading at this line (1-based); earlier lines are ignored. Default 1. */
-    fromLine?: number;
-    /**
-     * Accept rows whose field count differs from the header (or, without header, from the first
-     * row): `true` for any difference, `'more'` for extra fields only, `'less'` for missing
-     * fields only. Missing fields are `undefined`; extra fields are only in `info.fields`.
-     * Default `false`: such a row is malformed ({@link CSVError} `CSV_COLUMN_COUNT`).
-     */
-    relaxColumnCount?: boolean | 'more' | 'less';
-    /**
-     * Typed columns, by column name (by index, `{ 0: 'number' }`, for a file without header).
-     * Untyped columns stay strings. Default: none.
-     */
-    types?: Record<string, CSVColumnType>;
-    /** Character encoding of the file. Default `'utf8'` (a byte order mark is removed). */
-    encoding?: BufferEncoding;
-    /**
-     * Bytes read from the file at a time. Default 64 KiB. At most about one such chunk of
-     * rows is held in memory: the file is streamed, never loaded whole.
-     */
-    highWaterMark?: number;
-    /**
-     * Largest row, in characters of its fields (csv-parse's `max_record_size`). A larger row
-     * ends the reading with a fatal {@link CSVError} `CSV_LIMIT`. Default 1 MiB (1 048 576); 0: no limit.
-     */
-    maxRecordSize?: number;
-    /**
-     * Most fields in a row. A row with more ends the reading with a fatal {@link CSVError}
-     * `CSV_LIMIT` as soon as the limit is passed (a 200 MB line of commas never becomes an
-     * array of 200 million fields). Default 10 000; 0: no limit.
-     */
-    maxFields?: number;
-    /**
-     * Read back what a {@link CSVWriter} escaped: a field `'=...` (a `'` before `= + - @`, tab or
-     * CR) is read as `=...`. Default `true`; `false` reads every field as it is.
-     */
-    escapeFormulae?: boolean;
-    /**
-     * Further csv-parse options (`relax_quotes`, `ltrim`, `to_line`, ...).
-     * The options above win over these; `columns`, `cast`, `info`, `raw`, `objname`,
-     * `on_record`, `on_skip`, `relax_column_count` and `skip_records_with_error` are the
-     * reader's own and cannot be set here.
-     */
-    parse?: ParseOptions;
-}
-
-/** One result of {@link CSVReader.next}: a row, or a malformed row's error. */
-export type CSVReadResult =
-    | { row: CSVRow; info: CSVRowInfo; error?: undefined; fatal?: undefined }
-    | { error: CSVError; fatal: boolean; row?: undefined; info?: undefined };
+import type { CSVReadResult, CSVReaderOptions, CSVRow } from './CSVReaderOptions';
+import { ConversionError, ParserApi, convert, newlines, parserApi, startLine } from './fields';
 
 interface Parsed {
     fields: string[];
@@ -122,8 +15,6 @@ interface Parsed {
     /** A row passed maxFields or maxRecordSize: reading ends with a CSV_LIMIT error. */
     limit?: CSVError;
 }
-
-const NEWLINE = /\r\n|\r|\n/g;
 
 /**
  * Reads a CSV file row by row with csv-parse on a file stream: one row per {@link next}, with
@@ -345,9 +236,9 @@ export class CSVReader {
                     this._limitSent = true;
                     return { fields: [], line: this._limit.line ?? context.lines, errors: this._skipped.splice(0), limit: this._limit };
                 }
-                let newlines = 0;
-                for (const field of record) if (field.length > 0) newlines += field.match(NEWLINE)?.length ?? 0;
-                const parsed: Parsed = { fields: record, line: context.lines - newlines, errors: this._skipped.splice(0) };
+                let count = 0;
+                for (const field of record) if (field.length > 0) count += newlines(field);
+                const parsed: Parsed = { fields: record, line: context.lines - count, errors: this._skipped.splice(0) };
                 return parsed;
             },
             on_skip: (error: CsvError | undefined) => {
@@ -498,56 +389,4 @@ export class CSVReader {
         this._queue.push({ error, fatal: true });
         this.close();
     }
-}
-
-/** The parts of csv-parse's internal parser state that the reader uses (csv-parse 5 and 6). */
-type ParserApi = {
-    __onField?: () => unknown;
-    __resetField?: () => void;
-    state?: { record?: unknown[]; field?: { toString(encoding: BufferEncoding): string } };
-    info?: { lines?: number };
-    options?: { encoding?: BufferEncoding | null };
-};
-
-function parserApi(parser: Parser): ParserApi | undefined {
-    return (parser as unknown as { api?: ParserApi }).api;
-}
-
-/**
- * The line on which the row being parsed starts, from the parser's current line: less the
- * newlines in the row's fields read so far, the current one included (quoted fields may hold newlines).
- */
-function startLine(api: ParserApi | undefined, lines: unknown): number | undefined {
-    if (typeof lines !== 'number') return undefined;
-    let newlines = 0;
-    for (const field of api?.state?.record ?? []) if (typeof field === 'string') newlines += field.match(NEWLINE)?.length ?? 0;
-    newlines += api?.state?.field?.toString(api.options?.encoding ?? 'utf8').match(NEWLINE)?.length ?? 0;
-    return lines - newlines;
-}
-
-/** A field that does not convert to its column's type (wrapped into a CSVError with file and line). */
-class ConversionError extends Error {}
-
-function convert(value: unknown, type: CSVColumnType, column: string): unknown {
-    if (typeof value !== 'string') return value;
-    if (typeof type === 'function') return type(value, column);
-    if (type === 'string') return value;
-    const text = value.trim();
-    if (text === '') return undefined;
-    switch (type) {
-        case 'number':
-        case 'integer': {
-            const n = Number(text);
-            if (!Number.isFinite(n)) throw new ConversionError(`column "${column}": "${value}" is not a number`);
-            if (type === 'integer' && !Number.isInteger(n)) throw new ConversionError(`column "${column}": "${value}" is not an integer`);
-            return n;
-        }
-        case 'boolean': {
-            const t = text.toLowerCase();
-            if (t === 'true' || t === '1' || t === 'yes') return true;
-            if (t === 'false' || t === '0' || t === 'no') return false;
-            throw new ConversionError(`column "${column}": "${value}" is not a boolean`);
-        }
-    }
-    return value;
 }

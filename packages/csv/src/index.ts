@@ -3,7 +3,7 @@
 export { CSVError } from './CSVError';
 export type { CSVErrorCode, CSVErrorDetails } from './CSVError';
 export { CSVReader } from './CSVReader';
-export type { CSVColumnType, CSVReadResult, CSVReaderOptions, CSVRow, CSVRowInfo } from './CSVReader';
+export type { CSVColumnType, CSVReadResult, CSVReaderOptions, CSVRow, CSVRowInfo } from './CSVReaderOptions';
 export { CSVWriter, escapeFormula, unescapeFormula } from './CSVWriter';
 export type { CSVHeaderItem, CSVRecord, CSVWriteSlot, CSVWriterOptions } from './CSVWriter';
 export { CSVDataSource } from './CSVDataSource';
