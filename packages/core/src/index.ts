@@ -246,7 +246,7 @@ export type {
     MultilaterationFallbackSolution,
 } from './nodes/processing/rf/MultilaterationFallback';
 export { MultilaterationNode } from './nodes/processing/rf/MultilaterationNode';
-export type { MultilaterationOptions } from './nodes/processing/rf/MultilaterationNode';
+export type { MultilaterationOptions } from './nodes/processing/rf/MultilaterationOptions';
 export { TrilaterationNode } from './nodes/processing/rf/TrilaterationNode';
 export { Triangulation } from './nodes/processing/rf/Triangulation';
 export type { BearingMeasurement, Pose2D } from './nodes/processing/rf/Triangulation';
