@@ -57,6 +57,11 @@ export class FakeThread extends EventEmitter implements ThreadLike {
         return this.batches.flatMap((b) => b.m);
     }
 
+    /** The job ids of the messages of one kind (`push`, `pull`, `fire`, `res`, `invoke`), in order. */
+    public ids(t: 'push' | 'pull' | 'fire' | 'res' | 'invoke'): number[] {
+        return this.of(t).map((m) => m.id);
+    }
+
     /** The messages of one kind. */
     public of<T extends ToWorker['t']>(t: T): Array<Extract<ToWorker, { t: T }>> {
         return this.messages.filter((m) => m.t === t) as any;

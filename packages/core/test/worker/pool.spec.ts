@@ -356,22 +356,12 @@ describe('WorkerPool: pushes and pulls', () => {
         const first = watch(s.pool.push(frame('p1')));
         const second = watch(s.pool.push(frame('p2')));
         await turn();
-        expect(
-            s
-                .thread(0)
-                .of('push')
-                .map((m) => m.id),
-        ).to.deep.equal([1]);
+        expect(s.thread(0).ids('push')).to.deep.equal([1]);
         s.thread(0).send({ t: 'ack', id: 1 });
         await turn();
         expect(first.state).to.equal('resolved');
         expect(second.state).to.equal('pending');
-        expect(
-            s
-                .thread(0)
-                .of('push')
-                .map((m) => m.id),
-        ).to.deep.equal([1, 2]);
+        expect(s.thread(0).ids('push')).to.deep.equal([1, 2]);
         expect(h.accepted.size).to.equal(10000);
         expect([h.accepted.has('old-0'), h.accepted.has('old-1'), h.accepted.has('p1')]).to.deep.equal([false, true, true]);
     });
@@ -498,12 +488,7 @@ describe('WorkerPool: a worker that exits', () => {
         expect(s.time.pendingTimers).to.equal(0);
         expect(s.model.pendingCount()).to.equal(1);
         await turn();
-        expect(
-            s
-                .thread(1)
-                .of('push')
-                .map((m) => m.id),
-        ).to.deep.equal([2, 3]);
+        expect(s.thread(1).ids('push')).to.deep.equal([2, 3]);
         // a new thread in slot 0, started with slot 0's init data
         expect(s.threads.length).to.equal(3);
         expect(s.threads[2].init!.index).to.equal(0);
@@ -630,7 +615,7 @@ describe('WorkerPool: a worker that exits', () => {
         expect(s.pool.handles.map((h) => h.queue.length)).to.deep.equal([1, 1]);
         s.threads[2].ready(); // slot 1 takes a
         await turn();
-        expect(s.threads[2].of('push').map((m) => m.id)).to.deep.equal([1]);
+        expect(s.threads[2].ids('push')).to.deep.equal([1]);
         const c = watch(s.pool.push(frame('c'))); // queued for slot 1, the ready one
         s.threads[3].send({ t: 'init-error', error: { name: 'Error', message: 'no' } });
         await turn();
@@ -641,10 +626,10 @@ describe('WorkerPool: a worker that exits', () => {
         s.threads[2].send({ t: 'ack', id: 1 });
         await turn();
         expect(a.state).to.equal('resolved');
-        expect(s.threads[2].of('push').map((m) => m.id)).to.deep.equal([1, 2]);
+        expect(s.threads[2].ids('push')).to.deep.equal([1, 2]);
         s.threads[2].send({ t: 'ack', id: 2 });
         await turn();
-        expect(s.threads[2].of('push').map((m) => m.id)).to.deep.equal([1, 2, 3]);
+        expect(s.threads[2].ids('push')).to.deep.equal([1, 2, 3]);
         s.threads[2].send({ t: 'ack', id: 3 });
         await turn();
         expect([b.state, c.state]).to.deep.equal(['resolved', 'resolved']);
