@@ -214,7 +214,8 @@ export class CSVDataSource<Out extends DataFrame = DataFrame> extends SourceNode
         // as fast as consumed: the push resolves when the next nodes have handled the frame
         if (Array.isArray(frame)) await Promise.all(frame.map((f) => this.prepare(f)));
         else await this.prepare(frame);
-        await this.forwardAndWait(frame, options).catch((e) => this.onDownstreamError(e));
+        // a next node's failure reached onDownstreamError (once) through its own push already
+        await this.forwardAndWait(frame, options).catch(() => undefined);
     }
 
     /** One row at a time, in file order. */

@@ -1,0 +1,271 @@
+// What the csv nodes do when something fails under them, or while the model goes away: a source
+// whose own push fails, rows finished after destroy(), timed ticks that find the previous row busy,
+// a failing file system (/dev/full) under the writer, files left open. Real files in temporary folders.
+import { expect } from 'chai';
+import * as fs from 'fs';
+import * as path from 'path';
+import { ModelBuilder, DataFrame, DataObject, CallbackSinkNode, CallbackNode, VirtualTimeService, PushOptions } from '@openhps/core';
+import { CSVDataSink, CSVDataSource, CSVDataObjectService, CSVReader, CSVWriter, CSVError, CSVRow, CSVRowInfo } from '../src';
+import { tmpDir, tmpFile, cleanup } from './fixtures';
+
+/** A frame whose object is named by the row's `id` column. */
+class RowFrame extends DataFrame {
+    constructor(
+        public row: CSVRow,
+        public info: CSVRowInfo,
+    ) {
+        super(new DataObject(String(row.id)));
+    }
+}
+
+/** A promise with its resolve and reject at hand. */
+function gate<T = void>(): { promise: Promise<T>; open: (v: T) => void; fail: (e: unknown) => void } {
+    let open!: (v: T) => void;
+    let fail!: (e: unknown) => void;
+    const promise = new Promise<T>((resolve, reject) => {
+        open = resolve;
+        fail = reject;
+    });
+    return { promise, open, fail };
+}
+
+/** A turn of the event loop (every promise chained so far has settled). */
+const turn = () => new Promise<void>((r) => setImmediate(r));
+
+describe('csv failures', () => {
+    after(cleanup);
+
+    describe('CSVDataSource', () => {
+        it('merges the frames of an array pushed as fast as consumed with the stored objects', async () => {
+            const file = tmpFile('a.csv', 'id\nA\nB\n');
+            const frames: RowFrame[] = [];
+            const source = new CSVDataSource<RowFrame>(file, (row, info) => [new RowFrame(row, info)]);
+            const model = await ModelBuilder.create()
+                .from(source)
+                .to(new CallbackSinkNode((f) => void frames.push(...((Array.isArray(f) ? f : [f]) as RowFrame[])), { persistence: false }))
+                .build();
+            const stored = model.findDataService(DataObject)!;
+            await stored.insert('A', new DataObject('A', 'stored A'));
+            await stored.insert('B', new DataObject('B', 'stored B'));
+            const ended = new Promise<void>((r) => source.once('end', r));
+            source.start();
+            await ended;
+            await model.whenIdle();
+            expect(frames.map((f) => [f.source!.uid, f.source!.displayName])).to.deep.equal([
+                ['A', 'stored A'],
+                ['B', 'stored B'],
+            ]);
+            await model.destroy();
+        });
+
+        it('reports a next node that fails a frame pushed as fast as consumed once, and goes on with the next rows', async () => {
+            const file = tmpFile('a.csv', 'id\nA\nB\nC\n');
+            const calls: unknown[] = [];
+            class Source extends CSVDataSource<RowFrame> {
+                protected onDownstreamError(error: unknown): void {
+                    calls.push(error);
+                    super.onDownstreamError(error);
+                }
+            }
+            const source = new Source(file, (row, info) => new RowFrame(row, info));
+            const seen: string[] = [];
+            const model = await ModelBuilder.create()
+                .from(source)
+                .to(
+                    new CallbackSinkNode((f) => {
+                        const uid = (f as RowFrame).source!.uid;
+                        seen.push(uid);
+                        if (uid === 'B') throw new Error('B is refused');
+                    }),
+                )
+                .build();
+            const errors: unknown[] = [];
+            model.on('error', (e: unknown) => errors.push(e));
+            let ends = 0;
+            source.on('end', () => ends++);
+            const ended = new Promise<void>((r) => source.once('end', r));
+            source.start();
+            await ended;
+            await model.whenIdle();
+            expect(seen).to.deep.equal(['A', 'B', 'C']);
+            expect(errors.map((e) => (e as Error).message)).to.deep.equal([(calls[0] as Error)?.message]);
+            expect(calls).to.have.length(1);
+            expect(String((errors[0] as Error).message)).to.match(/B is refused$/);
+            expect(ends).to.equal(1);
+            expect(source.isRunning).to.equal(false);
+            await model.destroy();
+        });
+
+        it('reports an error listener that throws while a timed row is read, and goes on with the next row', async () => {
+            const file = tmpFile('a.csv', 'id,v\nA,1\nB\nC,3\n');
+            const time = new VirtualTimeService();
+            const frames: string[] = [];
+            const source = new CSVDataSource<RowFrame>(file, (row, info) => new RowFrame(row, info), { autoPush: true, interval: 10 });
+            const model = await ModelBuilder.create()
+                .addService(time)
+                .from(source)
+                .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
+                .build();
+            const errors: unknown[] = [];
+            model.on('error', (e: unknown) => errors.push(e));
+            source.once('error', () => {
+                throw new Error('the listener failed');
+            });
+            await time.advance(100);
+            expect(frames).to.deep.equal(['A', 'C']);
+            expect(errors.map((e) => (e as Error).message)).to.deep.equal(['the listener failed']);
+            expect(source.isEnded).to.equal(true);
+            await model.destroy();
+        });
+
+        it('reports an error listener that throws while a row is read as fast as consumed, and stops pushing', async () => {
+            const file = tmpFile('a.csv', 'id,v\nA,1\nB\nC,3\n');
+            const frames: string[] = [];
+            const source = new CSVDataSource<RowFrame>(file, (row, info) => new RowFrame(row, info));
+            const model = await ModelBuilder.create()
+                .from(source)
+                .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
+                .build();
+            const errors: unknown[] = [];
+            const reported = new Promise<void>((r) =>
+                model.on('error', (e: unknown) => {
+                    errors.push(e);
+                    r();
+                }),
+            );
+            source.once('error', () => {
+                throw new Error('the listener failed');
+            });
+            source.start();
+            await reported;
+            await model.whenIdle();
+            expect(frames).to.deep.equal(['A']);
+            expect(errors.map((e) => (e as Error).message)).to.deep.equal(['the listener failed']);
+            expect(source.isRunning).to.equal(false);
+            expect(source.isEnded).to.equal(false);
+            await model.destroy();
+        });
+
+        for (const onError of ['skip', 'stop'] as const) {
+            it(`reports nothing for a row that fails after destroy() (onError: '${onError}'), and emits no end`, async () => {
+                const file = tmpFile('a.csv', 'id\nA\nB\n');
+                const entered = gate();
+                const release = gate();
+                const source = new CSVDataSource<RowFrame>(
+                    file,
+                    async (row, info) => {
+                        entered.open();
+                        await release.promise;
+                        throw new Error(`row ${row.id} failed`);
+                    },
+                    { onError },
+                );
+                const model = await ModelBuilder.create()
+                    .from(source)
+                    .to(new CallbackSinkNode(() => undefined))
+                    .build();
+                const errors: unknown[] = [];
+                model.on('error', (e: unknown) => errors.push(e));
+                source.on('error', (e: unknown) => errors.push(e));
+                let ends = 0;
+                source.on('end', () => ends++);
+                const pulled = source.onPull();
+                await entered.promise;
+                await model.destroy();
+                release.open();
+                expect(await pulled).to.equal(undefined);
+                await turn();
+                expect(errors).to.deep.equal([]);
+                expect(ends).to.equal(0);
+                expect(source.isEnded).to.equal(true);
+            });
+        }
+
+        it('reports nothing for a frame read as fast as consumed that is pushed after destroy()', async () => {
+            const file = tmpFile('a.csv', 'id\nA\nB\n');
+            const entered = gate();
+            const release = gate();
+            const source = new CSVDataSource<RowFrame>(file, async (row, info) => {
+                entered.open();
+                await release.promise;
+                return new RowFrame(row, info);
+            });
+            const frames: unknown[] = [];
+            const model = await ModelBuilder.create()
+                .from(source)
+                .to(new CallbackSinkNode((f) => void frames.push(f)))
+                .build();
+            const errors: unknown[] = [];
+            model.on('error', (e: unknown) => errors.push(e));
+            source.on('error', (e: unknown) => errors.push(e));
+            source.start();
+            await entered.promise;
+            await model.destroy();
+            release.open();
+            await turn();
+            await turn();
+            expect(errors).to.deep.equal([]);
+            expect(frames).to.deep.equal([]);
+            expect(source.isRunning).to.equal(false);
+        });
+
+        it('skips the timed ticks that find the previous row still being read', async () => {
+            const file = tmpFile('a.csv', 'id\nA\nB\nC\nD\n');
+            const time = new VirtualTimeService();
+            const release = gate();
+            const read: string[] = [];
+            const frames: string[] = [];
+            const source = new CSVDataSource<RowFrame>(
+                file,
+                async (row, info) => {
+                    read.push(String(row.id));
+                    if (row.id === 'A') await release.promise;
+                    return new RowFrame(row, info);
+                },
+                { autoPush: true, interval: 10 },
+            );
+            const model = await ModelBuilder.create()
+                .addService(time)
+                .from(source)
+                .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
+                .build();
+            // a real-time clock does not wait for the source: the ticks at 10 and 20 come while A is read
+            time.untrack(source);
+            await time.advance(0, undefined, { idle: false });
+            while (read.length === 0) await turn();
+            await time.advance(20, undefined, { idle: false });
+            expect(source.pendingCount()).to.be.greaterThan(0);
+            release.open();
+            await time.whenIdle();
+            await model.whenIdle();
+            expect(read).to.deep.equal(['A']);
+            expect(frames).to.deep.equal(['A']);
+            await time.advance(10);
+            while (source.pendingCount() > 0) await turn();
+            await model.whenIdle();
+            expect(frames).to.deep.equal(['A', 'B']);
+            await model.destroy();
+        });
+    });
+
+    describe('CSVDataSink', () => {
+        it('hands the push options on to onPush', async () => {
+            const file = path.join(tmpDir(), 'out.csv');
+            const seen: PushOptions[] = [];
+            class Sink extends CSVDataSink {
+                public async onPush(frame: DataFrame | DataFrame[], options?: PushOptions): Promise<void> {
+                    seen.push({ ...options });
+                    return super.onPush(frame, options);
+                }
+            }
+            const sink = new Sink(file, [{ id: 'uid', title: 'uid' }], (f: DataFrame) => ({ uid: f.source!.uid }));
+            const via = new CallbackNode((f) => f);
+            const model = await ModelBuilder.create().from().via(via).to(sink).build();
+            await model.push(new DataFrame(new DataObject('A')));
+            await model.destroy();
+            expect(seen).to.have.length(1);
+            expect(seen[0].lastNode).to.equal(via.uid);
+            expect(fs.readFileSync(file, 'utf8')).to.equal('uid\nA\n');
+        });
+    });
+});
