@@ -242,7 +242,8 @@ export class CSVReader {
                 return parsed;
             },
             on_skip: (error: CsvError | undefined) => {
-                if (!error) return;
+                // after the row that passed a limit nothing is read: errors of the rows the parser still holds neither
+                if (!error || this._limit) return;
                 if (error.code === 'CSV_MAX_RECORD_SIZE') {
                     // the parser's line is where the row passed the limit; the row may start lines before
                     const line = startLine(parserApi(parser), (error as any).lines);

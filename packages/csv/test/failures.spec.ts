@@ -4,6 +4,7 @@
 import { expect } from 'chai';
 import * as fs from 'fs';
 import * as path from 'path';
+import { once } from 'events';
 import { ModelBuilder, DataFrame, DataObject, CallbackSinkNode, CallbackNode, VirtualTimeService, PushOptions } from '@openhps/core';
 import { CSVDataSink, CSVDataSource, CSVDataObjectService, CSVReader, CSVWriter, CSVError, CSVRow, CSVRowInfo } from '../src';
 import { tmpDir, tmpFile, cleanup } from './fixtures';
@@ -31,6 +32,22 @@ function gate<T = void>(): { promise: Promise<T>; open: (v: T) => void; fail: (e
 
 /** A turn of the event loop (every promise chained so far has settled). */
 const turn = () => new Promise<void>((r) => setImmediate(r));
+
+/** How many descriptors of this process are open on the file. */
+function openDescriptors(file: string): number {
+    let n = 0;
+    for (const fd of fs.readdirSync('/proc/self/fd')) {
+        try {
+            if (fs.readlinkSync(`/proc/self/fd/${fd}`) === file) n++;
+        } catch {
+            // closed while listing (the descriptor of readdirSync itself)
+        }
+    }
+    return n;
+}
+
+/** The file stream of a reader (to wait for its descriptor to close). */
+const streamOf = (reader: CSVReader) => (reader as unknown as { _stream?: fs.ReadStream })._stream;
 
 describe('csv failures', () => {
     after(cleanup);
@@ -153,7 +170,7 @@ describe('csv failures', () => {
                 const release = gate();
                 const source = new CSVDataSource<RowFrame>(
                     file,
-                    async (row, info) => {
+                    async (row) => {
                         entered.open();
                         await release.promise;
                         throw new Error(`row ${row.id} failed`);
@@ -245,6 +262,84 @@ describe('csv failures', () => {
             await model.whenIdle();
             expect(frames).to.deep.equal(['A', 'B']);
             await model.destroy();
+        });
+    });
+
+    describe('CSVDataObjectService', () => {
+        it("closes the file when onError: 'stop' rejects load() in the middle of a large file", async () => {
+            const rows = ['id,x', 'A,1', 'B'];
+            for (let i = 0; i < 100_000; i++) rows.push(`R${i},${i}`);
+            const file = fs.realpathSync(tmpFile('objects.csv', rows.join('\n') + '\n'));
+            class Service extends CSVDataObjectService<DataObject> {
+                public get fileReader(): CSVReader {
+                    return this.reader;
+                }
+            }
+            const service = new Service(file, (row) => new DataObject(String(row.id)), { onError: 'stop' });
+            await service.emitAsync('build').catch(() => undefined);
+            const reload = service.load();
+            const error = await reload.then(
+                () => expect.fail('should reject'),
+                (e: unknown) => e as CSVError,
+            );
+            expect([error.code, error.line, error.message]).to.deep.equal(['CSV_COLUMN_COUNT', 3, `${file}:3: expected 2 fields, found 1`]);
+            const reader = service.fileReader;
+            expect(reader.done).to.equal(true);
+            expect(reader.bytesRead).to.be.lessThan(fs.statSync(file).size);
+            const stream = streamOf(reader)!;
+            expect(stream.destroyed).to.equal(true);
+            if (!stream.closed) await once(stream, 'close');
+            expect(openDescriptors(file)).to.equal(0);
+        });
+    });
+
+    describe('CSVReader', () => {
+        /** Every result of the reader, errors as [code, line, fatal]. */
+        async function results(reader: CSVReader): Promise<unknown[]> {
+            const out: unknown[] = [];
+            for (let r = await reader.next(); r !== undefined; r = await reader.next()) {
+                out.push(r.error ? [r.error.code, r.error.line, r.fatal] : r.row);
+            }
+            return out;
+        }
+
+        it('reports nothing of the rows after the one that passed maxFields, and reads no further chunk', async () => {
+            // lines 3 and 5 have broken quotes; the parser holds lines 5 to about 5800 (the 64 KiB it
+            // has) when the row of line 4 passes the limit, and the cut there leaves an unclosed quote
+            const rows = ['a,b', '1,2', 'p"y,0', '1,' + 'x,'.repeat(5000), '"q"x,1'];
+            for (let i = 0; i < 200_000; i++) rows.push(`${i},${i}`);
+            const file = tmpFile('big.csv', rows.join('\n') + '\n');
+            const reader = new CSVReader(file, { maxFields: 100 });
+            expect(await results(reader)).to.deep.equal([{ a: '1', b: '2' }, ['CSV_PARSE', 3, false], ['CSV_LIMIT', 4, true]]);
+            // a chunk (64 KiB), perhaps the next one already asked for, of a 2.6 MB file
+            expect(reader.bytesRead)
+                .to.be.at.least(64 * 1024)
+                .and.at.most(128 * 1024);
+            expect(fs.statSync(file).size).to.be.greaterThan(2_500_000);
+        });
+
+        it('reports the broken row read just before the file fails, then the file error', async () => {
+            const head = 'a,b\n1,2\n"q"x,3\n';
+            const file = tmpFile('a.csv', head + '4,5\n6,7\n');
+            const reader = new CSVReader(file, { highWaterMark: Buffer.byteLength(head) });
+            const first = await reader.next();
+            expect(first?.row).to.deep.equal({ a: '1', b: '2' });
+            // the disk fails before the second chunk (the parser has seen the broken row of line 3)
+            streamOf(reader)!.destroy(Object.assign(new Error('EIO: i/o error, read'), { code: 'EIO' }));
+            const rest: unknown[] = [];
+            for (let r = await reader.next(); r !== undefined; r = await reader.next()) {
+                rest.push([r.error!.code, r.error!.line, r.fatal, r.error!.message]);
+            }
+            expect(rest).to.deep.equal([
+                [
+                    'CSV_PARSE',
+                    3,
+                    false,
+                    `${file}:3: Invalid Closing Quote: got "x" at line 3 instead of delimiter, record delimiter, trimable character (if activated) or comment`,
+                ],
+                ['CSV_FILE', undefined, true, `${file}: cannot read the file: EIO: i/o error, read`],
+            ]);
+            expect(reader.done).to.equal(true);
         });
     });
 
