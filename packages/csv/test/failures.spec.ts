@@ -343,6 +343,63 @@ describe('csv failures', () => {
         });
     });
 
+    describe('CSVWriter on a full disk (/dev/full: every write fails with ENOSPC)', () => {
+        const header = [{ id: 'n', title: 'number' }];
+        const full = '/dev/full';
+
+        it('fails open() when the header cannot be written, and closes the file', async () => {
+            const before = openDescriptors(full);
+            for (const append of [false, true]) {
+                const writer = new CSVWriter(full, header, { append });
+                const error = await writer.open().then(
+                    () => expect.fail('should reject'),
+                    (e: unknown) => e as CSVError,
+                );
+                expect(error).to.be.instanceOf(CSVError);
+                expect([error.code, error.line, error.message]).to.deep.equal([
+                    'CSV_FILE',
+                    undefined,
+                    `${full}: cannot write the header: ENOSPC: no space left on device, write`,
+                ]);
+                expect((error.cause as NodeJS.ErrnoException).code).to.equal('ENOSPC');
+                expect(writer.isOpen).to.equal(false);
+                expect(openDescriptors(full)).to.equal(before);
+                await writer.close();
+            }
+        });
+
+        it('rejects every place of a batch whose write fails, counts no row, and closes the file on close()', async () => {
+            const before = openDescriptors(full);
+            const writer = new CSVWriter(full, header, { header: false });
+            await writer.open();
+            expect(writer.isOpen).to.equal(true);
+            expect(openDescriptors(full)).to.equal(before + 1);
+            const first = writer.reserve();
+            const second = writer.reserve();
+            // the second place is filled first: both are written in one batch, once the first is filled
+            const filled = second.fill([{ n: 2 }, { n: 3 }]);
+            const outcomes = await Promise.allSettled([first.fill([{ n: 1 }]), filled]);
+            const errors = outcomes.map((o) => (o.status === 'rejected' ? (o.reason as CSVError) : undefined));
+            expect(errors[0]).to.be.instanceOf(CSVError);
+            expect(errors[1]).to.equal(errors[0]);
+            expect([errors[0]!.code, errors[0]!.message]).to.deep.equal([
+                'CSV_FILE',
+                `${full}: cannot write the file: ENOSPC: no space left on device, write`,
+            ]);
+            expect((errors[0]!.cause as NodeJS.ErrnoException).code).to.equal('ENOSPC');
+            expect(writer.rowsWritten).to.equal(0);
+            // the writer goes on: the next write is tried (and fails) too
+            const third = await writer.write({ n: 4 }).then(
+                () => undefined,
+                (e: unknown) => e as CSVError,
+            );
+            expect(third?.message).to.equal(`${full}: cannot write the file: ENOSPC: no space left on device, write`);
+            await writer.close();
+            expect(writer.isOpen).to.equal(false);
+            expect(openDescriptors(full)).to.equal(before);
+        });
+    });
+
     describe('CSVDataSink', () => {
         it('hands the push options on to onPush', async () => {
             const file = path.join(tmpDir(), 'out.csv');
