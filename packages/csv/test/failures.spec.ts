@@ -1,6 +1,7 @@
-// What the csv nodes do when something fails under them, or while the model goes away: a source
-// whose own push fails, rows finished after destroy(), timed ticks that find the previous row busy,
-// a failing file system (/dev/full) under the writer, files left open. Real files in temporary folders.
+// What the csv nodes do when something fails under them, or while the model goes away: a next node
+// or an error listener that throws, rows finished after destroy(), timed ticks that find the previous
+// row busy, a read error and a passed limit in the reader, a full disk (/dev/full) under the writer,
+// files left open. Real files in temporary folders.
 import { expect } from 'chai';
 import * as fs from 'fs';
 import * as path from 'path';
@@ -19,15 +20,11 @@ class RowFrame extends DataFrame {
     }
 }
 
-/** A promise with its resolve and reject at hand. */
-function gate<T = void>(): { promise: Promise<T>; open: (v: T) => void; fail: (e: unknown) => void } {
-    let open!: (v: T) => void;
-    let fail!: (e: unknown) => void;
-    const promise = new Promise<T>((resolve, reject) => {
-        open = resolve;
-        fail = reject;
-    });
-    return { promise, open, fail };
+/** A promise with its resolve at hand. */
+function gate(): { promise: Promise<void>; open: () => void } {
+    let open!: () => void;
+    const promise = new Promise<void>((resolve) => (open = resolve));
+    return { promise, open };
 }
 
 /** A turn of the event loop (every promise chained so far has settled). */
@@ -105,11 +102,50 @@ describe('csv failures', () => {
             await ended;
             await model.whenIdle();
             expect(seen).to.deep.equal(['A', 'B', 'C']);
-            expect(errors.map((e) => (e as Error).message)).to.deep.equal([(calls[0] as Error)?.message]);
+            expect(errors).to.have.length(1);
+            expect((errors[0] as Error).message).to.match(/ failed on frame [0-9a-f-]+: B is refused$/);
+            // the node's error reached onDownstreamError once, through the sink's push (as Node documents)
             expect(calls).to.have.length(1);
-            expect(String((errors[0] as Error).message)).to.match(/B is refused$/);
+            expect(calls[0]).to.equal(errors[0]);
             expect(ends).to.equal(1);
             expect(source.isRunning).to.equal(false);
+            await model.destroy();
+        });
+
+        it('resolves a pull once the frame is passed on, not once the next node handled it (also after pushing as fast as consumed)', async () => {
+            const file = tmpFile('a.csv', 'id\nA\nB\n');
+            let release = gate();
+            const handled: string[] = [];
+            const source = new CSVDataSource<RowFrame>(file, (row, info) => new RowFrame(row, info));
+            const model = await ModelBuilder.create()
+                .from(source)
+                .via(
+                    new CallbackNode(async (f) => {
+                        await release.promise;
+                        handled.push((f as RowFrame).source!.uid);
+                        return f;
+                    }),
+                )
+                .to(new CallbackSinkNode(() => undefined))
+                .build();
+            await model.pull();
+            expect(handled).to.deep.equal([]);
+            release.open();
+            await model.whenIdle();
+            expect(handled).to.deep.equal(['A']);
+            // as fast as consumed to the end, then from the top by pulls again
+            const ended = new Promise<void>((r) => source.once('end', r));
+            source.start();
+            await ended;
+            await model.whenIdle();
+            expect(handled).to.deep.equal(['A', 'B']);
+            await source.reset();
+            release = gate();
+            await model.pull();
+            expect(handled).to.deep.equal(['A', 'B']);
+            release.open();
+            await model.whenIdle();
+            expect(handled).to.deep.equal(['A', 'B', 'A']);
             await model.destroy();
         });
 
@@ -144,17 +180,13 @@ describe('csv failures', () => {
                 .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
                 .build();
             const errors: unknown[] = [];
-            const reported = new Promise<void>((r) =>
-                model.on('error', (e: unknown) => {
-                    errors.push(e);
-                    r();
-                }),
-            );
+            model.on('error', (e: unknown) => errors.push(e));
             source.once('error', () => {
                 throw new Error('the listener failed');
             });
             source.start();
-            await reported;
+            // the loop stops at the row whose report threw (the file is read meanwhile)
+            while (source.isRunning) await turn();
             await model.whenIdle();
             expect(frames).to.deep.equal(['A']);
             expect(errors.map((e) => (e as Error).message)).to.deep.equal(['the listener failed']);
