@@ -340,6 +340,7 @@ export class CSVReader {
                                 column,
                             },
                         );
+                        this._skipped = []; // of rows after the header, which are not read
                         this._fatal(error);
                         return undefined;
                     }

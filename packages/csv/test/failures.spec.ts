@@ -350,6 +350,13 @@ describe('csv failures', () => {
             expect(fs.statSync(file).size).to.be.greaterThan(2_500_000);
         });
 
+        it('reports nothing of the rows after a header that does not fit', async () => {
+            // lines 2 and 4 are broken, and the parser has read them when the header row is checked
+            const file = tmpFile('a.csv', 'a,b\n"q"x,1\n1,2\nx"y,3\n');
+            const reader = new CSVReader(file, { types: { c: 'number' } });
+            expect(await results(reader)).to.deep.equal([['CSV_HEADER', 1, true]]);
+        });
+
         it('reports the broken row read just before the file fails, then the file error', async () => {
             const head = 'a,b\n1,2\n"q"x,3\n';
             const file = tmpFile('a.csv', head + '4,5\n6,7\n');
