@@ -29,7 +29,7 @@ import {
     SocketServer,
 } from '../src';
 import { testServices } from '../../../test/services';
-import { join, MemoryLink } from './helpers';
+import { join, MemoryLink, turns } from './helpers';
 
 // Both models of a link in this process, over a real broker or socket.io server: the remote nodes
 // and services run on both ends here (remote.spec.ts runs the other end in a child process).
@@ -497,6 +497,9 @@ describe('remote nodes on an in-memory link', () => {
         event('error', 'plain text');
         event('error', { __error: { name: 'TypeError', message: 'typed' } });
         event('progress', { frameUID: 'f2' });
+        model.on('progress', (e: any) => seen.push(`progress ${e.frameUID}`));
+        model.findNodeByUID('out')!.on('progress', (e: any) => seen.push(`progress at the node ${e.frameUID}`));
+        event('progress', { frameUID: 'f2' });
         expect(seen).to.deep.equal(['completed f1', 'error RemoteError plain text', 'error RemoteError typed']);
         expect(a.sentKinds).to.deep.equal([]); // nothing echoed back to the remote end
         // an event that starts here is forwarded
@@ -525,6 +528,99 @@ describe('remote nodes on an in-memory link', () => {
         // a pull from the remote end: a source has nothing upstream, it resolves at once
         expect(await source.onRemotePull()).to.equal(undefined);
         await model.destroy();
+        await b.close();
+    });
+
+    it('a RemoteSourceNode: events from the remote end reach its model (not sent back); a frame of the remote end carries its sender in the push options', async () => {
+        const [, b] = join(new VirtualTimeService());
+        const source = new RemoteSourceNode({ uid: 'in', transport: b });
+        const seen: string[] = [];
+        const model = await ModelBuilder.create()
+            .from(source)
+            .to(new CallbackSinkNode((f, options) => void seen.push(`${f.uid} from ${(options as any).remote}`)))
+            .build();
+        model.on('completed', (e: any) => seen.push(`completed ${e.frameUID}`));
+        model.on('error', (e: any) => seen.push(`error ${e.constructor.name} ${e.message}`));
+        model.on('progress', (e: any) => seen.push(`progress ${e.frameUID}`));
+        const event = (name: string, payload: unknown) =>
+            b.deliver({ v: PROTOCOL_VERSION, kind: 'event', uid: 'in', from: 'a', event: name, payload } as any);
+        event('completed', { frameUID: 'f1' });
+        event('error', 'went wrong');
+        event('progress', { frameUID: 'f2' });
+        expect(seen).to.deep.equal(['completed f1', 'error RemoteError went wrong']);
+        expect(b.sentKinds).to.deep.equal([]);
+        const frame = new DataFrame();
+        await source.onRemotePush(frame, 'a');
+        expect(seen[2]).to.equal(`${frame.uid} from a`);
+        await model.destroy();
+        await b.close();
+    });
+
+    it('RemoteService: listening to a string event subscribes once (build, destroy and symbols do not); a failed watch is shared by the callers waiting and tried again later', async () => {
+        const subscribed: string[] = [];
+        let refuse: Error | undefined;
+        class Subscribing extends MemoryLink {
+            protected async subscribeUID(uid: string, kinds: string[]): Promise<void> {
+                subscribed.push(`${uid} ${kinds.join(',')}`);
+                if (refuse) throw refuse;
+            }
+        }
+        const a = new Subscribing({ id: 'a', timeService: new VirtualTimeService() });
+        const byDefault = new RemoteService(a);
+        expect([byDefault.remoteName, byDefault.name]).to.deep.equal(['DataObjectService', 'DataObjectService']);
+        const own = new RemoteService(a, 'own');
+        own.on('build', quiet);
+        own.on('destroy', quiet);
+        own.on(Symbol('local'), quiet);
+        await turns(5);
+        expect(subscribed).to.deep.equal([]);
+        expect([own.listenerCount('build'), own.listenerCount('destroy')]).to.deep.equal([1, 1]);
+        for (const name of ['insert', 'delete', 'custom', '']) {
+            const remote = new RemoteService(a, `s-${name}`);
+            remote.on(name, quiet);
+            remote.on(name, quiet);
+            await turns(5);
+            expect(remote.listenerCount(name)).to.equal(2);
+        }
+        expect(subscribed).to.deep.equal(['s-insert event', 's-delete event', 's-custom event', 's- event']);
+        // an event of the watched service reaches its listeners
+        const got: unknown[][] = [];
+        const watched = new RemoteService(a, 'watched');
+        watched.on('insert', (...args: unknown[]) => void got.push(args));
+        await watched.watch();
+        a.deliver({ v: PROTOCOL_VERSION, kind: 'event', uid: 'watched', from: 'b', event: 'insert', payload: ['o1', 2] } as any);
+        expect(got).to.deep.equal([['o1', 2]]);
+        subscribed.length = 0;
+        refuse = new Error('the broker refused the subscription');
+        const failing = new RemoteService(a, 'failing');
+        const w1 = failing.watch();
+        failing.on('insert', quiet); // waits for the same watch (its failure is not left unhandled)
+        expect(failing.watch()).to.equal(w1);
+        await expect(w1).to.be.rejectedWith('the broker refused the subscription');
+        expect(subscribed).to.deep.equal(['failing event']);
+        refuse = undefined;
+        const w2 = failing.watch();
+        expect(w2).to.not.equal(w1);
+        await w2;
+        expect(failing.watch()).to.equal(w2);
+        expect(subscribed).to.deep.equal(['failing event', 'failing event']);
+        await a.close();
+    });
+
+    it('a pull of a RemoteNode with remoteEndpoint is addressed to that endpoint, with its count', async () => {
+        const [a, b] = join(new VirtualTimeService());
+        const there = await ModelBuilder.create()
+            .from(new RemoteSourceNode({ uid: 'out', transport: b }))
+            .to(new CallbackSinkNode(() => undefined))
+            .build();
+        const addressed = new RemoteSinkNode({ uid: 'out', transport: a, remoteEndpoint: 'b' });
+        const model = await ModelBuilder.create().from().to(addressed).build();
+        await addressed.pull({ count: 2 });
+        expect(a.lastSent('pull')).to.deep.include({ uid: 'out', to: 'b', count: 2 });
+        expect(b.stats.received).to.equal(1);
+        await model.destroy();
+        await there.destroy();
+        await a.close();
         await b.close();
     });
 
