@@ -254,6 +254,44 @@ describe('RemoteEndpoint: sending and receiving when something fails', () => {
         await b.close();
     });
 
+    it('what is logged and what is not: a lone malformed message, events nobody listens to, service events, undefined thrown by listeners', async () => {
+        const [a, b] = pair();
+        a.deliver('{not json');
+        expect(a.logs).to.have.length(1); // the drop's warning only
+        expect(a.logs[0]).to.match(/^warn: @openhps\/remote a: dropped a message \(malformed\): /);
+        // an event for a uid nobody listens to here is ignored before its payload is read
+        a.deliver({ v: 1, kind: 'event', uid: 'nobody', from: 'b', event: 'insert', payload: { constructor: 1 } } as RemoteMessage);
+        expect([a.logs.length, a.stats.dropped]).to.deep.equal([1, 1]);
+        // a service listener (no node with that uid) that throws undefined
+        await a.watchService('objects', () => {
+            throw undefined;
+        });
+        a.deliver({ v: 1, kind: 'event', uid: 'objects', from: 'b', event: 'insert', payload: ['o1'] } as RemoteMessage);
+        expect(a.logs.slice(1)).to.deep.equal(['error: @openhps/remote a: a listener of insert on service objects failed: undefined']);
+        // a drop listener that throws undefined
+        a.on('drop', () => {
+            throw undefined;
+        });
+        a.deliver('{still not json');
+        expect(a.logs[3]).to.equal('error: @openhps/remote a: handling an incoming message failed: undefined');
+        expect(a.logs).to.have.length(4);
+        await a.close();
+        await b.close();
+    });
+
+    it("a request without `to` is addressed to the endpoint's peer", async () => {
+        const time = new VirtualTimeService();
+        const c = new RecordingLink({ id: 'c', peer: 'b', timeService: time });
+        const b = new RecordingLink({ id: 'b', timeService: time });
+        c.other = b;
+        b.other = c;
+        await b.registerNode('n', node);
+        expect(await outcome(c.request('pull', 'n', {}))).to.deep.equal({ value: undefined });
+        expect(c.lastSent('pull')).to.deep.include({ uid: 'n', from: 'c', to: 'b' });
+        await c.close();
+        await b.close();
+    });
+
     it('a message addressed to another endpoint is not counted; a response after close is not sent', async () => {
         const [a, b] = pair();
         const objects = new DataObjectService(new MemoryDataService(DataObject));

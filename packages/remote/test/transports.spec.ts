@@ -664,6 +664,7 @@ describe('SocketServer and SocketClient', () => {
 
     it('two clients claiming one endpoint id while the auth function decides: the first is accepted, the second refused', async () => {
         const pending: ((ok: boolean) => void)[] = [];
+        const logs: string[] = [];
         const waiting = new Promise<void>((resolve) => {
             const server = track(
                 new SocketServer({
@@ -674,7 +675,7 @@ describe('SocketServer and SocketClient', () => {
                             pending.push(decide);
                             if (pending.length === 2) resolve();
                         }),
-                    logger: quiet,
+                    logger: (level, m) => logs.push(`${level}: ${m}`),
                 }),
             );
             server.connect();
@@ -689,6 +690,52 @@ describe('SocketServer and SocketClient', () => {
         await c1;
         pending[1](true);
         await expect(c2).to.be.rejectedWith(RemoteAuthError, /already has a client with the endpoint id phone$/);
+        expect(logs.map((l) => l.replace(/from \S+ /, 'from ADDR '))).to.deep.equal([
+            'warn: @openhps/remote srv: refused a socket.io client from ADDR (endpoint phone is already connected)',
+        ]);
+    });
+
+    it('an invalid endpoint id is logged with its problem; a token that is not a string reaches the auth function as none; the client file is not served', async () => {
+        const logs: string[] = [];
+        const tokens: unknown[] = [];
+        const server = track(
+            new SocketServer({
+                server: httpServer,
+                id: 'srv',
+                auth: (token) => {
+                    tokens.push(token);
+                    return false;
+                },
+                logger: (level, m) => logs.push(`${level}: ${m}`),
+            }),
+        );
+        await server.connect();
+        const refusal = async (auth: Record<string, unknown>) => {
+            const raw = ioClient(`${url}/openhps`, { auth, transports: ['websocket'], reconnection: false });
+            try {
+                return (await new Promise<Error>((r) => raw.once('connect_error', r))).message;
+            } finally {
+                raw.disconnect();
+            }
+        };
+        expect(await refusal({ endpoint: 'a/b' })).to.equal('invalid endpoint');
+        expect(await refusal({ endpoint: 'n', token: 42 })).to.equal('unauthorized');
+        expect(tokens).to.deep.equal([undefined]);
+        expect(logs.map((l) => l.replace(/from \S+ /, 'from ADDR '))).to.deep.equal([
+            'warn: @openhps/remote srv: refused a socket.io client from ADDR (its endpoint id contains "/")',
+            'warn: @openhps/remote srv: refused a socket.io client from ADDR (bad or missing token)',
+        ]);
+        const res = await new Promise<http.IncomingMessage>((r) => http.get(`${url}/socket.io/socket.io.js`, r));
+        res.resume();
+        expect(res.statusCode).to.equal(400);
+    });
+
+    it('a client sends nothing before it is connected, and logs nothing for it', async () => {
+        const logs: string[] = [];
+        const client = track(new SocketClient({ url, id: 'early', logger: (level, m) => logs.push(`${level}: ${m}`) }));
+        client.sendEvent('n', 'completed', { frameUID: 'f' });
+        expect(client.stats.sent).to.equal(1);
+        expect(logs).to.deep.equal([]);
     });
 
     it('drops a message that is not text or bytes; reads bytes; an oversized message is dropped, not a disconnection', async () => {
@@ -790,6 +837,24 @@ describe('SocketServer and SocketClient', () => {
         expect(client.stats.lateResponses).to.equal(0);
     });
 
+    it('a connection lost while the server is down: the client keeps trying (its failed attempts do not end it) and reconnects when the server is back', async () => {
+        const server = track(new SocketServer({ server: httpServer, id: 'srv', logger: quiet }));
+        await server.exposeService(await service(2), { name: 'objects' });
+        const client = track(new SocketClient({ url, id: 'c', reconnectionDelay: 20, logger: quiet }));
+        const remote = new RemoteService(client, 'objects');
+        expect(await remote.count()).to.equal(2);
+        const port = (httpServer.address() as AddressInfo).port;
+        const failed = new Promise<void>((r) => client.socket!.io.once('reconnect_error', () => r()));
+        httpServer.close(); // no new connections
+        server.nsp!.sockets.get(client.socket!.id!)!.conn.close();
+        await failed;
+        const reconnected = new Promise<void>((r) => client.once('reconnect', () => r()));
+        await new Promise<void>((r) => httpServer.listen(port, '127.0.0.1', () => r()));
+        await reconnected;
+        expect(await remote.count()).to.equal(2);
+        expect(client.stats.reconnects).to.equal(1);
+    });
+
     it('close disconnects the clients and leaves the http server to its owner: a new SocketServer serves on it', async () => {
         const server = new SocketServer({ server: httpServer, id: 'srv', logger: quiet });
         await server.exposeService(await service(1), { name: 'objects' });
@@ -811,7 +876,8 @@ describe('SocketServer and SocketClient', () => {
     });
 
     it('a response to a client that is gone is not sent to anyone; events go to every client', async () => {
-        const server = track(new SocketServer({ server: httpServer, id: 'srv', logger: quiet }));
+        const logs: string[] = [];
+        const server = track(new SocketServer({ server: httpServer, id: 'srv', logger: (level, m) => logs.push(`${level}: ${m}`) }));
         await server.connect();
         const got: string[] = [];
         const frames: string[] = [];
@@ -831,5 +897,17 @@ describe('SocketServer and SocketClient', () => {
         await both;
         expect(got.sort()).to.deep.equal(['c1:insert:["u1"]', 'c2:insert:["u1"]']);
         expect(frames.sort()).to.deep.equal(['c1:event', 'c2:event']);
+        expect(logs).to.deep.equal([]);
+        // a response goes to the client it is addressed to only (each socket delivers in order: the
+        // event sent after it arrives last)
+        frames.length = 0;
+        const events = Promise.all(
+            clients.map((c) => new Promise<void>((r) => c.socket!.on('openhps', (d: string) => JSON.parse(d).kind === 'event' && r()))),
+        );
+        (server as any).send({ v: PROTOCOL_VERSION, kind: 'response', uid: 'objects', from: 'srv', to: 'c1', id: 'y', ok: true });
+        server.sendEvent('objects', 'delete', ['u1']);
+        await events;
+        expect(frames.sort()).to.deep.equal(['c1:event', 'c1:response', 'c2:event']);
+        expect(logs).to.deep.equal([]);
     });
 });
