@@ -275,6 +275,15 @@ describe('RemoteEndpoint: sending and receiving when something fails', () => {
         a.deliver('{still not json');
         expect(a.logs[3]).to.equal('error: @openhps/remote a: handling an incoming message failed: undefined');
         expect(a.logs).to.have.length(4);
+        // a node event (no service with that uid) reaches the node and logs nothing
+        const nodeEvents: string[] = [];
+        await a.registerNode('n', {
+            ...node,
+            onRemoteEvent: (event, payload) => void nodeEvents.push(`${event} ${JSON.stringify(payload)}`),
+        });
+        a.deliver({ v: 1, kind: 'event', uid: 'n', from: 'b', event: 'completed', payload: { frameUID: 'f' } } as RemoteMessage);
+        expect(nodeEvents).to.deep.equal(['completed {"frameUID":"f"}']);
+        expect(a.logs).to.have.length(4);
         await a.close();
         await b.close();
     });

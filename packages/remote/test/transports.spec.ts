@@ -870,8 +870,11 @@ describe('SocketServer and SocketClient', () => {
         const next = track(new SocketClient({ url, path: '/second', id: 'c2', logger: quiet }));
         expect(await new RemoteService(next, 'objects').count()).to.equal(3);
         // a server that never connected closes, and sends nothing
-        const idle = new SocketServer({ server: httpServer, id: 'idle', logger: quiet });
+        const idleLogs: string[] = [];
+        const idle = new SocketServer({ server: httpServer, id: 'idle', logger: (level, m) => idleLogs.push(`${level}: ${m}`) });
         idle.sendEvent('x', 'e', 1);
+        expect(idle.stats.sent).to.equal(1);
+        expect(idleLogs).to.deep.equal([]);
         await idle.close();
     });
 
