@@ -46,6 +46,20 @@ function openDescriptors(file: string): number {
 /** The file stream of a reader (to wait for its descriptor to close). */
 const streamOf = (reader: CSVReader) => (reader as unknown as { _stream?: fs.ReadStream })._stream;
 
+/** source -> a sink that records the uid of each frame's source, on `time` if given; the model's errors recorded. */
+async function uidModel(source: CSVDataSource<RowFrame>, time?: VirtualTimeService) {
+    const uids: string[] = [];
+    const builder = ModelBuilder.create();
+    if (time) builder.addService(time);
+    const model = await builder
+        .from(source)
+        .to(new CallbackSinkNode((f) => void uids.push((f as RowFrame).source!.uid)))
+        .build();
+    const errors: unknown[] = [];
+    model.on('error', (e: unknown) => errors.push(e));
+    return { model, uids, errors };
+}
+
 describe('csv failures', () => {
     after(cleanup);
 
@@ -152,15 +166,8 @@ describe('csv failures', () => {
         it('reports an error listener that throws while a timed row is read, and goes on with the next row', async () => {
             const file = tmpFile('a.csv', 'id,v\nA,1\nB\nC,3\n');
             const time = new VirtualTimeService();
-            const frames: string[] = [];
             const source = new CSVDataSource<RowFrame>(file, (row, info) => new RowFrame(row, info), { autoPush: true, interval: 10 });
-            const model = await ModelBuilder.create()
-                .addService(time)
-                .from(source)
-                .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
-                .build();
-            const errors: unknown[] = [];
-            model.on('error', (e: unknown) => errors.push(e));
+            const { model, uids: frames, errors } = await uidModel(source, time);
             source.once('error', () => {
                 throw new Error('the listener failed');
             });
@@ -173,14 +180,8 @@ describe('csv failures', () => {
 
         it('reports an error listener that throws while a row is read as fast as consumed, and stops pushing', async () => {
             const file = tmpFile('a.csv', 'id,v\nA,1\nB\nC,3\n');
-            const frames: string[] = [];
             const source = new CSVDataSource<RowFrame>(file, (row, info) => new RowFrame(row, info));
-            const model = await ModelBuilder.create()
-                .from(source)
-                .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
-                .build();
-            const errors: unknown[] = [];
-            model.on('error', (e: unknown) => errors.push(e));
+            const { model, uids: frames, errors } = await uidModel(source);
             source.once('error', () => {
                 throw new Error('the listener failed');
             });
@@ -263,7 +264,6 @@ describe('csv failures', () => {
             const time = new VirtualTimeService();
             const release = gate();
             const read: string[] = [];
-            const frames: string[] = [];
             const source = new CSVDataSource<RowFrame>(
                 file,
                 async (row, info) => {
@@ -273,11 +273,7 @@ describe('csv failures', () => {
                 },
                 { autoPush: true, interval: 10 },
             );
-            const model = await ModelBuilder.create()
-                .addService(time)
-                .from(source)
-                .to(new CallbackSinkNode((f) => void frames.push((f as RowFrame).source!.uid)))
-                .build();
+            const { model, uids: frames, errors } = await uidModel(source, time);
             // a real-time clock does not wait for the source: the ticks at 10 and 20 come while A is read
             time.untrack(source);
             await time.advance(0, undefined, { idle: false });
@@ -293,6 +289,7 @@ describe('csv failures', () => {
             while (source.pendingCount() > 0) await turn();
             await model.whenIdle();
             expect(frames).to.deep.equal(['A', 'B']);
+            expect(errors).to.deep.equal([]);
             await model.destroy();
         });
     });
