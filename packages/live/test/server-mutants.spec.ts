@@ -29,6 +29,15 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         await p.connected();
         return p;
     };
+    /** Whether one more page is let in: 'connected' or 'refused'. */
+    const connects = (url: string) => {
+        const p = new TestPage(url);
+        pages.push(p);
+        return p.connected().then(
+            () => 'connected',
+            () => 'refused',
+        );
+    };
     const model = async (time = new VirtualTimeService()) => {
         const f = await FusionModel.build(time);
         models.push(f);
@@ -451,14 +460,7 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         const a = await page(live.url);
         await page(live.url);
         expect(live.pages.length).to.equal(2);
-        const third = new TestPage(live.url);
-        pages.push(third);
-        expect(
-            await third.connected().then(
-                () => 'connected',
-                () => 'refused',
-            ),
-        ).to.equal('refused');
+        expect(await connects(live.url)).to.equal('refused');
         expect(live.refused).to.equal(1);
         expect(logs).to.deep.equal(['warn: @openhps/live: refused a connection from 127.0.0.1: more than 2 pages']);
         a.close();
@@ -522,14 +524,7 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         const heard: unknown[] = [];
         live.io!.engine.on('connection_error', (e: any) => heard.push(e.context.message));
         await page(live.url);
-        const second = new TestPage(live.url);
-        pages.push(second);
-        expect(
-            await second.connected().then(
-                () => 'connected',
-                () => 'refused',
-            ),
-        ).to.equal('refused');
+        expect(await connects(live.url)).to.equal('refused');
         expect(heard).to.deep.equal(['more than 1 pages']);
         expect((await request(live.port, '/socket.io/socket.io.js')).status).to.not.equal(200);
     });
