@@ -1,17 +1,24 @@
 import { expect } from 'chai';
 import { ModelBuilder, DataFrame, DataObject, CallbackNode, CallbackSinkNode, Node, NodeError, ProcessingNode } from '../../src';
 
-/** Spins for `ms` wall-clock milliseconds (a processing step that takes measurable time). */
-function busy(ms: number): void {
-    const end = performance.now() + ms;
-    while (performance.now() < end) {
-        /* spin */
-    }
-}
+/**
+ * The wall clock the nodes read (`performance.now()`), set by the test: a processing step that
+ * takes `ms` advances it by exactly that, so the durations are exact however busy the machine is.
+ */
+const wall = {
+    now: 1000,
+    original: performance.now,
+    install(): void {
+        performance.now = () => wall.now;
+    },
+    uninstall(): void {
+        performance.now = wall.original;
+    },
+};
 
 class SlowNode extends ProcessingNode<DataFrame> {
     public process(frame: DataFrame): DataFrame {
-        busy(5);
+        wall.now += 5;
         return frame;
     }
 }
@@ -21,6 +28,7 @@ describe('node observation events (handled, output)', () => {
         const slow = new SlowNode({ name: 'slow' });
         const failing = new CallbackNode<DataFrame>(
             (frame) => {
+                wall.now += 0.25;
                 if (frame.source!.uid === 'bad') throw new Error('no fix');
                 return frame;
             },
@@ -37,12 +45,18 @@ describe('node observation events (handled, output)', () => {
         const handled: { node: string; ms: number; error?: unknown }[] = [];
         for (const n of [slow, failing])
             n.on('handled', (_f: DataFrame, ms: number, error?: unknown) => handled.push({ node: n.name, ms, error }));
-        await model.push(new DataFrame(new DataObject('good')));
-        await model.push(new DataFrame(new DataObject('bad')));
-        await model.whenIdle();
+        wall.install();
+        try {
+            await model.push(new DataFrame(new DataObject('good')));
+            await model.push(new DataFrame(new DataObject('bad')));
+            await model.whenIdle();
+        } finally {
+            wall.uninstall();
+        }
         expect(handled.map((h) => h.node)).to.deep.equal(['slow', 'failing', 'slow', 'failing']);
-        expect(handled[0].ms).to.be.at.least(5);
-        expect(handled[1].ms).to.be.below(5);
+        // the slow node's 5 ms do not count for the node after it (0.25 ms); a node's time holds its
+        // push to the next node, which resolves once that node has handled the frame (5 + 0.25)
+        expect(handled.map((h) => h.ms)).to.deep.equal([5.25, 0.25, 5.25, 0.25]);
         expect(handled[1].error).to.equal(undefined);
         expect(handled[3].error).to.be.instanceOf(NodeError);
         expect((handled[3].error as NodeError).message).to.contain('no fix');
