@@ -29,6 +29,15 @@ describe('LiveServer: its options, defaults and life cycle', function () {
         await p.connected();
         return p;
     };
+    /** A model attached to a new server, and a page that has its model message. */
+    const watched = async () => {
+        const f = await model();
+        const live = await start();
+        const monitor = live.attach(f.model);
+        const p = await page(live.url);
+        await until(() => p.models.length === 1, 'the model message');
+        return { f, live, monitor, p };
+    };
     /** Whether one more page is let in: 'connected' or 'refused'. */
     const connects = (url: string) => {
         const p = new TestPage(url);
@@ -250,12 +259,7 @@ describe('LiveServer: its options, defaults and life cycle', function () {
     });
 
     it('select: a node, then null, sets and clears the frame panel; without an acknowledgement too; after detach it selects nothing', async () => {
-        const time = new VirtualTimeService();
-        const f = await model(time);
-        const live = await start();
-        const monitor = live.attach(f.model);
-        const p = await page(live.url);
-        await until(() => p.models.length === 1, 'the model message');
+        const { f, live, monitor, p } = await watched();
         await f.step(1);
         const fusion = monitor.nodes.findIndex((n) => n.name === 'fusion');
         expect(await p.request('select', { node: monitor.nodes[fusion].uid })).to.deep.equal({ ok: true });
@@ -277,11 +281,7 @@ describe('LiveServer: its options, defaults and life cycle', function () {
     });
 
     it('select finds the node by its uid wherever it is in the list (the last node, not the first)', async () => {
-        const f = await model();
-        const live = await start();
-        const monitor = live.attach(f.model);
-        const p = await page(live.url);
-        await until(() => p.models.length === 1, 'the model message');
+        const { live, monitor, p } = await watched();
         const last = monitor.nodes.length - 1;
         expect(last).to.be.greaterThan(0);
         expect(await p.request('select', { node: monitor.nodes[last].uid })).to.deep.equal({ ok: true });
@@ -331,12 +331,7 @@ describe('LiveServer: its options, defaults and life cycle', function () {
     });
 
     it('flush: the rows of the nodes (rates to 0.1, time to 1 us), the state; an error while building is logged', async () => {
-        const time = new VirtualTimeService();
-        const f = await model(time);
-        const live = await start();
-        const monitor = live.attach(f.model);
-        const p = await page(live.url);
-        await until(() => p.models.length === 1, 'the model message');
+        const { live, monitor, p } = await watched();
         live.flush(); // no page yet would return before sampling: here one is connected
         await until(() => p.updates.length === 1, 'the first update');
         expect(p.updates[0].state).to.equal('running');
